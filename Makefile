@@ -1,0 +1,25 @@
+# Brake squeal test bench workspace. `make test` sets everything up and runs lint and tests.
+SHELL := /bin/bash
+RUN := source scripts/env.sh &&
+
+.PHONY: setup test lint pytest demo bench clean
+
+setup:
+	@scripts/setup.sh
+
+lint: setup
+	@$(RUN) ruff check src test scripts bench
+
+pytest: setup
+	@$(RUN) python -m pytest
+
+test: lint pytest
+
+demo: setup
+	@scripts/brake-bench demo
+
+bench: setup
+	@$(RUN) python bench/run_all.py
+
+clean:
+	rm -rf build install log .venv

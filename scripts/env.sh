@@ -1,0 +1,14 @@
+# Source this file to use the workspace: the venv with ROS 2 Jazzy, the colcon install space,
+# and DDS kept on this machine.  Usage: source scripts/env.sh
+_bb_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")/.." && pwd)"
+# shellcheck disable=SC1091
+source "$_bb_root/.venv/bin/activate"
+export AMENT_PREFIX_PATH="$_bb_root/.venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+export CMAKE_PREFIX_PATH="$_bb_root/.venv${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
+if [ -f "$_bb_root/install/setup.bash" ]; then
+  # shellcheck disable=SC1091
+  source "$_bb_root/install/setup.bash"
+fi
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+export BRAKE_BENCH_ROOT="$_bb_root"
+unset _bb_root

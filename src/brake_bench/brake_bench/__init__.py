@@ -1,0 +1,1 @@
+"""Brake bench: controller, recorder, bring-up, command line and reports."""

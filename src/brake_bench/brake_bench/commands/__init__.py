@@ -1,0 +1,1 @@
+"""Subcommands of the brake-bench command line, one module each."""

@@ -1,0 +1,29 @@
+"""Build script of the brake_bench ament_python package."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'brake_bench'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='Brake bench developers',
+    maintainer_email='nvh-bench@example.com',
+    description='Bench controller, rosbag2 recorder and playback, bring-up, the brake-bench command line and reports.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'brake-bench = brake_bench.cli:main',
+            'controller = brake_bench.nodes.controller:main',
+            'recorder = brake_bench.nodes.recorder:main',
+            'player = brake_bench.nodes.player:main',
+        ],
+    },
+)

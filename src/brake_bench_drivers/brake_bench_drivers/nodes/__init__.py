@@ -1,0 +1,1 @@
+"""ROS 2 nodes of the brake_bench_drivers package (thin layers over the pure core)."""

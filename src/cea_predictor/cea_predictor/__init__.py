@@ -1,0 +1,1 @@
+"""CEA predictor: reduced-order complex eigenvalue analysis, CEA tables, gap diagnosis."""

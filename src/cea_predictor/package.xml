@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>cea_predictor</name>
+  <version>0.1.0</version>
+  <description>Reduced-order complex eigenvalue analysis of the brake, CEA tables, the predictor node and the sim-to-real gap diagnosis.</description>
+  <maintainer email="nvh-bench@example.com">Brake bench developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>brake_bench_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

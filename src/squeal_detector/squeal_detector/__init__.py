@@ -1,0 +1,1 @@
+"""Squeal detector: STFT peaks, SPL and dB(A), squeal events."""
