@@ -1,5 +1,7 @@
 # Source this file to use the workspace: the venv with ROS 2 Jazzy, the colcon install space,
 # and DDS kept on this machine.  Usage: source scripts/env.sh
+_bb_flags="$-"
+set +u  # the activate and colcon setup scripts read unset variables
 _bb_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")/.." && pwd)"
 # shellcheck disable=SC1091
 source "$_bb_root/.venv/bin/activate"
@@ -11,4 +13,5 @@ if [ -f "$_bb_root/install/setup.bash" ]; then
 fi
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export BRAKE_BENCH_ROOT="$_bb_root"
-unset _bb_root
+case "$_bb_flags" in *u*) set -u ;; esac
+unset _bb_root _bb_flags

@@ -21,7 +21,7 @@ if [ ! -f .venv/.requirements-"$req_hash" ]; then
 fi
 
 src_hash="$(find src -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py -o -name setup.cfg \
-  -o -name '*.msg' -o -name '*.srv' \) -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
+  -o -name '*.msg' -o -name '*.srv' -o -name __init__.py \) -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
 if [ ! -f install/.build-"$src_hash" ]; then
   echo "setup: colcon build (src/)"
   # shellcheck disable=SC1091

@@ -1,0 +1,58 @@
+"""Pytest set-up for the whole workspace: DDS isolated per session, a probe node, nodes as processes."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from brake_bench.testing import NodeLauncher, RosProbe, claim_domain_id
+
+# Before anything touches DDS: a domain of this session's own, discovery kept on this machine.
+os.environ['ROS_DOMAIN_ID'] = str(claim_domain_id())
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.pop('ROS_STATIC_PEERS', None)
+
+REPO_ROOT = Path(__file__).resolve().parent
+
+
+@pytest.fixture(scope='session')
+def repo_root() -> Path:
+    """The workspace root (config/ lives here)."""
+    return REPO_ROOT
+
+
+@pytest.fixture(scope='session')
+def ros() -> Iterator[RosProbe]:
+    """An rclpy probe node on this session's domain, spinning in the background."""
+    import rclpy
+
+    from brake_bench.testing.probe import init_once
+
+    init_once(int(os.environ['ROS_DOMAIN_ID']))
+    probe = RosProbe()
+    yield probe
+    probe.close()
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def nodes(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[NodeLauncher]:
+    """Start nodes as real processes; all are stopped after the test, and their logs shown if it failed."""
+    launcher = NodeLauncher(tmp_path)
+    yield launcher
+    launcher.close()
+    logs = launcher.logs()
+    report = getattr(request.node, 'rep_call', None)
+    if report is not None and report.failed:
+        print(logs)
+
+
+@pytest.hookimpl(wrapper=True, tryfirst=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):
+    """Keep each phase's report on the test item, so fixtures can tell a failed test."""
+    rep = yield
+    setattr(item, f'rep_{rep.when}', rep)
+    return rep

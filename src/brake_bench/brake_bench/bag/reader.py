@@ -1,0 +1,60 @@
+"""Reading bench recordings: one bag, or a folder of split bags, deserialized with the bench typestore."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rosbags.highlevel import AnyReader
+
+from brake_bench.bag.typestore import bench_typestore
+from brake_bench.errors import BenchError
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    """One recorded message: topic, type name, receive time [ns] and the deserialized message."""
+
+    topic: str
+    msgtype: str
+    timestamp_ns: int
+    msg: Any
+
+
+def bag_paths(path: Path) -> list[Path]:
+    """The bags that make up a recording: the path itself if it is a bag, else the bags below it, in name order."""
+    if (path / 'metadata.yaml').is_file() or path.suffix in {'.mcap', '.db3'}:
+        return [path]
+    if path.is_dir():
+        found = sorted(p.parent for p in path.rglob('metadata.yaml'))
+        if found:
+            return found
+    msg = f'{path}: not a rosbag2 recording (no metadata.yaml in it or below it)'
+    raise BenchError(msg)
+
+
+def topics_in(path: Path) -> dict[str, str]:
+    """Topic -> message type of a recording."""
+    with AnyReader(bag_paths(path), default_typestore=bench_typestore()) as reader:
+        return {c.topic: c.msgtype for c in reader.connections}
+
+
+def read_messages(path: Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
+    """Messages of a recording in time order, optionally only those of some topics."""
+    wanted = set(topics) if topics is not None else None
+    try:
+        reader = AnyReader(bag_paths(path), default_typestore=bench_typestore())
+        reader.open()
+    except BenchError:
+        raise
+    except Exception as exc:
+        msg = f'{path}: cannot open recording: {exc}'
+        raise BenchError(msg) from exc
+    try:
+        conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+        for conn, timestamp, raw in reader.messages(connections=conns):
+            yield BagMessage(conn.topic, conn.msgtype, timestamp, reader.deserialize(raw, conn.msgtype))
+    finally:
+        reader.close()

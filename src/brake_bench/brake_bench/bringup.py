@@ -1,0 +1,245 @@
+"""Bring-up of the bench's node graph: each node its own process, started from config/bench.yaml.
+
+No `ros2 launch` exists in this install, so the graph is started here: the list of nodes comes from the
+`brake_bench_up` section of the ROS parameter file, each node runs as `python -m MODULE --ros-args ...`
+with the same parameter file, and the whole graph is shut down when any node dies or on SIGINT/SIGTERM.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+import yaml
+
+from brake_bench.errors import BenchError
+
+BRINGUP_SECTION = 'brake_bench_up'
+_NODE_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
+_MODULE = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$')
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One node of the graph: its ROS node name and the Python module that runs it."""
+
+    name: str
+    module: str
+
+
+@dataclass(frozen=True)
+class BringupConfig:
+    """What `brake-bench up` starts, read from the parameter file."""
+
+    path: Path
+    nodes: tuple[NodeSpec, ...]
+    startup_timeout_s: float = 20.0
+    shutdown_timeout_s: float = 10.0
+
+
+def read_params_file(path: Path) -> dict[str, Any]:
+    """Read a ROS 2 parameter file and check its shape: node name -> {ros__parameters: {...}}."""
+    if not path.is_file():
+        msg = f'{path}: config file not found'
+        raise BenchError(msg)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        msg = f'{path}: not valid YAML: {exc}'
+        raise BenchError(msg) from exc
+    if not isinstance(data, dict):
+        msg = f'{path}: expected a mapping of node names to {{ros__parameters: ...}}, got {type(data).__name__}'
+        raise BenchError(msg)
+    for node, section in data.items():
+        if not isinstance(section, dict) or not isinstance(section.get('ros__parameters'), dict):
+            msg = f'{path}: key {node!r}: expected a mapping with a ros__parameters mapping inside'
+            raise BenchError(msg)
+    return data
+
+
+def _positive_float(path: Path, params: dict[str, Any], key: str, default: float) -> float:
+    value = params.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+        where = f'{BRINGUP_SECTION}.ros__parameters.{key}'
+        msg = f'{path}: key {where}: expected a positive number of seconds, got {value!r}'
+        raise BenchError(msg)
+    return float(value)
+
+
+def load_bringup(path: Path, only: Sequence[str] = (), exclude: Sequence[str] = ()) -> BringupConfig:
+    """Load and validate the bring-up section; errors name the file, the key and what was expected."""
+    data = read_params_file(path)
+    if BRINGUP_SECTION not in data:
+        msg = f'{path}: key {BRINGUP_SECTION!r} missing: expected the list of nodes to start under it'
+        raise BenchError(msg)
+    params = data[BRINGUP_SECTION]['ros__parameters']
+    entries = params.get('nodes')
+    key = f'{BRINGUP_SECTION}.ros__parameters.nodes'
+    if not isinstance(entries, list) or not entries:
+        msg = f'{path}: key {key}: expected a non-empty list of "node_name=python.module", got {entries!r}'
+        raise BenchError(msg)
+    nodes: list[NodeSpec] = []
+    for i, entry in enumerate(entries):
+        name, sep, module = str(entry).partition('=')
+        name, module = name.strip(), module.strip()
+        if not sep or not _NODE_NAME.match(name) or not _MODULE.match(module):
+            msg = f'{path}: key {key}[{i}]: expected "node_name=python.module", got {entry!r}'
+            raise BenchError(msg)
+        if any(n.name == name for n in nodes):
+            msg = f'{path}: key {key}[{i}]: node name {name!r} appears twice'
+            raise BenchError(msg)
+        nodes.append(NodeSpec(name, module))
+    names = {n.name for n in nodes}
+    for option, values in (('--only', only), ('--exclude', exclude)):
+        unknown = sorted(set(values) - names)
+        if unknown:
+            msg = f'{option}: unknown node(s) {", ".join(unknown)}; the config {path} has {", ".join(sorted(names))}'
+            raise BenchError(msg)
+    selected = tuple(n for n in nodes if (not only or n.name in only) and n.name not in exclude)
+    for i, node in enumerate(nodes):
+        if node in selected and importlib.util.find_spec(node.module.split('.')[0]) is not None:
+            try:
+                found = importlib.util.find_spec(node.module)
+            except ModuleNotFoundError:
+                found = None
+            if found is None:
+                msg = f'{path}: key {key}[{i}]: module {node.module!r} of node {node.name!r} is not installed'
+                raise BenchError(msg)
+        elif node in selected:
+            msg = f'{path}: key {key}[{i}]: package of module {node.module!r} is not installed (run make setup)'
+            raise BenchError(msg)
+    return BringupConfig(
+        path=path,
+        nodes=selected,
+        startup_timeout_s=_positive_float(path, params, 'startup_timeout_s', 20.0),
+        shutdown_timeout_s=_positive_float(path, params, 'shutdown_timeout_s', 10.0),
+    )
+
+
+def node_command(spec: NodeSpec, params_file: Path, extra_ros_args: Sequence[str] = ()) -> list[str]:
+    """The command line that runs one node as its own process."""
+    return [
+        sys.executable, '-m', spec.module, '--ros-args', '-r', f'__node:={spec.name}',
+        '--params-file', str(params_file), *extra_ros_args,
+    ]
+
+
+class NodeProcess:
+    """A node running as a child process, its output copied to a log file (and optionally the console)."""
+
+    def __init__(self, spec: NodeSpec, cmd: Sequence[str], log_path: Path, echo: IO[str] | None = None,
+                 env: dict[str, str] | None = None) -> None:
+        self.spec = spec
+        self.log_path = log_path
+        log_path.parent.mkdir(parents=True, exist_ok=True)
+        self._log = log_path.open('w', buffering=1)
+        self.popen = subprocess.Popen(
+            list(cmd), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            text=True, bufsize=1, env=env, start_new_session=True,
+        )
+        self._echo = echo
+        self._pump = threading.Thread(target=self._copy_output, name=f'log-{spec.name}', daemon=True)
+        self._pump.start()
+
+    def _copy_output(self) -> None:
+        assert self.popen.stdout is not None
+        for line in self.popen.stdout:
+            self._log.write(line)
+            if self._echo is not None:
+                self._echo.write(f'[{self.spec.name}] {line}')
+                self._echo.flush()
+        self._log.close()
+
+    @property
+    def returncode(self) -> int | None:
+        """Exit code, or None while running."""
+        return self.popen.poll()
+
+    def signal(self, sig: int) -> None:
+        """Send a signal to the node (ignored once it has exited)."""
+        if self.popen.poll() is None:
+            self.popen.send_signal(sig)
+
+    def stop(self, timeout_s: float = 10.0) -> int:
+        """Stop the node: SIGINT, then SIGTERM, then SIGKILL, each given part of the timeout; returns the exit code."""
+        for sig, share in ((signal.SIGINT, 0.6), (signal.SIGTERM, 0.3), (signal.SIGKILL, 0.1)):
+            if self.popen.poll() is not None:
+                break
+            self.signal(sig)
+            try:
+                self.popen.wait(timeout=max(timeout_s * share, 0.5))
+            except subprocess.TimeoutExpired:
+                continue
+        code = self.popen.wait()
+        self._pump.join(timeout=2.0)
+        return code
+
+    def log_text(self) -> str:
+        """What the node printed so far."""
+        return self.log_path.read_text() if self.log_path.exists() else ''
+
+
+class Graph:
+    """The running node graph: start all nodes, watch them, shut all down together."""
+
+    def __init__(self, config: BringupConfig, log_dir: Path, echo: IO[str] | None = None,
+                 extra_ros_args: Sequence[str] = (), env: dict[str, str] | None = None) -> None:
+        self.config = config
+        self.log_dir = log_dir
+        self.echo = echo
+        self.extra_ros_args = tuple(extra_ros_args)
+        self.env = env
+        self.processes: list[NodeProcess] = []
+
+    def start(self) -> None:
+        """Start every node of the config, each in its own process."""
+        for spec in self.config.nodes:
+            cmd = node_command(spec, self.config.path, self.extra_ros_args)
+            self.processes.append(NodeProcess(spec, cmd, self.log_dir / f'{spec.name}.log', self.echo, self.env))
+
+    def dead(self) -> list[NodeProcess]:
+        """The nodes that have exited."""
+        return [p for p in self.processes if p.returncode is not None]
+
+    def wait_ready(self, is_up: Callable[[set[str]], set[str]], timeout_s: float | None = None) -> list[str]:
+        """Wait until `is_up(names)` reports every node on the graph; returns the names still missing."""
+        names = {p.spec.name for p in self.processes}
+        deadline = time.monotonic() + (timeout_s or self.config.startup_timeout_s)
+        missing = names
+        while time.monotonic() < deadline and not self.dead():
+            missing = names - is_up(names)
+            if not missing:
+                return []
+            time.sleep(0.1)
+        return sorted(missing)
+
+    def stop(self) -> dict[str, int]:
+        """Stop all nodes (in reverse start order, in parallel); returns each node's exit code."""
+        for proc in reversed(self.processes):
+            proc.signal(signal.SIGINT)
+        return {p.spec.name: p.stop(self.config.shutdown_timeout_s) for p in reversed(self.processes)}
+
+    def supervise(self, stop_event: threading.Event, poll_s: float = 0.1) -> NodeProcess | None:
+        """Block until a node dies (returned) or stop_event is set (None)."""
+        while not stop_event.is_set():
+            dead = self.dead()
+            if dead:
+                return dead[0]
+            stop_event.wait(poll_s)
+        return None
+
+
+def default_config_path() -> Path:
+    """config/bench.yaml of the workspace (BRAKE_BENCH_ROOT set by scripts/env.sh), else of the working directory."""
+    root = os.environ.get('BRAKE_BENCH_ROOT')
+    return (Path(root) if root else Path.cwd()) / 'config' / 'bench.yaml'

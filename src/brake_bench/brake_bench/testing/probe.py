@@ -1,0 +1,131 @@
+"""An rclpy node inside the test process that waits for, collects, publishes and calls, always with timeouts."""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import rclpy
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+
+RELIABLE = QoSProfile(depth=1000)
+
+
+class Collector:
+    """Messages of one topic as they arrive, with waits on count or predicate."""
+
+    def __init__(self) -> None:
+        self.messages: list[Any] = []
+        self._cond = threading.Condition()
+
+    def _on_message(self, msg: Any) -> None:
+        with self._cond:
+            self.messages.append(msg)
+            self._cond.notify_all()
+
+    def wait_for(self, predicate: Callable[[list[Any]], bool] | int, timeout: float = 10.0) -> list[Any]:
+        """Wait until predicate(messages) holds (or that many messages arrived); raises TimeoutError."""
+        check = (lambda msgs: len(msgs) >= predicate) if isinstance(predicate, int) else predicate
+        with self._cond:
+            if not self._cond.wait_for(lambda: check(self.messages), timeout=timeout):
+                msg = f'condition not met within {timeout} s ({len(self.messages)} messages received)'
+                raise TimeoutError(msg)
+            return list(self.messages)
+
+    def clear(self) -> None:
+        """Forget the messages received so far."""
+        with self._cond:
+            self.messages.clear()
+
+
+class RosProbe:
+    """A test-side node spun in a background thread."""
+
+    def __init__(self, name: str = 'test_probe') -> None:
+        self.node = Node(name)
+        self._executor = MultiThreadedExecutor(num_threads=2)
+        self._executor.add_node(self.node)
+        self._publishers: dict[str, Any] = {}
+        self._thread = threading.Thread(target=self._executor.spin, name='probe-spin', daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        """Stop spinning and destroy the node."""
+        self._executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+
+    @staticmethod
+    def _poll(check: Callable[[], bool], timeout: float, what: str) -> None:
+        deadline = time.monotonic() + timeout
+        while not check():
+            if time.monotonic() > deadline:
+                msg = f'timed out after {timeout} s waiting for {what}'
+                raise TimeoutError(msg)
+            time.sleep(0.02)
+
+    def wait_for_node(self, name: str, timeout: float = 20.0) -> None:
+        """Wait until a node of that name is on the graph."""
+        self._poll(lambda: name in self.node.get_node_names(), timeout, f'node {name!r}')
+
+    def wait_for_topic(self, topic: str, timeout: float = 20.0) -> None:
+        """Wait until the topic has a publisher."""
+        self._poll(lambda: self.node.count_publishers(topic) > 0, timeout, f'a publisher on {topic}')
+
+    def wait_for_subscriber(self, topic: str, timeout: float = 20.0) -> None:
+        """Wait until the topic has a subscriber (other than ours)."""
+        self._poll(lambda: self.node.count_subscribers(topic) > 0, timeout, f'a subscriber on {topic}')
+
+    def wait_for_service(self, service: str, srv_type: Any, timeout: float = 20.0) -> None:
+        """Wait until the service is served."""
+        client = self.node.create_client(srv_type, service)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                msg = f'timed out after {timeout} s waiting for service {service}'
+                raise TimeoutError(msg)
+        finally:
+            self.node.destroy_client(client)
+
+    def subscribe(self, topic: str, msg_type: Any, qos: QoSProfile | None = None,
+                  sensor_data: bool = False) -> Collector:
+        """Collect every message of a topic from now on."""
+        collector = Collector()
+        profile = qos_profile_sensor_data if sensor_data else (qos or RELIABLE)
+        self.node.create_subscription(msg_type, topic, collector._on_message, profile)
+        return collector
+
+    def collect(self, topic: str, msg_type: Any, n: int, timeout: float = 10.0) -> list[Any]:
+        """Subscribe and return the first n messages."""
+        return self.subscribe(topic, msg_type).wait_for(n, timeout)[:n]
+
+    def publish(self, topic: str, msg: Any, qos: QoSProfile | None = None) -> None:
+        """Publish a message (the publisher is created once per topic)."""
+        if topic not in self._publishers:
+            self._publishers[topic] = self.node.create_publisher(type(msg), topic, qos or RELIABLE)
+        self._publishers[topic].publish(msg)
+
+    def call(self, service: str, srv_type: Any, request: Any, timeout: float = 10.0) -> Any:
+        """Call a service and return its response; raises TimeoutError."""
+        client = self.node.create_client(srv_type, service)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                msg = f'service {service} not available within {timeout} s'
+                raise TimeoutError(msg)
+            future = client.call_async(request)
+            done = threading.Event()
+            future.add_done_callback(lambda _f: done.set())
+            if not done.wait(timeout):
+                msg = f'service {service} did not answer within {timeout} s'
+                raise TimeoutError(msg)
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+
+def init_once(domain_id: int) -> None:
+    """Initialise rclpy for the test process on its own domain."""
+    if not rclpy.ok():
+        rclpy.init(domain_id=domain_id)
