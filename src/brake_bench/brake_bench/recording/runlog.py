@@ -1,0 +1,98 @@
+"""The runs and steps seen in a recording (from /bench/status), kept in the recording's recording.yaml.
+
+/bench/status itself is recorded too; this index lets analysis split a campaign by step without reading the
+whole bag, and records which splits hold which time span.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from brake_bench.errors import BenchError
+from brake_bench.recording.splitter import SplitInfo
+
+INDEX_FILE = 'recording.yaml'
+
+# BenchStatus states in which a step is being run (see brake_bench_msgs/msg/BenchStatus.msg).
+ACTIVE_STATES = frozenset({1, 2, 3, 4, 5, 6})
+
+
+@dataclass
+class StepSpan:
+    """One (run_id, step_index) of the controller: when it was active and what states it went through."""
+
+    run_id: str
+    matrix: str
+    step_index: int
+    start_ns: int
+    end_ns: int
+    pressure_setpoint_bar: float = 0.0
+    speed_setpoint_rpm: float = 0.0
+    states: list[str] = field(default_factory=list)
+    outcome: str = ''            # the run's end state and message when it ended in this step
+
+
+class RunLog:
+    """Builds the list of step spans from a stream of controller status updates."""
+
+    def __init__(self) -> None:
+        self.steps: list[StepSpan] = []
+        self._current: StepSpan | None = None
+
+    def update(self, stamp_ns: int, *, run_id: str, matrix: str, step_index: int, state: int, state_name: str,
+               pressure_setpoint_bar: float, speed_setpoint_rpm: float, message: str = '') -> None:
+        """Feed one BenchStatus (its fields as arguments); opens, extends and closes step spans."""
+        cur = self._current
+        if state in ACTIVE_STATES and run_id:
+            if cur is None or (cur.run_id, cur.step_index) != (run_id, step_index):
+                cur = StepSpan(run_id=run_id, matrix=matrix, step_index=step_index, start_ns=stamp_ns,
+                               end_ns=stamp_ns)
+                self.steps.append(cur)
+                self._current = cur
+            cur.end_ns = max(cur.end_ns, stamp_ns)
+            cur.pressure_setpoint_bar = max(cur.pressure_setpoint_bar, pressure_setpoint_bar)
+            cur.speed_setpoint_rpm = speed_setpoint_rpm
+            if not cur.states or cur.states[-1] != state_name:
+                cur.states.append(state_name)
+        elif cur is not None:
+            if cur.run_id == run_id:
+                cur.end_ns = max(cur.end_ns, stamp_ns)
+                cur.outcome = f'{state_name}: {message}' if message else state_name
+            self._current = None
+
+
+def write_index(out_dir: Path, *, metadata: Mapping[str, str], splits: Iterable[SplitInfo],
+                steps: Iterable[StepSpan], topics: Mapping[str, str], complete: bool) -> Path:
+    """Write recording.yaml atomically (temp file + rename), so a hard kill never leaves it half written."""
+    data: dict[str, Any] = {
+        'format': 'brake_bench recording 1',
+        'complete': complete,
+        'metadata': dict(metadata),
+        'topics': dict(sorted(topics.items())),
+        'splits': [{**asdict(s), 'path': s.path.name} for s in splits],
+        'steps': [asdict(s) for s in steps],
+    }
+    path = out_dir / INDEX_FILE
+    tmp = out_dir / f'.{INDEX_FILE}.tmp'
+    tmp.write_text(yaml.safe_dump(data, sort_keys=False))
+    os.replace(tmp, path)
+    return path
+
+
+def read_index(out_dir: Path) -> dict[str, Any]:
+    """Read a recording's recording.yaml."""
+    path = out_dir / INDEX_FILE
+    if not path.is_file():
+        msg = f'{out_dir}: no {INDEX_FILE} (not a brake_bench recording folder)'
+        raise BenchError(msg)
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or 'splits' not in data:
+        msg = f'{path}: not a brake_bench recording index'
+        raise BenchError(msg)
+    return data

@@ -1,0 +1,150 @@
+"""Tests of the split recorder: one writer thread, complete bags per split, nothing dropped, kill-safe."""
+
+from __future__ import annotations
+
+import array
+import itertools
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rclpy.serialization import serialize_message
+
+from brake_bench.bag import bag_paths, read_messages
+from brake_bench.errors import BenchError
+from brake_bench.recording.splitter import SplitInfo, SplitRecorder
+from brake_bench_msgs.msg import SignalChunk
+
+CHUNK = 'brake_bench_msgs/msg/SignalChunk'
+
+
+def _chunk(index: int, n: int = 1000) -> bytes:
+    msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=20000.0, first_sample_index=index)
+    msg.data = array.array('f', np.full(n, 0.5, dtype=np.float32).tobytes())
+    return serialize_message(msg)
+
+
+class FakeClock:
+    """A monotonic clock the test advances by hand."""
+
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        """The current fake time [s]."""
+        return self.t
+
+
+def test_every_message_is_written_in_order_across_splits(tmp_path: Path) -> None:
+    """Messages split over several bags read back complete: no sample-index gap, none lost or duplicated."""
+    clock = FakeClock()
+    seen: list[SplitInfo] = []
+    rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock, on_split=seen.append,
+                        metadata={'run_id': 'r1'})
+    for i in range(300):
+        rec.put('/bench/audio', CHUNK, 1_000_000 * i, _chunk(1000 * i))
+        if i % 100 == 99:
+            while rec.queue_depth:          # let the writer catch up, then let wall time pass
+                time.sleep(0.01)
+            clock.t += 1.5
+    splits = rec.close()
+    assert len(splits) >= 3
+    assert seen == splits
+    assert sum(s.messages for s in splits) == 300
+    assert rec.stats.written == rec.stats.received == 300
+    assert bag_paths(tmp_path / 'rec') == [s.path for s in splits]
+    indices = [m.msg.first_sample_index for m in read_messages(tmp_path / 'rec')]
+    assert indices == [1000 * i for i in range(300)]
+    # split spans are contiguous and ordered
+    for a, b in itertools.pairwise(splits):
+        assert a.last_ns < b.first_ns
+
+
+def test_split_by_size(tmp_path: Path) -> None:
+    """A byte limit starts a new split once the current one holds that much payload."""
+    rec = SplitRecorder(tmp_path / 'rec', split_s=1e6, split_bytes=20_000)
+    for i in range(20):
+        rec.put('/bench/audio', CHUNK, i, _chunk(1000 * i))   # ~4 kB each
+    splits = rec.close()
+    assert len(splits) >= 3
+    assert all(s.bytes <= 20_000 + 5_000 for s in splits)
+    assert sum(s.messages for s in splits) == 20
+
+
+def test_metadata_lands_in_each_split(tmp_path: Path) -> None:
+    """custom_data of every split carries the recording's metadata and the split's index."""
+    import yaml
+
+    clock = FakeClock()
+    rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock, metadata={'brake_bench.recording': 'x'})
+    rec.put('/bench/audio', CHUNK, 1, _chunk(0))
+    while rec.queue_depth:
+        time.sleep(0.01)
+    clock.t = 2.0
+    rec.put('/bench/audio', CHUNK, 2, _chunk(1000))
+    splits = rec.close()
+    assert len(splits) == 2
+    for s in splits:
+        meta = yaml.safe_load((s.path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+        assert meta['custom_data']['brake_bench.recording'] == 'x'
+        assert meta['custom_data']['brake_bench.split_index'] == str(s.index)
+
+
+def test_refusals(tmp_path: Path) -> None:
+    """Existing folders, bad split settings, unknown types and puts after close are refused clearly."""
+    (tmp_path / 'exists').mkdir()
+    with pytest.raises(BenchError, match='exists already'):
+        SplitRecorder(tmp_path / 'exists')
+    with pytest.raises(BenchError, match='split_s must be > 0 s, got 0'):
+        SplitRecorder(tmp_path / 'a', split_s=0.0)
+    rec = SplitRecorder(tmp_path / 'b')
+    rec.put('/x', 'nope_msgs/msg/Nope', 1, b'\x00\x01\x00\x00')
+    with pytest.raises(BenchError, match=r"the bag writer failed: .*'nope_msgs/msg/Nope' is not known"):
+        rec.close()
+    with pytest.raises(BenchError, match='recorder is closed'):
+        rec.put('/bench/audio', CHUNK, 1, _chunk(0))
+
+
+SCRIPT = textwrap.dedent('''
+    import array, sys, time
+    from pathlib import Path
+    import numpy as np
+    from rclpy.serialization import serialize_message
+    from brake_bench.recording.splitter import SplitRecorder
+    from brake_bench_msgs.msg import SignalChunk
+    rec = SplitRecorder(Path(sys.argv[1]), split_s=0.3)
+    i = 0
+    while True:
+        msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=20000.0, first_sample_index=2000 * i)
+        msg.data = array.array('f', np.zeros(2000, dtype=np.float32).tobytes())
+        rec.put('/bench/audio', 'brake_bench_msgs/msg/SignalChunk', 100_000_000 * i, serialize_message(msg))
+        i += 1
+        if len(rec.splits) >= 3:
+            print('SPLITS', flush=True)
+        time.sleep(0.01)
+''')
+
+
+def test_hard_kill_leaves_closed_splits_readable(tmp_path: Path) -> None:
+    """A writer process killed with SIGKILL leaves every closed split readable with rosbags, gap-free."""
+    out = tmp_path / 'rec'
+    proc = subprocess.Popen([sys.executable, '-c', SCRIPT, str(out)], stdout=subprocess.PIPE, text=True,
+                            env=os.environ.copy())
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert line.strip() == 'SPLITS'
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    paths = bag_paths(out)
+    assert len(paths) >= 3
+    indices = [m.msg.first_sample_index for m in read_messages(out)]
+    assert indices[0] == 0
+    assert np.all(np.diff(indices) == 2000)
