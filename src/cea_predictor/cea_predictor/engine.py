@@ -1,0 +1,190 @@
+"""The CEA engine: solve the brake model's complex eigenvalue problem at operating conditions.
+
+`solve(conditions, effects)` is the one entry point of the simulated bench, the tables and the gap diagnosis;
+`solve_many` solves a batch with one stacked eigen-decomposition (sweeps, fits).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from cea_predictor import qep
+from cea_predictor.conditions import OperatingConditions
+from cea_predictor.effects import EFFECTS, REFERENCE_TEMPERATURE_C, check_effects
+from cea_predictor.errors import CeaError
+from cea_predictor.model import RPM_TO_RAD_S, TWO_PI, BrakeModel, Scalars
+
+# A mode is reported unstable when its real part exceeds this growth rate [1/s]: an e-folding time above 10 s is
+# no squeal, and it keeps round-off of the near-degenerate disc doublets (~1e-6 1/s) out of the unstable list.
+UNSTABLE_TOLERANCE_PER_S = 0.1
+DISC_EMA_TEMPERATURE_C = 20.0   # the free-free EMA was measured at room temperature
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One complex eigenvalue lambda = real_part_per_s + i 2 pi frequency_hz of the brake model."""
+
+    frequency_hz: float          # imaginary part / 2 pi [Hz]
+    real_part_per_s: float       # real part [1/s]; > 0 grows (unstable)
+    damping_ratio: float         # -real / |lambda| [-]; negative when unstable
+    label: str                   # component with the largest kinetic-energy share, e.g. 'disc 5ND', 'clip'
+    disc_participation: float    # share of the mode's kinetic energy in the disc [0..1]
+
+    @property
+    def unstable(self) -> bool:
+        """Whether the real part exceeds UNSTABLE_TOLERANCE_PER_S."""
+        return self.real_part_per_s > UNSTABLE_TOLERANCE_PER_S
+
+
+@dataclass(frozen=True)
+class CeaResult:
+    """All modes of one solve, sorted by frequency, with the conditions and effects that produced them."""
+
+    conditions: OperatingConditions
+    modes: tuple[Mode, ...]
+    effects: Mapping[str, float] = field(default_factory=dict)
+
+    @property
+    def unstable(self) -> tuple[Mode, ...]:
+        """The modes whose real part exceeds UNSTABLE_TOLERANCE_PER_S, by frequency."""
+        return tuple(m for m in self.modes if m.unstable)
+
+    def nearest(self, frequency_hz: float, label_prefix: str = '', unstable_only: bool = False) -> Mode | None:
+        """The mode nearest a frequency among those whose label starts with label_prefix (None if there is none)."""
+        pool = [m for m in (self.unstable if unstable_only else self.modes) if m.label.startswith(label_prefix)]
+        return min(pool, key=lambda m: abs(m.frequency_hz - frequency_hz)) if pool else None
+
+    def squeal_mode(self, near_hz: float = 3514.0, window_hz: float = 250.0) -> Mode | None:
+        """The disc-dominated mode (the one the thesis matches to squeal) nearest near_hz, within window_hz."""
+        mode = self.nearest(near_hz, 'disc')
+        return mode if mode is not None and abs(mode.frequency_hz - near_hz) <= window_hz else None
+
+
+@lru_cache(maxsize=4)
+def default_model() -> BrakeModel:
+    """The repository's model (config/cea/brake_model.yaml), loaded once."""
+    return BrakeModel.load()
+
+
+def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float]) -> Scalars:
+    """The per-condition numbers of the model after applying the pad set, the temperature and the active effects."""
+    pad = model.params['pad']
+    pset = model.params['pad_sets'][c.pad_set]
+    t_rel = c.disc_temperature_c - REFERENCE_TEMPERATURE_C
+    f_t = max(1.0 + effects.get('pad_modulus_temperature', 0.0) * t_rel, 0.05)
+    ez = float(pad['modulus_z_pa']) * float(pset['Ez']) * f_t * (1.0 + effects.get('pad_compressibility', 0.0)
+                                                                 * c.pressure_bar)
+    share = float(pad['friction_layer_bending_share'])
+    bending = math.sqrt((1.0 - share) + share * float(pset['Ex_Ey']) * f_t)
+    torsion = math.sqrt((1.0 - share) + share * float(pset['Gxy']) * f_t)
+    alpha = float(model.params['disc']['youngs_temperature_coefficient_per_k'])
+    disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - DISC_EMA_TEMPERATURE_C), 0.1))
+    mu = max(c.mu + effects.get('mu_temperature', 0.0) * t_rel, 0.0)
+    return Scalars(
+        pressure_bar=c.pressure_bar, mu=mu, omega_rad_s=c.speed_rpm * RPM_TO_RAD_S, disc_freq_factor=disc,
+        pad_bending_factor=bending, pad_torsion_factor=torsion,
+        pad_freq_offset=effects.get('pad_scatter', 0.0) / float(pad['modes_hz']['bending']),
+        modulus_z_pa=ez, clip_stiffness_factor=1.0 + effects.get('clip_preload', 0.0),
+        friction_velocity_slope_s_per_m=effects.get('friction_velocity_slope', 0.0),
+        damping_ratio_disc=effects.get('material_damping', 0.0), slot=c.slot)
+
+
+class _Labeller:
+    """Kinetic-energy shares of each DOF label and of the disc, for many eigenvectors at once."""
+
+    def __init__(self, model: BrakeModel) -> None:
+        names = sorted(set(model.labels))
+        self.names = names
+        self.G = np.array([[1.0 if lab == n else 0.0 for lab in model.labels] for n in names])
+        self.disc = model.disc_mask.astype(float)
+
+    def label(self, vectors: np.ndarray) -> tuple[list[str], np.ndarray]:
+        energy = np.abs(vectors) ** 2
+        total = energy.sum(axis=0)
+        total[total == 0] = 1.0
+        shares = self.G @ energy
+        labels = [self.names[i] for i in np.argmax(shares, axis=0)]
+        return labels, (self.disc @ energy) / total
+
+
+_LABELLERS: dict[int, _Labeller] = {}
+
+
+def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
+    lab = _LABELLERS.get(id(model))
+    if lab is None:
+        lab = _LABELLERS[id(model)] = _Labeller(model)
+    freq = values.imag / TWO_PI
+    keep = (freq > 1.0) & (freq <= model.max_frequency_hz)
+    values, vectors, freq = values[keep], vectors[:, keep], freq[keep]
+    order = np.argsort(freq, kind='stable')
+    values, vectors, freq = values[order], vectors[:, order], freq[order]
+    labels, disc = lab.label(vectors)
+    mag = np.abs(values)
+    return tuple(Mode(float(f), float(v.real), float(-v.real / a), lb, float(d))
+                 for f, v, a, lb, d in zip(freq, values, mag, labels, disc, strict=True))
+
+
+def matrices(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
+             model: BrakeModel | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """K and C (mass-normalised, M = I) of the model at the conditions: for inspection and exact checks."""
+    model = model or default_model()
+    s = scalars(model, conditions, check_effects(effects))
+    return model.stiffness(s), model.damping(s)
+
+
+def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
+          model: BrakeModel | None = None, method: str = 'modal') -> CeaResult:
+    """Complex eigenvalue analysis of the brake at one operating point.
+
+    Args:
+        conditions: the operating point and pad design.
+        effects: effect name -> physical parameter value (see effects.EFFECTS); None/absent = baseline.
+        model: the model (default: config/cea/brake_model.yaml).
+        method: 'modal' (fast: eigenbasis of K, damping coupled within frequency clusters) or 'exact'
+            (state-space form; the reference).
+
+    Returns:
+        The modes up to the model's max_frequency_hz, sorted by frequency.
+    """
+    if not isinstance(conditions, OperatingConditions):
+        msg = f'conditions must be OperatingConditions, got {type(conditions).__name__}'
+        raise CeaError(msg)
+    model = model or default_model()
+    active = check_effects(effects)
+    s = scalars(model, conditions, active)
+    K, C = model.stiffness(s), model.damping(s)
+    if method == 'modal':
+        values, vectors = qep.solve_modal(K, C)
+    elif method == 'exact':
+        values, vectors = qep.solve_exact(np.eye(model.ndof), C, K)
+    else:
+        msg = f"method = {method!r} is not 'modal' or 'exact'"
+        raise CeaError(msg)
+    return CeaResult(conditions, _modes(model, values, vectors), active)
+
+
+def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, float] | None = None,
+               model: BrakeModel | None = None, chunk: int = 256) -> list[CeaResult]:
+    """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'modal'))."""
+    model = model or default_model()
+    active = check_effects(effects)
+    out: list[CeaResult] = []
+    for start in range(0, len(conditions), chunk):
+        batch = conditions[start:start + chunk]
+        sc = [scalars(model, c, active) for c in batch]
+        Ks = np.stack([model.stiffness(s) for s in sc])
+        nus, Xs = np.linalg.eig(Ks)
+        for c, s, nu, X in zip(batch, sc, nus, Xs, strict=True):
+            values, vectors = qep.modal_from_eig(nu, X, model.damping(s))
+            out.append(CeaResult(c, _modes(model, values, vectors), active))
+    return out
+
+
+__all__ = ['EFFECTS', 'UNSTABLE_TOLERANCE_PER_S', 'CeaResult', 'Mode', 'default_model', 'matrices', 'solve',
+           'solve_many']
