@@ -1,0 +1,312 @@
+"""The whole diagnosis: baseline gap, where it lies, which candidate effect explains it, how far it shrinks.
+
+`diagnose(campaign, solve, effects)` takes the model as a `SolveFn` (the CEA engine through
+`model.engine_solver()`, or any model of the same shape) and the effect registry; it never sees
+which effect, if any, made the measured data.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cea_predictor.gap.errors import GapError
+from cea_predictor.gap.fit import CandidateGrid, Progress, predictions, solve_grid
+from cea_predictor.gap.holdout import Split, bootstrap_weights, cell_groups, make_splits
+from cea_predictor.gap.localisation import Localisation, localise
+from cea_predictor.gap.matching import DEFAULT_TOLERANCE_REL
+from cea_predictor.gap.metrics import (
+    SUM_ABS,
+    TP,
+    GapMetrics,
+    evaluate,
+    metrics_of_sums,
+    run_stats,
+    score_of_sums,
+)
+from cea_predictor.gap.model import CachedSolver, EffectInfo, Prediction, SolveFn
+from cea_predictor.gap.selection import (
+    CandidateResult,
+    Decision,
+    SelectionConfig,
+    decide,
+    score_candidate,
+    shares,
+)
+from cea_predictor.gap.tables import Campaign
+
+SEPARATING_PRESSURES_BAR = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
+SEPARATING_SPEEDS_RPM = (20.0, 45.0, 80.0, 150.0)
+SEPARATING_TEMPERATURES_C = (25.0, 60.0, 100.0, 150.0)
+
+
+@dataclass(frozen=True)
+class DiagnosisConfig:
+    """Settings of one diagnosis (defaults documented in docs/gap.md)."""
+
+    tolerance_rel: float = DEFAULT_TOLERANCE_REL
+    grid_size: int = 13
+    folds: int = 5
+    bootstrap: int = 300
+    forward_selection: bool = True
+    seed: int = 0
+    candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
+    selection: SelectionConfig = field(default_factory=SelectionConfig)
+
+
+@dataclass
+class Interval:
+    """A value with its bootstrap interval."""
+
+    value: float
+    low: float
+    high: float
+
+    def to_dict(self) -> dict[str, float | None]:
+        """Plain dict (NaN as None)."""
+        return {k: (v if math.isfinite(v) else None) for k, v in
+                (('value', self.value), ('low', self.low), ('high', self.high))}
+
+
+@dataclass
+class Comparison:
+    """Every step-1 metric before and after the correction, on the held-out (out-of-fold) runs."""
+
+    before: GapMetrics
+    after: GapMetrics
+    intervals: dict[str, tuple[Interval, Interval]]      # metric -> (before, after)
+    shrink: dict[str, Interval]                          # 'frequency_error', 'one_minus_f1', 'score'
+
+    def to_dict(self) -> dict[str, object]:
+        """Plain dict for gap.json."""
+        return {'before': self.before.to_dict(), 'after': self.after.to_dict(),
+                'intervals': {k: {'before': b.to_dict(), 'after': a.to_dict()}
+                              for k, (b, a) in self.intervals.items()},
+                'shrink': {k: v.to_dict() for k, v in self.shrink.items()}}
+
+
+@dataclass
+class Diagnosis:
+    """Everything `gap diagnose` reports (serialised as gap.json by `report.to_json`)."""
+
+    config: DiagnosisConfig
+    n_runs: int
+    n_squeal_runs: int
+    baseline: GapMetrics
+    localisation: Localisation
+    ranked: list[CandidateResult]
+    decision: Decision
+    model: CandidateResult | None                 # the corrected model (None when none identified)
+    second_effect_tried: list[CandidateResult]
+    comparison: Comparison                        # before/after on held-out runs (best candidate if none)
+    corrected_localisation: Localisation | None
+    separating_points: list[dict[str, object]]
+    splits: list[Split]
+    baseline_predictions: list[Prediction]
+    corrected_predictions: list[Prediction] | None
+    campaign: Campaign
+    elapsed_s: float
+    n_solves: int
+
+
+def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
+             config: DiagnosisConfig | None = None, progress: Progress | None = None,
+             solver: CachedSolver | None = None) -> Diagnosis:
+    """Diagnose the gap between a model (baseline = no effects) and a measured campaign."""
+    t0 = time.perf_counter()
+    config = config or DiagnosisConfig()
+    solver = solver or CachedSolver(solve)
+    names = _candidates(effects, config.candidates)
+    tol = config.tolerance_rel
+    n_runs = len(campaign.runs)
+    if n_runs < 6:
+        msg = f'campaign has {n_runs} runs; the hold-out needs at least 6'
+        raise GapError(msg)
+
+    base_preds = predictions(campaign, solver, {})
+    base_metrics, base_pairs, base_unmatched = evaluate(campaign, base_preds, tol)
+    base_stats = run_stats(campaign, base_preds, tol)
+    loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
+
+    splits = make_splits(campaign, config.folds, config.seed)
+    groups = cell_groups(campaign)
+    rng = np.random.default_rng(config.seed + 1)
+    weights = bootstrap_weights(groups, config.bootstrap, rng)
+
+    grids: dict[str, CandidateGrid] = {}
+    for k, name in enumerate(names):
+        info = effects[name]
+        if progress is not None:
+            progress(f'candidate {name} ({k + 1}/{len(names)})', 0, config.grid_size)
+        grids[name] = solve_grid(campaign, solver, name, info.grid(config.grid_size), tol, progress=progress)
+    ranked = sorted((score_candidate(n, grids[n], effects, base_stats, splits, weights, config.selection)
+                     for n in names), key=lambda c: -c.penalised_share)
+    decision = decide(ranked, config.selection)
+
+    model: CandidateResult | None = ranked[0] if decision.identified else None
+    tried: list[CandidateResult] = []
+    if model is not None and config.forward_selection and len(names) > 1:
+        model, tried = _forward(campaign, solver, effects, names, model, base_stats, splits, weights, config,
+                                progress)
+        if len(model.effects) > 1:
+            decision = Decision(model.effects, decision.indistinguishable, decision.best,
+                                model.penalised_share, max(0.0, 1.0 - max(model.penalised_share, 0.0)),
+                                decision.reason + f'; adding {model.effects[-1]} explains more on held-out runs')
+
+    shown = model or ranked[0]
+    oof_preds = [solver(r.point, shown.grid.effects_at(int(j)))
+                 for r, j in zip(campaign.runs, shown.oof_index, strict=True)]
+    comparison = compare(campaign, base_preds, oof_preds, base_stats, shown.oof_stats, weights, tol,
+                         config.selection.confidence)
+    corrected_loc = corrected_preds = None
+    if model is not None:
+        corrected_preds = predictions(campaign, solver, model.grid.effects_at(model.full_index))
+        _, cp, cu = evaluate(campaign, corrected_preds, tol)
+        corrected_loc = localise(campaign, run_stats(campaign, corrected_preds, tol), cp, cu, tol)
+    separating: list[dict[str, object]] = []
+    if len(decision.indistinguishable) > 1:
+        by_name = {c.name: c for c in ranked}
+        separating = separating_points(solver, [by_name[n] for n in decision.indistinguishable], tol)
+
+    return Diagnosis(
+        config=config, n_runs=n_runs, n_squeal_runs=int(campaign.squeal().sum()), baseline=base_metrics,
+        localisation=loc, ranked=ranked, decision=decision, model=model, second_effect_tried=tried,
+        comparison=comparison, corrected_localisation=corrected_loc, separating_points=separating,
+        splits=splits, baseline_predictions=base_preds, corrected_predictions=corrected_preds,
+        campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls,
+    )
+
+
+def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None) -> list[str]:
+    if chosen is None:
+        names = [n for n, e in effects.items() if e.candidate]
+    else:
+        unknown = [n for n in chosen if n not in effects]
+        if unknown:
+            msg = f'candidate effect(s) {unknown} unknown; known: {sorted(effects)}'
+            raise GapError(msg)
+        names = list(chosen)
+    if not names:
+        msg = 'no candidate effects to diagnose with'
+        raise GapError(msg)
+    return names
+
+
+def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, EffectInfo], names: Sequence[str],
+             first: CandidateResult, base_stats: np.ndarray, splits: Sequence[Split], weights: np.ndarray,
+             config: DiagnosisConfig, progress: Progress | None) -> tuple[CandidateResult, list[CandidateResult]]:
+    """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
+
+    The increment is measured against the first effect at the same full-data value, so the first
+    effect's own fit enters both sides alike and the comparison stays held out for the second.
+    """
+    sel = config.selection
+    fixed = first.grid.effects_at(first.full_index)
+    ref_stats = first.grid.stats[first.full_index]
+    ref_samples = shares(weights @ base_stats, weights @ ref_stats)
+    ref_share = float(shares(base_stats.sum(axis=0), ref_stats.sum(axis=0)))
+    a = (1.0 - sel.confidence) / 2.0
+    tried = []
+    best, best_gain = first, sel.min_increment
+    for name in names:
+        if name in fixed:
+            continue
+        grid = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), config.tolerance_rel,
+                          fixed=fixed, progress=progress)
+        cand = score_candidate(f'{first.name} + {name}', grid, effects, base_stats, splits, weights, sel)
+        tried.append(cand)
+        gain_samples = cand.share_samples - ref_samples
+        gain = cand.share - ref_share - sel.penalty_per_parameter
+        if gain >= best_gain and float(np.quantile(gain_samples, a)) > 0:
+            best, best_gain = cand, gain
+    return best, tried
+
+
+def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: Sequence[Prediction],
+            base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray, tolerance_rel: float,
+            confidence: float) -> Comparison:
+    """Before/after metrics with bootstrap intervals, and the shrink of frequency error, 1 - F1 and score."""
+    before, _, _ = evaluate(campaign, base_preds, tolerance_rel)
+    after, _, _ = evaluate(campaign, model_preds, tolerance_rel)
+    bs, ms = weights @ base_stats, weights @ model_stats
+    a = (1.0 - confidence) / 2.0
+
+    def f1(s: np.ndarray) -> np.ndarray:
+        d = 2 * s[..., TP] + s[..., 1] + s[..., 2]
+        return np.where(d > 0, 2 * s[..., TP] / np.where(d > 0, d, 1), 1.0)
+
+    def mae(s: np.ndarray) -> np.ndarray:
+        return np.where(s[..., TP] > 0, s[..., SUM_ABS] / np.where(s[..., TP] > 0, s[..., TP], 1), np.nan)
+
+    def iv(value: float, samples: np.ndarray) -> Interval:
+        samples = samples[np.isfinite(samples)]
+        if samples.size == 0:
+            return Interval(value, math.nan, math.nan)
+        return Interval(value, float(np.quantile(samples, a)), float(np.quantile(samples, 1 - a)))
+
+    intervals = {
+        'f1': (iv(before.f1, f1(bs)), iv(after.f1, f1(ms))),
+        'mean_abs_error_hz': (iv(before.mean_abs_error_hz, mae(bs)), iv(after.mean_abs_error_hz, mae(ms))),
+        'score': (iv(before.score, score_of_sums(bs)), iv(after.score, score_of_sums(ms))),
+    }
+
+    def shrink(b: np.ndarray, m: np.ndarray) -> np.ndarray:
+        return np.where(b > 0, 1.0 - m / np.where(b > 0, b, 1.0), np.nan)
+
+    full_b, full_m = base_stats.sum(axis=0), model_stats.sum(axis=0)
+    shrinks = {
+        'frequency_error': iv(float(shrink(mae(full_b), mae(full_m))), shrink(mae(bs), mae(ms))),
+        'one_minus_f1': iv(float(shrink(1 - f1(full_b), 1 - f1(full_m))), shrink(1 - f1(bs), 1 - f1(ms))),
+        'score': iv(float(shrink(score_of_sums(full_b), score_of_sums(full_m))),
+                    shrink(score_of_sums(bs), score_of_sums(ms))),
+    }
+    return Comparison(before, after, intervals, shrinks)
+
+
+def separating_points(solver: CachedSolver, group: Sequence[CandidateResult], tolerance_rel: float,
+                      top: int = 3) -> list[dict[str, object]]:
+    """Operating points where the fitted models of an indistinguishable group disagree most.
+
+    Disagreement between two models at a point: modes one calls unstable that the other does not
+    match within the tolerance, plus their matched pairs' normalised frequency difference.
+    """
+    from cea_predictor.gap.matching import match
+    from cea_predictor.gap.model import OperatingPoint
+
+    models = [(c.name, c.grid.effects_at(c.full_index)) for c in group]
+    found = []
+    for p in SEPARATING_PRESSURES_BAR:
+        for s in SEPARATING_SPEEDS_RPM:
+            for t in SEPARATING_TEMPERATURES_C:
+                point = OperatingPoint(p, s, t)
+                preds = [(n, solver(point, eff)) for n, eff in models]
+                worst, what = 0.0, ''
+                for i in range(len(preds)):
+                    for j in range(i + 1, len(preds)):
+                        (na, a), (nb, b) = preds[i], preds[j]
+                        pi, mi = match(a.frequency_hz, b.frequency_hz, tolerance_rel)
+                        d = (a.n - pi.size) + (b.n - pi.size)
+                        if pi.size:
+                            d += float(np.sum(np.abs(b.frequency_hz[mi] - a.frequency_hz[pi])
+                                              / (tolerance_rel * a.frequency_hz[pi])))
+                        if d > worst:
+                            worst = d
+                            what = (f'{na}: {_modes_text(a)}; {nb}: {_modes_text(b)}')
+                if worst > 0:
+                    found.append({'pressure_bar': p, 'speed_rpm': s, 'disc_temperature_c': t,
+                                  'disagreement': round(worst, 3), 'predictions': what})
+    found.sort(key=lambda d: -float(d['disagreement']))  # type: ignore[arg-type]
+    return found[:top]
+
+
+def _modes_text(p: Prediction) -> str:
+    if p.n == 0:
+        return 'stable'
+    return ', '.join(f'{f:.0f} Hz' for f in p.frequency_hz)
+
+
+__all__ = ['Comparison', 'Diagnosis', 'DiagnosisConfig', 'Interval', 'diagnose', 'metrics_of_sums']

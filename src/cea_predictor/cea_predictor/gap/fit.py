@@ -1,0 +1,113 @@
+"""Fitting a candidate effect's parameter: per-run gap counts over a parameter grid, argmin on any run subset.
+
+A candidate is solved once per grid value and run (through the cached solver); its per-run additive
+counts (`metrics.STATS`) then fit any training subset, fold or bootstrap resample by a weighted sum
+and an argmin, with no further solve. The grid's spacing bounds the parameter's resolution and is
+reported with it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cea_predictor.gap.holdout import Split
+from cea_predictor.gap.metrics import run_stats, score_of_sums
+from cea_predictor.gap.model import CachedSolver, Prediction
+from cea_predictor.gap.tables import Campaign
+
+Progress = Callable[[str, int, int], None]
+"""Progress callback: (what, done, total)."""
+
+
+@dataclass
+class CandidateGrid:
+    """One candidate's per-run counts over its parameter grid (`varied`), other effects held at `fixed`."""
+
+    varied: str
+    values: np.ndarray                       # (n_values,) parameter values
+    stats: np.ndarray                        # (n_values, n_runs, n_stats)
+    fixed: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def effects(self) -> tuple[str, ...]:
+        """All effects of this model, fixed ones first."""
+        return (*self.fixed, self.varied)
+
+    def effects_at(self, index: int) -> dict[str, float]:
+        """The effects dict of grid value `index`."""
+        return {**self.fixed, self.varied: float(self.values[index])}
+
+
+def predictions(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, float]) -> list[Prediction]:
+    """The model's prediction at every run's operating point."""
+    return [solver(r.point, effects) for r in campaign.runs]
+
+
+def solve_grid(campaign: Campaign, solver: CachedSolver, varied: str, values: np.ndarray, tolerance_rel: float,
+               fixed: Mapping[str, float] | None = None, progress: Progress | None = None) -> CandidateGrid:
+    """Solve the candidate at every grid value and run, and count the gap per run."""
+    fixed = dict(fixed or {})
+    stats = np.empty((values.size, len(campaign.runs), 9))
+    for j, v in enumerate(values):
+        preds = predictions(campaign, solver, {**fixed, varied: float(v)})
+        stats[j] = run_stats(campaign, preds, tolerance_rel)
+        if progress is not None:
+            progress(varied, j + 1, values.size)
+    return CandidateGrid(varied=varied, values=np.asarray(values, dtype=float), stats=stats, fixed=fixed)
+
+
+def best_index(scores: np.ndarray) -> np.ndarray:
+    """Argmin over the last axis; among tied minima (a flat valley) the middle one."""
+    scores = np.asarray(scores)
+    low = scores.min(axis=-1, keepdims=True)
+    tied = scores <= low + 1e-9
+    n = scores.shape[-1]
+    idx = np.arange(n)
+    first = np.where(tied, idx, n).min(axis=-1)
+    last = np.where(tied, idx, -1).max(axis=-1)
+    mid = (first + last) // 2
+    # the middle of [first, last] may not itself be tied when the minima are not contiguous: fall back to first
+    ok = np.take_along_axis(tied, mid[..., None], axis=-1)[..., 0]
+    return np.where(ok, mid, first)
+
+
+def fit_weights(grid: CandidateGrid, weights: np.ndarray) -> np.ndarray:
+    """Best grid index for each row of run weights (n_sets, n_runs) -> (n_sets,)."""
+    sums = np.einsum('br,vrs->bvs', weights, grid.stats)
+    return best_index(score_of_sums(sums))
+
+
+def fit_runs(grid: CandidateGrid, runs: np.ndarray) -> int:
+    """Best grid index when fitted on the runs at index `runs`."""
+    w = np.zeros((1, grid.stats.shape[1]))
+    w[0, runs] = 1.0
+    return int(fit_weights(grid, w)[0])
+
+
+def out_of_fold(grid: CandidateGrid, splits: Sequence[Split]) -> tuple[np.ndarray, np.ndarray]:
+    """Per-run counts with each run predicted by the value fitted without its fold.
+
+    Returns (stats (n_runs, n_stats), fitted grid index per run).
+    """
+    n_runs = grid.stats.shape[1]
+    oof = np.full((n_runs, grid.stats.shape[2]), np.nan)
+    index = np.full(n_runs, -1, dtype=int)
+    for s in splits:
+        if s.kind != 'kfold':
+            continue
+        j = fit_runs(grid, s.train)
+        oof[s.test] = grid.stats[j, s.test]
+        index[s.test] = j
+    if (index < 0).any():
+        msg = 'k-fold splits do not cover every run'
+        raise ValueError(msg)
+    return oof, index
+
+
+def split_test_sums(grid: CandidateGrid, split: Split) -> np.ndarray:
+    """Summed counts on a split's test runs, the value fitted on its training runs."""
+    j = fit_runs(grid, split.train)
+    return grid.stats[j, split.test].sum(axis=0)

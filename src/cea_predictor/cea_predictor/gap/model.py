@@ -1,0 +1,156 @@
+"""The simulation side of the gap: operating points, predictions, and a cached solver over the CEA engine.
+
+The diagnosis never imports the engine directly: it takes a `SolveFn` (dependency injection), so that
+the method can be tested on a tiny analytic model and run on the real engine (`engine_solver`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cea_predictor.gap.errors import GapError
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """One operating point of a brake application, in bench units."""
+
+    pressure_bar: float
+    speed_rpm: float
+    disc_temperature_c: float = 35.0
+    mu: float = 0.4
+    pad_set: str = 'A'
+    slot: str = 'none'
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """The unstable modes a model predicts at one operating point, sorted by frequency."""
+
+    frequency_hz: np.ndarray
+    real_part_per_s: np.ndarray
+    labels: tuple[str, ...]
+
+    @property
+    def n(self) -> int:
+        """Number of unstable modes."""
+        return int(self.frequency_hz.size)
+
+
+@dataclass(frozen=True)
+class EffectInfo:
+    """An effect model's physical parameter and range, as the diagnosis uses it."""
+
+    name: str
+    parameter: str
+    unit: str
+    low: float
+    high: float
+    default: float
+    description: str = ''
+    candidate: bool = True
+
+    def grid(self, n: int) -> np.ndarray:
+        """Parameter values to fit over: n values spanning [low, high] (geometric when the range spans decades)."""
+        if n < 2:
+            msg = f'grid size n={n} must be at least 2'
+            raise GapError(msg)
+        if self.low > 0 and self.high / self.low > 20:
+            return np.geomspace(self.low, self.high, n)
+        return np.linspace(self.low, self.high, n)
+
+
+SolveFn = Callable[[OperatingPoint, Mapping[str, float]], Prediction]
+"""A model: operating point and effects {name: parameter value} -> unstable modes. Empty effects = baseline."""
+
+
+@dataclass
+class CachedSolver:
+    """Memoise a `SolveFn` on operating points rounded to the bench's measurement resolution.
+
+    Rounding (0.05 bar, 0.5 rpm, 0.5 degC by default) is far below the sensors' accuracy and lets a
+    campaign's repeated steps share one solve.
+    """
+
+    solve: SolveFn
+    pressure_step_bar: float = 0.05
+    speed_step_rpm: float = 0.5
+    temperature_step_c: float = 0.5
+    calls: int = 0
+    _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
+
+    def rounded(self, point: OperatingPoint) -> OperatingPoint:
+        """The point at which the cache solves for `point`."""
+        return OperatingPoint(
+            pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
+            speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
+            disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
+            mu=point.mu,
+            pad_set=point.pad_set,
+            slot=point.slot,
+        )
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """Solve at the rounded point with the given effects (cached)."""
+        eff = tuple(sorted((effects or {}).items()))
+        key_point = self.rounded(point)
+        key = (key_point, eff)
+        hit = self._cache.get(key)
+        if hit is None:
+            self.calls += 1
+            hit = self.solve(key_point, dict(eff))
+            self._cache[key] = hit
+        return hit
+
+    def __len__(self) -> int:
+        return len(self._cache)
+
+
+def _round(value: float, step: float) -> float:
+    if not math.isfinite(value):
+        msg = f'operating point value {value!r} is not finite'
+        raise GapError(msg)
+    return round(round(value / step) * step, 6)
+
+
+def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
+    """The built-in CEA engine as a `SolveFn`, with its effect registry."""
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.effects import EFFECTS
+    from cea_predictor.engine import solve
+
+    def solve_point(point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+        conditions = OperatingConditions(
+            pressure_bar=point.pressure_bar,
+            speed_rpm=point.speed_rpm,
+            mu=point.mu,
+            disc_temperature_c=point.disc_temperature_c,
+            pad_set=point.pad_set,
+            slot=point.slot,
+        )
+        result = solve(conditions, dict(effects) if effects else None)
+        modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
+        return Prediction(
+            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
+            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
+            labels=tuple(str(m.label) for m in modes),
+        )
+
+    infos = {
+        name: EffectInfo(
+            name=spec.name,
+            parameter=spec.parameter,
+            unit=spec.unit,
+            low=float(spec.low),
+            high=float(spec.high),
+            default=float(spec.default),
+            description=spec.description,
+            candidate=bool(spec.candidate),
+        )
+        for name, spec in EFFECTS.items()
+    }
+    return solve_point, infos

@@ -1,0 +1,92 @@
+"""The whole method on the analytic toy brake: known effects injected, blind diagnosis, scored."""
+
+from __future__ import annotations
+
+import pytest
+
+from cea_predictor.gap.campaign import simulate_campaign
+from cea_predictor.gap.diagnose import DiagnosisConfig, diagnose
+
+# which step-1 metric each toy effect moves: frequency error, the F1 gap, or both
+SIGNATURE = {
+    'pad_compressibility': {'frequency_error', 'one_minus_f1'},
+    'pad_modulus_temperature': {'frequency_error', 'one_minus_f1'},
+    'friction_velocity_slope': {'one_minus_f1'},
+    'material_damping': {'one_minus_f1'},
+    'mu_temperature': {'one_minus_f1'},
+    'pad_scatter': {'frequency_error'},
+}
+CONFIG = DiagnosisConfig(grid_size=9, bootstrap=150)
+
+
+@pytest.mark.parametrize('effect', sorted(SIGNATURE))
+def test_each_candidate_at_mid_strength_is_identified_and_its_gap_shrinks(toy, toy_mid, toy_steps, effect):
+    """An effect injected alone at mid range is named, and its metrics improve on held-out runs."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {effect: toy_mid[effect]}, solve, effects, seed=11)
+    d = diagnose(campaign, solve, effects, CONFIG)
+    assert d.decision.identified[0] == effect
+    assert d.comparison.shrink['score'].value > 0.1
+    for metric in SIGNATURE[effect]:
+        assert d.comparison.shrink[metric].value > 0.1, metric
+    # what the effect does not move may not get markedly worse
+    assert d.comparison.after.mean_abs_error_hz <= d.comparison.before.mean_abs_error_hz + 2.0
+    assert d.comparison.after.f1 >= d.comparison.before.f1 - 0.02
+
+
+def test_fitted_parameter_is_near_the_injected_strength(toy, toy_steps):
+    """The temperature slope of the pad modulus comes back within two grid steps, its interval holding it."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {'pad_modulus_temperature': 0.0025}, solve, effects, seed=5)
+    d = diagnose(campaign, solve, effects, CONFIG)
+    (param,) = d.model.parameters
+    assert param.unit == '1/K'
+    assert abs(param.value - 0.0025) <= 2 * param.grid_step
+    assert param.interval[0] - param.grid_step <= 0.0025 <= param.interval[1] + param.grid_step
+
+
+def test_no_effect_gives_none(toy, toy_steps):
+    """Truth = baseline (plus noise and pad scatter): the answer is none of the candidates."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {}, solve, effects, seed=2)
+    d = diagnose(campaign, solve, effects, CONFIG)
+    assert d.decision.identified == ()
+    assert d.model is None
+    assert d.decision.unexplained_share > 0.8
+    assert 'none of the candidates' in d.decision.reason
+
+
+def test_non_candidate_effect_is_not_attributed(toy, toy_mid, toy_steps):
+    """Clip preload, outside the candidate list, is not pinned on a candidate."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {'clip_preload': toy_mid['clip_preload']}, solve, effects, seed=4)
+    d = diagnose(campaign, solve, effects, CONFIG)
+    assert d.decision.identified == ()
+    assert d.baseline.misses > 20            # the clip tones moved away from every predicted mode
+    assert any('no unstable mode predicted' in f for f in d.localisation.findings)
+
+
+def test_second_effect_is_added_only_when_it_explains_more(toy, toy_mid, toy_steps):
+    """Two effects injected: forward selection names both; one effect injected: it stops at one."""
+    solve, effects = toy
+    truth = {'material_damping': toy_mid['material_damping'], 'pad_compressibility': toy_mid['pad_compressibility']}
+    campaign = simulate_campaign(toy_steps, truth, solve, effects, seed=8)
+    d = diagnose(campaign, solve, effects, CONFIG)
+    assert set(d.decision.identified) == set(truth)
+    single = simulate_campaign(toy_steps, {'material_damping': toy_mid['material_damping']}, solve, effects, seed=8)
+    d1 = diagnose(single, solve, effects, CONFIG)
+    assert d1.decision.identified == ('material_damping',)
+    assert d1.second_effect_tried                # it did try the others
+
+
+def test_candidate_list_can_be_restricted_and_unknown_names_are_refused(toy, toy_steps):
+    """Only the named candidates are fitted; an unknown name is an error naming it."""
+    from cea_predictor.gap.errors import GapError
+
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {}, solve, effects, seed=1)
+    d = diagnose(campaign, solve, effects, DiagnosisConfig(grid_size=5, bootstrap=50,
+                                                           candidates=('material_damping',)))
+    assert [c.name for c in d.ranked] == ['material_damping']
+    with pytest.raises(GapError, match='no_such_effect'):
+        diagnose(campaign, solve, effects, DiagnosisConfig(candidates=('no_such_effect',)))

@@ -1,0 +1,68 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cea_predictor.gap.metrics import evaluate, run_stats, score_of_sums
+from cea_predictor.gap.model import Prediction
+from cea_predictor.gap.tables import Event, Run, build_campaign
+
+
+def _campaign(tones_per_run):
+    runs = [Run('bench', 'r', i, 10.0 * i, 10.0 * i + 8, 4.0, 45.0, 35.0) for i in range(len(tones_per_run))]
+    events = [Event('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
+              for i, tones in enumerate(tones_per_run) for f, lv in tones]
+    return build_campaign(runs, events, 0.05)
+
+
+def _pred(*modes):
+    f = np.array([m[0] for m in modes], dtype=float)
+    s = np.array([m[1] for m in modes], dtype=float)
+    return Prediction(f, s, tuple(m[2] for m in modes))
+
+
+def test_thesis_like_run_counts_hits_false_alarms_and_misses():
+    """7 unstable modes, one squeal at 3400 Hz and one at 2400 Hz: 1 hit, 6 false alarms, 1 miss."""
+    camp = _campaign([[(3400.0, 95.0), (2400.0, 80.0)]])
+    pred = _pred((881, 5, 'clip'), (3514, 20, 'disc 5ND'), (3786, 3, 'clip'), (4325, 2, 'clip'),
+                 (4358, 2, 'clip'), (4363, 2, 'clip'), (4639, 1, 'clip'))
+    m, pairs, unmatched = evaluate(camp, [pred], 0.05)
+    assert (m.true_hits, m.false_alarms, m.misses) == (1, 6, 1)
+    assert m.precision == pytest.approx(1 / 7)
+    assert m.recall == pytest.approx(0.5)
+    assert m.f1 == pytest.approx(2 / (2 + 6 + 1))
+    assert m.mean_error_hz == pytest.approx(-114.0)
+    assert m.mean_abs_error_hz == pytest.approx(114.0)
+    assert m.score == pytest.approx(1 - 2 / 9 + 114.0 / (0.05 * 3514))
+    assert pairs[0].label == 'disc 5ND'
+    assert sorted(u.kind for u in unmatched).count('false_alarm') == 6
+
+
+def test_silent_run_with_no_prediction_is_agreement_and_costs_nothing():
+    """Silence where the model predicts stability: no counts and a gap score of zero."""
+    camp = _campaign([[]])
+    m, _, _ = evaluate(camp, [_pred()], 0.05)
+    assert (m.true_hits, m.false_alarms, m.misses) == (0, 0, 0)
+    assert m.score == 0.0
+    assert m.run_agreement == 1.0
+    assert math.isnan(m.mean_error_hz)
+
+
+def test_stats_are_additive_over_runs():
+    """Summing per-run counts of two runs gives the metrics of both together."""
+    camp = _campaign([[(3500.0, 90.0)], [(3400.0, 90.0)]])
+    preds = [_pred((3514, 10, 'd')), _pred((3514, 10, 'd'), (881, 2, 'c'))]
+    stats = run_stats(camp, preds, 0.05)
+    m, _, _ = evaluate(camp, preds, 0.05)
+    assert float(score_of_sums(stats.sum(axis=0))) == pytest.approx(m.score)
+    assert m.mean_error_hz == pytest.approx(((3500 - 3514) + (3400 - 3514)) / 2)
+
+
+def test_spearman_of_growth_with_level():
+    """Louder tones from faster-growing modes: rank correlation +1."""
+    camp = _campaign([[(3500.0, 80.0 + i)] for i in range(5)])
+    preds = [_pred((3514, 10.0 * (i + 1), 'd')) for i in range(5)]
+    m, _, _ = evaluate(camp, preds, 0.05)
+    assert m.growth_level_spearman == pytest.approx(1.0)
