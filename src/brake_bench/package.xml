@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>brake_bench_msgs</exec_depend>
+  <exec_depend>brake_bench_ros</exec_depend>
   <exec_depend>brake_bench_drivers</exec_depend>
   <exec_depend>squeal_detector</exec_depend>
   <exec_depend>cea_predictor</exec_depend>

@@ -170,12 +170,13 @@ class NodeProcess:
         if self.popen.poll() is None:
             self.popen.send_signal(sig)
 
-    def stop(self, timeout_s: float = 10.0) -> int:
-        """Stop the node: SIGINT, then SIGTERM, then SIGKILL, each given part of the timeout; returns the exit code."""
+    def stop(self, timeout_s: float = 10.0, interrupted: bool = False) -> int:
+        """Stop the node: SIGINT (unless already sent), then SIGTERM, then SIGKILL; returns the exit code."""
         for sig, share in ((signal.SIGINT, 0.6), (signal.SIGTERM, 0.3), (signal.SIGKILL, 0.1)):
             if self.popen.poll() is not None:
                 break
-            self.signal(sig)
+            if not (interrupted and sig == signal.SIGINT):
+                self.signal(sig)
             try:
                 self.popen.wait(timeout=max(timeout_s * share, 0.5))
             except subprocess.TimeoutExpired:
@@ -227,7 +228,7 @@ class Graph:
         """Stop all nodes (in reverse start order, in parallel); returns each node's exit code."""
         for proc in reversed(self.processes):
             proc.signal(signal.SIGINT)
-        return {p.spec.name: p.stop(self.config.shutdown_timeout_s) for p in reversed(self.processes)}
+        return {p.spec.name: p.stop(self.config.shutdown_timeout_s, interrupted=True) for p in reversed(self.processes)}
 
     def supervise(self, stop_event: threading.Event, poll_s: float = 0.1) -> NodeProcess | None:
         """Block until a node dies (returned) or stop_event is set (None)."""

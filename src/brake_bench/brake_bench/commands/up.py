@@ -82,8 +82,10 @@ def _graph_probe() -> tuple[Callable[[set[str]], set[str]], Callable[[], None]]:
     """A function telling which of the given node names are on the ROS graph, and one closing its rclpy node."""
     import rclpy
     from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
 
-    rclpy.init(args=[])
+    # Our own SIGINT/SIGTERM handlers stop the graph; rclpy's would shut this probe down first.
+    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
     probe = Node('brake_bench_up')
 
     def is_up(names: set[str]) -> set[str]:

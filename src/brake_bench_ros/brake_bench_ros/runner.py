@@ -1,0 +1,52 @@
+"""Run a node until SIGINT or SIGTERM, then shut it down cleanly and exit 0.
+
+rclpy's own signal handlers shut the context down and raise KeyboardInterrupt wherever the process happens
+to be (even in an import or a finally clause), so a node interrupted early dies by the signal. Here the signals
+only set a flag; the spin loop sees it, the node's `close()` (if it has one) runs, e.g. to close a bag.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+from collections.abc import Callable, Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+
+def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None,
+             threads: int = 1) -> int:
+    """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0."""
+    stop = threading.Event()
+
+    def on_signal(_signum: int, _frame: object) -> None:
+        stop.set()
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, on_signal)
+    rclpy.init(args=list(args) if args is not None else sys.argv,
+               signal_handler_options=SignalHandlerOptions.NO)
+    made = factory()
+    nodes = [made] if isinstance(made, Node) else list(made)
+    executor = SingleThreadedExecutor() if threads == 1 else MultiThreadedExecutor(num_threads=threads)
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
+        pass
+    finally:
+        for node in nodes:
+            close = getattr(node, 'close', None)
+            if callable(close):
+                close()
+        executor.shutdown(timeout_sec=2.0)
+        for node in nodes:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
