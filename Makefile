@@ -8,7 +8,7 @@ setup:
 	@scripts/setup.sh
 
 lint: setup
-	@$(RUN) ruff check src test scripts bench
+	@$(RUN) ruff check src test bench conftest.py
 
 pytest: setup
 	@$(RUN) python -m pytest
