@@ -1,0 +1,359 @@
+"""bench_controller: runs test matrices (thesis Fig. 5.1) through the drivers' setpoints, with interlocks.
+
+Thin node over brake_bench.controller. Step timing follows the node clock (sim time when use_sim_time), so the
+simulated bench runs a matrix faster than real time; the interlocks and the update loop run on the steady wall
+clock, so a simulator that dies and stops /clock still trips the staleness interlocks within their limit.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import threading
+import time
+import uuid
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import FluidPressure, Temperature
+
+from brake_bench.controller.interlocks import InterlockLimits, Interlocks
+from brake_bench.controller.matrix import TestMatrix, load_matrix
+from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
+from brake_bench.errors import BenchError
+from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
+from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
+
+PA_PER_BAR = 1.0e5
+SETPOINT_SERVICE = '/bench/set_setpoints'
+
+
+def _default_matrices_dir() -> str:
+    root = os.environ.get('BRAKE_BENCH_ROOT')
+    return str((Path(root) if root else Path.cwd()) / 'config' / 'matrices')
+
+
+class BenchController(Node):
+    """Services /bench/start_run, /bench/stop_run, /bench/get_status; publishes /bench/status."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('bench_controller', **kwargs)
+        p = self._declare_parameters()
+        self.matrices_dir = Path(p['matrices_dir'] or _default_matrices_dir())
+        self.limits = InterlockLimits(
+            stale_pressure_s=p['stale_pressure_s'], stale_speed_s=p['stale_speed_s'],
+            stale_temperature_s=p['stale_temperature_s'], max_pressure_bar=p['max_pressure_bar'],
+            max_speed_rpm=p['max_speed_rpm'], max_temperature_c=p['max_temperature_c'],
+        )
+        self.watch_diagnostics = tuple(p['watch_diagnostics'])
+        self.ignore_diagnostics = tuple(p['ignore_diagnostics'])
+        self.setpoint_timeout_s = p['setpoint_timeout_s']
+        self.setpoint_refresh_s = p['setpoint_refresh_s']
+        self.interlocks = Interlocks(self.limits)
+        self.sequencer: Sequencer | None = None
+        self._idle_message = 'idle: no run started'
+        self._last_status_key: tuple[Any, ...] = ()
+        self._last_status_wall = 0.0
+        self._squeal_onsets = 0
+        self._squeal_step: tuple[str, int] = ('', -1)
+
+        # Setpoint delivery: one call in flight at a time, the latest wanted value sent next.
+        self._wanted = SAFE
+        self._sent: Setpoints | None = None
+        self._sent_wall = 0.0
+        self._in_flight_since: float | None = None
+
+        qos = QoSProfile(depth=50)
+        self.create_subscription(FluidPressure, '/bench/pressure', self._on_pressure, qos)
+        self.create_subscription(OperatingPoint, '/bench/operating_point', self._on_operating_point, qos)
+        self.create_subscription(Temperature, '/bench/disc_temperature', self._on_temperature, qos)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, qos)
+        self.create_subscription(SquealEvent, '/bench/squeal/events', self._on_squeal, qos)
+        self.status_pub = self.create_publisher(BenchStatus, '/bench/status', QoSProfile(depth=50))
+        self.setpoint_client = self.create_client(SetSetpoints, SETPOINT_SERVICE)
+        self.create_service(StartRun, '/bench/start_run', self._on_start)
+        self.create_service(StopRun, '/bench/stop_run', self._on_stop)
+        self.create_service(GetBenchStatus, '/bench/get_status', self._on_get_status)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0 / p['update_rate_hz'], self._tick, clock=steady)
+        self.status_period_s = 1.0 / p['status_rate_hz']
+        self.get_logger().info(
+            f'bench controller ready: matrices in {self.matrices_dir}; limits {self.limits.max_pressure_bar:g} bar, '
+            f'{self.limits.max_speed_rpm:g} rpm, {self.limits.max_temperature_c:g} degC; stale after '
+            f'{self.limits.stale_pressure_s:g}/{self.limits.stale_speed_s:g}/{self.limits.stale_temperature_s:g} s'
+        )
+
+    def _declare_parameters(self) -> dict[str, Any]:
+        floats = {
+            'update_rate_hz': 20.0, 'status_rate_hz': 4.0,
+            'stale_pressure_s': 0.5, 'stale_speed_s': 0.5, 'stale_temperature_s': 2.0,
+            'max_pressure_bar': 8.0, 'max_speed_rpm': 400.0, 'max_temperature_c': 150.0,
+            'setpoint_timeout_s': 1.0, 'setpoint_refresh_s': 0.5,
+        }
+        out: dict[str, Any] = {}
+        for name, default in floats.items():
+            value = float(self.declare_parameter(name, default).value)
+            if not math.isfinite(value) or value <= 0.0:
+                msg = f'parameter {name} must be a finite number > 0, got {value!r}'
+                raise BenchError(msg)
+            out[name] = value
+        out['matrices_dir'] = str(self.declare_parameter('matrices_dir', '').value)
+        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
+        out['watch_diagnostics'] = list(self.declare_parameter('watch_diagnostics', [''], array).value or [])
+        out['ignore_diagnostics'] = list(self.declare_parameter(
+            'ignore_diagnostics', ['bench_controller', 'bench_recorder', 'bench_player'], array).value or [])
+        return out
+
+    # ----------------------------------------------------------------- inputs
+    def _on_pressure(self, msg: FluidPressure) -> None:
+        self.interlocks.note_pressure(time.monotonic(), msg.fluid_pressure / PA_PER_BAR)
+
+    def _on_operating_point(self, msg: OperatingPoint) -> None:
+        self.interlocks.note_speed(time.monotonic(), msg.speed_rpm)
+        self.interlocks.note_driver_stale(msg.stale, 'the drivers flag /bench/operating_point stale')
+
+    def _on_temperature(self, msg: Temperature) -> None:
+        self.interlocks.note_temperature(time.monotonic(), msg.temperature)
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            name = status.name
+            if any(name.startswith(p) for p in self.ignore_diagnostics if p):
+                continue
+            if any(name.startswith(p) for p in self.watch_diagnostics):
+                level = status.level if isinstance(status.level, int) else int.from_bytes(status.level, 'little')
+                self.interlocks.note_diagnostic(name, level, status.message)
+
+    def _on_squeal(self, msg: SquealEvent) -> None:
+        seq = self.sequencer
+        if seq is None or not seq.active or msg.state != SquealEvent.STATE_ONSET:
+            return
+        key = (seq.run_id, seq.step_index)
+        if key != self._squeal_step:
+            self._squeal_step, self._squeal_onsets = key, 0
+        self._squeal_onsets += 1
+
+    # ----------------------------------------------------------------- loop
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _tick(self) -> None:
+        seq = self.sequencer
+        wall = time.monotonic()
+        if seq is not None and seq.active:
+            reason = self.interlocks.check(wall)
+            if reason:
+                self._trip(reason)
+            else:
+                m = Measurement(self.interlocks.pressure_bar, self.interlocks.speed_rpm,
+                                self.interlocks.temperature_c)
+                before = (seq.phase, seq.step_index)
+                self._wanted = seq.update(self._now_s(), m)
+                if (seq.phase, seq.step_index) != before:
+                    self._log_progress(seq)
+        self._deliver_setpoints(wall)
+        self._publish_status(wall)
+
+    def _trip(self, reason: str) -> None:
+        seq = self.sequencer
+        assert seq is not None
+        self._wanted = seq.fault(self._now_s(), reason)
+        self.get_logger().error(f'run {seq.run_id}: {seq.message}; pressure released, motor stopped')
+        self._deliver_setpoints(time.monotonic(), force=True)
+        self._publish_status(time.monotonic(), force=True)
+
+    def _log_progress(self, seq: Sequencer) -> None:
+        if seq.phase == Phase.DONE:
+            self.get_logger().info(f'run {seq.run_id}: {seq.message}')
+        elif seq.phase in {Phase.FAULT, Phase.STOPPED}:
+            self.get_logger().warning(f'run {seq.run_id}: {seq.message}')
+        else:
+            self.get_logger().info(f'run {seq.run_id} [{100 * seq.progress(self._now_s()):.0f} %] {seq.message}')
+
+    def _deliver_setpoints(self, wall: float, force: bool = False) -> None:
+        """Send the wanted setpoints when they changed (or periodically), one call in flight at a time."""
+        if self._in_flight_since is not None:
+            if wall - self._in_flight_since < self.setpoint_timeout_s:
+                return
+            self.get_logger().error(f'{SETPOINT_SERVICE} did not answer within {self.setpoint_timeout_s:g} s')
+            self._in_flight_since = None
+        due = self._sent != self._wanted or wall - self._sent_wall >= self.setpoint_refresh_s
+        if not (due or force):
+            return
+        if self.sequencer is None and self._sent is None and self._wanted == SAFE:
+            return          # nothing commanded yet: leave the bench alone until a run starts
+        if not self.setpoint_client.service_is_ready():
+            seq = self.sequencer
+            if seq is not None and seq.active:
+                self._trip(f'{SETPOINT_SERVICE} is not available (drivers down?)')
+            return
+        request = SetSetpoints.Request(pressure_bar=float(self._wanted.pressure_bar),
+                                       speed_rpm=float(self._wanted.speed_rpm))
+        sent = self._wanted
+        self._in_flight_since = wall
+        future = self.setpoint_client.call_async(request)
+        future.add_done_callback(lambda f, sent=sent: self._on_setpoint_reply(f, sent))
+
+    def _on_setpoint_reply(self, future: Any, sent: Setpoints) -> None:
+        self._in_flight_since = None
+        self._sent, self._sent_wall = sent, time.monotonic()
+        try:
+            reply = future.result()
+        except Exception as exc:  # a failed call is a fault during a run
+            reply = SetSetpoints.Response(accepted=False, reason=f'call failed: {exc}')
+        if reply is not None and not reply.accepted:
+            self.get_logger().error(f'drivers refused setpoints {sent.pressure_bar:.2f} bar, '
+                                    f'{sent.speed_rpm:.1f} rpm: {reply.reason}')
+            seq = self.sequencer
+            if seq is not None and seq.active:
+                self._trip(f'drivers refused setpoints ({sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm): '
+                           f'{reply.reason}')
+
+    # ----------------------------------------------------------------- status
+    def status(self) -> BenchStatus:
+        """The current BenchStatus."""
+        msg = BenchStatus()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        seq = self.sequencer
+        if seq is None:
+            msg.state, msg.state_name, msg.message = Phase.IDLE.value, Phase.IDLE.name, self._idle_message
+            return msg
+        msg.state = seq.phase.value
+        msg.state_name = seq.phase.name
+        msg.matrix_name = seq.matrix.name
+        msg.run_id = seq.run_id
+        msg.step_index = seq.step_index
+        msg.step_count = len(seq.matrix.steps)
+        msg.progress = float(seq.progress(self._now_s()))
+        msg.pressure_setpoint_bar = float(seq.setpoints.pressure_bar)
+        msg.speed_setpoint_rpm = float(seq.setpoints.speed_rpm)
+        text = seq.message
+        if seq.active and self._squeal_step == (seq.run_id, seq.step_index) and self._squeal_onsets:
+            text += f' ({self._squeal_onsets} squeal onset{"s" if self._squeal_onsets > 1 else ""} in this step)'
+        msg.message = text
+        return msg
+
+    def _publish_status(self, wall: float, force: bool = False) -> None:
+        msg = self.status()
+        key = (msg.state, msg.run_id, msg.step_index, msg.message, round(msg.pressure_setpoint_bar, 2),
+               round(msg.speed_setpoint_rpm, 1))
+        if force or key != self._last_status_key or wall - self._last_status_wall >= self.status_period_s:
+            self.status_pub.publish(msg)
+            self._last_status_key, self._last_status_wall = key, wall
+
+    # ----------------------------------------------------------------- services
+    def _on_start(self, request: StartRun.Request, response: StartRun.Response) -> StartRun.Response:
+        seq = self.sequencer
+        if seq is not None and seq.active:
+            response.accepted = False
+            response.reason = (f'run {seq.run_id!r} of matrix {seq.matrix.name!r} is active '
+                               f'({seq.phase.name}, step {seq.step_index}); stop it first')
+            return response
+        try:
+            matrix = load_matrix(request.matrix, self.matrices_dir)
+            self._check_limits(matrix)
+        except BenchError as exc:
+            response.accepted, response.reason = False, str(exc)
+            return response
+        reason = self.interlocks.check(time.monotonic())
+        if reason:
+            response.accepted, response.reason = False, f'bench not ready: {reason}'
+            return response
+        if not self.setpoint_client.service_is_ready():
+            response.accepted, response.reason = False, f'bench not ready: {SETPOINT_SERVICE} is not available'
+            return response
+        run_id = request.run_id.strip() or time.strftime('run_%Y%m%d_%H%M%S_') + uuid.uuid4().hex[:6]
+        self.sequencer = Sequencer(matrix, run_id)
+        self._squeal_step, self._squeal_onsets = ('', -1), 0
+        self._wanted = self.sequencer.start(self._now_s())
+        self.get_logger().info(
+            f'run {run_id}: matrix {matrix.name!r} ({len(matrix.steps)} steps, at least '
+            f'{matrix.nominal_duration_s():.0f} s of bench time) from {matrix.source}'
+        )
+        self._log_progress(self.sequencer)
+        self._deliver_setpoints(time.monotonic(), force=True)
+        self._publish_status(time.monotonic(), force=True)
+        response.accepted, response.reason, response.run_id = True, '', run_id
+        return response
+
+    def _check_limits(self, matrix: TestMatrix) -> None:
+        for step in matrix.steps:
+            if step.pressure_bar > self.limits.max_pressure_bar:
+                msg = (f'{matrix.source}: steps[{step.index}].pressure_bar {step.pressure_bar:g} bar exceeds the '
+                       f'over-pressure limit {self.limits.max_pressure_bar:g} bar')
+                raise BenchError(msg)
+            if step.speed_rpm > self.limits.max_speed_rpm:
+                msg = (f'{matrix.source}: steps[{step.index}].speed_rpm {step.speed_rpm:g} rpm exceeds the '
+                       f'over-speed limit {self.limits.max_speed_rpm:g} rpm')
+                raise BenchError(msg)
+            if step.timing.cool_below_c >= self.limits.max_temperature_c:
+                msg = (f'{matrix.source}: steps[{step.index}].cool_below_c {step.timing.cool_below_c:g} degC is not '
+                       f'below the over-temperature limit {self.limits.max_temperature_c:g} degC')
+                raise BenchError(msg)
+
+    def _on_stop(self, request: StopRun.Request, response: StopRun.Response) -> StopRun.Response:
+        seq = self.sequencer
+        response.accepted = True
+        if seq is not None and seq.active:
+            self._wanted = seq.stop(self._now_s(), request.reason)
+            self.get_logger().warning(f'run {seq.run_id}: {seq.message}; pressure released, motor stopped')
+            response.reason = f'run {seq.run_id!r} stopped at step {seq.step_index}'
+        else:
+            self._wanted = SAFE
+            response.reason = 'no run active; safe setpoints sent'
+        self._deliver_setpoints(time.monotonic(), force=True)
+        self._publish_status(time.monotonic(), force=True)
+        return response
+
+    def _on_get_status(self, _request: GetBenchStatus.Request,
+                       response: GetBenchStatus.Response) -> GetBenchStatus.Response:
+        response.status = self.status()
+        return response
+
+    def shutdown_safely(self, timeout_s: float = 1.0) -> None:
+        """On exit during a run: stop it and send safe setpoints, waiting up to timeout_s for the drivers' reply."""
+        seq = self.sequencer
+        if seq is None or not seq.active:
+            return
+        self._wanted = seq.stop(self._now_s(), 'controller shutting down')
+        self.get_logger().warning(f'run {seq.run_id}: controller shutting down; releasing pressure, stopping motor')
+        if not self.setpoint_client.service_is_ready():
+            self.get_logger().error(f'{SETPOINT_SERVICE} unavailable: safe setpoints could not be sent')
+            return
+        future = self.setpoint_client.call_async(SetSetpoints.Request(pressure_bar=0.0, speed_rpm=0.0))
+        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout_s)
+        if not future.done():
+            self.get_logger().error(f'{SETPOINT_SERVICE} did not confirm the safe setpoints within {timeout_s:g} s')
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the bench controller until SIGINT/SIGTERM, then leave the bench safe (pressure 0, motor stopped)."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _signum, _frame: stop.set())
+    node = None
+    try:
+        node = BenchController()
+        while rclpy.ok() and not stop.is_set():
+            rclpy.spin_once(node, timeout_sec=0.1)
+        node.shutdown_safely()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

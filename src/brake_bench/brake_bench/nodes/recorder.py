@@ -1,0 +1,203 @@
+"""bench_recorder: records every configured bench topic to split rosbag2 (MCAP) bags through rosbags.
+
+Thin node over brake_bench.recording. Subscriptions are raw (CDR bytes straight into the bag, no deserialize
+round trip) with deep reliable queues; the callbacks only enqueue, one writer thread writes. Topics named
+with their type are subscribed at once, the rest (prefixes, untyped names) as they appear on the graph.
+/bench/status is also read to keep the run/step index (recording.yaml) that analysis splits a campaign by.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from brake_bench.errors import BenchError
+from brake_bench.recording.runlog import RunLog, write_index
+from brake_bench.recording.splitter import SplitInfo, SplitRecorder
+from brake_bench.recording.topics import parse_selection
+from brake_bench_msgs.msg import BenchStatus
+
+STATUS_TOPIC = '/bench/status'
+
+
+def message_class(msgtype: str) -> Any:
+    """The rclpy message class of 'pkg/msg/Type'."""
+    pkg, _, name = msgtype.partition('/msg/')
+    try:
+        return getattr(importlib.import_module(f'{pkg}.msg'), name)
+    except (ImportError, AttributeError) as exc:
+        msg = f'message type {msgtype!r} is not installed: {exc}'
+        raise BenchError(msg) from exc
+
+
+def default_output() -> Path:
+    """recordings/bench_<date>_<time> under the workspace (BRAKE_BENCH_ROOT) or the working directory."""
+    root = os.environ.get('BRAKE_BENCH_ROOT')
+    return (Path(root) if root else Path.cwd()) / 'recordings' / time.strftime('bench_%Y%m%d_%H%M%S')
+
+
+class BenchRecorder(Node):
+    """Writes configured topics to split MCAP bags; publishes its own health on /diagnostics."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__('bench_recorder', **kwargs)
+        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
+        topics = list(self.declare_parameter('topics', [''], array).value or [])
+        prefixes = list(self.declare_parameter('topic_prefixes', ['/bench/'], array).value or [])
+        exclude = list(self.declare_parameter('exclude_topics', [''], array).value or [])
+        output = str(self.declare_parameter('output', '').value)
+        split_s = float(self.declare_parameter('split_s', 5.0).value)
+        split_bytes = int(self.declare_parameter('split_bytes', 0).value)
+        depth = int(self.declare_parameter('queue_depth', 1000).value)
+        discovery_s = float(self.declare_parameter('discovery_period_s', 0.5).value)
+        self.selection = parse_selection([t for t in topics if t], [p for p in prefixes if p],
+                                         [e for e in exclude if e])
+        self.out_dir = Path(output).expanduser() if output else default_output()
+        self.metadata = {
+            'brake_bench.recording': self.out_dir.name,
+            'brake_bench.recorder': 'bench_recorder',
+            'brake_bench.started_utc': time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime()),
+            'brake_bench.use_sim_time': str(self.get_parameter('use_sim_time').value).lower(),
+        }
+        self.runlog = RunLog()
+        self._lock = threading.Lock()
+        self.topics: dict[str, str] = {}
+        self._last_ns = 0
+        self.recorder = SplitRecorder(self.out_dir, split_s=split_s, split_bytes=split_bytes,
+                                      metadata=self.metadata, on_split=self._on_split)
+        self.depth = depth
+        self.create_subscription(BenchStatus, STATUS_TOPIC, self._on_status, QoSProfile(depth=100))
+        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=10))
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._discover()
+        self.create_timer(discovery_s, self._discover, clock=steady)
+        self.create_timer(1.0, self._report, clock=steady)
+        self._started = time.monotonic()
+        self.get_logger().info(f'recording to {self.out_dir} (split every {split_s:g} s); topics: '
+                               f'{", ".join(sorted(self.topics)) or "none yet"}; '
+                               f'prefixes {", ".join(self.selection.prefixes) or "none"}')
+
+    # ----------------------------------------------------------------- subscriptions
+    def _discover(self) -> None:
+        wanted = self.selection.subscribable(self.get_topic_names_and_types())
+        for topic, msgtype in sorted(wanted.items()):
+            if topic in self.topics:
+                continue
+            try:
+                cls = message_class(msgtype)
+            except BenchError as exc:
+                self.get_logger().error(f'not recording {topic}: {exc}')
+                self.topics[topic] = msgtype   # do not retry every period
+                continue
+            qos = self._qos_for(topic)
+            self.create_subscription(cls, topic, self._callback(topic, msgtype), qos, raw=True)
+            self.topics[topic] = msgtype
+            self.get_logger().info(f'recording {topic} [{msgtype}] ({qos.reliability.name.lower()})')
+
+    def _qos_for(self, topic: str) -> QoSProfile:
+        """Reliable unless a publisher offers only best effort (then best effort, which matches both).
+
+        Durability is volatile, which matches volatile and transient-local publishers alike; a reliable
+        subscription with a deep history is what keeps the recording free of drops at bench rates.
+        """
+        infos = self.get_publishers_info_by_topic(topic)
+        best_effort = topic == '/clock' or any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+                                               for i in infos)
+        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=self.depth,
+                          reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE)
+
+    def _callback(self, topic: str, msgtype: str) -> Any:
+        put = self.recorder.put
+
+        def on_message(data: bytes) -> None:
+            now = self.get_clock().now().nanoseconds
+            # Receive time on the node clock (sim time in simulation), never going backwards.
+            self._last_ns = stamp = max(now, self._last_ns)
+            put(topic, msgtype, stamp, data)
+
+        return on_message
+
+    def _on_status(self, msg: BenchStatus) -> None:
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        with self._lock:
+            self.runlog.update(stamp, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
+                               state=msg.state, state_name=msg.state_name,
+                               pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                               speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
+
+    # ----------------------------------------------------------------- index and health
+    def _write_index(self, complete: bool) -> None:
+        with self._lock:
+            steps = [*self.runlog.steps]
+            splits = [*self.recorder.splits]
+        write_index(self.out_dir, metadata=self.metadata, splits=splits, steps=steps,
+                    topics={t: ty for t, ty in self.topics.items()}, complete=complete)
+
+    def _on_split(self, _info: SplitInfo) -> None:
+        self._write_index(complete=False)
+
+    def _report(self) -> None:
+        stats = self.recorder.stats
+        elapsed = max(time.monotonic() - self._started, 1e-9)
+        status = DiagnosticStatus(name='bench_recorder: writer', hardware_id=str(self.out_dir))
+        if self.recorder.error is not None:
+            status.level, status.message = DiagnosticStatus.ERROR, f'bag writer failed: {self.recorder.error}'
+        else:
+            status.level = DiagnosticStatus.OK
+            status.message = (f'{stats.written} messages, {stats.bytes_written / 1e6:.1f} MB in '
+                              f'{stats.splits_closed} closed splits, queue {self.recorder.queue_depth}')
+        status.values = [
+            KeyValue(key='messages_written', value=str(stats.written)),
+            KeyValue(key='bytes_written', value=str(stats.bytes_written)),
+            KeyValue(key='mean_rate_mb_per_s', value=f'{stats.bytes_written / elapsed / 1e6:.3f}'),
+            KeyValue(key='queue_depth', value=str(self.recorder.queue_depth)),
+            KeyValue(key='peak_queue_depth', value=str(stats.peak_queue)),
+            KeyValue(key='topics', value=str(len(self.topics))),
+        ]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(array)
+        if self.recorder.error is not None:
+            self.get_logger().error(status.message)
+
+    def close(self) -> None:
+        """Flush the queue, close the last split and write the final index."""
+        splits = self.recorder.close()
+        self._write_index(complete=True)
+        stats = self.recorder.stats
+        self.get_logger().info(f'recording closed: {self.out_dir}: {stats.written} messages, '
+                               f'{stats.bytes_written / 1e6:.1f} MB in {len(splits)} splits '
+                               f'(peak queue {stats.peak_queue})')
+
+
+def main(args: list[str] | None = None) -> None:
+    """Record until SIGINT/SIGTERM, then close the bag complete."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = BenchRecorder()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,88 @@
+"""The recorder node over real DDS: every message recorded, closed complete on SIGINT, readable after SIGKILL."""
+
+from __future__ import annotations
+
+import array
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from brake_bench.bag import read_messages, topics_in
+from brake_bench.recording.runlog import read_index
+from brake_bench_msgs.msg import BenchStatus, SignalChunk
+
+pytestmark = pytest.mark.dds
+
+CHUNK_TYPE = 'brake_bench_msgs/msg/SignalChunk'
+
+
+def _chunk(index: int, n: int = 2000) -> SignalChunk:
+    msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=20000.0, first_sample_index=index, full_scale=200.0)
+    msg.data = array.array('f', np.sin(np.arange(index, index + n, dtype=np.float32)).tobytes())
+    return msg
+
+
+def _params(out: Path, split_s: float = 0.5) -> dict[str, object]:
+    return {'output': str(out), 'split_s': split_s,
+            'topics': [f'/bench/audio={CHUNK_TYPE}', '/bench/status=brake_bench_msgs/msg/BenchStatus'],
+            'topic_prefixes': ['/bench/']}
+
+
+def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type: ignore[no-untyped-def]
+    for i in range(start, start + count):
+        ros.publish('/bench/audio', _chunk(i * n, n))
+        time.sleep(0.005)
+
+
+def test_recorder_records_every_chunk_and_closes_on_sigint(ros, nodes, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """1000 chunks at 20 kHz x 2000 samples, sent quickly: all in the bag, in order, indices gap-free."""
+    out = tmp_path / 'rec'
+    proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out))
+    ros.publish('/bench/audio', _chunk(0))         # creates the publisher; this one may precede matching
+    ros.wait_for_subscriber('/bench/audio')
+    time.sleep(1.0)                                 # let the subscription match ours
+    status = BenchStatus(state=BenchStatus.STATE_HOLDING, state_name='HOLDING', run_id='r1', matrix_name='m',
+                         step_index=0, step_count=2)
+    status.header.stamp.sec = 5
+    ros.publish('/bench/status', status)
+    _publish_chunks(ros, 1, 1000)
+    status2 = BenchStatus(state=BenchStatus.STATE_DONE, state_name='DONE', run_id='r1', matrix_name='m',
+                          step_index=0, step_count=2, message='done')
+    status2.header.stamp.sec = 6
+    ros.publish('/bench/status', status2)
+    time.sleep(1.0)
+    proc.signal(signal.SIGINT)
+    assert proc.popen.wait(timeout=20) == 0
+    assert topics_in(out)['/bench/audio'] == CHUNK_TYPE
+    indices = [m.msg.first_sample_index for m in read_messages(out, ['/bench/audio'])]
+    assert indices[-1] == 1000 * 2000
+    tail = [i for i in indices if i >= 2000]
+    assert tail == [2000 * i for i in range(1, 1001)]
+    index = read_index(out)
+    assert index['complete'] is True
+    assert len(index['splits']) >= 2
+    assert index['steps'][0]['run_id'] == 'r1'
+    assert index['steps'][0]['outcome'] == 'DONE: done'
+
+
+def test_recorder_killed_hard_leaves_a_readable_recording(ros, nodes, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """After SIGKILL every closed split reads with rosbags; what was lost is at most the open split."""
+    out = tmp_path / 'rec'
+    proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out, split_s=0.5))
+    ros.publish('/bench/audio', _chunk(0))
+    ros.wait_for_subscriber('/bench/audio')
+    time.sleep(1.0)
+    _publish_chunks(ros, 1, 400)
+    time.sleep(1.5)                # a split boundary passes after the last chunk
+    _publish_chunks(ros, 401, 20)  # these go into the split open at the kill
+    nodes.kill(proc)
+    assert proc.returncode == -signal.SIGKILL
+    indices = [m.msg.first_sample_index for m in read_messages(out, ['/bench/audio'])]
+    tail = [i for i in indices if i >= 2000]
+    assert tail[:400] == [2000 * i for i in range(1, 401)]
+    assert np.all(np.diff(tail) == 2000)
+    index = read_index(out)
+    assert index['complete'] is False
