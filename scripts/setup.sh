@@ -24,6 +24,7 @@ src_hash="$(find src -type f \( -name package.xml -o -name CMakeLists.txt -o -na
   -o -name '*.msg' -o -name '*.srv' -o -name __init__.py \) -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
 if [ ! -f install/.build-"$src_hash" ]; then
   echo "setup: colcon build (src/)"
+  mkdir -p log
   # shellcheck disable=SC1091
   source scripts/env.sh
   colcon build --base-paths src --symlink-install --event-handlers console_direct- \
