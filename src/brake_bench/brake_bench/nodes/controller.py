@@ -22,7 +22,6 @@ from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import FluidPressure, Temperature
 
@@ -32,9 +31,10 @@ from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer
 from brake_bench.errors import BenchError
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
+from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics
 
 PA_PER_BAR = 1.0e5
-SETPOINT_SERVICE = '/bench/set_setpoints'
+SETPOINT_SERVICE = Topics.SET_SETPOINTS
 
 
 def _default_matrices_dir() -> str:
@@ -72,17 +72,16 @@ class BenchController(Node):
         self._sent_wall = 0.0
         self._in_flight_since: float | None = None
 
-        qos = QoSProfile(depth=50)
-        self.create_subscription(FluidPressure, '/bench/pressure', self._on_pressure, qos)
-        self.create_subscription(OperatingPoint, '/bench/operating_point', self._on_operating_point, qos)
-        self.create_subscription(Temperature, '/bench/disc_temperature', self._on_temperature, qos)
-        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, qos)
-        self.create_subscription(SquealEvent, '/bench/squeal/events', self._on_squeal, qos)
-        self.status_pub = self.create_publisher(BenchStatus, '/bench/status', QoSProfile(depth=50))
+        self.create_subscription(FluidPressure, Topics.PRESSURE, self._on_pressure, QOS_EVENTS)
+        self.create_subscription(OperatingPoint, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
+        self.create_subscription(Temperature, Topics.DISC_TEMPERATURE, self._on_temperature, QOS_EVENTS)
+        self.create_subscription(DiagnosticArray, Topics.DIAGNOSTICS, self._on_diagnostics, QOS_EVENTS)
+        self.create_subscription(SquealEvent, Topics.EVENTS, self._on_squeal, QOS_EVENTS)
+        self.status_pub = self.create_publisher(BenchStatus, Topics.STATUS, QOS_STATE)
         self.setpoint_client = self.create_client(SetSetpoints, SETPOINT_SERVICE)
-        self.create_service(StartRun, '/bench/start_run', self._on_start)
-        self.create_service(StopRun, '/bench/stop_run', self._on_stop)
-        self.create_service(GetBenchStatus, '/bench/get_status', self._on_get_status)
+        self.create_service(StartRun, Topics.START_RUN, self._on_start)
+        self.create_service(StopRun, Topics.STOP_RUN, self._on_stop)
+        self.create_service(GetBenchStatus, Topics.GET_STATUS, self._on_get_status)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / p['update_rate_hz'], self._tick, clock=steady)
         self.status_period_s = 1.0 / p['status_rate_hz']

@@ -15,11 +15,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -28,8 +26,9 @@ from brake_bench.recording.runlog import RunLog, write_index
 from brake_bench.recording.splitter import SplitInfo, SplitRecorder
 from brake_bench.recording.topics import parse_selection
 from brake_bench_msgs.msg import BenchStatus
+from brake_bench_ros import Topics, run_node
 
-STATUS_TOPIC = '/bench/status'
+STATUS_TOPIC = Topics.STATUS
 
 
 def message_class(msgtype: str) -> Any:
@@ -79,7 +78,7 @@ class BenchRecorder(Node):
                                       metadata=self.metadata, on_split=self._on_split)
         self.depth = depth
         self.create_subscription(BenchStatus, STATUS_TOPIC, self._on_status, QoSProfile(depth=100))
-        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=10))
+        self.diag_pub = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QoSProfile(depth=10))
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._discover()
         self.create_timer(discovery_s, self._discover, clock=steady)
@@ -185,18 +184,7 @@ class BenchRecorder(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Record until SIGINT/SIGTERM, then close the bag complete."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = BenchRecorder()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    raise SystemExit(run_node(BenchRecorder, args))
 
 
 if __name__ == '__main__':
