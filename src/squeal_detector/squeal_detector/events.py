@@ -1,0 +1,295 @@
+"""Squeal events: tones tracked over frames, with onset/offset hysteresis, minimum duration and drift.
+
+A tone at or above the onset level (SAE J2521: 70 dB(A), 1.25-16 kHz) starts a candidate track; the track
+follows the tone from frame to frame within a frequency tolerance (so a drifting tone stays one event) while
+it stays above onset minus hysteresis, and survives absences up to max_gap_s. Gaps are measured between the
+centres of the frames that saw the tone, less one window: a data gap (dropped chunks) of up to max_gap_s is
+bridged exactly, and a tone may vanish from continuous data for about max_gap_s plus one window. It becomes
+an event (ONSET) once it has lasted min_duration_s, is updated (ONGOING) every frame it is seen, and ENDED
+when it is gone.
+
+The window smears an abrupt onset over one window length; the start is therefore the first frame whose level
+is within StftPlan.edge_db of the tone's level in its first window (the level of a frame centred half a hop
+before an abrupt onset: 7.7 dB for Hamming at 70 % overlap), and the end the last frame within edge_db of the
+level over the tone's last window. Both land on the frame nearest the true onset and offset.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from squeal_detector.levels import LevelReference
+from squeal_detector.operating_point import UNKNOWN, OperatingPoint
+from squeal_detector.peaks import PeakTable
+from squeal_detector.settings import DetectorSettings
+from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_NAN, StftPlan
+
+_EPS_S = 1e-9
+
+
+class EventState(enum.IntEnum):
+    """Life stage of an event update, as SquealEvent.STATE_*."""
+
+    ONSET = 0
+    ONGOING = 1
+    ENDED = 2
+
+
+@dataclass(frozen=True)
+class SquealEvent:
+    """One tone over its life: the numbers a brake NVH engineer reports."""
+
+    event_id: int
+    channel: str
+    start_s: float
+    end_s: float
+    frequency_hz: float
+    """Frequency at the peak level [Hz]."""
+    frequency_min_hz: float
+    frequency_max_hz: float
+    peak_spl_dba: float
+    """Peak A-weighted tone level [dB(A)]; NaN for vibration."""
+    peak_spl_db: float
+    """Peak tone level [dB re 20 uPa or the vibration reference]."""
+    prominence_db: float
+    """Tone over its local background at the peak [dB]."""
+    harmonic_order: int
+    """1 for a squeal (fundamental), n for the n-th harmonic of fundamental_hz."""
+    fundamental_hz: float
+    confirmed: bool
+    """Microphone and accelerometer agree on this tone."""
+    operating_point: OperatingPoint
+    """Operating point at the peak."""
+    peak_time_s: float
+    clipped: bool
+    """Some of its frames were clipped: levels are then lower bounds."""
+
+    @property
+    def duration_s(self) -> float:
+        """end_s - start_s [s]."""
+        return self.end_s - self.start_s
+
+    @property
+    def is_squeal(self) -> bool:
+        """A squeal in its own right, not a harmonic of another tone."""
+        return self.harmonic_order == 1
+
+
+@dataclass(frozen=True)
+class EventUpdate:
+    """An event at one moment of its life."""
+
+    state: EventState
+    event: SquealEvent
+    time_s: float
+    """Time of the frame that produced this update [s]."""
+
+
+@dataclass
+class Track:
+    """A tone followed over frames (mutable; internal to the tracker and the cross-channel confirmation)."""
+
+    channel: str
+    first_time: float
+    times: list[float] = field(default_factory=list)
+    freqs: list[float] = field(default_factory=list)
+    gates: list[float] = field(default_factory=list)
+    dbs: list[float] = field(default_factory=list)
+    dbas: list[float] = field(default_factory=list)
+    proms: list[float] = field(default_factory=list)
+    orders: list[int] = field(default_factory=list)
+    fundamentals: list[float] = field(default_factory=list)
+    event_id: int = -1
+    clipped: bool = False
+    confirmed: bool = False
+    peak_index: int = 0
+    peak_op: OperatingPoint = UNKNOWN
+
+    @property
+    def is_event(self) -> bool:
+        """Whether the track has become an event (ONSET sent)."""
+        return self.event_id >= 0
+
+    @property
+    def last_time(self) -> float:
+        """Time of the latest frame the tone was seen in [s]."""
+        return self.times[-1]
+
+    def add(self, time_s: float, freq: float, gate: float, db: float, dba: float, prom: float,
+            order: int, fundamental: float, clipped: bool, op_at: Callable[[float], OperatingPoint]) -> None:
+        """Append one frame's peak."""
+        self.times.append(time_s)
+        self.freqs.append(freq)
+        self.gates.append(gate)
+        self.dbs.append(db)
+        self.dbas.append(dba)
+        self.proms.append(prom)
+        self.orders.append(order)
+        self.fundamentals.append(fundamental)
+        self.clipped |= clipped
+        if len(self.gates) == 1 or gate > self.gates[self.peak_index]:
+            self.peak_index = len(self.gates) - 1
+            self.peak_op = op_at(time_s)
+
+
+class EventTracker:
+    """Tracks the tones of one channel into squeal events, frame block by frame block."""
+
+    def __init__(self, channel: str, settings: DetectorSettings, plan: StftPlan, reference: LevelReference,
+                 event_ids: Iterator[int], op_at: Callable[[float], OperatingPoint] | None = None) -> None:
+        self.channel = channel
+        self.settings = settings
+        self.reference = reference
+        self.window_s = plan.window_s
+        self.hop_s = plan.hop_s
+        self.delta_f = plan.delta_f
+        self.edge_db = plan.edge_db
+        nyquist = plan.sample_rate_hz / 2.0
+        self.f_lo = settings.squeal_f_min_hz
+        self.f_hi = min(settings.squeal_f_max_hz, nyquist)
+        self.on_level = settings.onset_level_dba if reference.a_weighted else settings.vibration_onset_level_db
+        self.off_level = self.on_level - settings.hysteresis_db
+        self._ids = event_ids
+        self._op_at = op_at if op_at is not None else (lambda _t: UNKNOWN)
+        self.tracks: list[Track] = []
+        """The live tracks (candidates and events)."""
+
+    def tolerance_hz(self, freq: float) -> float:
+        """How far a tone may move between frames and stay the same tone [Hz]."""
+        return max(self.settings.frequency_tolerance * freq, self.settings.frequency_tolerance_bins * self.delta_f)
+
+    def process(self, times_s: NDArray[np.float64], quality: NDArray[np.uint8], peaks: PeakTable,
+                ) -> list[EventUpdate]:
+        """Feed a block of frames (their centre times, quality and peaks); return the event updates."""
+        updates: list[EventUpdate] = []
+        n = len(times_s)
+        if n == 0:
+            return updates
+        gate = peaks.gate_level()
+        useful = ((peaks.frequency_hz >= self.f_lo) & (peaks.frequency_hz <= self.f_hi)
+                  & (gate >= self.off_level) & (quality[peaks.frame] != QUALITY_NAN))
+        idx = np.nonzero(useful)[0]
+        frames_with = np.unique(peaks.frame[idx])
+        bounds = np.searchsorted(peaks.frame[idx], frames_with, side='left')
+        bounds = np.append(bounds, len(idx))
+        for j, fr in enumerate(frames_with):
+            t = float(times_s[fr])
+            updates.extend(self._end_stale(t))
+            sel = idx[bounds[j]:bounds[j + 1]]
+            sel = sel[np.argsort(-gate[sel], kind='stable')]
+            updates.extend(self._frame(t, bool(quality[fr] == QUALITY_CLIPPED), sel, peaks, gate))
+        updates.extend(self._end_stale(float(times_s[-1])))
+        return updates
+
+    def finish(self) -> list[EventUpdate]:
+        """End every live track (end of stream, sample-rate change, restart)."""
+        updates = [self._ended(tr) for tr in self.tracks if tr.is_event]
+        self.tracks = []
+        return [u for u in updates if u is not None]
+
+    def _frame(self, t: float, clipped: bool, sel: NDArray[np.int64], peaks: PeakTable,
+               gate: NDArray[np.float64]) -> list[EventUpdate]:
+        matched: set[int] = set()
+        born: list[Track] = []
+        for p in sel:
+            f = float(peaks.frequency_hz[p])
+            best, best_d = -1, math.inf
+            for k, tr in enumerate(self.tracks):
+                if k in matched:
+                    continue
+                d = abs(f - tr.freqs[-1])
+                if d <= self.tolerance_hz(tr.freqs[-1]) and d < best_d:
+                    best, best_d = k, d
+            args = (t, f, float(gate[p]), float(peaks.level_db[p]), float(peaks.level_dba[p]),
+                    float(peaks.prominence_db[p]), int(peaks.harmonic_order[p]), float(peaks.fundamental_hz[p]),
+                    clipped, self._op_at)
+            if best >= 0:
+                matched.add(best)
+                self.tracks[best].add(*args)
+            elif gate[p] >= self.on_level:
+                tr = Track(self.channel, t)
+                tr.add(*args)
+                born.append(tr)
+        updates: list[EventUpdate] = []
+        for k in sorted(matched):
+            tr = self.tracks[k]
+            if tr.is_event:
+                updates.append(EventUpdate(EventState.ONGOING, self.snapshot(tr), t))
+            elif self._qualifies(tr, t):
+                tr.event_id = next(self._ids)
+                updates.append(EventUpdate(EventState.ONSET, self.snapshot(tr), t))
+        self.tracks.extend(born)
+        return updates
+
+    def _end_stale(self, t: float) -> list[EventUpdate]:
+        updates: list[EventUpdate] = []
+        keep: list[Track] = []
+        for tr in self.tracks:
+            if t - tr.last_time > self.settings.max_gap_s + self.window_s + _EPS_S:
+                if tr.is_event:
+                    u = self._ended(tr)
+                    if u is not None:
+                        updates.append(u)
+            else:
+                keep.append(tr)
+        self.tracks = keep
+        return updates
+
+    def _strong_level(self, tr: Track) -> float:
+        """Level from which a frame counts as inside the tone (edge_db under its level in its first window)."""
+        limit = tr.first_time + self.window_s + _EPS_S
+        early = [g for tm, g in zip(tr.times, tr.gates, strict=True) if tm <= limit]
+        return max(self.on_level, max(early) - self.edge_db)
+
+    def _start_time(self, tr: Track) -> float:
+        strong = self._strong_level(tr)
+        return next(tm for tm, g in zip(tr.times, tr.gates, strict=True) if g >= strong)
+
+    def _qualifies(self, tr: Track, t: float) -> bool:
+        """Whether a candidate has lasted long enough (and its first window is complete) to be an event."""
+        if t < tr.first_time + self.window_s - _EPS_S:
+            return False
+        strong = self._strong_level(tr)
+        start = self._start_time(tr)
+        last_strong = max(tm for tm, g in zip(tr.times, tr.gates, strict=True) if g >= strong)
+        return last_strong - start >= self.settings.min_duration_s - _EPS_S
+
+    def _end_time(self, tr: Track) -> float:
+        t_last = tr.last_time
+        since = t_last - self.window_s - self.hop_s - _EPS_S
+        late = [g for tm, g in zip(tr.times, tr.gates, strict=True) if tm >= since]
+        edge = max(self.off_level, max(late) - self.edge_db)
+        return max(tm for tm, g in zip(tr.times, tr.gates, strict=True) if g >= edge)
+
+    def _ended(self, tr: Track) -> EventUpdate | None:
+        if not tr.is_event:
+            return None
+        event = self.snapshot(tr, final=True)
+        return EventUpdate(EventState.ENDED, event, tr.last_time)
+
+    def snapshot(self, tr: Track, *, final: bool = False) -> SquealEvent:
+        """The event of a track as it stands (final: with its refined end time)."""
+        start = self._start_time(tr)
+        end = self._end_time(tr) if final else tr.last_time
+        end = max(end, start)
+        p = tr.peak_index
+        orders = np.asarray(tr.orders)
+        values, counts = np.unique(orders, return_counts=True)
+        order = int(values[np.argmax(counts)])  # most frequent; ties go to the lower order
+        if tr.orders[p] == order:
+            fundamental = tr.fundamentals[p]
+        else:
+            fundamental = float(np.median(np.asarray(tr.fundamentals)[orders == order]))
+        dba = max(tr.dbas) if self.reference.a_weighted else math.nan
+        return SquealEvent(
+            event_id=tr.event_id, channel=self.channel, start_s=start, end_s=end,
+            frequency_hz=tr.freqs[p], frequency_min_hz=min(tr.freqs), frequency_max_hz=max(tr.freqs),
+            peak_spl_dba=dba, peak_spl_db=max(tr.dbs), prominence_db=tr.proms[p],
+            harmonic_order=order, fundamental_hz=fundamental, confirmed=tr.confirmed,
+            operating_point=tr.peak_op, peak_time_s=tr.times[p], clipped=tr.clipped)
