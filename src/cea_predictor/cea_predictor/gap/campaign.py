@@ -5,7 +5,8 @@ true operating point (setpoint plus actuator scatter; disc temperature from a he
 Each unstable truth mode is heard with a probability rising with its growth rate, at a level tied to
 the growth rate, its frequency blurred by drift and STFT resolution; strong tones bring a harmonic;
 now and then a spurious tone is detected. Pad production scatter (when the model has a `pad_scatter`
-effect) changes with each new pad set. Sensors report the operating point with their noise.
+effect) is drawn anew for each pad set, about the injected pad offset (0 when pad_scatter is not
+injected). Sensors report the operating point with their noise.
 """
 
 from __future__ import annotations
@@ -113,8 +114,7 @@ def grid_steps(pressures_bar: Sequence[float], speeds_rpm: Sequence[float],
             for t in temperatures_c for p in pressures_bar for v in sorted(speeds_rpm, reverse=True)]
 
 
-def _draw_pad_scatter(info: EffectInfo, bench: BenchModel, rng: np.random.Generator) -> float:
-    centre = 0.5 * (info.low + info.high) if info.low < 0 < info.high else info.default
+def _draw_pad_scatter(info: EffectInfo, centre: float, bench: BenchModel, rng: np.random.Generator) -> float:
     sd = bench.pad_scatter_sd_fraction * 0.5 * (info.high - info.low)
     return float(np.clip(rng.normal(centre, sd), info.low, info.high))
 
@@ -135,7 +135,8 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
             raise GapError(msg)
     rng = np.random.default_rng(seed)
     scatter_info = effects.get(PAD_SCATTER)
-    scatter = scatter_info is not None and PAD_SCATTER not in truth
+    scatter = scatter_info is not None
+    scatter_centre = truth.get(PAD_SCATTER, scatter_info.default if scatter_info is not None else 0.0)
     runs: list[Run] = []
     events: list[Event] = []
     t_disc = bench.room_c + 10.0
@@ -146,7 +147,7 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
     for step in steps:
         for _ in range(step.repeats):
             if scatter and k % bench.runs_per_pad_set == 0:
-                pad_value = _draw_pad_scatter(scatter_info, bench, rng)
+                pad_value = _draw_pad_scatter(scatter_info, scatter_centre, bench, rng)
             # disc temperature at the start: conditioned to the matrix value, else cooled from the last run
             if step.disc_temperature_c is not None:
                 t_disc = step.disc_temperature_c + rng.normal(0, bench.temperature_conditioning_sd_c)

@@ -39,6 +39,8 @@ from cea_predictor.gap.selection import (
 )
 from cea_predictor.gap.tables import Campaign
 
+MIN_RUNS = 6
+MIN_CELLS = 3
 SEPARATING_PRESSURES_BAR = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
 SEPARATING_SPEEDS_RPM = (20.0, 45.0, 80.0, 150.0)
 SEPARATING_TEMPERATURES_C = (25.0, 60.0, 100.0, 150.0)
@@ -53,6 +55,7 @@ class DiagnosisConfig:
     folds: int = 5
     bootstrap: int = 300
     forward_selection: bool = True
+    forward_candidates: int = 3                    # second effects tried: the best-ranked others
     seed: int = 0
     candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
     selection: SelectionConfig = field(default_factory=SelectionConfig)
@@ -102,7 +105,7 @@ class Diagnosis:
     decision: Decision
     model: CandidateResult | None                 # the corrected model (None when none identified)
     second_effect_tried: list[CandidateResult]
-    comparison: Comparison                        # before/after on held-out runs (best candidate if none)
+    comparison: Comparison | None                 # before/after on held-out runs (best candidate if none)
     corrected_localisation: Localisation | None
     separating_points: list[dict[str, object]]
     splits: list[Split]
@@ -123,14 +126,21 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     names = _candidates(effects, config.candidates)
     tol = config.tolerance_rel
     n_runs = len(campaign.runs)
-    if n_runs < 6:
-        msg = f'campaign has {n_runs} runs; the hold-out needs at least 6'
-        raise GapError(msg)
 
     base_preds = predictions(campaign, solver, {})
     base_metrics, base_pairs, base_unmatched = evaluate(campaign, base_preds, tol)
     base_stats = run_stats(campaign, base_preds, tol)
     loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
+    n_cells = int(np.unique(cell_groups(campaign)).size)
+    if n_runs < MIN_RUNS or n_cells < MIN_CELLS:
+        reason = (f'{n_runs} runs in {n_cells} operating cells: too few to hold runs out (need at least '
+                  f'{MIN_RUNS} runs in {MIN_CELLS} cells); the gap and where it lies only')
+        return Diagnosis(
+            config=config, n_runs=n_runs, n_squeal_runs=int(campaign.squeal().sum()), baseline=base_metrics,
+            localisation=loc, ranked=[], decision=Decision((), (), '', 0.0, 1.0, reason), model=None,
+            second_effect_tried=[], comparison=None, corrected_localisation=None, separating_points=[],
+            splits=[], baseline_predictions=base_preds, corrected_predictions=None, campaign=campaign,
+            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls)
 
     splits = make_splits(campaign, config.folds, config.seed)
     groups = cell_groups(campaign)
@@ -150,7 +160,8 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     model: CandidateResult | None = ranked[0] if decision.identified else None
     tried: list[CandidateResult] = []
     if model is not None and config.forward_selection and len(names) > 1:
-        model, tried = _forward(campaign, solver, effects, names, model, base_stats, splits, weights, config,
+        others = [c.name for c in ranked if c.name != model.name][:config.forward_candidates]
+        model, tried = _forward(campaign, solver, effects, others, model, base_stats, splits, weights, config,
                                 progress)
         if len(model.effects) > 1:
             decision = Decision(model.effects, decision.indistinguishable, decision.best,

@@ -72,14 +72,15 @@ SolveFn = Callable[[OperatingPoint, Mapping[str, float]], Prediction]
 class CachedSolver:
     """Memoise a `SolveFn` on operating points rounded to the bench's measurement resolution.
 
-    Rounding (0.05 bar, 0.5 rpm, 0.5 degC by default) is far below the sensors' accuracy and lets a
-    campaign's repeated steps share one solve.
+    Rounding (0.1 bar, 1 rpm, 1 degC by default) lies within the sensors' accuracy (IR thermometer
+    +-1.5 degC) and the bench's pressure scatter, shifts the modes by a few hertz at most, and lets a
+    campaign's repeated steps (and the trials of a validation) share one solve.
     """
 
     solve: SolveFn
-    pressure_step_bar: float = 0.05
-    speed_step_rpm: float = 0.5
-    temperature_step_c: float = 0.5
+    pressure_step_bar: float = 0.1
+    speed_step_rpm: float = 1.0
+    temperature_step_c: float = 1.0
     calls: int = 0
     _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
 
