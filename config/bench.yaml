@@ -68,3 +68,80 @@ bench_player:
     wait_timeout_s: 20.0          # ... at most this long [s]
     linger_s: 1.0                 # keep publishers alive this long after the last message [s]
 
+# Simulated bench (brake_bench_drivers.nodes.bench_drivers): the plant, with can_driver and daq_driver in its process.
+bench_drivers:
+  ros__parameters:
+    seed: 0                       # the plant's random seed (deterministic runs)
+    real_time_factor: 1.0         # simulated seconds per wall second; 0 = as fast as possible
+    publish_clock: true           # publish /clock (the drivers then use sim time)
+    plant_config: ""              # YAML with a `plant:` mapping ("" = built-in defaults, see docs/drivers.md)
+    truth_path: ""                # truth model YAML ("" = config/sim/truth.yaml)
+    truth_model: ""               # override the file's model: auto | cea_engine | instability_map
+    inject_faults: [""]           # staged hardware faults "kind@plant_time_s" (tests), e.g. "nan_audio@2.0"
+
+# CAN driver: pressure, speed, disc temperature in; pressure and speed setpoints out (config/can/bench.dbc).
+can_driver:
+  ros__parameters:
+    dbc_path: ""                  # "" = config/can/bench.dbc
+    backend: hardware             # hardware (python-can `interface`/`channel`) | replay (CAN log) | sim (bench_drivers)
+    interface: socketcan          # any python-can interface: socketcan, pcan, kvaser, vector, virtual ...
+    channel: can0
+    bitrate: 0                    # 0 = leave the interface's bitrate as configured by the OS
+    replay_path: ""               # python-can log (.asc/.blf/.log/.csv) for backend replay
+    replay_realtime: true
+    publish_rate_hz: 20.0         # /bench/operating_point, /bench/pressure, /bench/disc_temperature
+    setpoint_period_s: 0.05       # setpoint frames are re-sent at this period (heartbeat)
+    stale_cycles: 10.0            # an input is stale after this many of its DBC cycle times without a frame
+    diagnostics_period_s: 1.0
+    pressure_min_bar: 0.0         # bench limits for /bench/set_setpoints (the DBC allows 0-16 bar)
+    pressure_max_bar: 10.0
+    speed_min_rpm: 0.0
+    speed_max_rpm: 400.0
+    frame_id: brake_bench
+
+# DAQ driver: microphone (B&K 4189) and accelerometer (B&K 4506) -> /bench/audio [Pa], /bench/vibration [m/s^2].
+daq_driver:
+  ros__parameters:
+    backend: hardware             # hardware (sounddevice) | replay (WAV/FLAC via soundfile) | sim (bench_drivers)
+    sample_rate_hz: 20000.0       # thesis Dewe-43: 20 kHz; up to 51200
+    chunk_duration_s: 0.05        # samples per SignalChunk = rate x this
+    audio_sensitivity_v_per_pa: 0.050     # B&K 4189: 50 mV/Pa
+    vibration_sensitivity_v_per_g: 0.100  # B&K 4506: 100 mV/g
+    input_range_v: 10.0           # DAQ input range (+-V); |x| >= range is clipped
+    stale_after_s: 1.0
+    diagnostics_period_s: 1.0
+    qos_depth: 100
+    device: ""                    # sounddevice input device (name or index; "" = default)
+    volts_per_full_scale: 10.0    # hardware: volts at the DAQ input for a full-scale sample
+    replay_path: ""               # 2-channel WAV/FLAC holding volts (audio, vibration)
+    replay_realtime: true
+    replay_volts_per_unit_sample: 1.0
+    frame_id: brake_bench
+
+# Squeal detector: STFT peaks (/bench/squeal/peaks) and SAE J2521 squeal events (/bench/squeal/events).
+# The same settings drive `brake-bench analyze` (offline); see docs/detector.md.
+squeal_detector:
+  ros__parameters:
+    window: hamming               # thesis section 5.2.2: Hamming, 70 % overlap
+    window_length_s: 0.1          # 10 Hz bins; hop = (1 - overlap) x window = 30 ms
+    overlap: 0.7
+    f_min_hz: 200.0               # analysed band (peaks, overall levels); clipped to Nyquist
+    f_max_hz: 20000.0
+    squeal_f_min_hz: 1250.0       # SAE J2521 squeal band 1.25-16 kHz, clipped to Nyquist
+    squeal_f_max_hz: 16000.0
+    onset_level_dba: 70.0         # SAE J2521: a tone >= 70 dB(A) is a squeal
+    hysteresis_db: 5.0            # an event lasts while its tone stays >= onset - this
+    min_duration_s: 0.1
+    max_gap_s: 0.1                # data gaps (dropped chunks) bridged inside one event
+    vibration_onset_level_db: 40.0    # accelerometer tone event level [dB re vibration_reference_m_s2]
+    vibration_reference_m_s2: 1.0     # 1.0: dB re 1 m/s^2; 1.0e-6: dB re 1 um/s^2 (ISO 1683)
+    min_prominence_db: 10.0       # peak over the local background
+    max_peaks: 16                 # loudest peaks kept per frame
+    background_block_hz: 320.0
+    frequency_tolerance: 0.015    # a tone may move 1.5 % (or 3 bins) per frame and stay one event (drift)
+    frequency_tolerance_bins: 3.0
+    harmonic_max_order: 5
+    harmonic_tolerance: 0.005
+    confirm_tolerance: 0.02       # microphone and accelerometer agree within 2 %
+    ongoing_period_s: 0.5         # ONGOING updates of an event at most this often
+    publish_peaks: true
