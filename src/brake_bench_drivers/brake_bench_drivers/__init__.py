@@ -1,1 +1,1 @@
-"""Bench drivers: CAN (pressure, speed, temperature) and DAQ (audio, vibration) with hardware, replay and simulated backends."""
+"""Bench drivers: CAN (pressure, speed, temperature) and DAQ (audio, vibration), hardware, replay and sim backends."""

@@ -1,0 +1,96 @@
+# The simulated bench's "truth": what the real brake does, which the baseline CEA does not know.
+#
+# The plant asks this model, every truth_update_s of simulated time, which modes are unstable at the current
+# brake-line pressure, disc speed and disc temperature, and how fast they grow (growth_per_s > 0). Unstable
+# modes grow from the friction-noise floor to a limit cycle whose level rises with the growth rate; the disc
+# radiates, so a mode's sound at the microphone scales with its disc participation.
+#
+# model: cea_engine      = cea_predictor.engine.solve(conditions, effects) with the effects below switched on
+#        instability_map = the configured windows below (stand-in and fallback; no CEA needed)
+#        auto            = cea_engine when cea_predictor.engine imports, else instability_map
+#
+# The sim-to-real gap this truth makes, against the baseline CEA (thesis chapter 6: 3514 Hz unstable at 3-4 bar,
+# seven unstable modes, six of them clip modes):
+#   * dominant squeal near 3400 Hz (not 3514 Hz) in 3.3-4.3 bar (not 3-4 bar), strongest at 40-60 rpm,
+#     heard up to 90 rpm: the pad material is softer and more compressible than the FE pad set A
+#     (pad_compressibility: contact stiffness rises with pressure, which shifts the window up by ~0.3 bar and
+#     the frequency down), and warm pads are softer (pad_modulus_temperature: -0.4 Hz/degC);
+#   * the 2400 Hz events are rare (2 of 30 in the thesis, 3.8-4.0 bar): a pad-scatter-dependent mode that goes
+#     unstable only with some pads (occurrence 0.35 per application);
+#   * the clip modes the CEA calls unstable are damped by material damping the CEA neglects
+#     (material_damping) and radiate little (disc participation <= 0.1): silent at the microphone;
+#   * the 6800 Hz tone is the limit cycle's 2nd harmonic (plant acoustics), not a separate mode.
+model: instability_map
+
+# Truth with the CEA engine (switched on once cea_predictor.engine exists; see docs/drivers.md).
+# growth = growth_scale * real_part_per_s - growth_offset_per_s
+cea_engine:
+  mu: 0.4
+  pad_set: A
+  slot: none
+  growth_scale: 1.0
+  growth_offset_per_s: 0.0
+  frequency_limit_hz: 10000.0
+  effects:
+    pad_compressibility: 0.5
+    pad_modulus_temperature: 0.004
+    material_damping: 0.02
+
+# The configured stand-in: growth = growth_max_per_s * min(margin(p), margin(v), margin(T)), where a margin is
+# 1 at the window's peak, 0 at its edges (low, high) and negative outside (down to -1). Frequencies drift
+# linearly with pressure and temperature around the reference point.
+instability_map:
+  - label: clip 881
+    frequency_hz: 881
+    disc_participation: 0.05
+    growth_max_per_s: -12
+    pressure_bar: [2.0, 4.0, 6.0]
+    speed_rpm: [0, 45, 200]
+  - label: pad/carrier 2400
+    frequency_hz: 2400
+    disc_participation: 0.55
+    growth_max_per_s: 20
+    pressure_bar: [3.75, 3.9, 4.05]
+    speed_rpm: [35, 50, 70]
+    frequency_per_bar_hz: 15
+    frequency_per_c_hz: -0.3
+    occurrence_probability: 0.35
+  - label: disc 5ND
+    frequency_hz: 3400
+    disc_participation: 0.70
+    growth_max_per_s: 30
+    pressure_bar: [3.3, 3.95, 4.3]
+    speed_rpm: [36, 50, 92]
+    temperature_c: [-20, 35, 110]
+    frequency_per_bar_hz: 20
+    frequency_per_c_hz: -0.4
+  - label: clip 3786
+    frequency_hz: 3786
+    disc_participation: 0.08
+    growth_max_per_s: -10
+    pressure_bar: [3.0, 4.0, 5.0]
+    speed_rpm: [0, 45, 200]
+  - label: clip 4325
+    frequency_hz: 4325
+    disc_participation: 0.06
+    growth_max_per_s: -10
+    pressure_bar: [3.0, 4.0, 5.0]
+    speed_rpm: [0, 45, 200]
+  - label: clip 4358
+    frequency_hz: 4358
+    disc_participation: 0.05
+    growth_max_per_s: -10
+    pressure_bar: [3.0, 4.0, 5.0]
+    speed_rpm: [0, 45, 200]
+  - label: clip 4363
+    frequency_hz: 4363
+    disc_participation: 0.06
+    growth_max_per_s: 8
+    pressure_bar: [3.6, 4.0, 4.4]
+    speed_rpm: [30, 45, 60]
+  - label: clip 4639
+    frequency_hz: 4639
+    disc_participation: 0.05
+    growth_max_per_s: -10
+    pressure_bar: [3.0, 4.0, 5.0]
+    speed_rpm: [0, 45, 200]

@@ -1,0 +1,58 @@
+"""The DAQ backend protocol and its registry (hardware via sounddevice, file replay via soundfile, simulated bench)."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Any, Protocol
+
+from brake_bench_drivers.daq import DaqBlock
+from brake_bench_drivers.errors import DriverError
+
+
+class DaqBackendKind(StrEnum):
+    """Where DAQ samples come from."""
+
+    HARDWARE = 'hardware'
+    REPLAY = 'replay'
+    SIM = 'sim'
+
+
+class DaqBackend(Protocol):
+    """A source of DAQ blocks in volts; every backend has this shape."""
+
+    sample_rate_hz: float
+    n_channels: int
+
+    def start(self) -> None:
+        """Open the device or file and start delivering blocks; raise DriverError naming what is wrong."""
+        ...
+
+    def read(self, timeout_s: float) -> DaqBlock | None:
+        """The next block, or None when none arrived within the timeout."""
+        ...
+
+    def close(self) -> None:
+        """Stop and release the device or file."""
+        ...
+
+    @property
+    def finished(self) -> bool:
+        """True when the source has ended (a replay file played out)."""
+        ...
+
+
+def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
+    """Build a backend by kind; its modules are imported lazily (sounddevice needs PortAudio)."""
+    try:
+        kind = DaqBackendKind(kind)
+    except ValueError as exc:
+        msg = f'daq backend = {kind!r} is unknown (known: {", ".join(k.value for k in DaqBackendKind)})'
+        raise DriverError(msg) from exc
+    if kind is DaqBackendKind.SIM:
+        from brake_bench_drivers.backends.daq_sim import SimDaqBackend
+        return SimDaqBackend(**options)
+    if kind is DaqBackendKind.REPLAY:
+        from brake_bench_drivers.backends.daq_replay import ReplayDaqBackend
+        return ReplayDaqBackend(**options)
+    from brake_bench_drivers.backends.daq_hardware import SoundDeviceDaqBackend
+    return SoundDeviceDaqBackend(**options)

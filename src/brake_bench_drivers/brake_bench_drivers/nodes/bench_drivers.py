@@ -1,0 +1,184 @@
+"""The simulated bench in one process: CAN driver + DAQ driver + the plant (CAN peer on a virtual bus), /clock."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import sys
+import threading
+import time
+from collections.abc import Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.time import Time
+from rosgraph_msgs.msg import Clock
+
+from brake_bench_drivers.backends.can import open_bus
+from brake_bench_drivers.backends.daq_sim import SimDaqBackend
+from brake_bench_drivers.errors import DriverError
+from brake_bench_drivers.nodes.can_driver import CanDriver
+from brake_bench_drivers.nodes.daq_driver import DaqDriver
+from brake_bench_drivers.plant.bench import SimulatedBench
+from brake_bench_drivers.plant.can_peer import PlantCanPeer
+from brake_bench_drivers.plant.config import PlantConfig, load_plant_config
+from brake_bench_drivers.plant.faults import parse_faults
+from brake_bench_drivers.plant.runner import SimRunner
+from brake_bench_drivers.plant.truth import load_truth
+
+
+def node_ros_args(argv: Sequence[str]) -> list[str]:
+    """The process's --ros-args without `__node` remaps, so each composed node keeps its own name."""
+    out: list[str] = []
+    in_ros = False
+    args = list(argv)
+    i = 0
+    while i < len(args):
+        arg = args[i]
+        if arg == '--ros-args':
+            in_ros = True
+            out.append(arg)
+        elif arg == '--':
+            in_ros = False
+        elif in_ros and arg in ('-r', '--remap') and i + 1 < len(args):
+            if not args[i + 1].startswith(('__node:=', '__name:=')):
+                out += [arg, args[i + 1]]
+            i += 1
+        elif in_ros:
+            out.append(arg)
+        i += 1
+    return out if out else ['--ros-args']
+
+
+class BenchSimulation(Node):
+    """The simulated bench's node: steps the plant, paces it, publishes /clock."""
+
+    def __init__(self, cli_args: Sequence[str], name: str = 'bench_drivers') -> None:
+        """Declare the plant's parameters, build the plant and the two drivers around it."""
+        super().__init__(name, cli_args=list(cli_args), use_global_arguments=False)
+        p = self.declare_parameter
+        self.seed = int(p('seed', 0).value)
+        self.real_time_factor = float(p('real_time_factor', 1.0).value)
+        self.publish_clock = bool(p('publish_clock', True).value)
+        plant_path = str(p('plant_config', '').value)
+        truth_path = str(p('truth_path', '').value)
+        truth_model = str(p('truth_model', '').value)
+        initial_temperature_c = float(p('initial_temperature_c', float('nan')).value)
+        faults = parse_faults([str(f) for f in p('inject_faults', ['']).value])
+        self.duration_s = float(p('duration_s', 0.0).value)
+        if self.real_time_factor < 0.0:
+            msg = f'real_time_factor = {self.real_time_factor} must be >= 0 (0 = as fast as possible)'
+            raise DriverError(msg)
+        if not self.publish_clock and self.real_time_factor != 1.0:
+            self.get_logger().warning('publish_clock is false: running at real time (real_time_factor 1)')
+            self.real_time_factor = 1.0
+
+        channel = f'brake_bench_sim_{os.getpid()}'
+        self.driver_bus = open_bus('virtual', channel)
+        self.plant_bus = open_bus('virtual', channel, preserve_timestamps=True)
+        driver_args = [*cli_args, '-p', f'use_sim_time:={"true" if self.publish_clock else "false"}']
+        self.can = CanDriver(bus=self.driver_bus, cli_args=driver_args, use_global_arguments=False)
+        # the DAQ node owns the sample rate: the backend gets it once the node has read its parameters
+        self.daq_backend = SimDaqBackend(0.0, 2)
+        self.daq = DaqDriver(backend=self.daq_backend, cli_args=driver_args, use_global_arguments=False)
+        self.daq_backend.sample_rate_hz = self.daq.sample_rate_hz
+
+        config = load_plant_config(plant_path) if plant_path else PlantConfig()
+        config = config.with_sample_rate(self.daq.sample_rate_hz)
+        if math.isfinite(initial_temperature_c):
+            config = dataclasses.replace(config, thermal=dataclasses.replace(
+                config.thermal, initial_temperature_c=initial_temperature_c))
+        truth = load_truth(truth_path or config.truth_path or None, truth_model or None)
+        self.bench = SimulatedBench(config, seed=self.seed, truth=truth)
+        self.time_offset_s = float(int(time.time()))
+        self.peer = PlantCanPeer(self.bench, self.can.codec, self.plant_bus, self.time_offset_s)
+        self.runner = SimRunner(self.bench, self.peer, self.daq_backend.push, self.daq.chunk_samples,
+                                time_offset_s=self.time_offset_s, faults=faults)
+        self.pub_clock = self.create_publisher(Clock, '/clock', QoSProfile(depth=10)) if self.publish_clock else None
+        self.get_logger().info(
+            f'simulated bench: truth {truth.name}, seed {self.seed}, {self.daq.sample_rate_hz:g} Hz, '
+            f'real-time factor {self.real_time_factor:g} (0 = unpaced), /clock {"on" if self.publish_clock else "off"}'
+            + (f', faults {[f"{f.kind.value}@{f.time_s:g}" for f in faults]}' if faults else ''))
+        self._stop = threading.Event()
+        self.done = threading.Event()
+        self._thread = threading.Thread(target=self._loop, name='plant', daemon=True)
+
+    def start(self) -> None:
+        """Start the plant loop thread."""
+        self._thread.start()
+
+    def _publish_clock(self) -> None:
+        if self.pub_clock is not None:
+            msg = Clock()
+            msg.clock = Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9)).to_msg()
+            self.pub_clock.publish(msg)
+
+    def _loop(self) -> None:
+        """Plant loop: one DAQ chunk per tick, paced at real_time_factor (0 = as fast as possible)."""
+        try:
+            self._publish_clock()
+            time.sleep(0.5)   # let the drivers' clocks and subscriptions come up
+            wall0 = time.monotonic()
+            sim0 = self.bench.time_s
+            while not self._stop.is_set() and self.context.ok():
+                self.runner.tick()
+                self._publish_clock()
+                if self.duration_s and self.bench.time_s >= self.duration_s:
+                    break
+                if self.real_time_factor > 0.0:
+                    due = wall0 + (self.bench.time_s - sim0) / self.real_time_factor
+                    wait = due - time.monotonic()
+                    if wait > 0:
+                        self._stop.wait(wait)
+        except Exception as exc:   # the plant must never die silently (unless the process is shutting down)
+            if self.context.ok() and not self._stop.is_set():
+                self.get_logger().fatal(f'simulated bench stopped: {exc!r}')
+                raise
+        finally:
+            self.done.set()
+
+    def close(self) -> None:
+        """Stop the loop, the drivers and the buses."""
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)
+        self.daq.close()
+        self.can.close()
+        self.driver_bus.shutdown()
+        self.plant_bus.shutdown()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the simulated bench with both drivers in this process."""
+    argv = list(args if args is not None else sys.argv)
+    rclpy.init(args=argv)
+    sim: BenchSimulation | None = None
+    executor = MultiThreadedExecutor(num_threads=3)
+    try:
+        sim = BenchSimulation(node_ros_args(argv))
+        for node in (sim, sim.can, sim.daq):
+            executor.add_node(node)
+        sim.start()
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:
+        if rclpy.ok():   # a signal shut the context down while spinning: that is a clean stop
+            raise
+    except DriverError as exc:
+        print(f'bench_drivers: {exc}', file=sys.stderr)
+        raise SystemExit(2) from exc
+    finally:
+        if sim is not None:
+            sim.close()
+            for node in (sim.can, sim.daq, sim):
+                node.destroy_node()
+        executor.shutdown(timeout_sec=1.0)
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

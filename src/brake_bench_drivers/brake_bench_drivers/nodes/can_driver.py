@@ -1,0 +1,276 @@
+"""CAN driver node: decodes pressure, speed and disc temperature frames, serves /bench/set_setpoints."""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from collections.abc import Sequence
+from pathlib import Path
+
+import can
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.time import Time
+from sensor_msgs.msg import FluidPressure, Temperature
+
+from brake_bench_drivers.backends.can import CanBackendKind, CanLogPlayer, open_bus
+from brake_bench_drivers.can_inputs import CanInputs
+from brake_bench_drivers.codec import BenchCodec, Quantity
+from brake_bench_drivers.diagnostics import Level, Report
+from brake_bench_drivers.errors import DriverError
+from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
+from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
+from brake_bench_msgs.msg import OperatingPoint
+from brake_bench_msgs.srv import SetSetpoints
+
+BAR_TO_PA = 1e5
+
+
+def default_dbc_path() -> Path:
+    """config/can/bench.dbc of the workspace."""
+    root = os.environ.get('BRAKE_BENCH_ROOT')
+    if root:
+        return Path(root) / 'config' / 'can' / 'bench.dbc'
+    for parent in Path(__file__).resolve().parents:
+        if (parent / 'config' / 'can' / 'bench.dbc').exists():
+            return parent / 'config' / 'can' / 'bench.dbc'
+    return Path('config/can/bench.dbc')
+
+
+class _Listener(can.Listener):
+    """Hands received frames to the driver; never lets an exception kill the Notifier thread."""
+
+    def __init__(self, driver: CanDriver) -> None:
+        self._driver = driver
+
+    def on_message_received(self, msg: can.Message) -> None:
+        self._driver.on_frame(msg)
+
+    def on_error(self, exc: Exception) -> None:
+        self._driver.on_bus_error(exc)
+
+
+class CanDriver(Node):
+    """The bench's CAN node: sensor frames in (decoded by the DBC), setpoint frames out."""
+
+    def __init__(self, name: str = 'can_driver', *, bus: can.BusABC | None = None,
+                 cli_args: Sequence[str] | None = None, use_global_arguments: bool = True) -> None:
+        """Open the configured bus (or use the given one, as in simulation) and start publishing."""
+        super().__init__(name, cli_args=list(cli_args) if cli_args is not None else None,
+                         use_global_arguments=use_global_arguments)
+        p = self.declare_parameter
+        dbc = str(p('dbc_path', '').value) or str(default_dbc_path())
+        backend = str(p('backend', 'hardware').value)
+        interface = str(p('interface', 'socketcan').value)
+        channel = str(p('channel', 'can0').value)
+        bitrate = int(p('bitrate', 0).value)
+        replay_path = str(p('replay_path', '').value)
+        replay_realtime = bool(p('replay_realtime', True).value)
+        publish_rate_hz = float(p('publish_rate_hz', 20.0).value)
+        diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
+        stale_cycles = float(p('stale_cycles', 10.0).value)
+        setpoint_period_s = float(p('setpoint_period_s', 0.05).value)
+        self.frame_id = str(p('frame_id', 'brake_bench').value)
+        self.hardware_id = str(p('hardware_id', 'bench CAN').value)
+        self.limits = SetpointLimits(
+            pressure_min_bar=float(p('pressure_min_bar', 0.0).value),
+            pressure_max_bar=float(p('pressure_max_bar', 10.0).value),
+            speed_min_rpm=float(p('speed_min_rpm', 0.0).value),
+            speed_max_rpm=float(p('speed_max_rpm', 400.0).value))
+        self.codec = BenchCodec(dbc)
+        dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
+        if self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum or \
+                self.limits.speed_max_rpm > dbc_setpoint[Quantity.SPEED].maximum:
+            msg = f'setpoint limits {self.limits} exceed the DBC setpoint ranges {dbc_setpoint}'
+            raise DriverError(msg)
+        self.inputs = CanInputs(self.codec, stale_cycles)
+        self._lock = threading.Lock()
+        self.setpoints = Setpoints(0.0, 0.0)
+        self._setpoint_counter = 0
+        self._send_errors = 0
+        self._player: CanLogPlayer | None = None
+        self._own_bus = bus is None
+        self._published_stamps: dict[Quantity, float] = {}
+        try:
+            kind = CanBackendKind(backend)
+        except ValueError as exc:
+            msg = f'backend = {backend!r} is unknown (known: {", ".join(k.value for k in CanBackendKind)})'
+            raise DriverError(msg) from exc
+        if bus is None:
+            if kind is CanBackendKind.SIM:
+                msg = 'backend = sim needs the simulated bench in this process: run bench_drivers'
+                raise DriverError(msg)
+            if kind is CanBackendKind.REPLAY:
+                channel = f'brake_bench_replay_{os.getpid()}'
+                bus = open_bus('virtual', channel)
+                self._player = CanLogPlayer(replay_path, open_bus('virtual', channel), realtime=replay_realtime)
+            else:
+                bus = open_bus(interface, channel, bitrate)
+        self.bus = bus
+        self.get_logger().info(f'CAN on {bus.channel_info}, DBC {self.codec.path}, limits {self.limits}')
+
+        self.pub_op = self.create_publisher(OperatingPoint, '/bench/operating_point', QoSProfile(depth=20))
+        self.pub_pressure = self.create_publisher(FluidPressure, '/bench/pressure', QoSProfile(depth=20))
+        self.pub_temperature = self.create_publisher(Temperature, '/bench/disc_temperature', QoSProfile(depth=20))
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=20))
+        self.create_service(SetSetpoints, '/bench/set_setpoints', self._on_set_setpoints)
+        self.create_timer(1.0 / publish_rate_hz, self._publish)
+        self.create_timer(setpoint_period_s, self._send_setpoints)
+        self.create_timer(diagnostics_period_s, self._publish_diagnostics)
+        self.notifier = can.Notifier(self.bus, [_Listener(self)], timeout=0.1)
+        if self._player is not None:
+            self._player.start()
+
+    # -- input ----------------------------------------------------------------------------------------
+    def on_frame(self, msg: can.Message) -> None:
+        """Decode one received frame (Notifier thread); faults are logged once and counted."""
+        if msg.is_error_frame or msg.is_remote_frame:
+            return
+        with self._lock:
+            faults = self.inputs.on_frame(msg.arbitration_id, bytes(msg.data), float(msg.timestamp))
+        for fault in faults:
+            if fault.first:
+                self.get_logger().warning(f'{fault.kind} on {fault.where}: {fault.detail} '
+                                          '(reported once, counted on /diagnostics)')
+
+    def on_bus_error(self, exc: Exception) -> None:
+        """A bus error in the Notifier thread: log once, count, keep running."""
+        with self._lock:
+            first = self.inputs.log.record('bus_error', 'bus', str(exc))
+            self.inputs.bus_health.fault('malformed')
+        if first:
+            self.get_logger().error(f'CAN bus error: {exc}')
+
+    # -- setpoints ------------------------------------------------------------------------------------
+    def _on_set_setpoints(self, request: SetSetpoints.Request, response: SetSetpoints.Response
+                          ) -> SetSetpoints.Response:
+        requested = Setpoints(float(request.pressure_bar), float(request.speed_rpm))
+        try:
+            self.limits.check(requested)
+        except DriverError as exc:
+            response.accepted = False
+            response.reason = str(exc)
+            self.get_logger().warning(f'setpoints refused: {exc}')
+            return response
+        with self._lock:
+            self.setpoints = requested
+        self._send_setpoints()
+        response.accepted = True
+        response.reason = ''
+        return response
+
+    def _send_setpoints(self) -> None:
+        with self._lock:
+            setpoints = self.setpoints
+            counter = self._setpoint_counter
+            self._setpoint_counter += 1
+        for quantity, value in ((Quantity.PRESSURE, setpoints.pressure_bar), (Quantity.SPEED, setpoints.speed_rpm)):
+            frame_id, data = self.codec.encode(quantity, value, counter, setpoint=True)
+            try:
+                self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False), timeout=0.01)
+            except can.CanError as exc:
+                with self._lock:
+                    self._send_errors += 1
+                    first = self.inputs.log.record('send_error', 'bus', str(exc))
+                if first:
+                    self.get_logger().error(f'cannot send setpoint frame 0x{frame_id:03X}: {exc}')
+
+    # -- output ---------------------------------------------------------------------------------------
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _publish(self) -> None:
+        now = self.get_clock().now()
+        now_s = now.nanoseconds * 1e-9
+        with self._lock:
+            values = dict(self.inputs.values)
+            stamps = dict(self.inputs.stamps)
+            stale = self.inputs.stale(now_s)
+        if not values:
+            return
+        op = OperatingPoint()
+        op.header.stamp = now.to_msg()
+        op.header.frame_id = self.frame_id
+        nan = float('nan')
+        op.pressure_bar = values.get(Quantity.PRESSURE, nan)
+        op.speed_rpm = values.get(Quantity.SPEED, nan)
+        op.disc_temperature_c = values.get(Quantity.TEMPERATURE, nan)
+        op.stale = stale
+        self.pub_op.publish(op)
+        fresh = {q for q, t in stamps.items() if self._published_stamps.get(q) != t}
+        self._published_stamps.update(stamps)
+        if Quantity.PRESSURE in fresh:
+            msg = FluidPressure()
+            msg.header.stamp = Time(nanoseconds=int(stamps[Quantity.PRESSURE] * 1e9)).to_msg()
+            msg.header.frame_id = self.frame_id
+            msg.fluid_pressure = values[Quantity.PRESSURE] * BAR_TO_PA
+            msg.variance = 0.0
+            self.pub_pressure.publish(msg)
+        if Quantity.TEMPERATURE in fresh:
+            msg = Temperature()
+            msg.header.stamp = Time(nanoseconds=int(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
+            msg.header.frame_id = self.frame_id
+            msg.temperature = values[Quantity.TEMPERATURE]
+            msg.variance = 0.75**2   # IR thermometer, +-1.5 degC taken as 2 sigma
+            self.pub_temperature.publish(msg)
+
+    def reports(self) -> list[Report]:
+        """Health of the three sensor streams and of the bus."""
+        now_s = self._now_s()
+        with self._lock:
+            reports = [self.inputs.health[q].report(now_s) for q in Quantity]
+            bus = self.inputs.bus_health.report(now_s)
+            log = self.inputs.log
+            values = dict(bus.values)
+            values.update({
+                'unknown_frames_total': str(log.total('unknown_frame')),
+                'malformed_frames_total': str(log.total('malformed')),
+                'bus_errors_total': str(log.total('bus_error')),
+                'send_errors_total': str(self._send_errors),
+                'pressure_setpoint_bar': f'{self.setpoints.pressure_bar:.3f}',
+                'speed_setpoint_rpm': f'{self.setpoints.speed_rpm:.2f}',
+            })
+        level = Level.WARN if bus.level is Level.WARN else Level.OK
+        message = bus.message if bus.level is Level.WARN else 'ok'
+        reports.append(Report('bus', level, message, values))
+        return reports
+
+    def _publish_diagnostics(self) -> None:
+        self.pub_diag.publish(diagnostic_array(self.reports(), self.get_name(), self.hardware_id,
+                                               self.get_clock().now()))
+
+    def close(self) -> None:
+        """Stop the Notifier and the replay, and shut the bus down if this node opened it."""
+        if self._player is not None:
+            self._player.stop()
+            self._player.bus.shutdown()
+        self.notifier.stop(timeout=1.0)
+        if self._own_bus:
+            self.bus.shutdown()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the CAN driver alone (hardware bench or CAN log replay)."""
+    rclpy.init(args=args if args is not None else sys.argv)
+    node: CanDriver | None = None
+    try:
+        node = CanDriver()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except DriverError as exc:
+        print(f'can_driver: {exc}', file=sys.stderr)
+        raise SystemExit(2) from exc
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,217 @@
+"""DAQ driver node: microphone and accelerometer blocks in volts -> calibrated SignalChunks (Pa, m/s^2)."""
+
+from __future__ import annotations
+
+import array
+import sys
+import threading
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.time import Time
+
+from brake_bench_drivers.backends.daq import DaqBackend, DaqBackendKind, make_daq_backend
+from brake_bench_drivers.calibration import accelerometer, microphone
+from brake_bench_drivers.daq import ChunkProcessor
+from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealth
+from brake_bench_drivers.errors import DriverError
+from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
+from brake_bench_msgs.msg import SignalChunk
+
+MAX_SAMPLE_RATE_HZ = 51200.0
+
+
+class DaqDriver(Node):
+    """Reads a DAQ backend on its own thread and publishes one SignalChunk per channel per block."""
+
+    def __init__(self, name: str = 'daq_driver', *, backend: DaqBackend | None = None,
+                 cli_args: Sequence[str] | None = None, use_global_arguments: bool = True) -> None:
+        """Build the configured backend (or use the given one, as in simulation) and start reading."""
+        super().__init__(name, cli_args=list(cli_args) if cli_args is not None else None,
+                         use_global_arguments=use_global_arguments)
+        p = self.declare_parameter
+        kind = str(p('backend', 'hardware').value)
+        self.sample_rate_hz = float(p('sample_rate_hz', 20000.0).value)
+        chunk_duration_s = float(p('chunk_duration_s', 0.05).value)
+        audio_v_per_pa = float(p('audio_sensitivity_v_per_pa', 0.050).value)
+        vibration_v_per_g = float(p('vibration_sensitivity_v_per_g', 0.100).value)
+        input_range_v = float(p('input_range_v', 10.0).value)
+        self.stale_after_s = float(p('stale_after_s', 1.0).value)
+        diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
+        depth = int(p('qos_depth', 100).value)
+        self.frame_id = str(p('frame_id', 'brake_bench').value)
+        self.hardware_id = str(p('hardware_id', 'bench DAQ').value)
+        options: dict[str, Any] = {
+            'replay_path': str(p('replay_path', '').value),
+            'replay_realtime': bool(p('replay_realtime', True).value),
+            'replay_volts_per_unit_sample': float(p('replay_volts_per_unit_sample', 1.0).value),
+            'device': str(p('device', '').value),
+            'volts_per_full_scale': float(p('volts_per_full_scale', 10.0).value),
+        }
+        if not 1000.0 <= self.sample_rate_hz <= MAX_SAMPLE_RATE_HZ:
+            msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
+            raise DriverError(msg)
+        self.chunk_samples = max(16, round(self.sample_rate_hz * chunk_duration_s))
+        self.calibrations = (microphone(audio_v_per_pa, input_range_v, 'audio'),
+                             accelerometer(vibration_v_per_g, input_range_v, 'vibration'))
+        self.topics = ('/bench/audio', '/bench/vibration')
+        self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)
+        chunk_rate = self.sample_rate_hz / self.chunk_samples
+        self.health = [StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks')
+                       for c in self.calibrations]
+        self.log = FaultLog()
+        self._lock = threading.Lock()
+        self.backend_error = ''
+        if backend is None:
+            backend = self._make_backend(kind, options)
+        else:
+            kind = 'given (simulated bench)'
+        self.backend = backend
+        qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE)
+        self.publishers_ = [self.create_publisher(SignalChunk, t, qos) for t in self.topics]
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=20))
+        self.create_timer(diagnostics_period_s, self._publish_diagnostics)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name='daq-reader', daemon=True)
+        self.get_logger().info(f'DAQ backend {kind} at {self.sample_rate_hz:g} Hz, {self.chunk_samples} samples '
+                               f'per chunk, channels {[c.channel for c in self.calibrations]}')
+        self._thread.start()
+
+    def _make_backend(self, kind: str, options: dict[str, Any]) -> DaqBackend | None:
+        n = len(self.calibrations)
+        try:
+            k = DaqBackendKind(kind)
+            if k is DaqBackendKind.SIM:
+                msg = 'backend = sim needs the simulated bench in this process: run bench_drivers'
+                raise DriverError(msg)
+            if k is DaqBackendKind.REPLAY:
+                return make_daq_backend(k, path=options['replay_path'], sample_rate_hz=self.sample_rate_hz,
+                                        n_channels=n, chunk_samples=self.chunk_samples,
+                                        realtime=options['replay_realtime'],
+                                        volts_per_unit_sample=options['replay_volts_per_unit_sample'])
+            return make_daq_backend(k, sample_rate_hz=self.sample_rate_hz, n_channels=n,
+                                    chunk_samples=self.chunk_samples, device=options['device'] or None,
+                                    volts_per_full_scale=options['volts_per_full_scale'])
+        except (DriverError, ValueError) as exc:
+            self._backend_failed(str(exc))
+            return None
+
+    def _backend_failed(self, reason: str) -> None:
+        self.backend_error = reason
+        self.get_logger().error(f'DAQ backend unusable: {reason} (reported on /diagnostics, no data published)')
+
+    def _run(self) -> None:
+        """Reader thread: start the backend, then turn every block into chunks until stopped."""
+        try:
+            self._read_loop()
+        except Exception as exc:
+            if self.context.ok():   # not a shutdown in progress: say why the data stopped
+                self._backend_failed(f'reader stopped: {exc!r}')
+                raise
+
+    def _read_loop(self) -> None:
+        if self.backend is None:
+            return
+        try:
+            self.backend.start()
+        except DriverError as exc:
+            self._backend_failed(str(exc))
+            return
+        while not self._stop.is_set() and self.context.ok():
+            block = self.backend.read(0.2)
+            if block is None:
+                if self.backend.finished:
+                    break
+                continue
+            try:
+                result = self.processor.process(block)
+            except DriverError as exc:
+                self._fault('malformed', 'block', str(exc), range(len(self.health)))
+                continue
+            for i, chunk in enumerate(result.chunks):
+                msg = SignalChunk()
+                msg.header.stamp = Time(nanoseconds=round(chunk.start_time_s * 1e9)).to_msg()
+                msg.header.frame_id = self.frame_id
+                msg.channel = chunk.channel
+                msg.unit = chunk.unit
+                msg.sample_rate_hz = chunk.sample_rate_hz
+                msg.first_sample_index = chunk.first_sample_index
+                msg.full_scale = chunk.full_scale
+                msg.data = array.array('f', chunk.data.tobytes())
+                self.publishers_[i].publish(msg)
+                self._account(i, chunk, result.dropped_chunks, block.start_time_s)
+
+    def _account(self, i: int, chunk: Any, dropped_chunks: int, time_s: float) -> None:
+        where = chunk.channel
+        finite = chunk.data[np.isfinite(chunk.data)].astype(np.float64)
+        rms = f'rms {float(np.sqrt(np.mean(finite**2))):.4g} {chunk.unit}' if finite.size else 'all NaN'
+        with self._lock:
+            self.health[i].received(time_s)
+            self.health[i].last_value = rms
+        if dropped_chunks:
+            self._fault('dropped', where, f'{dropped_chunks} chunk(s) missing before sample '
+                        f'{chunk.first_sample_index}', [i], dropped_chunks)
+        for kind, n, what in (('nan', chunk.nan_samples, 'NaN samples'),
+                              ('clipped', chunk.clipped_samples, 'clipped samples (|x| >= full scale '
+                               f'{chunk.full_scale:g} {chunk.unit})'),
+                              ('out_of_range', chunk.out_of_range_samples, 'samples beyond the DAQ input range')):
+            if n:
+                self._fault(kind, where, f'{n} {what} in the chunk at sample {chunk.first_sample_index}', [i], n)
+
+    def _fault(self, kind: str, where: str, detail: str, streams: Any, n: int = 1) -> None:
+        with self._lock:
+            for i in streams:
+                self.health[i].fault(kind, n)
+            first = self.log.record(kind, where, detail, n)
+        if first:
+            self.get_logger().warning(f'{kind} on {where}: {detail} (reported once, counted on /diagnostics)')
+
+    def reports(self) -> list[Report]:
+        """Health of each channel (and of the backend when it failed)."""
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        with self._lock:
+            reports = [h.report(now_s) for h in self.health]
+        if self.backend_error:
+            reports = [Report(r.name, Level.ERROR, f'backend unusable: {self.backend_error}', r.values)
+                       for r in reports]
+        return reports
+
+    def _publish_diagnostics(self) -> None:
+        self.pub_diag.publish(diagnostic_array(self.reports(), self.get_name(), self.hardware_id,
+                                               self.get_clock().now()))
+
+    def close(self) -> None:
+        """Stop the reader thread and close the backend."""
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        if self.backend is not None:
+            self.backend.close()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the DAQ driver alone (hardware bench or file replay)."""
+    rclpy.init(args=args if args is not None else sys.argv)
+    node: DaqDriver | None = None
+    try:
+        node = DaqDriver()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except DriverError as exc:
+        print(f'daq_driver: {exc}', file=sys.stderr)
+        raise SystemExit(2) from exc
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,52 @@
+"""Tests of the truth models behind the plant."""
+
+from __future__ import annotations
+
+import pytest
+
+from brake_bench_drivers.errors import DriverError
+from brake_bench_drivers.plant.truth import InstabilityMap, load_truth, truth_from_mapping
+
+
+def test_default_map_truth_dominant_mode_window() -> None:
+    """The default map: the 5ND disc mode is unstable at 3.9 bar / 50 rpm, stable at 2.5 and 5.5 bar."""
+    truth = load_truth(model='instability_map')
+    def growth(p: float, v: float) -> float:
+        return next(m.growth_per_s for m in truth.modes(p, v, 35.0) if m.label == 'disc 5ND')
+    assert growth(3.9, 50.0) > 20.0
+    assert growth(2.5, 50.0) < 0.0
+    assert growth(5.5, 50.0) < 0.0
+    assert growth(3.9, 120.0) < 0.0
+    assert growth(3.9, 85.0) > 0.0
+
+
+def test_map_frequency_drifts_with_pressure_and_temperature() -> None:
+    """+20 Hz/bar and -0.4 Hz/degC around 3400 Hz at 4 bar, 35 degC."""
+    truth = load_truth(model='instability_map')
+    def freq(p: float, t: float) -> float:
+        return next(m.frequency_hz for m in truth.modes(p, 50.0, t) if m.label == 'disc 5ND')
+    assert freq(4.0, 35.0) == pytest.approx(3400.0)
+    assert freq(3.5, 35.0) == pytest.approx(3390.0)
+    assert freq(4.0, 60.0) == pytest.approx(3390.0)
+
+
+def test_clip_modes_mostly_stable() -> None:
+    """Of the six clip modes, at most one is unstable at the thesis CEA point (4 bar, 45 rpm)."""
+    modes = load_truth(model='instability_map').modes(4.0, 45.0, 35.0)
+    clips = [m for m in modes if m.label.startswith('clip')]
+    assert len(clips) == 6
+    assert sum(m.growth_per_s > 0 for m in clips) <= 1
+    assert all(m.disc_participation <= 0.1 for m in clips)
+
+
+def test_bad_map_entry_names_entry_and_key() -> None:
+    """A window that is not ascending names the entry and the key."""
+    with pytest.raises(DriverError, match=r'instability_map\[0\]\.pressure_bar'):
+        InstabilityMap.from_list([{'label': 'x', 'frequency_hz': 1000, 'disc_participation': 0.5,
+                                   'growth_max_per_s': 10, 'pressure_bar': [4, 3, 5], 'speed_rpm': [0, 1, 2]}])
+
+
+def test_unknown_model_is_refused() -> None:
+    """An unknown model name is refused naming it."""
+    with pytest.raises(DriverError, match="'fem'"):
+        truth_from_mapping({'model': 'fem'})
