@@ -10,10 +10,7 @@ import threading
 import time
 from collections.abc import Sequence
 
-import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 from rclpy.time import Time
 from rosgraph_msgs.msg import Clock
 
@@ -28,6 +25,7 @@ from brake_bench_drivers.plant.config import PlantConfig, load_plant_config
 from brake_bench_drivers.plant.faults import parse_faults
 from brake_bench_drivers.plant.runner import SimRunner
 from brake_bench_drivers.plant.truth import load_truth
+from brake_bench_ros import QOS_EVENTS, Topics, run_node
 
 
 def node_ros_args(argv: Sequence[str]) -> list[str]:
@@ -97,7 +95,7 @@ class BenchSimulation(Node):
         self.peer = PlantCanPeer(self.bench, self.can.codec, self.plant_bus, self.time_offset_s)
         self.runner = SimRunner(self.bench, self.peer, self.daq_backend.push, self.daq.chunk_samples,
                                 time_offset_s=self.time_offset_s, faults=faults)
-        self.pub_clock = self.create_publisher(Clock, '/clock', QoSProfile(depth=10)) if self.publish_clock else None
+        self.pub_clock = self.create_publisher(Clock, Topics.CLOCK, QOS_EVENTS) if self.publish_clock else None
         self.get_logger().info(
             f'simulated bench: truth {truth.name}, seed {self.seed}, {self.daq.sample_rate_hz:g} Hz, '
             f'real-time factor {self.real_time_factor:g} (0 = unpaced), /clock {"on" if self.publish_clock else "off"}'
@@ -141,7 +139,9 @@ class BenchSimulation(Node):
             self.done.set()
 
     def close(self) -> None:
-        """Stop the loop, the drivers and the buses."""
+        """Stop the loop, the drivers and the buses (idempotent)."""
+        if self._stop.is_set():
+            return
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=2.0)
@@ -151,34 +151,20 @@ class BenchSimulation(Node):
         self.plant_bus.shutdown()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the simulated bench with both drivers in this process."""
-    argv = list(args if args is not None else sys.argv)
-    rclpy.init(args=argv)
-    sim: BenchSimulation | None = None
-    executor = MultiThreadedExecutor(num_threads=3)
+def _make() -> list[Node]:
     try:
-        sim = BenchSimulation(node_ros_args(argv))
-        for node in (sim, sim.can, sim.daq):
-            executor.add_node(node)
-        sim.start()
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        if rclpy.ok():   # a signal shut the context down while spinning: that is a clean stop
-            raise
+        sim = BenchSimulation(node_ros_args(sys.argv))
     except DriverError as exc:
         print(f'bench_drivers: {exc}', file=sys.stderr)
         raise SystemExit(2) from exc
-    finally:
-        if sim is not None:
-            sim.close()
-            for node in (sim.can, sim.daq, sim):
-                node.destroy_node()
-        executor.shutdown(timeout_sec=1.0)
-        rclpy.try_shutdown()
+    sim.start()
+    return [sim, sim.can, sim.daq]
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the simulated bench with both drivers in this process."""
+    return run_node(_make, args, threads=3)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

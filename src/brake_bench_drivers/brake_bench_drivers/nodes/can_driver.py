@@ -9,11 +9,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import can
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
 
@@ -26,6 +23,7 @@ from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
+from brake_bench_ros import QOS_EVENTS, Topics, run_node
 
 BAR_TO_PA = 1e5
 
@@ -94,6 +92,7 @@ class CanDriver(Node):
         self._send_errors = 0
         self._player: CanLogPlayer | None = None
         self._own_bus = bus is None
+        self._closed = False
         self._published_stamps: dict[Quantity, float] = {}
         try:
             kind = CanBackendKind(backend)
@@ -113,11 +112,11 @@ class CanDriver(Node):
         self.bus = bus
         self.get_logger().info(f'CAN on {bus.channel_info}, DBC {self.codec.path}, limits {self.limits}')
 
-        self.pub_op = self.create_publisher(OperatingPoint, '/bench/operating_point', QoSProfile(depth=20))
-        self.pub_pressure = self.create_publisher(FluidPressure, '/bench/pressure', QoSProfile(depth=20))
-        self.pub_temperature = self.create_publisher(Temperature, '/bench/disc_temperature', QoSProfile(depth=20))
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=20))
-        self.create_service(SetSetpoints, '/bench/set_setpoints', self._on_set_setpoints)
+        self.pub_op = self.create_publisher(OperatingPoint, Topics.OPERATING_POINT, QOS_EVENTS)
+        self.pub_pressure = self.create_publisher(FluidPressure, Topics.PRESSURE, QOS_EVENTS)
+        self.pub_temperature = self.create_publisher(Temperature, Topics.DISC_TEMPERATURE, QOS_EVENTS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
+        self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
         self.create_timer(1.0 / publish_rate_hz, self._publish)
         self.create_timer(setpoint_period_s, self._send_setpoints)
         self.create_timer(diagnostics_period_s, self._publish_diagnostics)
@@ -244,7 +243,10 @@ class CanDriver(Node):
                                                self.get_clock().now()))
 
     def close(self) -> None:
-        """Stop the Notifier and the replay, and shut the bus down if this node opened it."""
+        """Stop the Notifier and the replay, and shut the bus down if this node opened it (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
         if self._player is not None:
             self._player.stop()
             self._player.bus.shutdown()
@@ -253,24 +255,18 @@ class CanDriver(Node):
             self.bus.shutdown()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the CAN driver alone (hardware bench or CAN log replay)."""
-    rclpy.init(args=args if args is not None else sys.argv)
-    node: CanDriver | None = None
+def _make() -> CanDriver:
     try:
-        node = CanDriver()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        return CanDriver()
     except DriverError as exc:
         print(f'can_driver: {exc}', file=sys.stderr)
         raise SystemExit(2) from exc
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the CAN driver alone (hardware bench or CAN log replay)."""
+    return run_node(_make, args, threads=2)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

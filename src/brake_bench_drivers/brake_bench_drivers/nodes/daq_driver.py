@@ -9,11 +9,9 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 
 from brake_bench_drivers.backends.daq import DaqBackend, DaqBackendKind, make_daq_backend
@@ -23,6 +21,7 @@ from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealt
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_msgs.msg import SignalChunk
+from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, run_node
 
 MAX_SAMPLE_RATE_HZ = 51200.0
 
@@ -44,7 +43,7 @@ class DaqDriver(Node):
         input_range_v = float(p('input_range_v', 10.0).value)
         self.stale_after_s = float(p('stale_after_s', 1.0).value)
         diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
-        depth = int(p('qos_depth', 100).value)
+        depth = int(p('qos_depth', QOS_SIGNAL.depth).value)
         self.frame_id = str(p('frame_id', 'brake_bench').value)
         self.hardware_id = str(p('hardware_id', 'bench DAQ').value)
         options: dict[str, Any] = {
@@ -60,7 +59,7 @@ class DaqDriver(Node):
         self.chunk_samples = max(16, round(self.sample_rate_hz * chunk_duration_s))
         self.calibrations = (microphone(audio_v_per_pa, input_range_v, 'audio'),
                              accelerometer(vibration_v_per_g, input_range_v, 'vibration'))
-        self.topics = ('/bench/audio', '/bench/vibration')
+        self.topics = (Topics.AUDIO, Topics.VIBRATION)
         self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)
         chunk_rate = self.sample_rate_hz / self.chunk_samples
         self.health = [StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks')
@@ -73,9 +72,10 @@ class DaqDriver(Node):
         else:
             kind = 'given (simulated bench)'
         self.backend = backend
-        qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE)
+        qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
         self.publishers_ = [self.create_publisher(SignalChunk, t, qos) for t in self.topics]
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', QoSProfile(depth=20))
+        self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.create_timer(diagnostics_period_s, self._publish_diagnostics)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='daq-reader', daemon=True)
@@ -187,31 +187,27 @@ class DaqDriver(Node):
                                                self.get_clock().now()))
 
     def close(self) -> None:
-        """Stop the reader thread and close the backend."""
+        """Stop the reader thread and close the backend (idempotent)."""
+        if self._stop.is_set():
+            return
         self._stop.set()
         self._thread.join(timeout=2.0)
         if self.backend is not None:
             self.backend.close()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the DAQ driver alone (hardware bench or file replay)."""
-    rclpy.init(args=args if args is not None else sys.argv)
-    node: DaqDriver | None = None
+def _make() -> DaqDriver:
     try:
-        node = DaqDriver()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        return DaqDriver()
     except DriverError as exc:
         print(f'daq_driver: {exc}', file=sys.stderr)
         raise SystemExit(2) from exc
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the DAQ driver alone (hardware bench or file replay)."""
+    return run_node(_make, args, threads=2)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

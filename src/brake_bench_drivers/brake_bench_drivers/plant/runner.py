@@ -80,7 +80,8 @@ class SimRunner:
             volts[10:20, 0] = np.nan
         if FaultKind.CLIP_AUDIO in kinds:
             limit = self.bench.config.acoustics.input_range_v
-            volts[: volts.shape[0] // 2, 0] = np.clip(volts[: volts.shape[0] // 2, 0] * 1e4, -limit, limit)
+            half = volts.shape[0] // 2
+            volts[:half, 0] = np.where(volts[:half, 0] >= 0.0, limit, -limit)   # the ADC saturated
         self.chunks += 1
         if FaultKind.DROP_CHUNK in kinds:
             return None
