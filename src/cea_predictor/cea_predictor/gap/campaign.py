@@ -52,16 +52,47 @@ class BenchModel:
     cool_below_c: float = 60.0             # Fig. 5.1: wait below this before the next application
     hold_s: float = 10.0
     frequency_sd_hz: float = 8.0           # tone drift within a step and STFT bin (20 kHz, 4096 pts: 4.9 Hz)
+    growth_scale: float = 1.0              # growth = growth_scale * real part - growth_offset_per_s (plant's law)
+    growth_offset_per_s: float = 0.0
     growth_ref_per_s: float = 5.0          # a mode growing at this rate is heard with probability 1 - 1/e
     level_ref_dba: float = 85.0            # level of a tone growing at growth_ref_per_s
     level_db_per_decade: float = 12.0      # limit-cycle level rises with growth rate
     level_sd_db: float = 2.0
+    radiation_by_disc_participation: bool = False   # level + 20 log10(dp / reference_dp): the disc radiates
+    reference_disc_participation: float = 0.7
+    detection_floor_dba: float = 65.0      # tones quieter than this are not detected
     level_range_dba: tuple[float, float] = (62.0, 115.0)
     harmonic_above_dba: float = 88.0       # tones louder than this show their 2nd harmonic
     harmonic_max_hz: float = 10000.0       # analysis band
     spurious_per_run: float = 0.02         # rate of a detected tone nothing physical made
     runs_per_pad_set: int = 25             # a new pad set (new production scatter draw) after so many runs
     pad_scatter_sd_fraction: float = 0.25  # pad scatter draw: sd as a fraction of the effect's half range
+
+
+def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], BenchModel, float]:
+    """The simulated bench's truth (config/sim/truth.yaml, its cea_engine section) as event-level settings.
+
+    Returns the truth effects, the bench model with the plant's growth law and radiation by disc
+    participation, and the friction coefficient.
+    """
+    import dataclasses
+
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        msg = f'cannot read truth file {str(path)!r}: {exc}'
+        raise GapError(msg) from exc
+    section = (data or {}).get('cea_engine')
+    if not isinstance(section, dict):
+        msg = f'truth file {str(path)!r} has no cea_engine section'
+        raise GapError(msg)
+    effects = {str(k): float(v) for k, v in (section.get('effects') or {}).items()}
+    bench = dataclasses.replace(bench, growth_scale=float(section.get('growth_scale', 1.0)),
+                                growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
+                                radiation_by_disc_participation=True)
+    return effects, bench, float(section.get('mu', 0.4))
 
 
 def load_matrix(path: Path) -> list[Step]:
@@ -168,7 +199,7 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
             p_meas = p_true + rng.normal(0, 0.01)
             v_meas = v_true + rng.normal(0, 0.1)
             t_meas = t_mean + rng.normal(0, bench.temperature_sensor_sd_c)
-            step_events = _events(pred.frequency_hz, pred.real_part_per_s, bench, rng)
+            step_events = _events(pred.frequency_hz, pred.real_part_per_s, pred.disc_participation, bench, rng)
             if rng.random() < bench.spurious_per_run:
                 step_events.append((float(rng.uniform(1000, 9000)), float(rng.uniform(65, 75)), 1))
             for f, lv, order in step_events:
@@ -197,13 +228,17 @@ def tone_level_dba(real_part_per_s: np.ndarray, bench: BenchModel) -> np.ndarray
     return bench.level_ref_dba + bench.level_db_per_decade * np.log10(sigma / bench.growth_ref_per_s)
 
 
-def _events(freq: np.ndarray, sigma: np.ndarray, bench: BenchModel,
+def _events(freq: np.ndarray, sigma: np.ndarray, disc: np.ndarray | None, bench: BenchModel,
             rng: np.random.Generator) -> list[tuple[float, float, int]]:
     out: list[tuple[float, float, int]] = []
     if freq.size == 0:
         return out
+    sigma = bench.growth_scale * np.asarray(sigma, dtype=float) - bench.growth_offset_per_s
     heard = rng.random(freq.size) < detection_probability(sigma, bench)
     levels = tone_level_dba(sigma, bench) + rng.normal(0, bench.level_sd_db, freq.size)
+    if bench.radiation_by_disc_participation and disc is not None:
+        levels = levels + 20.0 * np.log10(np.maximum(disc, 1e-3) / bench.reference_disc_participation)
+    heard &= levels >= bench.detection_floor_dba
     levels = np.clip(levels, *bench.level_range_dba)
     drift = rng.normal(0, bench.frequency_sd_hz, freq.size)
     for f, lv, h, d in zip(freq, levels, heard, drift, strict=True):

@@ -60,6 +60,20 @@ class DiagnosisConfig:
     candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
     selection: SelectionConfig = field(default_factory=SelectionConfig)
 
+    def __post_init__(self) -> None:
+        if not 0 < self.tolerance_rel < 0.5:
+            msg = f'tolerance_rel = {self.tolerance_rel} must lie in (0, 0.5)'
+            raise GapError(msg)
+        if self.grid_size < 3:
+            msg = f'grid_size = {self.grid_size} must be at least 3'
+            raise GapError(msg)
+        if self.folds < 2:
+            msg = f'folds = {self.folds} must be at least 2'
+            raise GapError(msg)
+        if self.bootstrap < 20:
+            msg = f'bootstrap = {self.bootstrap} must be at least 20 resamples'
+            raise GapError(msg)
+
 
 @dataclass
 class Interval:

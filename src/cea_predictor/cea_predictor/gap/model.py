@@ -34,6 +34,7 @@ class Prediction:
     frequency_hz: np.ndarray
     real_part_per_s: np.ndarray
     labels: tuple[str, ...]
+    disc_participation: np.ndarray | None = None     # disc share of each mode's kinetic energy [0..1]
 
     @property
     def n(self) -> int:
@@ -139,6 +140,7 @@ def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
             frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
             real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
             labels=tuple(str(m.label) for m in modes),
+            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
         )
 
     infos = {

@@ -1,0 +1,163 @@
+"""`brake-bench gap`: diagnose the sim-to-real gap of a measured campaign, or validate the method blind."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from cea_predictor.gap.diagnose import DiagnosisConfig
+    from cea_predictor.gap.validate import TrialResult
+
+HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
+
+DEFAULT_VALIDATION_MATRIX = Path('config/gap/validation_matrix.yaml')
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Sub-subcommands diagnose and validate."""
+    sub = parser.add_subparsers(dest='gap_command', metavar='ACTION', required=True)
+    d = sub.add_parser('diagnose', help='diagnose measured runs: gap.json, report and plots',
+                       description='Match the baseline CEA to measured squeal, localise the gap, fit each candidate '
+                       'effect on training runs and rank them on held-out runs.')
+    d.add_argument('--measured', nargs='+', type=Path, required=True,
+                   help='analysis directories (events.csv + runs.csv from `brake-bench analyze`), events.csv '
+                   'files, or bags (analysed first)')
+    d.add_argument('--out', type=Path, required=True, help='output directory')
+    _common(d)
+    v = sub.add_parser('validate', help='blind validation on simulated campaigns: accuracy, false attributions',
+                       description='Simulate campaigns with a randomly drawn effect (withheld), diagnose, score.')
+    v.add_argument('--trials', type=int, default=60, help='number of trials (default: %(default)s)')
+    v.add_argument('--seed', type=int, default=1, help='seed of the trial draw (default: %(default)s)')
+    v.add_argument('--out', type=Path, required=True, help='output directory')
+    v.add_argument('--matrix', type=Path, default=DEFAULT_VALIDATION_MATRIX,
+                   help='campaign matrix of every trial (default: %(default)s)')
+    _common(v)
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    # defaults live in cea_predictor.gap.diagnose.DiagnosisConfig (not imported here: --help stays fast)
+    p.add_argument('--tolerance', type=float, default=None,
+                   help='matching tolerance, fraction of the predicted frequency (default: 0.05)')
+    p.add_argument('--candidates', default='', help='comma-separated candidate effects (default: all candidates)')
+    p.add_argument('--grid-size', type=int, default=None,
+                   help='parameter values fitted over per candidate (default: 13)')
+    p.add_argument('--bootstrap', type=int, default=None, help='bootstrap resamples (default: 300)')
+    p.add_argument('--no-forward', action='store_true', help='do not try a second effect')
+    p.add_argument('--quiet', action='store_true', help='no progress on stderr')
+
+
+def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
+    from dataclasses import replace
+
+    from cea_predictor.gap.diagnose import DiagnosisConfig
+
+    cands = tuple(x.strip() for x in args.candidates.split(',') if x.strip()) or None
+    c = DiagnosisConfig(forward_selection=not args.no_forward, candidates=cands, seed=seed)
+    if args.tolerance is not None:
+        c = replace(c, tolerance_rel=args.tolerance)
+    if args.grid_size is not None:
+        c = replace(c, grid_size=args.grid_size)
+    if args.bootstrap is not None:
+        c = replace(c, bootstrap=args.bootstrap)
+    return c
+
+
+def run(args: argparse.Namespace) -> int:
+    """Dispatch to diagnose or validate; 2 on bad input (message names the field), 0 on success."""
+    from cea_predictor.errors import CeaError
+
+    try:
+        if args.gap_command == 'diagnose':
+            return _diagnose(args)
+        return _validate(args)
+    except CeaError as exc:
+        print(f'brake-bench gap {args.gap_command}: {exc}', file=sys.stderr)
+        return 2
+
+
+def _is_bag(p: Path) -> bool:
+    return p.suffix == '.mcap' or (p.is_dir() and (p / 'metadata.yaml').is_file())
+
+
+def _diagnose(args: argparse.Namespace) -> int:
+    from cea_predictor.gap import report
+    from cea_predictor.gap.diagnose import diagnose
+    from cea_predictor.gap.model import engine_solver
+    from cea_predictor.gap.tables import read_campaign
+
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    measured: list[Path] = []
+    for i, p in enumerate(args.measured):
+        if _is_bag(p):
+            from brake_bench.cli import main as cli_main
+
+            target = out / f'analysis_{i}'
+            _say(args, f'analysing bag {p} -> {target}')
+            rc = cli_main(['analyze', str(p), '--out', str(target)])
+            if rc:
+                print(f'brake-bench gap diagnose: analysing {p} failed (exit {rc})', file=sys.stderr)
+                return rc
+            measured.append(target)
+        else:
+            measured.append(p)
+    config = _config(args)
+    campaign = read_campaign(measured, config.tolerance_rel)
+    _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
+    solve, effects = engine_solver()
+    d = diagnose(campaign, solve, effects, config, progress=None if args.quiet else _progress)
+    files = report.write(d, out, [str(p) for p in args.measured])
+    dec = d.decision
+    verdict = ' + '.join(dec.identified) if dec.identified else 'none of the candidates'
+    print(f'identified: {verdict} ({dec.reason})')
+    if d.comparison is not None:
+        s = d.comparison.shrink
+        print(f'held-out shrink: frequency error {s["frequency_error"].value:+.0%}, 1-F1 {s["one_minus_f1"].value:+.0%}'
+              f', gap score {s["score"].value:+.0%}')
+    print(f'wrote {files["gap.json"]} and {files["report"]} ({d.elapsed_s:.1f} s, {d.n_solves} solves)')
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    import json
+
+    from cea_predictor.gap.campaign import load_matrix
+    from cea_predictor.gap.model import engine_solver
+    from cea_predictor.gap.validate import validate
+    from cea_predictor.gap.validation_report import write_validation
+
+    if args.trials < 1:
+        print(f'brake-bench gap validate: --trials {args.trials} must be >= 1', file=sys.stderr)
+        return 2
+    steps = load_matrix(args.matrix)
+    solve, effects = engine_solver()
+    n_runs = sum(s.repeats for s in steps)
+    _say(args, f'{args.trials} blind trials of {n_runs} brake applications each ({args.matrix})')
+    done = [0]
+
+    def on_trial(r: TrialResult) -> None:
+        done[0] += 1
+        if not args.quiet:
+            mark = 'ok ' if r.correct else 'BAD'
+            print(f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
+                  f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)', file=sys.stderr, flush=True)
+
+    v = validate(args.trials, args.seed, steps, solve, effects, _config(args), progress=on_trial)
+    files = write_validation(v, args.out, effects, {'matrix': str(args.matrix), 'seed': args.seed})
+    s = v.summary
+    print(json.dumps(s, indent=2))
+    print(f'wrote {files["json"]} and {files["report"]}')
+    return 0
+
+
+def _say(args: argparse.Namespace, text: str) -> None:
+    if not args.quiet:
+        print(text, file=sys.stderr, flush=True)
+
+
+def _progress(what: str, done: int, total: int) -> None:
+    if done == 0:
+        print(f'  {what}', file=sys.stderr, flush=True)
