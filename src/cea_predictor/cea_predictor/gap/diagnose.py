@@ -51,11 +51,12 @@ class DiagnosisConfig:
     """Settings of one diagnosis (defaults documented in docs/gap.md)."""
 
     tolerance_rel: float = DEFAULT_TOLERANCE_REL
-    grid_size: int = 13
+    grid_size: int = 5                             # coarse values per candidate over its range
+    refine: int = 4                                # values added around the best coarse one
     folds: int = 5
     bootstrap: int = 300
     forward_selection: bool = True
-    forward_candidates: int = 3                    # second effects tried: the best-ranked others
+    forward_candidates: int = 2                    # second effects tried: the best-ranked others
     seed: int = 0
     candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
     selection: SelectionConfig = field(default_factory=SelectionConfig)
@@ -166,7 +167,8 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
         info = effects[name]
         if progress is not None:
             progress(f'candidate {name} ({k + 1}/{len(names)})', 0, config.grid_size)
-        grids[name] = solve_grid(campaign, solver, name, info.grid(config.grid_size), tol, progress=progress)
+        grids[name] = solve_grid(campaign, solver, name, info.grid(config.grid_size), tol, progress=progress,
+                                 refine=config.refine)
     ranked = sorted((score_candidate(n, grids[n], effects, base_stats, splits, weights, config.selection)
                      for n in names), key=lambda c: -c.penalised_share)
     decision = decide(ranked, config.selection)
@@ -241,7 +243,7 @@ def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, Eff
         if name in fixed:
             continue
         grid = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), config.tolerance_rel,
-                          fixed=fixed, progress=progress)
+                          fixed=fixed, progress=progress, refine=config.refine)
         cand = score_candidate(f'{first.name} + {name}', grid, effects, base_stats, splits, weights, sel)
         tried.append(cand)
         gain_samples = cand.share_samples - ref_samples

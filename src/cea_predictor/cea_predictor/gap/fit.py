@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cea_predictor.gap.holdout import Split
-from cea_predictor.gap.metrics import run_stats, score_of_sums
+from cea_predictor.gap.metrics import STATS, run_stats, score_of_sums
 from cea_predictor.gap.model import CachedSolver, Prediction
 from cea_predictor.gap.tables import Campaign
 
@@ -47,16 +47,43 @@ def predictions(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, 
 
 
 def solve_grid(campaign: Campaign, solver: CachedSolver, varied: str, values: np.ndarray, tolerance_rel: float,
-               fixed: Mapping[str, float] | None = None, progress: Progress | None = None) -> CandidateGrid:
-    """Solve the candidate at every grid value and run, and count the gap per run."""
+               fixed: Mapping[str, float] | None = None, progress: Progress | None = None,
+               refine: int = 0) -> CandidateGrid:
+    """Solve the candidate at every grid value and run, and count the gap per run.
+
+    With `refine` > 0, `refine` more values are added around the best coarse value on all runs (at
+    1/3 and 2/3 of the coarse step either side), so the fit resolves a third of the coarse step for
+    the solves of a few values. The grid's placement sees all runs; every fit on it still sees only
+    its training runs.
+    """
     fixed = dict(fixed or {})
-    stats = np.empty((values.size, len(campaign.runs), 9))
+    values = np.asarray(values, dtype=float)
+    total = values.size + refine
+    stats = _grid_stats(campaign, solver, varied, values, tolerance_rel, fixed, progress, 0, total)
+    if refine > 0 and values.size > 1:
+        j = int(best_index(score_of_sums(stats.sum(axis=1)))[()])
+        step = float(np.min(np.diff(values)))
+        offsets = [f * step / 3.0 for f in (-1, 1, -2, 2)][:refine]
+        extra = np.array(sorted({round(values[j] + o, 12) for o in offsets
+                                 if values[0] <= values[j] + o <= values[-1]}))
+        if extra.size:
+            more = _grid_stats(campaign, solver, varied, extra, tolerance_rel, fixed, progress, values.size, total)
+            values = np.concatenate([values, extra])
+            stats = np.concatenate([stats, more])
+            order = np.argsort(values, kind='stable')
+            values, stats = values[order], stats[order]
+    return CandidateGrid(varied=varied, values=values, stats=stats, fixed=fixed)
+
+
+def _grid_stats(campaign: Campaign, solver: CachedSolver, varied: str, values: np.ndarray, tolerance_rel: float,
+                fixed: Mapping[str, float], progress: Progress | None, done: int, total: int) -> np.ndarray:
+    stats = np.empty((values.size, len(campaign.runs), len(STATS)))
     for j, v in enumerate(values):
         preds = predictions(campaign, solver, {**fixed, varied: float(v)})
         stats[j] = run_stats(campaign, preds, tolerance_rel)
         if progress is not None:
-            progress(varied, j + 1, values.size)
-    return CandidateGrid(varied=varied, values=np.asarray(values, dtype=float), stats=stats, fixed=fixed)
+            progress(varied, done + j + 1, total)
+    return stats
 
 
 def best_index(scores: np.ndarray) -> np.ndarray:

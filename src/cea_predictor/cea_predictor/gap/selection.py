@@ -106,7 +106,9 @@ def score_candidate(name: str, grid: CandidateGrid, infos: Mapping[str, EffectIn
     # final value: fitted on all runs; its interval from the bootstrap refits
     full = int(fit_weights(grid, np.ones((1, base_stats.shape[0])))[0])
     boot = grid.values[fit_weights(grid, weights)]
-    step = float(np.max(np.diff(grid.values))) if grid.values.size > 1 else 0.0
+    gaps = np.diff(grid.values)
+    near = gaps[max(full - 1, 0):full + 1]
+    step = float(near.max()) if near.size else 0.0      # the grid's spacing at the fitted value
     info = infos[grid.varied]
     params = [FittedParameter(eff, infos[eff].parameter, infos[eff].unit, float(val), (float(val), float(val)), 0.0)
               for eff, val in grid.fixed.items()]

@@ -16,7 +16,7 @@ SIGNATURE = {
     'mu_temperature': {'one_minus_f1'},
     'pad_scatter': {'frequency_error'},
 }
-CONFIG = DiagnosisConfig(grid_size=9, bootstrap=150)
+CONFIG = DiagnosisConfig(bootstrap=150)
 
 
 @pytest.mark.parametrize('effect', sorted(SIGNATURE))
