@@ -19,6 +19,7 @@ from brake_bench_drivers.backends.daq_sim import SimDaqBackend
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.can_driver import CanDriver
 from brake_bench_drivers.nodes.daq_driver import DaqDriver
+from brake_bench_drivers.nodes.threads import name_os_thread
 from brake_bench_drivers.plant.bench import SimulatedBench
 from brake_bench_drivers.plant.can_peer import PlantCanPeer
 from brake_bench_drivers.plant.config import PlantConfig, load_plant_config
@@ -94,7 +95,7 @@ class BenchSimulation(Node):
         self.time_offset_s = float(int(time.time()))
         self.peer = PlantCanPeer(self.bench, self.can.codec, self.plant_bus, self.time_offset_s)
         self.runner = SimRunner(self.bench, self.peer, self.daq_backend.push, self.daq.chunk_samples,
-                                time_offset_s=self.time_offset_s, faults=faults)
+                                time_offset_s=self.time_offset_s, faults=faults, on_substep=self._publish_clock)
         self.pub_clock = self.create_publisher(Clock, Topics.CLOCK, QOS_EVENTS) if self.publish_clock else None
         self.get_logger().info(
             f'simulated bench: truth {truth.name}, seed {self.seed}, {self.daq.sample_rate_hz:g} Hz, '
@@ -116,6 +117,7 @@ class BenchSimulation(Node):
 
     def _loop(self) -> None:
         """Plant loop: one DAQ chunk per tick, paced at real_time_factor (0 = as fast as possible)."""
+        name_os_thread('plant')
         try:
             self._publish_clock()
             time.sleep(0.5)   # let the drivers' clocks and subscriptions come up
@@ -123,7 +125,6 @@ class BenchSimulation(Node):
             sim0 = self.bench.time_s
             while not self._stop.is_set() and self.context.ok():
                 self.runner.tick()
-                self._publish_clock()
                 if self.duration_s and self.bench.time_s >= self.duration_s:
                     break
                 if self.real_time_factor > 0.0:

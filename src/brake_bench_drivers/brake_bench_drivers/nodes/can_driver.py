@@ -20,6 +20,7 @@ from brake_bench_drivers.codec import BenchCodec, Quantity
 from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
+from brake_bench_drivers.nodes.threads import name_os_thread
 from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
@@ -44,8 +45,12 @@ class _Listener(can.Listener):
 
     def __init__(self, driver: CanDriver) -> None:
         self._driver = driver
+        self._named = False
 
     def on_message_received(self, msg: can.Message) -> None:
+        if not self._named:
+            name_os_thread('can-rx')
+            self._named = True
         self._driver.on_frame(msg)
 
     def on_error(self, exc: Exception) -> None:

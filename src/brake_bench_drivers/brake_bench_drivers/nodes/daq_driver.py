@@ -20,6 +20,7 @@ from brake_bench_drivers.daq import ChunkProcessor
 from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealth
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
+from brake_bench_drivers.nodes.threads import name_os_thread
 from brake_bench_msgs.msg import SignalChunk
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, run_node
 
@@ -108,6 +109,7 @@ class DaqDriver(Node):
 
     def _run(self) -> None:
         """Reader thread: start the backend, then turn every block into chunks until stopped."""
+        name_os_thread('daq-reader')
         try:
             self._read_loop()
         except Exception as exc:

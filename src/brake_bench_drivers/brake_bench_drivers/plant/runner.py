@@ -21,14 +21,18 @@ class SimRunner:
 
     def __init__(self, bench: SimulatedBench, peer: PlantCanPeer, daq_sink: DaqSink, chunk_samples: int,
                  can_step_s: float = 0.01, time_offset_s: float = 0.0,
-                 faults: list[StagedFault] | None = None) -> None:
-        """Tie the plant to its CAN peer and a DAQ sink; stamps are time_offset_s + plant time."""
+                 faults: list[StagedFault] | None = None, on_substep: Callable[[], None] | None = None) -> None:
+        """Tie the plant to its CAN peer and a DAQ sink; stamps are time_offset_s + plant time.
+
+        on_substep is called after every CAN-cycle sub-step (the node publishes /clock there).
+        """
         self.bench = bench
         self.peer = peer
         self.daq_sink = daq_sink
         self.chunk_samples = chunk_samples
         self.time_offset_s = time_offset_s
         self.faults = list(faults or [])
+        self.on_substep = on_substep
         n_sub = max(1, round(chunk_samples / (can_step_s * bench.sample_rate_hz)))
         edges = np.round(np.linspace(0, chunk_samples, n_sub + 1)).astype(int)
         self._substeps = [int(b - a) for a, b in itertools.pairwise(edges) if b > a]
@@ -75,6 +79,8 @@ class SimRunner:
             audio.append(block.audio_v)
             vibration.append(block.vibration_v)
             self.peer.emit_due()
+            if self.on_substep is not None:
+                self.on_substep()
         volts = np.column_stack([np.concatenate(audio), np.concatenate(vibration)])
         if FaultKind.NAN_AUDIO in kinds:
             volts[10:20, 0] = np.nan
