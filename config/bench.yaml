@@ -116,6 +116,7 @@ daq_driver:
     replay_path: ""               # 2-channel WAV/FLAC holding volts (audio, vibration)
     replay_realtime: true
     replay_volts_per_unit_sample: 1.0
+    wait_for_subscribers_s: 0.0   # replay: wait up to this long for subscribers before the first chunk
     frame_id: brake_bench
 
 # Squeal detector: STFT peaks (/bench/squeal/peaks) and SAE J2521 squeal events (/bench/squeal/events).
@@ -136,10 +137,11 @@ squeal_detector:
     vibration_onset_level_db: 40.0    # accelerometer tone event level [dB re vibration_reference_m_s2]
     vibration_reference_m_s2: 1.0     # 1.0: dB re 1 m/s^2; 1.0e-6: dB re 1 um/s^2 (ISO 1683)
     min_prominence_db: 10.0       # peak over the local background
+    event_min_prominence_db: 15.0 # a tone must stand this far out to start an event
     max_peaks: 16                 # loudest peaks kept per frame
     background_block_hz: 320.0
-    frequency_tolerance: 0.015    # a tone may move 1.5 % (or 3 bins) per frame and stay one event (drift)
-    frequency_tolerance_bins: 3.0
+    frequency_tolerance: 0.005    # a tone may move 0.5 % (or 2 bins) per frame and stay one event (drift)
+    frequency_tolerance_bins: 2.0
     harmonic_max_order: 5
     harmonic_tolerance: 0.005
     confirm_tolerance: 0.02       # microphone and accelerometer agree within 2 %

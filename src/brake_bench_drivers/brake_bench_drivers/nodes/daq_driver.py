@@ -5,6 +5,7 @@ from __future__ import annotations
 import array
 import sys
 import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -43,6 +44,7 @@ class DaqDriver(Node):
         vibration_v_per_g = float(p('vibration_sensitivity_v_per_g', 0.100).value)
         input_range_v = float(p('input_range_v', 10.0).value)
         self.stale_after_s = float(p('stale_after_s', 1.0).value)
+        self.wait_for_subscribers_s = float(p('wait_for_subscribers_s', 0.0).value)
         diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
         depth = int(p('qos_depth', QOS_SIGNAL.depth).value)
         self.frame_id = str(p('frame_id', 'brake_bench').value)
@@ -120,6 +122,10 @@ class DaqDriver(Node):
     def _read_loop(self) -> None:
         if self.backend is None:
             return
+        deadline = time.monotonic() + self.wait_for_subscribers_s
+        while time.monotonic() < deadline and not self._stop.is_set() and \
+                any(pub.get_subscription_count() == 0 for pub in self.publishers_):
+            time.sleep(0.05)
         try:
             self.backend.start()
         except DriverError as exc:
