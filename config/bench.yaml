@@ -15,7 +15,7 @@ brake_bench_up:
     shutdown_timeout_s: 10.0    # SIGINT, then SIGTERM, then SIGKILL after this long
 
 # Bench controller (docs/controller.md): runs test matrices from config/matrices/ (thesis Fig. 5.1) through the
-# drivers' /bench/set_setpoints; step timing on the node clock (sim time in simulation), interlocks on wall time.
+# drivers' /bench/set_setpoints; step timing and staleness on the node clock (sim time in simulation).
 bench_controller:
   ros__parameters:
     matrices_dir: ""              # "" = $BRAKE_BENCH_ROOT/config/matrices
@@ -24,11 +24,13 @@ bench_controller:
     stale_pressure_s: 0.5         # interlock: no /bench/pressure for this long [s]
     stale_speed_s: 0.5            # interlock: no /bench/operating_point (speed) for this long [s]
     stale_temperature_s: 2.0      # interlock: no /bench/disc_temperature for this long [s]
+    clock_stale_s: 0.75           # interlock (sim time only): /clock not advancing for this long, wall time [s]
     max_pressure_bar: 8.0         # interlock: over-pressure [bar] (Keller gauge range 16 bar; bench limit 10 bar)
     max_speed_rpm: 400.0          # interlock: over-speed [rpm]
     max_temperature_c: 150.0      # interlock: over-temperature [degC]
     setpoint_timeout_s: 1.0       # a /bench/set_setpoints call not answered by then is given up [s]
     setpoint_refresh_s: 0.5       # setpoints are re-sent at least this often while commanded [s]
+    trip_on_stale_flag: false     # also trip on OperatingPoint.stale (the drivers' own, much shorter limits)
     watch_diagnostics: [""]       # /diagnostics status name prefixes whose ERROR/STALE trips ("" = every status)
     ignore_diagnostics: ["bench_controller", "bench_recorder", "bench_player", "squeal_detector", "cea_predictor"]
 
@@ -144,6 +146,6 @@ squeal_detector:
     frequency_tolerance_bins: 2.0
     harmonic_max_order: 5
     harmonic_tolerance: 0.005
-    confirm_tolerance: 0.02       # microphone and accelerometer agree within 2 %
+    confirm_tolerance: 0.005      # microphone and accelerometer tones agree within 0.5 %
     ongoing_period_s: 0.5         # ONGOING updates of an event at most this often
     publish_peaks: true

@@ -23,7 +23,9 @@ from squeal_detector.settings import DetectorSettings
 from squeal_detector.stft import FrameBlock, StftPlan, StreamingStft
 
 _HISTORY_S = 5.0
-"""How long each channel's peaks are kept for the microphone/accelerometer confirmation [s]."""
+"""How long each channel's peaks are kept at least for the microphone/accelerometer confirmation [s]."""
+_RELEASE_TIMEOUT_S = 2.0
+"""An ENDED update waits at most this long (data time) for the other kind of channel to catch up [s]."""
 
 
 @dataclass(frozen=True)
@@ -59,8 +61,9 @@ class ChannelDetector:
     """STFT, peaks and event tracking of one channel; restarts cleanly on a new sample rate or unit."""
 
     def __init__(self, channel: str, settings: DetectorSettings, event_ids: itertools.count[int],
-                 op_history: OperatingPointHistory) -> None:
+                 op_history: OperatingPointHistory, ongoing_period_s: float = 0.0) -> None:
         self.channel = channel
+        self.ongoing_period_s = ongoing_period_s
         self.settings = settings
         self._ids = event_ids
         self._ops = op_history
@@ -80,7 +83,7 @@ class ChannelDetector:
         self.stream = StreamingStft(self.plan)
         self.finder = PeakFinder(self.plan, self.settings, self.reference)
         self.tracker = EventTracker(self.channel, self.settings, self.plan, self.reference, self._ids,
-                                    self._ops.at)
+                                    self._ops.at, self.ongoing_period_s)
         self.sample_rate_hz = sample_rate_hz
         self.unit = unit
 
@@ -112,53 +115,98 @@ class ChannelDetector:
 class Detector:
     """Detector over several channels: shared event ids, operating point and mic/accelerometer confirmation."""
 
-    def __init__(self, settings: DetectorSettings | None = None) -> None:
+    def __init__(self, settings: DetectorSettings | None = None, *, ongoing_period_s: float = 0.0) -> None:
+        """ongoing_period_s: ONGOING updates of an event at most this often [s] (0: every frame, inf: never)."""
         self.settings = settings if settings is not None else DetectorSettings()
+        self.ongoing_period_s = ongoing_period_s
         self._ids = itertools.count(1)
         self.operating_points = OperatingPointHistory()
         self.channels: dict[str, ChannelDetector] = {}
         self._history: dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        self._latest: dict[str, float] = {}
+        self._held: list[tuple[str, EventUpdate]] = []
 
     def add_operating_point(self, time_s: float, point: OperatingPoint) -> None:
         """Record the bench's operating point at time_s (events take the one at their peak)."""
         self.operating_points.add(time_s, point)
 
     def feed(self, chunk: Chunk) -> FrameResult:
-        """Process one chunk of any channel."""
+        """Process one chunk of any channel.
+
+        ENDED updates wait until the channels of the other kind (microphone vs accelerometer) have been
+        analysed past the event's end, so its confirmation does not depend on the order chunks arrive in;
+        they may therefore come out of a later chunk, of any channel.
+        """
         det = self.channels.get(chunk.channel)
         if det is None:
-            det = ChannelDetector(chunk.channel, self.settings, self._ids, self.operating_points)
+            det = ChannelDetector(chunk.channel, self.settings, self._ids, self.operating_points,
+                                  self.ongoing_period_s)
             self.channels[chunk.channel] = det
         result = det.feed(chunk)
+        if len(result.frames):
+            self._latest[chunk.channel] = float(result.times_s[-1])
         self._confirm(result)
+        held = [u for u in result.updates if u.state is EventState.ENDED]
+        result.updates = [u for u in result.updates if u.state is not EventState.ENDED]
+        self._held.extend((chunk.channel, u) for u in held)
+        result.updates.extend(self._release(final=False))
         return result
 
     def finish(self) -> list[EventUpdate]:
         """End every live event of every channel."""
-        updates: list[EventUpdate] = []
-        for det in self.channels.values():
-            updates.extend(det.finish())
-        return updates
+        for name, det in self.channels.items():
+            self._held.extend((name, u) for u in det.finish())
+        return self._release(final=True)
 
     def _kind(self, channel: str) -> ChannelKind | None:
         det = self.channels.get(channel)
         return det.reference.kind if det is not None and det.reference is not None else None
+
+    def _others(self, channel: str) -> list[str]:
+        kind = self._kind(channel)
+        return [c for c in self.channels if c != channel and self._kind(c) not in (None, kind)]
+
+    def _release(self, *, final: bool) -> list[EventUpdate]:
+        """ENDED updates whose other-kind channels have passed their end (or all, when final)."""
+        out: list[EventUpdate] = []
+        keep: list[tuple[str, EventUpdate]] = []
+        for channel, u in self._held:
+            e = u.event
+            det = self.channels[channel]
+            window = det.plan.window_s if det.plan is not None else 0.0
+            others = self._others(channel)
+            own = self._latest.get(channel, e.end_s)
+            ready = final or all(self._latest.get(o, -math.inf) >= e.end_s + window for o in others) or (
+                own >= e.end_s + _RELEASE_TIMEOUT_S)
+            if not ready:
+                keep.append((channel, u))
+                continue
+            track = det.tracker.ended.pop(e.event_id, None) if det.tracker is not None else None
+            if track is not None and not track.confirmed:
+                for other in others:
+                    t_o, f_o = self._history.get(other, (np.empty(0), np.empty(0)))
+                    if _agree(track, track.first_time, t_o, f_o, window, self.settings.confirm_tolerance):
+                        track.confirmed = True
+                        break
+            confirmed = track is not None and track.confirmed and not e.confirmed
+            out.append(dataclasses.replace(u, event=dataclasses.replace(e, confirmed=True)) if confirmed else u)
+        self._held = keep
+        return out
 
     def _confirm(self, result: FrameResult) -> None:
         """Mark tones on which a microphone and an accelerometer channel agree, both ways."""
         if len(result.frames) == 0:
             return
         peaks = result.peaks
-        t_new = result.times_s[peaks.frame]
-        f_new = peaks.frequency_hz
-        kind = result.reference.kind
-        now = float(result.times_s[-1])
+        strong = peaks.prominence_db >= self.settings.event_min_prominence_db  # noise peaks never confirm
+        t_new = result.times_s[peaks.frame[strong]]
+        f_new = peaks.frequency_hz[strong]
         window = result.plan.window_s
         tol = self.settings.confirm_tolerance
-        others = [c for c in self.channels if c != result.channel and self._kind(c) not in (None, kind)]
+        others = self._others(result.channel)
         newly: set[int] = set()
+        since = float(result.times_s[0]) - window
         if others:
-            since = float(result.times_s[0]) - window
             det = self.channels[result.channel]
             for tr in det.tracker.tracks if det.tracker is not None else []:
                 if tr.confirmed or tr.last_time < since:
@@ -171,11 +219,17 @@ class Detector:
                         break
             for other in others:
                 odet = self.channels[other]
-                for tr in odet.tracker.tracks if odet.tracker is not None else []:
-                    if not tr.confirmed and _agree(tr, float(result.times_s[0]) - window, t_new, f_new, window, tol):
+                if odet.tracker is None:
+                    continue
+                for tr in [*odet.tracker.tracks, *odet.tracker.ended.values()]:
+                    if not tr.confirmed and _agree(tr, since, t_new, f_new, window, tol):
                         tr.confirmed = True
+        # Keep each channel's peaks for as long as any live or held track of another channel may need them.
+        horizon = min([float(result.times_s[-1]) - _HISTORY_S]
+                      + [tr.first_time for o in others if self.channels[o].tracker is not None
+                         for tr in [*self.channels[o].tracker.tracks, *self.channels[o].tracker.ended.values()]])
         t_old, f_old = self._history.get(result.channel, (np.empty(0), np.empty(0)))
-        keep = t_old >= now - _HISTORY_S
+        keep = t_old >= horizon - window
         self._history[result.channel] = (np.concatenate((t_old[keep], t_new)), np.concatenate((f_old[keep], f_new)))
         if newly and result.updates:
             det = self.channels[result.channel]
@@ -213,7 +267,7 @@ class Detection:
 def detect(chunks: list[Chunk], settings: DetectorSettings | None = None,
            operating_points: list[tuple[float, OperatingPoint]] | None = None) -> Detection:
     """Run the detector over chunks in the given order and return the final events sorted by start."""
-    det = Detector(settings)
+    det = Detector(settings, ongoing_period_s=math.inf)
     for t, op in operating_points or []:
         det.add_operating_point(t, op)
     events: list[SquealEvent] = []

@@ -110,6 +110,11 @@ class Track:
     confirmed: bool = False
     peak_index: int = 0
     peak_op: OperatingPoint = UNKNOWN
+    order_counts: dict[int, int] = field(default_factory=dict)
+    start_time: float | None = None
+    """Refined start, fixed once the first window of the tone is complete."""
+    last_emit: float = -math.inf
+    """Time of the last ONSET/ONGOING update sent."""
 
     @property
     def is_event(self) -> bool:
@@ -132,6 +137,7 @@ class Track:
         self.proms.append(prom)
         self.orders.append(order)
         self.fundamentals.append(fundamental)
+        self.order_counts[order] = self.order_counts.get(order, 0) + 1
         self.clipped |= clipped
         if len(self.gates) == 1 or gate > self.gates[self.peak_index]:
             self.peak_index = len(self.gates) - 1
@@ -142,7 +148,8 @@ class EventTracker:
     """Tracks the tones of one channel into squeal events, frame block by frame block."""
 
     def __init__(self, channel: str, settings: DetectorSettings, plan: StftPlan, reference: LevelReference,
-                 event_ids: Iterator[int], op_at: Callable[[float], OperatingPoint] | None = None) -> None:
+                 event_ids: Iterator[int], op_at: Callable[[float], OperatingPoint] | None = None,
+                 ongoing_period_s: float = 0.0) -> None:
         self.channel = channel
         self.settings = settings
         self.reference = reference
@@ -157,8 +164,12 @@ class EventTracker:
         self.off_level = self.on_level - settings.hysteresis_db
         self._ids = event_ids
         self._op_at = op_at if op_at is not None else (lambda _t: UNKNOWN)
+        self.ongoing_period_s = ongoing_period_s
+        """ONGOING updates of an event at most this often (data time) [s]; inf = none."""
         self.tracks: list[Track] = []
         """The live tracks (candidates and events)."""
+        self.ended: dict[int, Track] = {}
+        """Tracks of ENDED updates not yet collected (event_id -> track), for the cross-channel confirmation."""
 
     def tolerance_hz(self, freq: float) -> float:
         """How far a tone may move between frames and stay the same tone [Hz]."""
@@ -212,7 +223,7 @@ class EventTracker:
             if best >= 0:
                 matched.add(best)
                 self.tracks[best].add(*args)
-            elif gate[p] >= self.on_level:
+            elif gate[p] >= self.on_level and peaks.prominence_db[p] >= self.settings.event_min_prominence_db:
                 tr = Track(self.channel, t)
                 tr.add(*args)
                 born.append(tr)
@@ -220,9 +231,13 @@ class EventTracker:
         for k in sorted(matched):
             tr = self.tracks[k]
             if tr.is_event:
-                updates.append(EventUpdate(EventState.ONGOING, self.snapshot(tr), t))
+                if t - tr.last_emit >= self.ongoing_period_s - _EPS_S:
+                    tr.last_emit = t
+                    updates.append(EventUpdate(EventState.ONGOING, self.snapshot(tr), t))
             elif self._qualifies(tr, t):
                 tr.event_id = next(self._ids)
+                tr.start_time = self._start_time(tr)
+                tr.last_emit = t
                 updates.append(EventUpdate(EventState.ONSET, self.snapshot(tr), t))
         self.tracks.extend(born)
         return updates
@@ -271,20 +286,20 @@ class EventTracker:
         if not tr.is_event:
             return None
         event = self.snapshot(tr, final=True)
+        self.ended[tr.event_id] = tr
         return EventUpdate(EventState.ENDED, event, tr.last_time)
 
     def snapshot(self, tr: Track, *, final: bool = False) -> SquealEvent:
         """The event of a track as it stands (final: with its refined end time)."""
-        start = self._start_time(tr)
+        start = tr.start_time if tr.start_time is not None else self._start_time(tr)
         end = self._end_time(tr) if final else tr.last_time
         end = max(end, start)
         p = tr.peak_index
-        orders = np.asarray(tr.orders)
-        values, counts = np.unique(orders, return_counts=True)
-        order = int(values[np.argmax(counts)])  # most frequent; ties go to the lower order
+        order = min(tr.order_counts, key=lambda o: (-tr.order_counts[o], o))  # most frequent, ties: lower
         if tr.orders[p] == order:
             fundamental = tr.fundamentals[p]
         else:
+            orders = np.asarray(tr.orders)
             fundamental = float(np.median(np.asarray(tr.fundamentals)[orders == order]))
         dba = max(tr.dbas) if self.reference.a_weighted else math.nan
         return SquealEvent(

@@ -48,26 +48,28 @@ class DetectorSettings:
     """Longest data gap (dropped chunks) inside one event; a tone may vanish for this plus one window [s]."""
     min_prominence_db: float = 10.0
     """A peak must stand this far above the local background [dB]."""
+    event_min_prominence_db: float = 15.0
+    """A tone must stand this far above the local background to start an event (noise peaks never do) [dB]."""
     max_peaks: int = 16
     """Most peaks kept per frame (the loudest)."""
     background_block_hz: float = 320.0
     """Width of the blocks whose median is the local background [Hz]."""
-    frequency_tolerance: float = 0.015
+    frequency_tolerance: float = 0.005
     """Relative frequency step a tone may take between frames and stay one event [-]."""
-    frequency_tolerance_bins: float = 3.0
+    frequency_tolerance_bins: float = 2.0
     """Frequency step in STFT bins a tone may take between frames (the larger of the two applies)."""
     harmonic_max_order: int = 5
     """Highest harmonic order labelled."""
     harmonic_tolerance: float = 0.005
     """Relative mismatch allowed between a tone and n times its fundamental [-]."""
-    confirm_tolerance: float = 0.02
-    """Relative frequency mismatch allowed between microphone and accelerometer tones [-]."""
+    confirm_tolerance: float = 0.005
+    """Relative frequency mismatch allowed between microphone and accelerometer tones (both prominent) [-]."""
 
     def __post_init__(self) -> None:
         if self.window not in WINDOWS:
             msg = f'window must be one of {WINDOWS}, got {self.window!r}'
             raise DetectorError(msg)
-        positive = ('window_length_s', 'f_max_hz', 'squeal_f_max_hz', 'min_prominence_db',
+        positive = ('window_length_s', 'f_max_hz', 'squeal_f_max_hz', 'min_prominence_db', 'event_min_prominence_db',
                     'background_block_hz', 'frequency_tolerance', 'harmonic_tolerance', 'confirm_tolerance',
                     'vibration_reference_m_s2', 'frequency_tolerance_bins')
         non_negative = ('f_min_hz', 'squeal_f_min_hz', 'hysteresis_db', 'min_duration_s', 'max_gap_s')

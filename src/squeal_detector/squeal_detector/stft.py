@@ -22,8 +22,8 @@ QUALITY_CLIPPED = 2
 QUALITY_GAP = 3
 """Frame quality codes, the same as SpectrumPeaks.QUALITY_*."""
 
-_FRAMES_PER_ROW = 64
-"""Frames per row when ShortTimeFFT runs over many rows of a long signal at once."""
+_MAX_FRAMES_PER_ROW = 64
+"""Most frames per row when ShortTimeFFT runs over many rows of a long signal at once."""
 
 
 @dataclass(frozen=True)
@@ -112,18 +112,19 @@ class StftPlan:
             return np.empty((0, n_bins))
         hop, n = self.hop_samples, self.window_samples
         k_offset = self.stft.m_num_mid
-        if n_frames <= _FRAMES_PER_ROW:
+        per_row = max(8, min(_MAX_FRAMES_PER_ROW, math.isqrt(n_frames)))
+        if n_frames <= per_row:
             spec = self.stft.stft(samples, p0=0, p1=n_frames, k_offset=k_offset)[self.band]
             spec = spec.T
         else:
-            rows = -(-n_frames // _FRAMES_PER_ROW)
-            row_len = (_FRAMES_PER_ROW - 1) * hop + n
-            needed = (rows - 1) * _FRAMES_PER_ROW * hop + row_len
+            rows = -(-n_frames // per_row)
+            row_len = (per_row - 1) * hop + n
+            needed = (rows - 1) * per_row * hop + row_len
             padded = samples if len(samples) >= needed else np.concatenate(
                 (samples, np.zeros(needed - len(samples))))
-            view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[::_FRAMES_PER_ROW * hop][:rows]
-            spec = self.stft.stft(view, p0=0, p1=_FRAMES_PER_ROW, k_offset=k_offset)[:, self.band, :]
-            spec = spec.transpose(0, 2, 1).reshape(rows * _FRAMES_PER_ROW, n_bins)[:n_frames]
+            view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[::per_row * hop][:rows]
+            spec = self.stft.stft(view, p0=0, p1=per_row, k_offset=k_offset)[:, self.band, :]
+            spec = spec.transpose(0, 2, 1).reshape(rows * per_row, n_bins)[:n_frames]
         power = spec.real * spec.real + spec.imag * spec.imag
         power *= self.delta_f
         return power

@@ -1,0 +1,196 @@
+"""`brake-bench analyze`: re-run the squeal detector over recordings and write the analysis folder.
+
+Inputs are rosbag2 recordings of the bench (a bag, or a folder of split bags) and WAV/FLAC files. Bags are
+split into brake applications by their recorded /bench/status (run_id, step_index); the operating point comes
+from /bench/operating_point, the pressure drawn over the spectrograms from /bench/pressure when recorded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+HELP = ('Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
+        'spectrograms, campaign plots and report.md')
+
+SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
+OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
+BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
+FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+_PROGRESS_PERIOD_S = 2.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of `analyze`."""
+    parser.add_argument('inputs', nargs='+', type=Path, metavar='INPUT',
+                        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files')
+    parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
+    parser.add_argument('--config', type=Path, default=None,
+                        help='parameter file whose squeal_detector section sets the detector '
+                             '(default: config/bench.yaml of the workspace, if present)')
+    parser.add_argument('--sensitivity-mv-per-pa', type=float, default=None, metavar='MV',
+                        help='WAV/FLAC microphone samples are volts of this sensitivity (B&K 4189: 50)')
+    parser.add_argument('--sensitivity-mv-per-g', type=float, default=None, metavar='MV',
+                        help='WAV/FLAC accelerometer samples are volts of this sensitivity (B&K 4506: 100)')
+    parser.add_argument('--channels', default='audio,vibration',
+                        help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers '
+                             '(default: %(default)s)')
+    parser.add_argument('--no-plots', action='store_true', help='tables and report only')
+    parser.add_argument('--quiet', action='store_true', help='no progress output')
+
+
+def _settings(config: Path | None) -> Any:
+    from brake_bench.bringup import default_config_path, read_params_file
+    from squeal_detector.settings import DetectorSettings
+
+    path = config
+    if path is None:
+        candidate = default_config_path()
+        path = candidate if candidate.is_file() else None
+    if path is None:
+        return DetectorSettings()
+    params = read_params_file(path).get('squeal_detector', {}).get('ros__parameters', {})
+    node_only = {'ongoing_period_s', 'publish_peaks', 'audio_topic', 'vibration_topic', 'use_sim_time'}
+    return DetectorSettings.from_mapping({k: v for k, v in params.items() if k not in node_only})
+
+
+class _Progress:
+    """Prints 'name: 42 %' to stderr at most every 2 s, for inputs that take long."""
+
+    def __init__(self, name: str, quiet: bool) -> None:
+        self.name = name
+        self.quiet = quiet
+        self.started = time.monotonic()
+        self.last = self.started
+
+    def __call__(self, share: float) -> None:
+        now = time.monotonic()
+        if self.quiet or now - self.last < _PROGRESS_PERIOD_S:
+            return
+        self.last = now
+        elapsed = now - self.started
+        eta = elapsed * (1.0 - share) / share if share > 0 else math.nan
+        print(f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)', file=sys.stderr,
+              flush=True)
+
+
+def _stamp_s(stamp: Any) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) -> Any:
+    """Analyse one bench recording: every SignalChunk through the detector in recorded order, split by step."""
+    import numpy as np
+    from rosbags.highlevel import AnyReader
+
+    from brake_bench.bag import bag_paths, bench_typestore, read_messages, topics_in
+    from brake_bench.recording.runlog import RunLog, read_index
+    from squeal_detector.detector import Chunk
+    from squeal_detector.offline.analysis import RecordingAnalyzer, Step
+    from squeal_detector.operating_point import OperatingPoint
+
+    topics = topics_in(path)
+    wanted = [t for t, ty in topics.items() if ty in (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)]
+    if not any(ty == SIGNAL_CHUNK for ty in topics.values()):
+        from brake_bench.errors import BenchError
+
+        msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
+        raise BenchError(msg)
+    with AnyReader(bag_paths(path), default_typestore=bench_typestore()) as reader:
+        start_ns, end_ns = reader.start_time, reader.end_time
+    analyzer = RecordingAnalyzer(path.name, str(path), settings)
+    analyzer.metadata['topics'] = ', '.join(sorted(wanted))
+    runlog = RunLog()
+    pressure_topic = any(topics[t] == FLUID_PRESSURE for t in wanted)
+    for i, m in enumerate(read_messages(path, wanted)):
+        msg = m.msg
+        if m.msgtype == SIGNAL_CHUNK:
+            analyzer.chunk(Chunk(msg.channel, msg.unit, float(msg.sample_rate_hz), int(msg.first_sample_index),
+                                 _stamp_s(msg.header.stamp), np.asarray(msg.data), float(msg.full_scale)))
+        elif m.msgtype == OPERATING_POINT:
+            analyzer.operating_point(_stamp_s(msg.header.stamp), OperatingPoint(
+                msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
+        elif m.msgtype == FLUID_PRESSURE and pressure_topic:
+            analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+        elif m.msgtype == BENCH_STATUS:
+            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or m.timestamp_ns
+            runlog.update(stamp_ns, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
+                          state=msg.state, state_name=msg.state_name,
+                          pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                          speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
+        if progress is not None and i % 200 == 0 and end_ns > start_ns:
+            progress((m.timestamp_ns - start_ns) / (end_ns - start_ns))
+    spans = runlog.steps
+    if not spans and path.is_dir():
+        try:
+            from brake_bench.recording.runlog import StepSpan
+
+            spans = [StepSpan(**s) for s in read_index(path).get('steps', [])]
+        except Exception:
+            spans = []
+    steps = [Step(s.run_id, s.step_index, s.start_ns * 1e-9, s.end_ns * 1e-9, s.pressure_setpoint_bar,
+                  s.speed_setpoint_rpm, s.matrix, s.outcome) for s in spans]
+    return analyzer.finish(steps)
+
+
+def _is_bag(path: Path) -> bool:
+    return path.is_dir() or path.suffix in {'.mcap', '.db3'}
+
+
+def run(args: argparse.Namespace) -> int:
+    """Analyse every input (an unreadable one is reported by name and skipped); 0 if all were analysed."""
+    from brake_bench.errors import BenchError
+    from squeal_detector.errors import DetectorError
+    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+    from squeal_detector.offline.outputs import write_outputs
+
+    try:
+        settings = _settings(args.config)
+    except (BenchError, DetectorError) as exc:
+        print(f'brake-bench analyze: bad detector settings: {exc}', file=sys.stderr)
+        return 2
+    channels = [c.strip() for c in args.channels.split(',') if c.strip()]
+    analyses, failures = [], []
+    seen: dict[str, int] = {}
+    for path in args.inputs:
+        progress = _Progress(path.name, args.quiet)
+        if not args.quiet:
+            print(f'analysing {path} ...', file=sys.stderr, flush=True)
+        try:
+            if not path.exists():
+                msg = f'{path}: no such file or folder'
+                raise BenchError(msg)
+            if is_audio_file(path):
+                analysis = analyze_audio_file(path, settings, channels=channels,
+                                              sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
+                                              sensitivity_mv_per_g=args.sensitivity_mv_per_g, progress=progress)
+            elif _is_bag(path):
+                analysis = analyze_bag(path, settings, progress)
+            else:
+                msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
+                raise BenchError(msg)
+        except (BenchError, DetectorError, OSError, ValueError, KeyError) as exc:
+            text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
+            print(f'brake-bench analyze: {text}', file=sys.stderr, flush=True)
+            failures.append((str(path), text))
+            continue
+        n = seen.get(analysis.source, 0)
+        seen[analysis.source] = n + 1
+        if n:
+            analysis.source = f'{analysis.source}#{n + 1}'
+        analyses.append(analysis)
+        if not args.quiet:
+            speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
+            squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
+            print(f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
+                  f'{squeals} squeals, {len(analysis.steps)} brake applications', file=sys.stderr, flush=True)
+    if not analyses:
+        print('brake-bench analyze: nothing could be analysed', file=sys.stderr)
+        return 2
+    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
+    print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
+    return 1 if failures else 0

@@ -1,0 +1,167 @@
+"""Analysis of one recording: the live Detector run over its chunks, plus what the tables and plots need."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from squeal_detector.detector import Chunk, Detector
+from squeal_detector.events import EventState, SquealEvent
+from squeal_detector.levels import ChannelKind
+from squeal_detector.offline.spectrogram import ReducedSpectrogram
+from squeal_detector.operating_point import OperatingPoint
+from squeal_detector.settings import DetectorSettings
+from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_NAN
+
+
+@dataclass(frozen=True)
+class Step:
+    """One brake application (a run step of the controller): (run_id, step_index) and its time span."""
+
+    run_id: str
+    step_index: int
+    start_s: float
+    end_s: float
+    """Span [s], in the recording's time base (the chunks' stamps)."""
+    pressure_setpoint_bar: float = math.nan
+    speed_setpoint_rpm: float = math.nan
+    matrix: str = ''
+    outcome: str = ''
+
+
+@dataclass
+class ChannelStats:
+    """What a channel held: rate, frames, and the quality problems met."""
+
+    kind: str
+    sample_rate_hz: float
+    samples: int = 0
+    frames: int = 0
+    nan_frames: int = 0
+    clipped_frames: int = 0
+    gaps: int = 0
+    dropped_samples: int = 0
+    stft_restarts: int = 0
+
+
+@dataclass
+class RecordingAnalysis:
+    """Everything analysed in one recording (times are in the recording's own time base)."""
+
+    source: str
+    """Name of the recording in the tables (file or folder name)."""
+    path: str
+    settings: DetectorSettings
+    t0_s: float
+    """Time of the recording's first sample [s] (0 for audio files; ROS time for bags)."""
+    duration_s: float
+    events: list[SquealEvent]
+    channels: dict[str, ChannelStats]
+    spectrograms: dict[str, ReducedSpectrogram]
+    pressure: tuple[NDArray[np.float64], NDArray[np.float64]]
+    """(times [s], brake-line pressure [bar]) as measured."""
+    operating_points: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+    """(times [s], pressure [bar], speed [rpm], disc temperature [degC])."""
+    steps: list[Step] = field(default_factory=list)
+    elapsed_s: float = 0.0
+    """Wall time the analysis took [s]."""
+    metadata: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def sound_events(self) -> list[SquealEvent]:
+        """Events of microphone channels."""
+        return [e for e in self.events if self.channels[e.channel].kind == ChannelKind.SOUND.value]
+
+    @property
+    def vibration_events(self) -> list[SquealEvent]:
+        """Events of accelerometer channels."""
+        return [e for e in self.events if self.channels[e.channel].kind == ChannelKind.VIBRATION.value]
+
+
+class RecordingAnalyzer:
+    """Feeds one recording's chunks, operating points and pressures (in recorded order) through the Detector."""
+
+    def __init__(self, source: str, path: str, settings: DetectorSettings | None = None, *,
+                 spectrogram: bool = True) -> None:
+        self.source = source
+        self.path = path
+        self.settings = settings if settings is not None else DetectorSettings()
+        self.detector = Detector(self.settings, ongoing_period_s=math.inf)
+        self.events: list[SquealEvent] = []
+        self.stats: dict[str, ChannelStats] = {}
+        self.spectrograms: dict[str, ReducedSpectrogram] = {}
+        self._spectrogram = spectrogram
+        self._t0 = math.inf
+        self._t1 = -math.inf
+        self._pressure_t: list[float] = []
+        self._pressure: list[float] = []
+        self._op: list[tuple[float, float, float, float]] = []
+        self._line_t: list[float] = []
+        self._line: list[float] = []
+        self._started = time.perf_counter()
+        self.metadata: dict[str, str] = {}
+
+    def chunk(self, chunk: Chunk) -> None:
+        """Analyse one chunk."""
+        result = self.detector.feed(chunk)
+        n = len(chunk.data)
+        if n:
+            self._t0 = min(self._t0, chunk.stamp_s)
+            self._t1 = max(self._t1, chunk.stamp_s + n / chunk.sample_rate_hz)
+        st = self.stats.get(chunk.channel)
+        kind = result.reference.kind.value
+        if st is None:
+            st = ChannelStats(kind, chunk.sample_rate_hz)
+            self.stats[chunk.channel] = st
+        st.kind = kind
+        st.sample_rate_hz = chunk.sample_rate_hz
+        st.samples += n
+        q = result.frames.quality
+        st.frames += len(q)
+        st.nan_frames += int(np.count_nonzero(q == QUALITY_NAN))
+        st.clipped_frames += int(np.count_nonzero(q == QUALITY_CLIPPED))
+        det = self.detector.channels[chunk.channel]
+        if det.stream is not None:
+            st.gaps = det.stream.gaps
+            st.dropped_samples = det.stream.dropped_samples
+        st.stft_restarts = det.restarts
+        if self._spectrogram and len(q):
+            spec = self.spectrograms.get(chunk.channel)
+            if spec is None or len(spec.frequencies_hz) * spec.row_group > result.frames.power.shape[1]:
+                spec = ReducedSpectrogram.for_band(result.reference, result.plan.frequencies_hz)
+                self.spectrograms[chunk.channel] = spec
+            spec.add(result.times_s, result.frames.power)
+        self.events.extend(u.event for u in result.updates if u.state is EventState.ENDED)
+
+    def operating_point(self, time_s: float, point: OperatingPoint) -> None:
+        """Record the operating point at time_s (events take the one at their peak)."""
+        self.detector.add_operating_point(time_s, point)
+        self._op.append((time_s, point.pressure_bar, point.speed_rpm, point.disc_temperature_c))
+        if math.isfinite(point.pressure_bar):
+            self._pressure_t.append(time_s)
+            self._pressure.append(point.pressure_bar)
+
+    def pressure_sample(self, time_s: float, pressure_bar: float) -> None:
+        """Record a brake-line pressure sample (e.g. /bench/pressure); preferred over the operating point's."""
+        self._line_t.append(time_s)
+        self._line.append(pressure_bar)
+
+    def finish(self, steps: Sequence[Step] = ()) -> RecordingAnalysis:
+        """End the live events and return the analysis."""
+        self.events.extend(u.event for u in self.detector.finish() if u.state is EventState.ENDED)
+        self.events.sort(key=lambda e: (e.start_s, e.frequency_hz))
+        t0 = self._t0 if math.isfinite(self._t0) else 0.0
+        duration = self._t1 - t0 if math.isfinite(self._t1) else 0.0
+        op = np.asarray(self._op, dtype=np.float64).reshape(-1, 4)
+        return RecordingAnalysis(
+            source=self.source, path=self.path, settings=self.settings, t0_s=t0, duration_s=duration,
+            events=self.events, channels=self.stats, spectrograms=self.spectrograms,
+            pressure=(np.asarray(self._line_t), np.asarray(self._line)) if self._line else
+            (np.asarray(self._pressure_t), np.asarray(self._pressure)),
+            operating_points=(op[:, 0], op[:, 1], op[:, 2], op[:, 3]),
+            steps=list(steps), elapsed_s=time.perf_counter() - self._started, metadata=dict(self.metadata))

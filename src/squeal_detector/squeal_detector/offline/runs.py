@@ -1,0 +1,117 @@
+"""Brake applications: events assigned to run steps, and one row per step, silent ones included."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeal_detector.events import SquealEvent
+from squeal_detector.offline.analysis import RecordingAnalysis, Step
+
+_APPLIED_SHARE = 0.5
+"""Operating point of a step: the median over the samples with pressure >= this share of the step's maximum."""
+
+
+@dataclass(frozen=True)
+class EventRow:
+    """An event with where it belongs: a row of events.csv."""
+
+    source: str
+    event: SquealEvent
+    t0_s: float
+    run_id: str = ''
+    step_index: int = -1
+
+    @property
+    def start_s(self) -> float:
+        """Start relative to the recording's start [s]."""
+        return self.event.start_s - self.t0_s
+
+    @property
+    def end_s(self) -> float:
+        """End relative to the recording's start [s]."""
+        return self.event.end_s - self.t0_s
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """A brake application: a row of runs.csv."""
+
+    source: str
+    run_id: str
+    step_index: int
+    start_s: float
+    end_s: float
+    """Span relative to the recording's start [s]."""
+    pressure_bar: float
+    speed_rpm: float
+    disc_temperature_c: float
+    n_events: int
+    """Squeals (fundamentals) in the application; harmonics are not counted."""
+    max_spl_dba: float
+    """Loudest squeal [dB(A)]; NaN when silent."""
+    squeal_frequencies_hz: tuple[float, ...] = ()
+
+    @property
+    def squeal(self) -> bool:
+        """Whether the application squealed (SAE J2521: a tone >= the onset level)."""
+        return self.n_events > 0
+
+
+def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
+    t = event.peak_time_s
+    for s in steps:
+        if s.start_s <= t <= s.end_s:
+            return s
+    return None
+
+
+def event_rows(analysis: RecordingAnalysis) -> list[EventRow]:
+    """Every event of a recording with its run step (by the time of its peak)."""
+    rows = []
+    for e in analysis.events:
+        s = _step_of(e, analysis.steps)
+        rows.append(EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1))
+    return rows
+
+
+def _operating_point(analysis: RecordingAnalysis, start: float, end: float) -> tuple[float, float, float]:
+    t, p, v, temp = analysis.operating_points
+    sel = (t >= start) & (t <= end)
+    if not np.any(sel):
+        return math.nan, math.nan, math.nan
+    p, v, temp = p[sel], v[sel], temp[sel]
+    finite_p = p[np.isfinite(p)]
+    if len(finite_p) and np.nanmax(finite_p) > 0.0:
+        applied = p >= _APPLIED_SHARE * np.nanmax(finite_p)
+        p, v, temp = p[applied], v[applied], temp[applied]
+
+    def med(x: np.ndarray) -> float:
+        x = x[np.isfinite(x)]
+        return float(np.median(x)) if len(x) else math.nan
+
+    return med(p), med(v), med(temp)
+
+
+def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
+    """One row per brake application; a recording without run steps is one application."""
+    sound_ids = {id(e) for e in analysis.sound_events}
+    steps = analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+    rows = []
+    for s in steps:
+        inside = [e for e in analysis.events
+                  if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s]
+        p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
+        if math.isnan(p):
+            p = s.pressure_setpoint_bar
+        if math.isnan(v):
+            v = s.speed_setpoint_rpm
+        rows.append(RunRow(
+            source=analysis.source, run_id=s.run_id, step_index=s.step_index,
+            start_s=s.start_s - analysis.t0_s, end_s=s.end_s - analysis.t0_s,
+            pressure_bar=p, speed_rpm=v, disc_temperature_c=temp, n_events=len(inside),
+            max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
+            squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside))))
+    return rows

@@ -1,0 +1,86 @@
+"""A spectrogram of a whole recording kept small enough to plot: frames max-pooled in time and frequency."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from squeal_detector.levels import LevelReference, level_db
+
+_MAX_COLUMNS = 1600
+_MAX_ROWS = 500
+
+
+@dataclass
+class ReducedSpectrogram:
+    """Per-bin levels [dB re the channel reference] of a channel, max-pooled to at most ~1600 x 500 cells.
+
+    Time pooling doubles whenever the columns exceed the limit, so memory stays bounded for any length.
+    """
+
+    reference: LevelReference
+    frequencies_hz: NDArray[np.float64]
+    """Centre frequency of each row [Hz]."""
+    row_group: int
+    """STFT bins per row."""
+    pool: int = 1
+    """Frames per column."""
+    _cols: list[NDArray[np.float32]] = field(default_factory=list)
+    _times: list[NDArray[np.float64]] = field(default_factory=list)
+    _pending: NDArray[np.float64] | None = None
+    _pending_t: NDArray[np.float64] | None = None
+
+    @classmethod
+    def for_band(cls, reference: LevelReference, band_frequencies_hz: NDArray[np.float64]) -> ReducedSpectrogram:
+        """An empty spectrogram for a band of STFT bins."""
+        group = max(1, -(-len(band_frequencies_hz) // _MAX_ROWS))
+        n_rows = len(band_frequencies_hz) // group
+        freqs = band_frequencies_hz[: n_rows * group].reshape(n_rows, group).mean(axis=1)
+        return cls(reference, freqs, group)
+
+    def add(self, times_s: NDArray[np.float64], power: NDArray[np.float64]) -> None:
+        """Add frames (their times and per-bin powers)."""
+        if len(times_s) == 0:
+            return
+        n_rows = len(self.frequencies_hz)
+        pooled = power[:, : n_rows * self.row_group].reshape(len(times_s), n_rows, self.row_group).max(axis=2)
+        times = np.asarray(times_s, dtype=np.float64)
+        if self._pending is not None:
+            pooled = np.concatenate((self._pending, pooled))
+            times = np.concatenate((self._pending_t, times))
+        full = len(times) // self.pool * self.pool
+        if full:
+            cols = pooled[:full].reshape(-1, self.pool, n_rows).max(axis=1)
+            self._cols.append(level_db(np.maximum(cols, 1e-30), self.reference.value).astype(np.float32))
+            self._times.append(times[:full:self.pool])
+        self._pending = pooled[full:] if full < len(times) else None
+        self._pending_t = times[full:] if full < len(times) else None
+        if sum(len(c) for c in self._cols) > _MAX_COLUMNS:
+            self._halve()
+
+    def _halve(self) -> None:
+        cols = np.concatenate(self._cols)
+        times = np.concatenate(self._times)
+        n = len(cols) // 2 * 2
+        self._cols = [np.maximum(cols[0:n:2], cols[1:n:2])]
+        self._times = [times[0:n:2]]
+        if len(cols) % 2:  # an odd last column waits, as levels, for its partner
+            extra = self.reference.value**2 * 10.0 ** (cols[-1:].astype(np.float64) / 10.0)
+            self._pending = extra if self._pending is None else np.concatenate((extra, self._pending))
+            self._pending_t = times[-1:] if self._pending_t is None else np.concatenate((times[-1:],
+                                                                                          self._pending_t))
+        self.pool *= 2
+
+    def matrix(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]]:
+        """(times [s] of each column, frequencies [Hz] of each row, levels [dB] as rows x columns)."""
+        cols = list(self._cols)
+        times = list(self._times)
+        if self._pending is not None and len(self._pending):
+            cols.append(level_db(np.maximum(self._pending.max(axis=0, keepdims=True), 1e-30),
+                                 self.reference.value).astype(np.float32))
+            times.append(self._pending_t[:1])
+        if not cols:
+            return np.empty(0), self.frequencies_hz, np.empty((len(self.frequencies_hz), 0), dtype=np.float32)
+        return np.concatenate(times), self.frequencies_hz, np.concatenate(cols).T
