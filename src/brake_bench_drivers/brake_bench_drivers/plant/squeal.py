@@ -31,18 +31,13 @@ class LimitCycles:
         """Advance all amplitudes by dt under the given growth rates [1/s]; return them."""
         c = self.config
         a = np.maximum(self.amplitude, c.seed_amplitude)
-        unstable = growth_per_s > 0.0
-        out = np.empty_like(a)
-        if np.any(unstable):
-            sigma = growth_per_s[unstable]
-            limit = np.maximum(self.limit_amplitude(sigma), c.seed_amplitude)
-            u = (a[unstable] / limit) ** 2
+        sigma = np.asarray(growth_per_s, dtype=np.float64)
+        limit = np.maximum(np.minimum(np.sqrt(np.maximum(sigma, 0.0) / c.growth_reference_per_s),
+                                      c.max_amplitude), c.seed_amplitude)
+        with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+            u = (a / limit) ** 2
             e = np.exp(np.minimum(2.0 * sigma * dt_s, 700.0))
-            u_next = u * e / (1.0 - u + u * e)
-            out[unstable] = limit * np.sqrt(u_next)
-        stable = ~unstable
-        if np.any(stable):
-            decay = np.minimum(growth_per_s[stable], -c.min_decay_per_s)
-            out[stable] = np.maximum(a[stable] * np.exp(decay * dt_s), c.seed_amplitude)
-        self.amplitude = out
-        return out
+            grown = limit * np.sqrt(u * e / (1.0 - u + u * e))
+        decayed = np.maximum(a * np.exp(np.minimum(sigma, -c.min_decay_per_s) * dt_s), c.seed_amplitude)
+        self.amplitude = np.where(sigma > 0.0, grown, decayed)
+        return self.amplitude

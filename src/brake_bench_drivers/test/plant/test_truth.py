@@ -50,3 +50,21 @@ def test_unknown_model_is_refused() -> None:
     """An unknown model name is refused naming it."""
     with pytest.raises(DriverError, match="'fem'"):
         truth_from_mapping({'model': 'fem'})
+
+
+def test_cea_truth_maps_engine_modes_to_growth_rates() -> None:
+    """The engine-backed truth keeps a fixed mode list and turns real parts into growth = scale * re - offset."""
+    pytest.importorskip('cea_predictor.engine')
+    from brake_bench_drivers.plant.truth import CeaTruth
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.engine import solve
+
+    truth = CeaTruth({}, growth_scale=2.0, growth_offset_per_s=1.0, frequency_limit_hz=10000.0)
+    modes = truth.modes(4.0, 45.0, 35.0)
+    assert len(modes) == len(truth.modes(3.0, 80.0, 50.0))
+    engine = [m for m in solve(OperatingConditions(4.0, 45.0, 0.4)).modes if 0.0 < m.frequency_hz <= 10000.0]
+    assert len(modes) == len(engine)
+    for ours, theirs in zip(modes, engine, strict=True):
+        assert ours.frequency_hz == pytest.approx(theirs.frequency_hz)
+        assert ours.growth_per_s == pytest.approx(2.0 * theirs.real_part_per_s - 1.0)
+        assert ours.label == theirs.label
