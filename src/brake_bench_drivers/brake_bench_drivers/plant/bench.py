@@ -134,11 +134,14 @@ class SimulatedBench:
         return np.where(self._active, growth, np.minimum(growth, -self.config.squeal.min_decay_per_s))
 
     def _ask_truth(self) -> None:
-        p, v, t = self.pressure.pressure_bar, self.speed.speed_rpm, self.thermal.temperature_c
-        key = (round(p / 0.005), round(v / 0.25), round(t / 0.25))
+        c = self.config.squeal
+        key = (round(self.pressure.pressure_bar / c.truth_pressure_step_bar),
+               round(self.speed.speed_rpm / c.truth_speed_step_rpm),
+               round(self.thermal.temperature_c / c.truth_temperature_step_c))
         cached = self._truth_cache.get(key)
-        if cached is None:
-            modes = self.truth.modes(p, v, t)
+        if cached is None:   # ask at the cell's centre, so the answer does not depend on the history
+            modes = self.truth.modes(key[0] * c.truth_pressure_step_bar, key[1] * c.truth_speed_step_rpm,
+                                     key[2] * c.truth_temperature_step_c)
             if len(modes) != self.n_modes:
                 msg = f'truth model {self.truth.name} returned {len(modes)} modes, expected {self.n_modes}'
                 raise DriverError(msg)

@@ -76,6 +76,9 @@ class SquealConfig:
 
     control_step_s: float = 0.005         # step of the amplitude dynamics (grid of the synthesis)
     truth_update_s: float = 0.02          # how often the truth model is asked (operating point moves slowly)
+    truth_pressure_step_bar: float = 0.01     # operating points closer than these steps share one truth answer
+    truth_speed_step_rpm: float = 0.5
+    truth_temperature_step_c: float = 0.5
     seed_amplitude: float = 1e-4          # amplitude broadband friction excitation keeps every mode at
     growth_reference_per_s: float = 30.0  # limit amplitude = sqrt(growth / reference), capped at max_amplitude
     max_amplitude: float = 1.4
