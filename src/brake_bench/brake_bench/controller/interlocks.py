@@ -101,7 +101,10 @@ class Interlocks:
             if not math.isfinite(sample[1]):
                 return f'invalid {what}: measurement is {sample[1]!r}'
         if self._driver_stale:
-            return f'stale sensor: {self._driver_stale}'
+            ages = {what: now_s - sample[0] for what, sample in (
+                ('pressure', self._pressure), ('speed', self._speed), ('disc temperature', self._temperature))}
+            oldest = max(ages, key=lambda k: ages[k])
+            return f'stale sensor: {self._driver_stale} (oldest input: {oldest}, {ages[oldest]:.2f} s old)'
         if self.pressure_bar > lim.max_pressure_bar:
             return f'over-pressure: {self.pressure_bar:.2f} bar > limit {lim.max_pressure_bar:g} bar'
         if self.speed_rpm > lim.max_speed_rpm:

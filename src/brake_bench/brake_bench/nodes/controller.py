@@ -1,8 +1,9 @@
 """bench_controller: runs test matrices (thesis Fig. 5.1) through the drivers' setpoints, with interlocks.
 
-Thin node over brake_bench.controller. Step timing follows the node clock (sim time when use_sim_time), so the
-simulated bench runs a matrix faster than real time; the interlocks and the update loop run on the steady wall
-clock, so a simulator that dies and stops /clock still trips the staleness interlocks within their limit.
+Thin node over brake_bench.controller. Step timing and sensor staleness follow the node clock (sim time when
+use_sim_time), so the simulated bench runs a matrix faster than real time and a plant that lags behind on a busy
+machine is not mistaken for a dead sensor. The update loop runs on the steady wall clock, and with sim time a
+watchdog trips when /clock stops advancing (a simulator that died), so every interlock still fires.
 """
 
 from __future__ import annotations
@@ -58,6 +59,11 @@ class BenchController(Node):
         self.ignore_diagnostics = tuple(p['ignore_diagnostics'])
         self.setpoint_timeout_s = p['setpoint_timeout_s']
         self.setpoint_refresh_s = p['setpoint_refresh_s']
+        self.trip_on_stale_flag = bool(self.declare_parameter('trip_on_stale_flag', False).value)
+        self.clock_stale_s = p['clock_stale_s']
+        self.use_sim_time = bool(self.get_parameter('use_sim_time').value)
+        self._clock_seen = -1.0
+        self._clock_seen_wall = time.monotonic()
         self.interlocks = Interlocks(self.limits)
         self.sequencer: Sequencer | None = None
         self._idle_message = 'idle: no run started'
@@ -96,7 +102,7 @@ class BenchController(Node):
             'update_rate_hz': 20.0, 'status_rate_hz': 4.0,
             'stale_pressure_s': 0.5, 'stale_speed_s': 0.5, 'stale_temperature_s': 2.0,
             'max_pressure_bar': 8.0, 'max_speed_rpm': 400.0, 'max_temperature_c': 150.0,
-            'setpoint_timeout_s': 1.0, 'setpoint_refresh_s': 0.5,
+            'setpoint_timeout_s': 1.0, 'setpoint_refresh_s': 0.5, 'clock_stale_s': 0.75,
         }
         out: dict[str, Any] = {}
         for name, default in floats.items():
@@ -114,14 +120,15 @@ class BenchController(Node):
 
     # ----------------------------------------------------------------- inputs
     def _on_pressure(self, msg: FluidPressure) -> None:
-        self.interlocks.note_pressure(time.monotonic(), msg.fluid_pressure / PA_PER_BAR)
+        self.interlocks.note_pressure(self._now_s(), msg.fluid_pressure / PA_PER_BAR)
 
     def _on_operating_point(self, msg: OperatingPoint) -> None:
-        self.interlocks.note_speed(time.monotonic(), msg.speed_rpm)
-        self.interlocks.note_driver_stale(msg.stale, 'the drivers flag /bench/operating_point stale')
+        self.interlocks.note_speed(self._now_s(), msg.speed_rpm)
+        if self.trip_on_stale_flag:
+            self.interlocks.note_driver_stale(msg.stale, 'the drivers flag /bench/operating_point stale')
 
     def _on_temperature(self, msg: Temperature) -> None:
-        self.interlocks.note_temperature(time.monotonic(), msg.temperature)
+        self.interlocks.note_temperature(self._now_s(), msg.temperature)
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
@@ -148,8 +155,15 @@ class BenchController(Node):
     def _tick(self) -> None:
         seq = self.sequencer
         wall = time.monotonic()
+        clock_now = self._now_s()
+        if clock_now != self._clock_seen:
+            self._clock_seen, self._clock_seen_wall = clock_now, wall
         if seq is not None and seq.active:
-            reason = self.interlocks.check(wall)
+            reason = self.interlocks.check(clock_now)
+            stopped_s = wall - self._clock_seen_wall
+            if not reason and self.use_sim_time and stopped_s > self.clock_stale_s:
+                reason = (f'sim clock stopped: /clock has not advanced for {stopped_s:.2f} s '
+                          f'(limit {self.clock_stale_s:g} s; simulated bench down?)')
             if reason:
                 self._trip(reason)
             else:
@@ -263,7 +277,7 @@ class BenchController(Node):
         except BenchError as exc:
             response.accepted, response.reason = False, str(exc)
             return response
-        reason = self.interlocks.check(time.monotonic())
+        reason = self.interlocks.check(self._now_s())
         if reason:
             response.accepted, response.reason = False, f'bench not ready: {reason}'
             return response

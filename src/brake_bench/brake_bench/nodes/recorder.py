@@ -74,6 +74,7 @@ class BenchRecorder(Node):
         self._lock = threading.Lock()
         self.topics: dict[str, str] = {}
         self._last_ns = 0
+        self._pending: list[tuple[str, str, bytes]] = []
         self.recorder = SplitRecorder(self.out_dir, split_s=split_s, split_bytes=split_bytes,
                                       metadata=self.metadata, on_split=self._on_split)
         self.depth = depth
@@ -119,15 +120,27 @@ class BenchRecorder(Node):
                           durability=DurabilityPolicy.VOLATILE)
 
     def _callback(self, topic: str, msgtype: str) -> Any:
-        put = self.recorder.put
-
         def on_message(data: bytes) -> None:
-            now = self.get_clock().now().nanoseconds
-            # Receive time on the node clock (sim time in simulation), never going backwards.
-            self._last_ns = stamp = max(now, self._last_ns)
-            put(topic, msgtype, stamp, data)
+            self._put(topic, msgtype, data)
 
         return on_message
+
+    def _put(self, topic: str, msgtype: str, data: bytes) -> None:
+        """Stamp with the receive time on the node clock (sim time in simulation), never going backwards.
+
+        With sim time, messages that arrive before the first /clock are held and stamped with the first
+        clock value, so that no message carries time 0.
+        """
+        now = self.get_clock().now().nanoseconds
+        if now == 0:
+            self._pending.append((topic, msgtype, data))
+            return
+        if self._pending:
+            pending, self._pending = self._pending, []
+            for item in pending:
+                self.recorder.put(item[0], item[1], now, item[2])
+        self._last_ns = stamp = max(now, self._last_ns)
+        self.recorder.put(topic, msgtype, stamp, data)
 
     def _on_status(self, msg: BenchStatus) -> None:
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
@@ -174,6 +187,9 @@ class BenchRecorder(Node):
 
     def close(self) -> None:
         """Flush the queue, close the last split and write the final index."""
+        for topic, msgtype, data in self._pending:   # no clock ever came: keep them, at time 0
+            self.recorder.put(topic, msgtype, 0, data)
+        self._pending = []
         splits = self.recorder.close()
         self._write_index(complete=True)
         stats = self.recorder.stats

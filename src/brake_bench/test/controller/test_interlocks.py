@@ -77,8 +77,11 @@ def test_driver_error_diagnostic_trips_until_cleared() -> None:
 def test_driver_stale_flag_trips() -> None:
     """The drivers' own stale flag on the operating point trips."""
     il = _fresh()
+    il.note_pressure(10.3, 4.0)
+    il.note_speed(10.3, 45.0)
     il.note_driver_stale(True)
-    assert il.check(10.0).startswith('stale sensor')
+    assert il.check(10.4) == ('stale sensor: the drivers flag the operating point stale '
+                              '(oldest input: disc temperature, 0.40 s old)')
     il.note_driver_stale(False)
     assert il.check(10.0) == ''
 

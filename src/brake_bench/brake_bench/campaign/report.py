@@ -1,0 +1,123 @@
+"""The demo's additions to the analysis report: the baseline CEA prediction per brake application, and the gap.
+
+The analysis report itself (events, campaign views, J2521 occurrence) is `brake-bench analyze`'s; this module
+appends two Markdown sections to it: what the baseline CEA predicts at each measured operating point next to
+what the bench measured, and the sim-to-real gap diagnosis of `cea_predictor.gap` when it is installed.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+REPORT_NAMES = ('report.md', 'campaign_report.md', 'analysis.md')
+DISC_PARTICIPATION_MIN = 0.3      # a mode the disc radiates: the ones that can be heard as squeal [-]
+
+
+def find_report(analysis: Path) -> Path:
+    """The analysis's Markdown report, or a new report.md beside its tables when it wrote none."""
+    for name in REPORT_NAMES:
+        if (analysis / name).is_file():
+            return analysis / name
+    found = sorted(analysis.glob('*.md'))
+    if found:
+        return found[0]
+    path = analysis / 'report.md'
+    tables = ', '.join(p.name for p in sorted(analysis.glob('*.csv'))) or 'none'
+    path.write_text(f'# Brake squeal campaign report\n\nAnalysis tables in this folder: {tables}.\n')
+    return path
+
+
+def _read_csv(path: Path) -> list[dict[str, str]]:
+    if not path.is_file():
+        return []
+    with path.open(newline='') as f:
+        return list(csv.DictReader(f))
+
+
+def _num(row: dict[str, str], key: str) -> float:
+    try:
+        return float(row.get(key, 'nan'))
+    except ValueError:
+        return math.nan
+
+
+def _key(row: dict[str, str]) -> tuple[str, str]:
+    return row.get('run_id', ''), row.get('step_index', '')
+
+
+def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], mu: float = 0.4) -> list[list[str]]:
+    """One table row per brake application: operating point, measured tones, baseline CEA unstable modes."""
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.engine import solve
+
+    tones: dict[tuple[str, str], list[float]] = {}
+    for e in events:
+        if e.get('harmonic_order', '1') in ('', '1', '0'):
+            tones.setdefault(_key(e), []).append(_num(e, 'frequency_hz'))
+    rows = []
+    for r in runs:
+        p, v, t = _num(r, 'pressure_bar'), _num(r, 'speed_rpm'), _num(r, 'disc_temperature_c')
+        if not (math.isfinite(p) and math.isfinite(v)):
+            continue
+        conditions = OperatingConditions(pressure_bar=p, speed_rpm=v, mu=mu,
+                                         disc_temperature_c=t if math.isfinite(t) else 35.0)
+        result = solve(conditions)
+        disc = [m for m in result.unstable if m.disc_participation >= DISC_PARTICIPATION_MIN]
+        others = len(result.unstable) - len(disc)
+        measured = sorted({round(f) for f in tones.get(_key(r), []) if math.isfinite(f)})
+        rows.append([
+            r.get('step_index', ''), f'{p:.2f}', f'{v:.1f}', f'{t:.1f}' if math.isfinite(t) else '-',
+            ', '.join(f'{f:d}' for f in measured) or 'silent',
+            ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
+            str(others),
+        ])
+    return rows
+
+
+def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2) -> None:
+    """Append the baseline CEA prediction next to the measurement, per brake application."""
+    h = '#' * level
+    lines = [f'\n{h} CEA prediction per brake application (matrix {matrix})\n']
+    runs = _read_csv(analysis / 'runs.csv')
+    events = _read_csv(analysis / 'events.csv')
+    if importlib.util.find_spec('cea_predictor.engine') is None:
+        lines.append('The CEA engine (`cea_predictor.engine`) is not installed: no prediction.\n')
+    elif not runs:
+        lines.append(f'No runs.csv in {analysis}: no brake applications to predict.\n')
+    else:
+        try:
+            rows = cea_rows(runs, events)
+        except Exception as exc:  # the report says why instead of losing the rest of it
+            lines.append(f'The CEA prediction failed: {exc}\n')
+        else:
+            lines.append('Baseline CEA (thesis model, mu 0.4, no unmodelled effects) at each application\'s '
+                         'measured operating point. Disc modes (disc participation >= '
+                         f'{DISC_PARTICIPATION_MIN:g}) are the ones that radiate; other unstable modes '
+                         '(clip modes) are counted only.\n')
+            lines.append('| step | pressure [bar] | speed [rpm] | disc [degC] | measured squeal [Hz] | '
+                         'CEA unstable disc modes [Hz] (growth) | other unstable modes |')
+            lines.append('|---|---|---|---|---|---|---|')
+            lines.extend('| ' + ' | '.join(row) + ' |' for row in rows)
+            lines.append('')
+    with report.open('a') as f:
+        f.write('\n'.join(lines) + '\n')
+
+
+def append_gap_section(report: Path, analysis: Path, level: int = 2) -> None:
+    """Append the sim-to-real gap diagnosis (cea_predictor.gap) of the analysed campaign."""
+    h = '#' * level
+    if importlib.util.find_spec('cea_predictor.gap.report') is None:
+        with report.open('a') as f:
+            f.write(f'\n{h} Sim-to-real gap\n\nThe gap diagnosis (`cea_predictor.gap`) is not installed.\n')
+        return
+    from cea_predictor.gap.report import write_section
+
+    try:
+        write_section(report, [analysis], analysis / 'gap', level=level)
+    except Exception as exc:  # the report says why instead of losing the rest of it
+        with report.open('a') as f:
+            f.write(f'\n{h} Sim-to-real gap\n\nThe gap diagnosis could not run on this campaign: {exc}\n')

@@ -1,0 +1,223 @@
+"""A client of the running bench graph: start a matrix, follow /bench/status with progress, count squeal.
+
+Used by `brake-bench demo` and by the end-to-end tests. It talks to the controller only through its services
+and topics, as an operator's tool would.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from brake_bench.errors import BenchError
+
+FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
+
+
+def prepare_params(config: Path, out: Path, *, rate: float, seed: int,
+                   overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Path, list[tuple[str, str]]]:
+    """Write out/params.yaml: config with the simulated bench at `rate`, the recorder into out/recording.
+
+    Nodes whose module is not installed are left out of the bring-up list (returned as (name, module)).
+    `overrides` maps node name -> parameters to set on top (tests use it for fault injection and limits).
+    """
+    from brake_bench.bringup import BRINGUP_SECTION, read_params_file
+
+    data = copy.deepcopy(read_params_file(config))
+    up = data.get(BRINGUP_SECTION, {}).get('ros__parameters', {})
+    skipped: list[tuple[str, str]] = []
+    kept: list[str] = []
+    for entry in up.get('nodes', []):
+        name, _, module = (part.strip() for part in str(entry).partition('='))
+        try:
+            found = importlib.util.find_spec(module) is not None
+        except ModuleNotFoundError:
+            found = False
+        (kept.append(str(entry)) if found else skipped.append((name, module)))
+    up['nodes'] = kept
+
+    def section(node: str) -> dict[str, Any]:
+        return data.setdefault(node, {}).setdefault('ros__parameters', {})
+
+    section('bench_drivers').update({'real_time_factor': float(rate), 'seed': int(seed), 'publish_clock': True})
+    section('bench_recorder')['output'] = str(out / 'recording')
+    for node, values in (overrides or {}).items():
+        section(node).update(values)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / 'params.yaml'
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path, skipped
+
+
+def recording_summary(recording: Path) -> str:
+    """A few lines on a recording: splits, messages and megabytes per topic, from its recording.yaml."""
+    from brake_bench.recording.runlog import read_index
+
+    try:
+        index = read_index(recording)
+    except BenchError as exc:
+        return f'recording: {exc}'
+    splits = index.get('splits', [])
+    messages = sum(s['messages'] for s in splits)
+    size = sum(s['bytes'] for s in splits)
+    steps = index.get('steps', [])
+    span = ((splits[-1]['last_ns'] - splits[0]['first_ns']) * 1e-9) if splits else 0.0
+    return (f'recording: {recording}: {len(splits)} bags, {messages} messages, {size / 1e6:.1f} MB, '
+            f'{span:.1f} s of bench time, {len(index.get("topics", {}))} topics, {len(steps)} steps indexed, '
+            f'{"closed complete" if index.get("complete") else "NOT closed (killed?)"}')
+
+
+class BenchSession:
+    """An rclpy node of its own (or the caller's) that drives and watches the controller."""
+
+    def __init__(self, node: Any | None = None) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
+
+        from brake_bench_msgs.msg import BenchStatus, SquealEvent
+        from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics
+
+        self._own = node is None
+        if self._own:
+            if not rclpy.ok():
+                rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+            node = Node('brake_bench_session')
+            self._executor = SingleThreadedExecutor()
+            self._executor.add_node(node)
+            self._spin = threading.Thread(target=self._spin_loop, name='session-spin', daemon=True)
+            self._running = True
+        self.node = node
+        self._cond = threading.Condition()
+        self.statuses: list[Any] = []
+        self.onsets: list[Any] = []
+        self._subs = [
+            node.create_subscription(BenchStatus, Topics.STATUS, self._on_status, QOS_STATE),
+            node.create_subscription(SquealEvent, Topics.EVENTS, self._on_event, QOS_EVENTS),
+        ]
+        if self._own:
+            self._spin.start()
+
+    def _spin_loop(self) -> None:
+        while self._running:
+            self._executor.spin_once(timeout_sec=0.05)
+
+    def _on_status(self, msg: Any) -> None:
+        with self._cond:
+            self.statuses.append(msg)
+            self._cond.notify_all()
+
+    def _on_event(self, msg: Any) -> None:
+        if msg.state == msg.STATE_ONSET:
+            with self._cond:
+                self.onsets.append(msg)
+
+    def nodes_up(self, names: set[str]) -> set[str]:
+        """Which of the names are nodes on the graph (for Graph.wait_ready)."""
+        return names & set(self.node.get_node_names())
+
+    def call(self, service: str, srv_type: Any, request: Any, timeout_s: float = 10.0) -> Any:
+        """Call a service (async, waited on here); raises BenchError when it is absent or silent."""
+        client = self.node.create_client(srv_type, service)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout_s):
+                msg = f'service {service} not available within {timeout_s:g} s'
+                raise BenchError(msg)
+            future = client.call_async(request)
+            done = threading.Event()
+            future.add_done_callback(lambda _f: done.set())
+            if not done.wait(timeout_s):
+                msg = f'service {service} did not answer within {timeout_s:g} s'
+                raise BenchError(msg)
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def start(self, matrix: str, run_id: str, ready_timeout_s: float = 30.0) -> str:
+        """Start a matrix, retrying while the controller says the bench is not ready yet; returns the run id."""
+        from brake_bench_msgs.srv import StartRun
+
+        deadline = time.monotonic() + ready_timeout_s
+        while True:
+            reply = self.call('/bench/start_run', StartRun, StartRun.Request(matrix=matrix, run_id=run_id),
+                              timeout_s=max(5.0, ready_timeout_s))
+            if reply.accepted:
+                return str(reply.run_id)
+            if not reply.reason.startswith('bench not ready') or time.monotonic() > deadline:
+                msg = f'the controller refused to start matrix {matrix!r}: {reply.reason}'
+                raise BenchError(msg)
+            time.sleep(0.25)
+
+    def stop(self, reason: str) -> None:
+        """Ask the controller to stop the run (always accepted)."""
+        from brake_bench_msgs.srv import StopRun
+
+        self.call('/bench/stop_run', StopRun, StopRun.Request(reason=reason))
+
+    def wait_final(self, run_id: str, timeout_s: float, stop: threading.Event | None = None,
+                   alive: Callable[[], bool] | None = None,
+                   log: Callable[[str], None] | None = None) -> Any:
+        """Follow /bench/status of run_id until DONE, STOPPED or FAULT; prints progress lines through log."""
+        deadline = time.monotonic() + timeout_s
+        seen = 0
+        last_key: tuple[Any, ...] = ()
+        last_line = 0.0
+        wall0 = time.monotonic()
+        while True:
+            with self._cond:
+                self._cond.wait(timeout=0.2)
+                new = self.statuses[seen:]
+                seen = len(self.statuses)
+                onsets = len(self.onsets)
+            for status in new:
+                if status.run_id != run_id:
+                    continue
+                key = (status.step_index, status.state_name)
+                now = time.monotonic()
+                if log is not None and (key != last_key or now - last_line > 10.0):
+                    log(f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
+                        f'{status.speed_setpoint_rpm:5.1f} rpm  {status.pressure_setpoint_bar:4.2f} bar  '
+                        f'{status.state_name:<15} squeal onsets so far: {onsets:3d}  '
+                        f'(wall {now - wall0:5.1f} s)  {status.message}')
+                    last_key, last_line = key, now
+                if status.state_name in FINAL_STATES:
+                    return status
+            if stop is not None and stop.is_set():
+                self.stop('operator interrupt (Ctrl-C)')
+                return None
+            if alive is not None and not alive():
+                msg = 'a node of the graph died during the run (see the node logs)'
+                raise BenchError(msg)
+            if time.monotonic() > deadline:
+                self.stop(f'timeout after {timeout_s:g} s')
+                msg = f'run {run_id} did not finish within {timeout_s:g} s of wall time; stopped'
+                raise BenchError(msg)
+
+    def run_matrix(self, matrix: str, run_id: str, timeout_s: float, stop: threading.Event | None = None,
+                   alive: Callable[[], bool] | None = None, log: Callable[[str], None] | None = None) -> Any:
+        """Start a matrix and follow it to its end; returns the final BenchStatus (None if interrupted)."""
+        run_id = self.start(matrix, run_id)
+        if log is not None:
+            log(f'run {run_id}: matrix {matrix!r} started')
+        return self.wait_final(run_id, timeout_s, stop=stop, alive=alive, log=log)
+
+    def close(self) -> None:
+        """Destroy the subscriptions (and the own node and rclpy context, if this session made them)."""
+        import rclpy
+
+        for sub in self._subs:
+            self.node.destroy_subscription(sub)
+        if self._own:
+            self._running = False
+            self._spin.join(timeout=2.0)
+            self._executor.shutdown(timeout_sec=1.0)
+            self.node.destroy_node()
+            rclpy.try_shutdown()

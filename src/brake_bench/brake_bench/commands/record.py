@@ -1,0 +1,60 @@
+"""`brake-bench record`: record the bench's topics to split rosbag2 (MCAP) bags until Ctrl-C."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+HELP = 'Record every bench topic (config/bench.yaml bench_recorder section) to split MCAP bags until Ctrl-C.'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of `record`."""
+    from brake_bench.bringup import default_config_path
+
+    parser.add_argument('--out', type=Path, default=None,
+                        help='recording folder to create (default: recordings/bench_<date>_<time>)')
+    parser.add_argument('--config', type=Path, default=default_config_path(),
+                        help='ROS parameter file with a bench_recorder section (default: %(default)s)')
+    parser.add_argument('--split-s', type=float, default=None,
+                        help='start a new bag every this many seconds: the most a hard kill can lose [s]')
+    parser.add_argument('--topics', default='',
+                        help='comma-separated topics to record instead of the configured ones (types discovered)')
+    parser.add_argument('--sim-time', action='store_true', help='stamp messages with /clock time (use_sim_time)')
+
+
+def recorder_ros_args(args: argparse.Namespace) -> list[str]:
+    """The --ros-args of the recorder node for these options."""
+    ros = ['--ros-args', '-r', '__node:=bench_recorder']
+    if args.config and Path(args.config).is_file():
+        ros += ['--params-file', str(args.config)]
+    if args.out is not None:
+        ros += ['-p', f'output:={Path(args.out).expanduser().resolve()}']
+    if args.split_s is not None:
+        ros += ['-p', f'split_s:={float(args.split_s)}']
+    topics = [t.strip() for t in args.topics.split(',') if t.strip()]
+    if topics:
+        ros += ['-p', f'topics:=[{",".join(topics)}]', '-p', 'topic_prefixes:=[""]']
+    if args.sim_time:
+        ros += ['-p', 'use_sim_time:=true']
+    return ros
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the recorder node in this process; Ctrl-C or SIGTERM closes the recording complete."""
+    import sys
+
+    from brake_bench.errors import BenchError
+    from brake_bench.nodes.recorder import main
+
+    if args.split_s is not None and not args.split_s > 0:
+        print(f'brake-bench record: --split-s must be > 0 s, got {args.split_s}', file=sys.stderr)
+        return 2
+    try:
+        main(['brake-bench-record', *recorder_ros_args(args)])
+    except BenchError as exc:
+        print(f'brake-bench record: {exc}', file=sys.stderr)
+        return 2
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    return 0

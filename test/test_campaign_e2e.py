@@ -1,0 +1,255 @@
+"""End to end on the simulated bench: matrix to completion, interlocks, recorder kill, playback through the detector.
+
+Each test brings up part of the real graph from config/bench.yaml (each node its own process, sim time faster
+than real time) and drives it only through the controller's services, as an operator would.
+"""
+
+from __future__ import annotations
+
+import collections
+import re
+import signal
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from brake_bench.bag import read_messages, topics_in
+from brake_bench.bringup import Graph, NodeProcess, NodeSpec, load_bringup, node_command
+from brake_bench.campaign.session import BenchSession, prepare_params
+from brake_bench.recording.runlog import read_index
+from brake_bench_msgs.msg import SquealEvent
+from brake_bench_msgs.srv import SetSetpoints
+
+pytestmark = pytest.mark.dds
+
+REPO = Path(__file__).resolve().parents[1]
+RATE = 2.0                     # simulated seconds per wall second (the plant alone manages ~4x here)
+SLIM = ('bench_drivers', 'bench_controller', 'bench_recorder')
+WITH_DETECTOR = (*SLIM, 'squeal_detector')
+BENCH_TOPICS = ('/bench/audio', '/bench/vibration', '/bench/operating_point', '/bench/pressure',
+                '/bench/disc_temperature', '/bench/status', '/diagnostics', '/clock')
+
+
+@contextmanager
+def bench_graph(tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM,
+                overrides: dict[str, dict[str, Any]] | None = None) -> Iterator[tuple[Graph, BenchSession, Path]]:
+    """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end."""
+    out = tmp_path / 'bench'
+    params, _skipped = prepare_params(REPO / 'config' / 'bench.yaml', out, rate=RATE, seed=0, overrides=overrides)
+    config = load_bringup(params, only=[n for n in nodes if n in _installed(params)])
+    graph = Graph(config, out / 'logs', extra_ros_args=['-p', 'use_sim_time:=true'])
+    session = BenchSession(ros.node)
+    try:
+        graph.start()
+        missing = graph.wait_ready(session.nodes_up, 60.0)
+        assert not missing, f'nodes not up: {missing}; logs in {out / "logs"}'
+        yield graph, session, out
+    except BaseException:
+        for proc in graph.processes:
+            print(f'----- {proc.spec.name} (exit {proc.returncode}) -----\n{proc.log_text()[-4000:]}')
+        raise
+    finally:
+        session.close()
+        graph.stop()
+
+
+def _installed(params: Path) -> set[str]:
+    data = yaml.safe_load(params.read_text())
+    return {str(e).partition('=')[0].strip() for e in data['brake_bench_up']['ros__parameters']['nodes']}
+
+
+def _process(graph: Graph, name: str) -> NodeProcess:
+    return next(p for p in graph.processes if p.spec.name == name)
+
+
+def _long_hold_matrix(tmp_path: Path, hold_s: float = 300.0) -> str:
+    path = tmp_path / 'long_hold.yaml'
+    path.write_text(yaml.safe_dump({
+        'name': 'long_hold',
+        'defaults': {'settle_time_s': 0.5, 'settle_tolerance_rpm': 3.0, 'hold_s': hold_s, 'apply_rate_bar_per_s': 4.0},
+        'steps': [{'speed_rpm': 45, 'pressure_bar': 3.0}],
+    }))
+    return str(path)
+
+
+def _wait_state(session: BenchSession, run_id: str, state: str, timeout_s: float = 60.0) -> Any:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        for status in list(session.statuses):
+            if status.run_id == run_id and status.state_name == state:
+                return status
+            if status.run_id == run_id and status.state_name in {'DONE', 'STOPPED', 'FAULT'}:
+                msg = f'run {run_id} ended {status.state_name} before reaching {state}: {status.message}'
+                raise AssertionError(msg)
+        time.sleep(0.05)
+    msg = f'run {run_id} never reached {state}'
+    raise AssertionError(msg)
+
+
+def _chunk_gaps(recording: Path) -> dict[str, tuple[int, int]]:
+    """Per signal topic: (chunks, gaps in first_sample_index)."""
+    chunks: dict[str, list[tuple[int, int]]] = collections.defaultdict(list)
+    for m in read_messages(recording, ['/bench/audio', '/bench/vibration']):
+        chunks[m.topic].append((m.msg.first_sample_index, len(m.msg.data)))
+    out = {}
+    for topic, items in chunks.items():
+        a = np.array(items)
+        out[topic] = (len(a), int(np.sum(a[1:, 0] != a[:-1, 0] + a[:-1, 1])))
+    return out
+
+
+def _ended_events(messages: Sequence[Any]) -> list[tuple[str, float, float, float]]:
+    """(channel, start [s], end [s], frequency [Hz]) of every ended squeal event, in order."""
+    def t(stamp: Any) -> float:
+        return stamp.sec + stamp.nanosec * 1e-9
+    return sorted((m.channel, round(t(m.start), 3), round(t(m.end), 3), round(m.frequency_hz, 1))
+                  for m in messages if m.state == m.STATE_ENDED)
+
+
+# --------------------------------------------------------------------------------------------------------------
+def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """The demo matrix ends DONE; the recording is closed complete, holds every bench topic, chunks gap-free."""
+    with bench_graph(tmp_path, ros, WITH_DETECTOR) as (_graph, session, out):
+        final = session.run_matrix('demo', 'e2e_done', timeout_s=240.0)
+        assert final.state_name == 'DONE', final.message
+        assert final.step_count == 4
+        time.sleep(1.0)
+    recording = out / 'recording'
+    index = read_index(recording)
+    assert index['complete'] is True
+    topics = topics_in(recording)
+    for topic in BENCH_TOPICS:
+        assert topic in topics, f'{topic} not recorded; got {sorted(topics)}'
+    gaps = _chunk_gaps(recording)
+    for topic in ('/bench/audio', '/bench/vibration'):
+        count, n_gaps = gaps[topic]
+        assert count > 100
+        assert n_gaps == 0, f'{topic}: {n_gaps} gaps in {count} chunks'
+    steps = [s for s in index['steps'] if s['run_id'] == 'e2e_done']
+    assert [s['step_index'] for s in steps] == [0, 1, 2, 3]
+    assert steps[-1]['outcome'].startswith('DONE')
+    assert all('HOLDING' in s['states'] for s in steps)
+    statuses = [m.msg for m in read_messages(recording, ['/bench/status']) if m.msg.run_id == 'e2e_done']
+    assert {s.step_index for s in statuses} == {0, 1, 2, 3}
+
+
+def test_killed_driver_stops_the_run_within_a_second(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """SIGKILL of the simulated bench mid-hold: /clock stops, the controller's watchdog faults the run."""
+    with bench_graph(tmp_path, ros) as (graph, session, _out):
+        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_kill')
+        _wait_state(session, run_id, 'HOLDING')
+        killed_at = time.monotonic()
+        _process(graph, 'bench_drivers').signal(signal.SIGKILL)
+        fault = _wait_state(session, run_id, 'FAULT', timeout_s=10.0)
+        latency = time.monotonic() - killed_at
+        print(f'driver killed -> FAULT seen after {latency:.2f} s wall: {fault.message}')
+        assert fault.pressure_setpoint_bar == 0.0 and fault.speed_setpoint_rpm == 0.0
+        stopped = re.search(r'sim clock stopped: /clock has not advanced for ([0-9.]+) s \(limit ([0-9.]+) s',
+                            fault.message)
+        if stopped is not None:     # tripped within a second of the watchdog's limit
+            assert float(stopped.group(1)) < float(stopped.group(2)) + 1.0, fault.message
+        else:
+            assert 'set_setpoints is not available' in fault.message, fault.message
+
+
+def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """The IR thermometer stops sending mid-hold (drivers' staged fault): FAULT naming the temperature input."""
+    overrides = {'bench_drivers': {'inject_faults': ['mute_temperature@60.0']}}
+    with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, _out):
+        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_frozen')
+        _wait_state(session, run_id, 'HOLDING')
+        fault = _wait_state(session, run_id, 'FAULT', timeout_s=60.0)
+        print(f'frozen temperature -> {fault.message}')
+        assert 'temperature' in fault.message, fault.message
+        assert fault.pressure_setpoint_bar == 0.0 and fault.speed_setpoint_rpm == 0.0
+        own = re.search(r'no message for ([0-9.]+) s \(limit ([0-9.]+) s', fault.message)
+        if own is not None:      # the controller's own staleness limit (wall time): tripped within a second of it
+            assert float(own.group(1)) < float(own.group(2)) + 1.0, fault.message
+
+
+def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """A rogue 9 bar command (a stuck valve) overrides the hold: over-pressure FAULT, pressure released."""
+    overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}   # the controller does not re-command
+    with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, out):
+        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_over')
+        _wait_state(session, run_id, 'HOLDING')
+        reply = session.call('/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=9.5,
+                                                                                         speed_rpm=45.0))
+        assert reply.accepted, reply.reason
+        fault = _wait_state(session, run_id, 'FAULT', timeout_s=30.0)
+        print(f'over-pressure -> {fault.message}')
+        assert re.search(r'over-pressure: ([0-9.]+) bar > limit 8 bar', fault.message), fault.message
+        measured = float(re.search(r'over-pressure: ([0-9.]+) bar', fault.message).group(1))
+        assert measured > 8.0
+        time.sleep(2.0)
+    recording = out / 'recording'
+    pressures = [(m.timestamp_ns * 1e-9, m.msg.fluid_pressure / 1e5)
+                 for m in read_messages(recording, ['/bench/pressure'])]
+    first_over = next(t for t, p in pressures if p > 8.0)
+    fault_at = next(m.timestamp_ns * 1e-9 for m in read_messages(recording, ['/bench/status'])
+                    if m.msg.run_id == 'e2e_over' and m.msg.state_name == 'FAULT')
+    peak = max(p for _, p in pressures)
+    print(f'over-pressure: first > 8 bar at bench t={first_over:.3f} s, FAULT at {fault_at:.3f} s '
+          f'({fault_at - first_over:.3f} s of bench time), peak {peak:.2f} bar')
+    assert fault_at - first_over < 1.0       # stopped within a second of bench time
+    assert peak < 9.5                        # released before the rogue command's 9.5 bar was reached
+    assert pressures[-1][1] < 0.5            # released
+
+
+def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """SIGKILL of the recorder mid-run: the closed splits read with rosbags, gap-free, losing at most one split."""
+    overrides = {'bench_recorder': {'split_s': 1.0}}
+    with bench_graph(tmp_path, ros, overrides=overrides) as (graph, session, out):
+        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_rec_kill')
+        _wait_state(session, run_id, 'HOLDING')
+        time.sleep(4.0)
+        recorder = _process(graph, 'bench_recorder')
+        recorder.signal(signal.SIGKILL)
+        recorder.popen.wait(timeout=10)
+        session.stop('test done')
+    recording = out / 'recording'
+    index = read_index(recording)
+    assert index['complete'] is False
+    assert len(index['splits']) >= 3
+    gaps = _chunk_gaps(recording)
+    count, n_gaps = gaps['/bench/audio']
+    assert count > 50 and n_gaps == 0
+    assert '/bench/status' in topics_in(recording)
+
+
+def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """The recording played back (with /clock) into a fresh detector yields the same squeal events as live."""
+    with bench_graph(tmp_path, ros, WITH_DETECTOR) as (_graph, session, out):
+        final = session.run_matrix('demo', 'e2e_play', timeout_s=240.0)
+        assert final.state_name == 'DONE', final.message
+        time.sleep(1.0)
+    if 'squeal_detector' not in _installed(out / 'params.yaml'):
+        pytest.skip('squeal_detector node not installed')
+    recording = out / 'recording'
+    live = _ended_events([m.msg for m in read_messages(recording, ['/bench/squeal/events'])])
+    assert live, 'the demo matrix squeals at 3.8-4.0 bar; the live run recorded no ended event'
+
+    replay = tmp_path / 'replay'
+    params, _ = prepare_params(REPO / 'config' / 'bench.yaml', replay, rate=RATE, seed=0, overrides={
+        'bench_player': {'bag': str(recording), 'rate': 2.0,
+                         'wait_for_subscribers': ['/bench/audio', '/bench/vibration', '/bench/operating_point']}})
+    events = ros.subscribe('/bench/squeal/events', SquealEvent)
+    config = load_bringup(params, only=['squeal_detector'])
+    graph = Graph(config, replay / 'logs', extra_ros_args=['-p', 'use_sim_time:=true'])
+    graph.start()
+    try:
+        assert not graph.wait_ready(lambda names: names & set(ros.node.get_node_names()), 60.0)
+        spec = NodeSpec('bench_player', 'brake_bench.nodes.player')
+        player = NodeProcess(spec, node_command(spec, params), replay / 'logs' / 'bench_player.log')
+        assert player.popen.wait(timeout=300) == 0, player.log_text()
+        time.sleep(2.0)
+    finally:
+        graph.stop()
+    replayed = _ended_events(events.messages)
+    assert replayed == live
