@@ -34,6 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     v.add_argument('--out', type=Path, required=True, help='output directory')
     v.add_argument('--matrix', type=Path, default=DEFAULT_VALIDATION_MATRIX,
                    help='campaign matrix of every trial (default: %(default)s)')
+    v.add_argument('--workers', type=int, default=1, help='trials run in this many processes (default: 1)')
     _common(v)
 
 
@@ -145,7 +146,8 @@ def _validate(args: argparse.Namespace) -> int:
             print(f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
                   f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)', file=sys.stderr, flush=True)
 
-    v = validate(args.trials, args.seed, steps, solve, effects, _config(args), progress=on_trial)
+    v = validate(args.trials, args.seed, steps, solve, effects, _config(args), progress=on_trial,
+                 workers=args.workers)
     files = write_validation(v, args.out, effects, {'matrix': str(args.matrix), 'seed': args.seed})
     s = v.summary
     print(json.dumps(s, indent=2))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cea_predictor.gap.errors import GapError
-from cea_predictor.gap.fit import CandidateGrid, Progress, predictions, solve_grid
+from cea_predictor.gap.fit import CandidateGrid, Progress, insample_share, predictions, refine_grid, solve_grid
 from cea_predictor.gap.holdout import Split, bootstrap_weights, cell_groups, make_splits
 from cea_predictor.gap.localisation import Localisation, localise
 from cea_predictor.gap.matching import DEFAULT_TOLERANCE_REL
@@ -53,6 +53,7 @@ class DiagnosisConfig:
     tolerance_rel: float = DEFAULT_TOLERANCE_REL
     grid_size: int = 5                             # coarse values per candidate over its range
     refine: int = 4                                # values added around the best coarse one
+    refine_top: int = 2                            # refined: the best in sample, and any above min_share
     folds: int = 5
     bootstrap: int = 300
     forward_selection: bool = True
@@ -164,11 +165,16 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
 
     grids: dict[str, CandidateGrid] = {}
     for k, name in enumerate(names):
-        info = effects[name]
         if progress is not None:
             progress(f'candidate {name} ({k + 1}/{len(names)})', 0, config.grid_size)
-        grids[name] = solve_grid(campaign, solver, name, info.grid(config.grid_size), tol, progress=progress,
-                                 refine=config.refine)
+        grids[name] = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), tol,
+                                 progress=progress)
+    # refine the promising ones: the best few in sample, and any that could reach the threshold
+    optimistic = {n: insample_share(g, base_stats) for n, g in grids.items()}
+    order = sorted(names, key=lambda n: -optimistic[n])
+    for n in order:
+        if order.index(n) < config.refine_top or optimistic[n] >= config.selection.min_share:
+            grids[n] = refine_grid(campaign, solver, grids[n], config.refine, tol, progress)
     ranked = sorted((score_candidate(n, grids[n], effects, base_stats, splits, weights, config.selection)
                      for n in names), key=lambda c: -c.penalised_share)
     decision = decide(ranked, config.selection)
@@ -243,7 +249,9 @@ def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, Eff
         if name in fixed:
             continue
         grid = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), config.tolerance_rel,
-                          fixed=fixed, progress=progress, refine=config.refine)
+                          fixed=fixed, progress=progress)
+        if insample_share(grid, base_stats) - ref_share >= sel.min_increment:
+            grid = refine_grid(campaign, solver, grid, config.refine, config.tolerance_rel, progress)
         cand = score_candidate(f'{first.name} + {name}', grid, effects, base_stats, splits, weights, sel)
         tried.append(cand)
         gain_samples = cand.share_samples - ref_samples

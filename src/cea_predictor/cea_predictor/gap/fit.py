@@ -49,30 +49,44 @@ def predictions(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, 
 def solve_grid(campaign: Campaign, solver: CachedSolver, varied: str, values: np.ndarray, tolerance_rel: float,
                fixed: Mapping[str, float] | None = None, progress: Progress | None = None,
                refine: int = 0) -> CandidateGrid:
-    """Solve the candidate at every grid value and run, and count the gap per run.
-
-    With `refine` > 0, `refine` more values are added around the best coarse value on all runs (at
-    1/3 and 2/3 of the coarse step either side), so the fit resolves a third of the coarse step for
-    the solves of a few values. The grid's placement sees all runs; every fit on it still sees only
-    its training runs.
-    """
+    """Solve the candidate at every grid value and run, and count the gap per run (then `refine_grid`)."""
     fixed = dict(fixed or {})
     values = np.asarray(values, dtype=float)
-    total = values.size + refine
-    stats = _grid_stats(campaign, solver, varied, values, tolerance_rel, fixed, progress, 0, total)
-    if refine > 0 and values.size > 1:
-        j = int(best_index(score_of_sums(stats.sum(axis=1)))[()])
-        step = float(np.min(np.diff(values)))
-        offsets = [f * step / 3.0 for f in (-1, 1, -2, 2)][:refine]
-        extra = np.array(sorted({round(values[j] + o, 12) for o in offsets
-                                 if values[0] <= values[j] + o <= values[-1]}))
-        if extra.size:
-            more = _grid_stats(campaign, solver, varied, extra, tolerance_rel, fixed, progress, values.size, total)
-            values = np.concatenate([values, extra])
-            stats = np.concatenate([stats, more])
-            order = np.argsort(values, kind='stable')
-            values, stats = values[order], stats[order]
-    return CandidateGrid(varied=varied, values=values, stats=stats, fixed=fixed)
+    stats = _grid_stats(campaign, solver, varied, values, tolerance_rel, fixed, progress, 0, values.size + refine)
+    grid = CandidateGrid(varied=varied, values=values, stats=stats, fixed=fixed)
+    return refine_grid(campaign, solver, grid, refine, tolerance_rel, progress) if refine > 0 else grid
+
+
+def refine_grid(campaign: Campaign, solver: CachedSolver, grid: CandidateGrid, refine: int, tolerance_rel: float,
+                progress: Progress | None = None) -> CandidateGrid:
+    """Add `refine` values around the grid's best value on all runs (1/3 and 2/3 of the coarse step either side).
+
+    The fit then resolves a third of the coarse step for the solves of a few values. The grid's placement
+    sees all runs; every fit on it still sees only its training runs.
+    """
+    values, stats = grid.values, grid.stats
+    if refine <= 0 or values.size < 2:
+        return grid
+    j = int(best_index(score_of_sums(stats.sum(axis=1)))[()])
+    step = float(np.min(np.diff(values)))
+    offsets = [f * step / 3.0 for f in (-1, 1, -2, 2)][:refine]
+    extra = np.array(sorted({round(values[j] + o, 12) for o in offsets if values[0] <= values[j] + o <= values[-1]}))
+    if extra.size == 0:
+        return grid
+    more = _grid_stats(campaign, solver, grid.varied, extra, tolerance_rel, grid.fixed, progress, values.size,
+                       values.size + extra.size)
+    values = np.concatenate([values, extra])
+    stats = np.concatenate([stats, more])
+    order = np.argsort(values, kind='stable')
+    return CandidateGrid(varied=grid.varied, values=values[order], stats=stats[order], fixed=grid.fixed)
+
+
+def insample_share(grid: CandidateGrid, base_stats: np.ndarray) -> float:
+    """Share of the baseline gap the grid's best value removes on all runs (optimistic: no hold-out)."""
+    sums = grid.stats.sum(axis=1)
+    j = int(best_index(score_of_sums(sums))[()])
+    gb = float(score_of_sums(base_stats.sum(axis=0)))
+    return 1.0 - float(score_of_sums(sums[j])) / gb if gb > 0 else 0.0
 
 
 def _grid_stats(campaign: Campaign, solver: CachedSolver, varied: str, values: np.ndarray, tolerance_rel: float,

@@ -119,13 +119,14 @@ def _round(value: float, step: float) -> float:
     return round(round(value / step) * step, 6)
 
 
-def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
-    """The built-in CEA engine as a `SolveFn`, with its effect registry."""
-    from cea_predictor.conditions import OperatingConditions
-    from cea_predictor.effects import EFFECTS
-    from cea_predictor.engine import solve
+class EngineSolve:
+    """The built-in CEA engine (`cea_predictor.engine.solve`) as a picklable `SolveFn`."""
 
-    def solve_point(point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+        """Solve at the point with the effects; the unstable modes as a Prediction."""
+        from cea_predictor.conditions import OperatingConditions
+        from cea_predictor.engine import solve
+
         conditions = OperatingConditions(
             pressure_bar=point.pressure_bar,
             speed_rpm=point.speed_rpm,
@@ -143,7 +144,12 @@ def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
             disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
         )
 
-    infos = {
+
+def engine_effects() -> dict[str, EffectInfo]:
+    """The engine's effect registry (`cea_predictor.effects.EFFECTS`) as EffectInfo."""
+    from cea_predictor.effects import EFFECTS
+
+    return {
         name: EffectInfo(
             name=spec.name,
             parameter=spec.parameter,
@@ -156,4 +162,8 @@ def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
         )
         for name, spec in EFFECTS.items()
     }
-    return solve_point, infos
+
+
+def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
+    """The built-in CEA engine as a `SolveFn`, with its effect registry."""
+    return EngineSolve(), engine_effects()

@@ -196,14 +196,32 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
 
 def validate(n: int, seed: int, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
              config: DiagnosisConfig | None = None, bench: BenchModel | None = None,
-             progress: Callable[[TrialResult], None] | None = None) -> Validation:
-    """Run n blind trials (one shared solve cache: the diagnosis side asks the same rounded points)."""
+             progress: Callable[[TrialResult], None] | None = None, workers: int = 1) -> Validation:
+    """Run n blind trials, in `workers` processes when > 1 (then `solve` must be picklable)."""
     config = config or DiagnosisConfig()
-    solver = CachedSolver(solve)
-    results = []
-    for spec in draw_trials(n, effects, seed):
-        r, _ = run_trial(spec, steps, solve, effects, config, bench, solver)
-        results.append(r)
-        if progress is not None:
-            progress(r)
+    specs = draw_trials(n, effects, seed)
+    results: list[TrialResult] = []
+    if workers <= 1:
+        solver = CachedSolver(solve)
+        for spec in specs:
+            r, _ = run_trial(spec, steps, solve, effects, config, bench, solver)
+            results.append(r)
+            if progress is not None:
+                progress(r)
+    else:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = [pool.submit(_trial_only, spec, steps, solve, effects, config, bench) for spec in specs]
+            for f in as_completed(futures):
+                r = f.result()
+                results.append(r)
+                if progress is not None:
+                    progress(r)
+        results.sort(key=lambda r: r.spec.index)
     return summarise(results, effects)
+
+
+def _trial_only(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
+                config: DiagnosisConfig, bench: BenchModel | None) -> TrialResult:
+    return run_trial(spec, steps, solve, effects, config, bench)[0]

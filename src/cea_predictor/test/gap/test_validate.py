@@ -43,3 +43,14 @@ def test_blind_validation_on_the_toy_scores_identification_and_controls(toy, toy
     again = summarise(v.trials, effects)
     assert (again.confusion == v.confusion).all()
     assert not math.isnan(s['median_parameter_error_rel'])
+
+
+def test_trials_in_two_processes_give_the_same_results(toy, toy_steps):
+    """Parallel trials are the same trials: identical outcomes and confusion matrix."""
+    solve, effects = toy
+    config = DiagnosisConfig(bootstrap=50, forward_selection=False)
+    one = validate(3, 5, toy_steps[::2], solve, effects, config)
+    two = validate(3, 5, toy_steps[::2], solve, effects, config, workers=2)
+    assert [t.top1 for t in one.trials] == [t.top1 for t in two.trials]
+    np.testing.assert_array_equal([t.recovered_value for t in one.trials], [t.recovered_value for t in two.trials])
+    assert (one.confusion == two.confusion).all()

@@ -1,0 +1,56 @@
+"""Benchmark of the gap diagnosis: one diagnosis of a 200-run campaign with every candidate effect (goal < 60 s).
+
+Simulates (event level) a 200-application campaign over 5 pressures x 4 speeds x 5 disc temperatures x 2
+repeats with one effect injected, then times `diagnose` with the default settings (all candidates, coarse
+grid refined, 5 folds, 300 bootstrap resamples, forward selection). Also times one engine solve, since the
+diagnosis's time is mostly CEA solves. Not a test: prints numbers.
+
+Usage: python bench/bench_gap.py [--runs-repeats 2] [--effect pad_modulus_temperature=-0.005]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+
+def main(argv: list[str]) -> int:
+    """Run the benchmark and print its numbers."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--repeats', type=int, default=2)
+    parser.add_argument('--effect', default='pad_modulus_temperature=-0.005')
+    args = parser.parse_args(argv)
+
+    from cea_predictor.gap.campaign import grid_steps, simulate_campaign
+    from cea_predictor.gap.diagnose import DiagnosisConfig, diagnose
+    from cea_predictor.gap.model import OperatingPoint, engine_solver
+
+    solve, effects = engine_solver()
+    name, value = args.effect.split('=')
+    t = time.perf_counter()
+    n = 50
+    for i in range(n):
+        solve(OperatingPoint(3.0 + 0.02 * i, 45.0, 35.0), {})
+    solve_ms = (time.perf_counter() - t) / n * 1e3
+
+    steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=args.repeats)
+    campaign = simulate_campaign(steps, {name: float(value)}, solve, effects, seed=1)
+    config = DiagnosisConfig()
+    t = time.perf_counter()
+    d = diagnose(campaign, solve, effects, config)
+    elapsed = time.perf_counter() - t
+    verdict = ' + '.join(d.decision.identified) or 'none'
+    print(f'engine solve (one operating point, baseline): {solve_ms:.2f} ms')
+    print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
+    print(f'diagnosis, all {len(d.ranked)} candidates, grid {config.grid_size}+{config.refine}, '
+          f'{config.folds} folds, {config.bootstrap} bootstrap, forward selection: {elapsed:.1f} s '
+          f'(goal < 60 s), {d.n_solves} solves ({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. '
+          'matching)')
+    fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
+    print(f'identified: {verdict}; fitted {fitted}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
