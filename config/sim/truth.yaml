@@ -31,10 +31,10 @@ cea_engine:
   growth_scale: 1.0
   growth_offset_per_s: 0.0
   frequency_limit_hz: 10000.0
-  effects:
-    pad_compressibility: 0.5
-    pad_modulus_temperature: 0.004
-    material_damping: 0.02
+  effects:                        # parameter values in the units of cea_predictor.effects.EFFECTS
+    pad_compressibility: 0.10       # pad_stiffening_per_bar [1/bar]: Ez(p) = Ez (1 + 0.10 p)
+    pad_modulus_temperature: -0.004 # [1/K]: pads 4 %/10 K softer when warm
+    material_damping: 0.005         # disc damping ratio [-] (pads 10x, caliper/carrier/clips 3x)
 
 # The configured stand-in: growth = growth_max_per_s * min(margin(p), margin(v), margin(T)), where a margin is
 # 1 at the window's peak, 0 at its edges (low, high) and negative outside (down to -1). Frequencies drift

@@ -68,3 +68,16 @@ def test_cea_truth_maps_engine_modes_to_growth_rates() -> None:
         assert ours.frequency_hz == pytest.approx(theirs.frequency_hz)
         assert ours.growth_per_s == pytest.approx(2.0 * theirs.real_part_per_s - 1.0)
         assert ours.label == theirs.label
+
+
+def test_truth_file_engine_effects_are_valid_for_the_engine() -> None:
+    """The cea_engine section names known effects with values inside their documented ranges."""
+    effects_mod = pytest.importorskip('cea_predictor.effects')
+    import yaml
+
+    from brake_bench_drivers.plant.truth import default_truth_path
+
+    section = yaml.safe_load(default_truth_path().read_text())['cea_engine']
+    active = effects_mod.check_effects(section['effects'])
+    assert active   # the truth differs from the baseline
+    assert all(effects_mod.EFFECTS[name].candidate for name in active)
