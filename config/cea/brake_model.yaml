@@ -18,6 +18,7 @@ disc:
   nodal_diameter_modes_hz: {2: 932.0, 3: 1784.0, 4: 2630.0, 5: 3676.0, 6: 4934.0, 7: 6330.0, 8: 7856.0}
   other_modes_hz: [1510.0, 2026.0, 2356.0]   # [EMA] not out-of-plane ND modes: no contact participation
   mounting_stiffening: 0.0        # [cal] hub bolting: f = f_free * sqrt(1 + c / n^2)
+  doublet_split: 0.0              # [cal] relative cos/sin split of each ND doublet in the assembly (asymmetry)
   nd_law_exponent: 1.72           # fit of f(n) over n = 2..8, used only to add modes above 8 ND (convergence study)
 
 pad:
@@ -28,11 +29,11 @@ pad:
   surface_offset_m: 0.008         # [geom] centre of mass to friction surface
   modes_hz: {bending: 3720.0, torsion: 5590.0, bending2: 7780.0}   # [EMA] one pad, shim removed
   friction_layer_bending_share: 0.3   # [geom] share of pad bending/torsion stiffness carried by the friction layer
-  modulus_z_pa: 4.0e8             # [cal] friction material out-of-plane modulus Ez of set A
+  modulus_z_pa: 4.0e+8             # [cal] friction material out-of-plane modulus Ez of set A
   contact_points: {along: 7, across: 2}
 
 contact:                          # pad/disc contact from the pressure step
-  stiffness_ref_n_per_m3: 6.0e11  # [cal] contact stiffness per area at the reference pressure
+  stiffness_ref_n_per_m3: 6.0e+11  # [cal] contact stiffness per area at the reference pressure
   pressure_exponent: 0.6          # [cal] k ~ p^beta (rough-surface contact)
   area_fraction_min: 0.55         # [cal] share of the pad length in contact at vanishing pressure
   area_pressure_scale_bar: 2.5    # [cal] contact length grows as 1 - exp(-p / scale)
@@ -44,14 +45,14 @@ caliper:
   amplitudes: [[0.3, 0.3, 0.3], [0.2, 0.4, -0.4], [0.2, 0.3, 0.3], [0.1, 1.2, -1.2],
                [0.2, 0.3, 0.3], [0.2, 0.3, -0.3], [0.2, 0.3, 0.3], [0.2, 0.3, -0.3]]
   finger_position_m: 0.035        # [geom] fingers at +-35 mm from the pad centre
-  piston_stiffness_ref_n_per_m: 3.0e8   # [cal] piston/back plate contact at the reference pressure
-  finger_stiffness_ref_n_per_m: 1.5e8   # [cal] each finger/back plate contact at the reference pressure
+  piston_stiffness_ref_n_per_m: 3.0e+8   # [cal] piston/back plate contact at the reference pressure
+  finger_stiffness_ref_n_per_m: 1.5e+8   # [cal] each finger/back plate contact at the reference pressure
   pressure_exponent: 0.6          # [cal]
 
 carrier:
   modes_hz: [1008.0, 1654.0, 2626.0, 2900.0, 3480.0, 5720.0, 5950.0, 6846.0]   # [EMA] Table 3.2
   amplitudes: [[0.3, 0.3], [0.3, -0.3], [0.3, 0.3], [0.3, -0.3], [0.3, 0.3], [0.3, -0.3], [0.3, 0.3], [0.3, -0.3]]
-  abutment_stiffness_n_per_m: 1.0e7   # [geom] pad ear to carrier abutment through the clip, tangential
+  abutment_stiffness_n_per_m: 1.0e+7   # [geom] pad ear to carrier abutment through the clip, tangential
 
 clips:                            # pad-to-carrier clip modes: local 2-DOF cells (tangential, normal), Hoffmann-type
   mass_kg: 0.02                   # [geom] clip leaf plus pad ear

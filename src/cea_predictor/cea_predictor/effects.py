@@ -54,6 +54,10 @@ EFFECTS: dict[str, EffectSpec] = {spec.name: spec for spec in (
     EffectSpec('clip_preload', 'clip_stiffness_change', '-', -0.3, 0.3, 0.0,
                'Clip preload changing the pad-to-carrier clip stiffness: all clip-cell stiffnesses scaled by '
                '(1 + c). Not a diagnosis candidate: the negative control of the gap diagnosis.', False),
+    EffectSpec('disc_gyroscopic', 'gyroscopic_share', '-', 0.0, 1.0, 0.0,
+               'Gyroscopic (Coriolis) coupling of the rotating disc doublets, 2 n Omega, scaled by the share given '
+               '(1 = full). The thesis imposed rotation only as the slip direction (Kung et al.), so the baseline '
+               'leaves it out. Not a diagnosis candidate.', False),
 )}
 
 REFERENCE_TEMPERATURE_C = 35.0

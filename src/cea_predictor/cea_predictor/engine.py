@@ -91,7 +91,8 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
         pad_freq_offset=effects.get('pad_scatter', 0.0) / float(pad['modes_hz']['bending']),
         modulus_z_pa=ez, clip_stiffness_factor=1.0 + effects.get('clip_preload', 0.0),
         friction_velocity_slope_s_per_m=effects.get('friction_velocity_slope', 0.0),
-        damping_ratio_disc=effects.get('material_damping', 0.0), slot=c.slot)
+        damping_ratio_disc=effects.get('material_damping', 0.0), slot=c.slot,
+        gyroscopic=effects.get('disc_gyroscopic', 0.0))
 
 
 class _Labeller:

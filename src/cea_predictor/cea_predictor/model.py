@@ -67,6 +67,7 @@ class Scalars:
     friction_velocity_slope_s_per_m: float
     damping_ratio_disc: float
     slot: str
+    gyroscopic: float = 0.0          # share of the rotating disc's gyroscopic coupling included (0 = as the thesis)
 
 
 class BrakeModel:
@@ -128,13 +129,14 @@ class BrakeModel:
             for n in range(int(ns.max()) + 1, int(ns.max()) + 1 + extra_nd):
                 nd[n] = coef * n**expo
         c_mount = float(disc['mounting_stiffening'])
+        split = float(disc.get('doublet_split', 0.0))
         disc_nd: list[tuple[int, int, int]] = []
         for n in sorted(nd):
             f = nd[n] * math.sqrt(1.0 + c_mount / n**2)
             if f > fmax:
                 continue
-            ic = add(f'disc {n}ND cos', f'disc {n}ND', 'disc', f)
-            is_ = add(f'disc {n}ND sin', f'disc {n}ND', 'disc', f)
+            ic = add(f'disc {n}ND cos', f'disc {n}ND', 'disc', f * (1.0 - split / 2.0))
+            is_ = add(f'disc {n}ND sin', f'disc {n}ND', 'disc', f * (1.0 + split / 2.0))
             disc_nd.append((n, ic, is_))
         for f in disc['other_modes_hz']:
             if f <= fmax:
@@ -387,7 +389,7 @@ class BrakeModel:
 
     def damping(self, s: Scalars) -> Array:
         """C (mass-normalised): gyroscopic disc term, material damping and friction-velocity damping."""
-        C = s.omega_rad_s * self.G_unit
+        C = (s.gyroscopic * s.omega_rad_s) * self.G_unit
         if s.damping_ratio_disc > 0.0:
             ratios = {'disc': 1.0, 'pad': 10.0, 'caliper': 3.0, 'carrier': 3.0, 'clip': 3.0}
             zeta = np.zeros(self.ndof)

@@ -1,0 +1,162 @@
+"""`brake-bench cea ACTION`: sweep CEA tables, query one point, import Abaqus results, plot as the thesis."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+HELP = 'Complex eigenvalue analysis: sweep a table, query a point, import Abaqus results, plot (thesis figures)'
+
+
+def _effects(text: str) -> dict[str, float]:
+    """Parse NAME=VALUE,... (physical units of `brake-bench sim effects`)."""
+    out: dict[str, float] = {}
+    for item in (x.strip() for x in text.split(',') if x.strip()):
+        name, sep, value = item.partition('=')
+        if not sep:
+            msg = f'--effects item {item!r} is not NAME=VALUE'
+            raise argparse.ArgumentTypeError(msg)
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            msg = f'--effects {name.strip()} = {value!r} is not a number'
+            raise argparse.ArgumentTypeError(msg) from None
+    return out
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Register sweep, query, import and plot."""
+    sub = parser.add_subparsers(dest='cea_action', metavar='ACTION', required=True)
+    sw = sub.add_parser('sweep', help='solve the engine over a grid and save the table (progress on stderr)')
+    sw.add_argument('--pressure-bar', default=None, help='axis START:STOP:STEP or V1,V2 (default 0.5:10:0.25)')
+    sw.add_argument('--speed-rpm', default=None, help='axis (default 0,100,200,400)')
+    sw.add_argument('--mu', default=None, help='axis (default 0.2:0.6:0.1)')
+    sw.add_argument('--temperature-c', default=None, help='disc temperature axis (default 20,35,60,100)')
+    sw.add_argument('--pad-set', default='A', choices=['A', 'B', 'C', 'D'])
+    sw.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
+    sw.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... applied at every point')
+    sw.add_argument('--out', type=Path, default=None, help='table file (default config/cea/tables/baseline.npz)')
+    q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
+    q.add_argument('--pressure-bar', type=float, required=True)
+    q.add_argument('--speed-rpm', type=float, required=True)
+    q.add_argument('--mu', type=float, default=0.4)
+    q.add_argument('--temperature-c', type=float, default=35.0, help='disc temperature [degC]')
+    q.add_argument('--pad-set', default='A', choices=['A', 'B', 'C', 'D'])
+    q.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
+    q.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... (engine only)')
+    q.add_argument('--table', type=Path, default=None, help='look up this table instead of solving')
+    q.add_argument('--all', action='store_true', help='list every mode, not only the unstable ones')
+    q.add_argument('--json', action='store_true', help='print JSON')
+    im = sub.add_parser('import', help='build a table from Abaqus .dat complex eigenvalue output (manifest CSV)')
+    im.add_argument('--manifest', type=Path, required=True, help='CSV: file,pressure_bar,speed_rpm,mu,'
+                    'disc_temperature_c')
+    im.add_argument('--out', type=Path, required=True, help='table file to write')
+    pl = sub.add_parser('plot', help='the thesis figures 5.8, 5.9, 6.1, 6.2, 6.4 from the engine, as PNG')
+    pl.add_argument('--out', type=Path, required=True, help='output directory')
+
+
+def _mode_dict(m) -> dict[str, float | str]:
+    return {'frequency_hz': m.frequency_hz, 'real_part_per_s': m.real_part_per_s, 'damping_ratio': m.damping_ratio,
+            'label': m.label, 'disc_participation': m.disc_participation}
+
+
+def _print_modes(modes, header: str) -> None:
+    print(header)
+    print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping [-]":>12s}  {"disc share":>10s}  label')
+    for m in modes:
+        print(f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
+              f'{m.disc_participation:10.2f}  {m.label}')
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from cea_predictor.grid import DEFAULT_AXES, default_table_path, parse_axis
+    from cea_predictor.table import sweep
+
+    axes = dict(DEFAULT_AXES)
+    for name, text in (('pressure_bar', args.pressure_bar), ('speed_rpm', args.speed_rpm), ('mu', args.mu),
+                       ('disc_temperature_c', args.temperature_c)):
+        if text is not None:
+            axes[name] = parse_axis(text)
+    total = 1
+    for v in axes.values():
+        total *= len(v)
+    start = time.perf_counter()
+
+    def progress(done: int, n: int) -> None:
+        el = time.perf_counter() - start
+        eta = el / done * (n - done) if done else 0.0
+        print(f'\rsweep {done}/{n} points ({100.0 * done / n:5.1f} %), {el:6.1f} s, eta {eta:5.1f} s',
+              end='' if done < n else '\n', file=sys.stderr, flush=True)
+
+    table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
+    path = table.save(args.out or default_table_path())
+    print(f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
+          f'in {time.perf_counter() - start:.1f} s')
+    return 0
+
+
+def _query(args: argparse.Namespace) -> int:
+    if args.table is not None:
+        from cea_predictor.table import CeaTable
+
+        table = CeaTable.load(args.table)
+        pred = table.lookup(args.pressure_bar, args.speed_rpm, args.temperature_c, args.mu)
+        modes = pred.modes if args.all else pred.unstable
+        if args.json:
+            json.dump({'table_id': pred.table_id, 'grid_distance': pred.grid_distance,
+                       'outside_grid': pred.outside_grid, 'pressure_bar': pred.pressure_bar,
+                       'speed_rpm': pred.speed_rpm, 'mu': pred.mu, 'disc_temperature_c': pred.disc_temperature_c,
+                       'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes]},
+                      sys.stdout, indent=2)
+            print()
+        else:
+            flag = 'OUTSIDE the grid: no modes (never extrapolated)' if pred.outside_grid else \
+                f'{pred.grid_distance:.2f} grid steps from the nearest grid point'
+            _print_modes(modes, f'{pred.table_id}: {flag}; {len(pred.unstable)} unstable')
+        return 0
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.engine import solve
+
+    c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)
+    t0 = time.perf_counter()
+    result = solve(c, args.effects or None)
+    ms = (time.perf_counter() - t0) * 1e3
+    modes = result.modes if args.all else result.unstable
+    if args.json:
+        json.dump({'conditions': c.as_dict(), 'effects': dict(result.effects), 'solve_ms': ms,
+                   'unstable_count': len(result.unstable),
+                   'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes]}, sys.stdout, indent=2)
+        print()
+    else:
+        _print_modes(modes, f'{c.pressure_bar:g} bar, {c.speed_rpm:g} rpm, mu {c.mu:g}, {c.disc_temperature_c:g} '
+                     f'degC, set {c.pad_set}, slot {c.slot}: {len(result.unstable)} unstable ({ms:.1f} ms)')
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the chosen action; 2 on bad input (the message names the field)."""
+    from cea_predictor.errors import CeaError
+
+    try:
+        if args.cea_action == 'sweep':
+            return _sweep(args)
+        if args.cea_action == 'query':
+            return _query(args)
+        if args.cea_action == 'import':
+            from cea_predictor.abaqus import import_manifest
+
+            table = import_manifest(args.manifest)
+            path = table.save(args.out)
+            print(f'wrote {path}: {table.shape[:4]} grid from Abaqus, id {table.table_id}')
+            return 0
+        from cea_predictor.plots import thesis_figures
+
+        for p in thesis_figures(args.out):
+            print(p)
+        return 0
+    except (CeaError, ValueError) as exc:
+        print(f'brake-bench cea {args.cea_action}: {exc}', file=sys.stderr)
+        return 2

@@ -1,0 +1,118 @@
+"""The predictor node: CEA table lookups at the bench's operating point (/bench/cea/prediction, /bench/cea/query).
+
+Parameters (config/bench.yaml, section cea_predictor):
+  table_path (str): CEA table file; '' = config/cea/tables/baseline.npz (swept at start-up if it is missing).
+  mu (float): friction coefficient of the live predictions; NaN = the table's default (0.4).
+  publish_stale (bool): also predict for operating points flagged stale (default false: they are skipped).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from brake_bench_ros.runner import run_node
+from brake_bench_ros.topics import QOS_EVENTS, Topics
+from rclpy.node import Node
+
+from brake_bench_msgs.msg import CeaPrediction, OperatingPoint, UnstableMode
+from brake_bench_msgs.srv import QueryCea
+from cea_predictor.conditions import LIMITS
+from cea_predictor.errors import CeaError
+from cea_predictor.grid import DEFAULT_AXES, default_table_path
+from cea_predictor.table import CeaTable, Prediction, sweep
+
+
+def check_query(pressure_bar: float, speed_rpm: float, disc_temperature_c: float, mu: float) -> str:
+    """Why a query is refused ('' when it is fine): NaN/inf or outside the model's range, naming the field."""
+    for name, value in (('pressure_bar', pressure_bar), ('speed_rpm', speed_rpm),
+                        ('disc_temperature_c', disc_temperature_c), ('mu', mu)):
+        if name == 'mu' and math.isnan(value):
+            continue   # NaN mu = the table's default
+        if not math.isfinite(value):
+            return f'{name} = {value} is not a finite number'
+        low, high = LIMITS[name]
+        if not low <= value <= high:
+            return f'{name} = {value} is outside [{low}, {high}]'
+    return ''
+
+
+def to_msg(pred: Prediction, stamp: object | None = None) -> CeaPrediction:
+    """A Prediction as a CeaPrediction message (unstable modes only)."""
+    msg = CeaPrediction()
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.pressure_bar = pred.pressure_bar
+    msg.speed_rpm = pred.speed_rpm
+    msg.disc_temperature_c = pred.disc_temperature_c
+    msg.mu = pred.mu
+    msg.table_id = pred.table_id
+    msg.grid_distance = pred.grid_distance
+    msg.outside_grid = pred.outside_grid
+    msg.unstable_modes = [UnstableMode(frequency_hz=m.frequency_hz, real_part_per_s=m.real_part_per_s,
+                                       damping_ratio=m.damping_ratio, label=m.label,
+                                       disc_participation=m.disc_participation) for m in pred.unstable]
+    return msg
+
+
+class PredictorNode(Node):
+    """Looks the CEA table up at each operating point and on request."""
+
+    def __init__(self) -> None:
+        super().__init__('cea_predictor')
+        self.declare_parameter('table_path', '')
+        self.declare_parameter('mu', math.nan)
+        self.declare_parameter('publish_stale', False)
+        self.mu = float(self.get_parameter('mu').value)
+        self.publish_stale = bool(self.get_parameter('publish_stale').value)
+        self.table = self._load(str(self.get_parameter('table_path').value))
+        self.get_logger().info(f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, '
+                               f'{self.table.shape[4]} modes per point')
+        self.stale_skipped = 0
+        self.pub = self.create_publisher(CeaPrediction, Topics.CEA_PREDICTION, QOS_EVENTS)
+        self.create_subscription(OperatingPoint, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
+        self.create_service(QueryCea, Topics.CEA_QUERY, self._on_query)
+
+    def _load(self, path_text: str) -> CeaTable:
+        path = Path(path_text) if path_text else default_table_path()
+        if path.is_file():
+            return CeaTable.load(path)
+        if path_text:
+            msg = f'table_path {path} does not exist'
+            raise CeaError(msg)
+        self.get_logger().warning(f'{path} missing: sweeping the default grid now (brake-bench cea sweep saves it)')
+        return sweep(DEFAULT_AXES)
+
+    def _on_operating_point(self, msg: OperatingPoint) -> None:
+        if msg.stale and not self.publish_stale:
+            self.stale_skipped += 1
+            return
+        reason = check_query(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, self.mu)
+        if reason:
+            self.get_logger().warning(f'operating point not predicted: {reason}', throttle_duration_sec=5.0)
+            return
+        pred = self.table.lookup(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, self.mu, unstable_only=True)
+        self.pub.publish(to_msg(pred, msg.header.stamp))
+
+    def _on_query(self, request: QueryCea.Request, response: QueryCea.Response) -> QueryCea.Response:
+        reason = check_query(request.pressure_bar, request.speed_rpm, request.disc_temperature_c, request.mu)
+        if reason:
+            response.accepted = False
+            response.reason = reason
+            return response
+        pred = self.table.lookup(request.pressure_bar, request.speed_rpm, request.disc_temperature_c, request.mu,
+                                 unstable_only=True)
+        response.accepted = True
+        response.reason = 'outside the table grid: not extrapolated' if pred.outside_grid else ''
+        response.prediction = to_msg(pred, self.get_clock().now().to_msg())
+        return response
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the predictor node until SIGINT/SIGTERM."""
+    return run_node(PredictorNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
