@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
@@ -91,6 +92,10 @@ class EventUpdate:
     """Time of the frame that produced this update [s]."""
 
 
+Row = tuple[float, float, float, float, float, int, float]
+"""One peak of a frame: (frequency, gate level, level dB, level dB(A), prominence, harmonic order, fundamental)."""
+
+
 @dataclass
 class Track:
     """A tone followed over frames (mutable; internal to the tracker and the cross-channel confirmation)."""
@@ -143,6 +148,26 @@ class Track:
             self.peak_index = len(self.gates) - 1
             self.peak_op = op_at(time_s)
 
+    def prepend(self, frames: list[tuple[float, Row]], clipped: list[bool],
+                op_at: Callable[[float], OperatingPoint]) -> None:
+        """Put earlier frames (time, peak row) of the same tone before the first one."""
+        if not frames:
+            return
+        rows = [r for _, r in frames]
+        self.times[:0] = [t for t, _ in frames]
+        self.freqs[:0] = [r[0] for r in rows]
+        self.gates[:0] = [r[1] for r in rows]
+        self.dbs[:0] = [r[2] for r in rows]
+        self.dbas[:0] = [r[3] for r in rows]
+        self.proms[:0] = [r[4] for r in rows]
+        self.orders[:0] = [r[5] for r in rows]
+        self.fundamentals[:0] = [r[6] for r in rows]
+        for r in rows:
+            self.order_counts[r[5]] = self.order_counts.get(r[5], 0) + 1
+        self.clipped |= any(clipped)
+        self.peak_index = max(range(len(self.gates)), key=self.gates.__getitem__)
+        self.peak_op = op_at(self.times[self.peak_index])
+
 
 class EventTracker:
     """Tracks the tones of one channel into squeal events, frame block by frame block."""
@@ -168,6 +193,8 @@ class EventTracker:
         """ONGOING updates of an event at most this often (data time) [s]; inf = none."""
         self.tracks: list[Track] = []
         """The live tracks (candidates and events)."""
+        self._recent: deque[tuple[float, bool, list[Row]]] = deque(
+            maxlen=math.ceil((self.window_s + self.hop_s) / self.hop_s) + 1)
         self.ended: dict[int, Track] = {}
         """Tracks of ENDED updates not yet collected (event_id -> track), for the cross-channel confirmation."""
 
@@ -186,16 +213,26 @@ class EventTracker:
         useful = ((peaks.frequency_hz >= self.f_lo) & (peaks.frequency_hz <= self.f_hi)
                   & (gate >= self.off_level) & (quality[peaks.frame] != QUALITY_NAN))
         idx = np.nonzero(useful)[0]
-        frames_with = np.unique(peaks.frame[idx])
-        bounds = np.searchsorted(peaks.frame[idx], frames_with, side='left')
-        bounds = np.append(bounds, len(idx))
-        for j, fr in enumerate(frames_with):
-            t = float(times_s[fr])
+        idx = idx[np.lexsort((-gate[idx], peaks.frame[idx]))]  # by frame, loudest first
+        # Python lists: the per-frame loop below reads scalars, which numpy makes slow.
+        frames = peaks.frame[idx].tolist()
+        rows: list[Row] = list(zip(peaks.frequency_hz[idx].tolist(), gate[idx].tolist(),
+                                   peaks.level_db[idx].tolist(), peaks.level_dba[idx].tolist(),
+                                   peaks.prominence_db[idx].tolist(), peaks.harmonic_order[idx].tolist(),
+                                   peaks.fundamental_hz[idx].tolist(), strict=True))
+        times = times_s.tolist()
+        clipped = (quality == QUALITY_CLIPPED).tolist()
+        i = 0
+        while i < len(frames):
+            fr = frames[i]
+            j = i + 1
+            while j < len(frames) and frames[j] == fr:
+                j += 1
+            t = times[fr]
             updates.extend(self._end_stale(t))
-            sel = idx[bounds[j]:bounds[j + 1]]
-            sel = sel[np.argsort(-gate[sel], kind='stable')]
-            updates.extend(self._frame(t, bool(quality[fr] == QUALITY_CLIPPED), sel, peaks, gate))
-        updates.extend(self._end_stale(float(times_s[-1])))
+            updates.extend(self._frame(t, clipped[fr], rows[i:j]))
+            i = j
+        updates.extend(self._end_stale(times[-1]))
         return updates
 
     def finish(self) -> list[EventUpdate]:
@@ -204,29 +241,31 @@ class EventTracker:
         self.tracks = []
         return [u for u in updates if u is not None]
 
-    def _frame(self, t: float, clipped: bool, sel: NDArray[np.int64], peaks: PeakTable,
-               gate: NDArray[np.float64]) -> list[EventUpdate]:
+    def _frame(self, t: float, clipped: bool, rows: list[Row]) -> list[EventUpdate]:
         matched: set[int] = set()
         born: list[Track] = []
-        for p in sel:
-            f = float(peaks.frequency_hz[p])
+        tol_rel = self.settings.frequency_tolerance
+        tol_abs = self.settings.frequency_tolerance_bins * self.delta_f
+        min_prom = self.settings.event_min_prominence_db
+        for row in rows:
+            f = row[0]
             best, best_d = -1, math.inf
             for k, tr in enumerate(self.tracks):
                 if k in matched:
                     continue
-                d = abs(f - tr.freqs[-1])
-                if d <= self.tolerance_hz(tr.freqs[-1]) and d < best_d:
+                last = tr.freqs[-1]
+                d = abs(f - last)
+                if d <= max(tol_rel * last, tol_abs) and d < best_d:
                     best, best_d = k, d
-            args = (t, f, float(gate[p]), float(peaks.level_db[p]), float(peaks.level_dba[p]),
-                    float(peaks.prominence_db[p]), int(peaks.harmonic_order[p]), float(peaks.fundamental_hz[p]),
-                    clipped, self._op_at)
             if best >= 0:
                 matched.add(best)
-                self.tracks[best].add(*args)
-            elif gate[p] >= self.on_level and peaks.prominence_db[p] >= self.settings.event_min_prominence_db:
+                self.tracks[best].add(t, *row, clipped, self._op_at)
+            elif row[1] >= self.on_level and row[4] >= min_prom:
                 tr = Track(self.channel, t)
-                tr.add(*args)
+                tr.add(t, *row, clipped, self._op_at)
+                self._look_back(tr)
                 born.append(tr)
+        self._recent.append((t, clipped, rows))
         updates: list[EventUpdate] = []
         for k in sorted(matched):
             tr = self.tracks[k]
@@ -241,6 +280,29 @@ class EventTracker:
                 updates.append(EventUpdate(EventState.ONSET, self.snapshot(tr), t))
         self.tracks.extend(born)
         return updates
+
+    def _look_back(self, tr: Track) -> None:
+        """Give a new track the frames just before it where the same tone was already above the offset level.
+
+        A tone barely above the onset level crosses it only once most of a window holds it; its rise,
+        above onset minus hysteresis, belongs to the event (one window and a hop back at most).
+        """
+        f = tr.freqs[0]
+        t_next = tr.first_time
+        earlier: list[tuple[float, Row]] = []
+        clipped: list[bool] = []
+        for tp, clip, rows in reversed(self._recent):
+            if tr.first_time - tp > self.window_s + self.hop_s + _EPS_S or t_next - tp > 1.5 * self.hop_s:
+                break
+            tol = self.tolerance_hz(f)
+            match = next((r for r in rows if abs(r[0] - f) <= tol), None)
+            if match is None:
+                break
+            earlier.append((tp, match))
+            clipped.append(clip)
+            f, t_next = match[0], tp
+        earlier.reverse()
+        tr.prepend(earlier, clipped, self._op_at)
 
     def _end_stale(self, t: float) -> list[EventUpdate]:
         updates: list[EventUpdate] = []
@@ -260,7 +322,7 @@ class EventTracker:
         """Level from which a frame counts as inside the tone (edge_db under its level in its first window)."""
         limit = tr.first_time + self.window_s + _EPS_S
         early = [g for tm, g in zip(tr.times, tr.gates, strict=True) if tm <= limit]
-        return max(self.on_level, max(early) - self.edge_db)
+        return max(self.off_level, max(early) - self.edge_db)
 
     def _start_time(self, tr: Track) -> float:
         strong = self._strong_level(tr)

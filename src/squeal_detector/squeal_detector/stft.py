@@ -62,7 +62,8 @@ class StftPlan:
             raise DetectorError(msg)
         hop = max(1, round(n * settings.hop_fraction))
         win = get_window(settings.window, n, fftbins=True)
-        stft = ShortTimeFFT(win, hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd')
+        # phase_shift=None: only magnitudes are used, so the per-slice roll that aligns phases is skipped.
+        stft = ShortTimeFFT(win, hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd', phase_shift=None)
         df = stft.delta_f
         nyquist = sample_rate_hz / 2.0
         f_hi = min(settings.f_max_hz, nyquist)
@@ -115,7 +116,7 @@ class StftPlan:
         per_row = max(8, min(_MAX_FRAMES_PER_ROW, math.isqrt(n_frames)))
         if n_frames <= per_row:
             spec = self.stft.stft(samples, p0=0, p1=n_frames, k_offset=k_offset)[self.band]
-            spec = spec.T
+            power = np.ascontiguousarray((spec.real * spec.real + spec.imag * spec.imag).T)
         else:
             rows = -(-n_frames // per_row)
             row_len = (per_row - 1) * hop + n
@@ -124,8 +125,8 @@ class StftPlan:
                 (samples, np.zeros(needed - len(samples))))
             view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[::per_row * hop][:rows]
             spec = self.stft.stft(view, p0=0, p1=per_row, k_offset=k_offset)[:, self.band, :]
-            spec = spec.transpose(0, 2, 1).reshape(rows * per_row, n_bins)[:n_frames]
-        power = spec.real * spec.real + spec.imag * spec.imag
+            sq = spec.real * spec.real + spec.imag * spec.imag  # (rows, bins, frames of the row)
+            power = np.ascontiguousarray(sq.transpose(0, 2, 1)).reshape(rows * per_row, n_bins)[:n_frames]
         power *= self.delta_f
         return power
 
