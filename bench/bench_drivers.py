@@ -20,6 +20,7 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+EXTRA_SIM: dict[str, object] = {}
 
 
 def thread_cpu_s(pid: int) -> dict[str, float]:
@@ -93,7 +94,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float) -> None:
     work = Path(tempfile.mkdtemp(prefix='bench_drivers_'))
     params = write_params_file(work / 'params.yaml', {
         'bench_drivers': {'seed': 0, 'real_time_factor': rtf, 'publish_clock': True,
-                          'truth_model': 'instability_map'},
+                          'truth_model': 'instability_map', **EXTRA_SIM},
         'can_driver': {'backend': 'sim'},
         'daq_driver': {'backend': 'sim', 'sample_rate_hz': rate, 'chunk_duration_s': 0.05},
     })

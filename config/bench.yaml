@@ -76,6 +76,8 @@ bench_drivers:
     seed: 0                       # the plant's random seed (deterministic runs)
     real_time_factor: 1.0         # simulated seconds per wall second; 0 = as fast as possible
     publish_clock: true           # publish /clock (the drivers then use sim time)
+    clock_period_s: 0.02          # /clock every this many simulated seconds
+    duration_s: 0.0               # stop the plant after this much simulated time (0 = run until stopped)
     plant_config: ""              # YAML with a `plant:` mapping ("" = built-in defaults, see docs/drivers.md)
     truth_path: ""                # truth model YAML ("" = config/sim/truth.yaml)
     truth_model: ""               # override the file's model: auto | cea_engine | instability_map

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 from rclpy.node import Node
 from rclpy.time import Time
+from rclpy.time_source import TimeSource
 from rosgraph_msgs.msg import Clock
 
 from brake_bench_drivers.backends.can import open_bus
@@ -62,6 +63,8 @@ class BenchSimulation(Node):
         self.seed = int(p('seed', 0).value)
         self.real_time_factor = float(p('real_time_factor', 1.0).value)
         self.publish_clock = bool(p('publish_clock', True).value)
+        self.clock_period_s = float(p('clock_period_s', 0.02).value)
+        self._next_clock_s = 0.0
         plant_path = str(p('plant_config', '').value)
         truth_path = str(p('truth_path', '').value)
         truth_model = str(p('truth_model', '').value)
@@ -78,12 +81,20 @@ class BenchSimulation(Node):
         channel = f'brake_bench_sim_{os.getpid()}'
         self.driver_bus = open_bus('virtual', channel)
         self.plant_bus = open_bus('virtual', channel, preserve_timestamps=True)
-        driver_args = [*cli_args, '-p', f'use_sim_time:={"true" if self.publish_clock else "false"}']
+        # The composed drivers run on the plant's time: their clocks are set directly from the plant loop
+        # (no /clock subscription, no executor callback per tick); /clock is still published for other nodes.
+        driver_args = [*cli_args, '-p', 'use_sim_time:=false']
         self.can = CanDriver(bus=self.driver_bus, cli_args=driver_args, use_global_arguments=False)
         # the DAQ node owns the sample rate: the backend gets it once the node has read its parameters
         self.daq_backend = SimDaqBackend(0.0, 2)
         self.daq = DaqDriver(backend=self.daq_backend, cli_args=driver_args, use_global_arguments=False)
         self.daq_backend.sample_rate_hz = self.daq.sample_rate_hz
+        self._time_source: TimeSource | None = None
+        if self.publish_clock:
+            self._time_source = TimeSource()
+            for node in (self.can, self.daq):
+                self._time_source.attach_clock(node.get_clock())
+            self._time_source.ros_time_is_active = True
 
         config = load_plant_config(plant_path) if plant_path else PlantConfig()
         config = config.with_sample_rate(self.daq.sample_rate_hz)
@@ -110,9 +121,15 @@ class BenchSimulation(Node):
         self._thread.start()
 
     def _publish_clock(self) -> None:
-        if self.pub_clock is not None:
-            msg = Clock()
-            msg.clock = Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9)).to_msg()
+        """After every CAN cycle: set the drivers' clocks; every clock_period_s: publish /clock."""
+        if self.pub_clock is None or self._time_source is None:
+            return
+        msg = Clock()
+        msg.clock = Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9)).to_msg()
+        self._time_source.clock_callback(msg)
+        if self.bench.time_s >= self._next_clock_s - 1e-9:
+            period = max(self.clock_period_s, 1e-6)
+            self._next_clock_s = (math.floor(self.bench.time_s / period + 1e-6) + 1) * period
             self.pub_clock.publish(msg)
 
     def _loop(self) -> None:
