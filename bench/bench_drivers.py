@@ -20,7 +20,6 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-EXTRA_SIM: dict[str, object] = {}
 
 
 def thread_cpu_s(pid: int) -> dict[str, float]:
@@ -76,7 +75,7 @@ def bench_plant(rate: float) -> None:
           f'({bench.time_s / wall:.0f}x real time)')
 
 
-def bench_dds(sim_minutes: float, rate: float, rtf: float) -> None:
+def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float = 0.02) -> None:
     """Stream both channels and CAN through DDS for sim_minutes of simulated time."""
     from brake_bench.testing import NodeLauncher, claim_domain_id, write_params_file
 
@@ -94,7 +93,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float) -> None:
     work = Path(tempfile.mkdtemp(prefix='bench_drivers_'))
     params = write_params_file(work / 'params.yaml', {
         'bench_drivers': {'seed': 0, 'real_time_factor': rtf, 'publish_clock': True,
-                          'truth_model': 'instability_map', **EXTRA_SIM},
+                          'truth_model': 'instability_map', 'clock_period_s': clock_period_s},
         'can_driver': {'backend': 'sim'},
         'daq_driver': {'backend': 'sim', 'sample_rate_hz': rate, 'chunk_duration_s': 0.05},
     })
@@ -197,12 +196,13 @@ def main(argv: list[str]) -> int:
     parser.add_argument('--sim-minutes', type=float, default=10.0)
     parser.add_argument('--rate', type=float, default=51200.0)
     parser.add_argument('--rtf', type=float, default=2.0, help='real-time factor of the plant (0 = unpaced)')
+    parser.add_argument('--clock-period-s', type=float, default=0.02, help='/clock period [simulated s]')
     parser.add_argument('--quick', action='store_true', help='1 simulated minute')
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     bench_plant(20000.0)
     bench_plant(args.rate)
-    bench_dds(1.0 if args.quick else args.sim_minutes, args.rate, args.rtf)
+    bench_dds(1.0 if args.quick else args.sim_minutes, args.rate, args.rtf, args.clock_period_s)
     return 0
 
 
