@@ -11,6 +11,8 @@ from typing import Any
 from squeal_detector.errors import DetectorError
 
 WINDOWS = ('hamming', 'hann', 'blackmanharris', 'flattop')
+NODE_PARAMETERS = ('ongoing_period_s', 'publish_peaks', 'audio_topic', 'vibration_topic', 'use_sim_time')
+"""Parameters of the squeal_detector node's section that are not detector settings."""
 
 
 @dataclass(frozen=True)
@@ -119,6 +121,11 @@ class DetectorSettings:
             if name in kwargs and isinstance(kwargs[name], float) and kwargs[name].is_integer():
                 kwargs[name] = int(kwargs[name])
         return cls(**kwargs)
+
+    @classmethod
+    def from_parameters(cls, params: Mapping[str, Any]) -> DetectorSettings:
+        """Settings from the node's parameter section (config/bench.yaml squeal_detector), node-only keys left out."""
+        return cls.from_mapping({k: v for k, v in params.items() if k not in NODE_PARAMETERS})
 
     def to_mapping(self) -> dict[str, Any]:
         """The settings as a plain dict (for summary.json and ROS parameter declaration)."""

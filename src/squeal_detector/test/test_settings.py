@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -35,3 +36,12 @@ def test_from_mapping_refuses_unknown_keys_and_round_trips() -> None:
     s = DetectorSettings(window='hann', onset_level_dba=65.0)
     assert DetectorSettings.from_mapping(s.to_mapping()) == s
     assert DetectorSettings.from_mapping({'max_peaks': 8.0}).max_peaks == 8
+
+
+def test_config_section_holds_the_defaults() -> None:
+    """config/bench.yaml's squeal_detector section is valid and equals the defaults (the docs quote both)."""
+    import yaml
+
+    root = Path(__file__).resolve().parents[3]
+    params = yaml.safe_load((root / 'config' / 'bench.yaml').read_text())['squeal_detector']['ros__parameters']
+    assert DetectorSettings.from_parameters(params) == DetectorSettings()

@@ -54,8 +54,7 @@ def _settings(config: Path | None) -> Any:
     if path is None:
         return DetectorSettings()
     params = read_params_file(path).get('squeal_detector', {}).get('ros__parameters', {})
-    node_only = {'ongoing_period_s', 'publish_peaks', 'audio_topic', 'vibration_topic', 'use_sim_time'}
-    return DetectorSettings.from_mapping({k: v for k, v in params.items() if k not in node_only})
+    return DetectorSettings.from_parameters(params)
 
 
 class _Progress:
