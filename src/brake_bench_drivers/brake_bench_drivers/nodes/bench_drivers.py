@@ -10,6 +10,7 @@ import threading
 import time
 from collections.abc import Sequence
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.time import Time
 from rclpy.time_source import TimeSource
@@ -17,9 +18,11 @@ from rosgraph_msgs.msg import Clock
 
 from brake_bench_drivers.backends.can import open_bus
 from brake_bench_drivers.backends.daq_sim import SimDaqBackend
+from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.can_driver import CanDriver
 from brake_bench_drivers.nodes.daq_driver import DaqDriver
+from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
 from brake_bench_drivers.plant.bench import SimulatedBench
 from brake_bench_drivers.plant.can_peer import PlantCanPeer
@@ -108,11 +111,14 @@ class BenchSimulation(Node):
         self.runner = SimRunner(self.bench, self.peer, self.daq_backend.push, self.daq.chunk_samples,
                                 time_offset_s=self.time_offset_s, faults=faults, on_substep=self._publish_clock)
         self.pub_clock = self.create_publisher(Clock, Topics.CLOCK, QOS_EVENTS) if self.publish_clock else None
+        self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
+        self.create_timer(1.0, self._publish_truth)
         self.get_logger().info(
             f'simulated bench: truth {truth.name}, seed {self.seed}, {self.daq.sample_rate_hz:g} Hz, '
             f'real-time factor {self.real_time_factor:g} (0 = unpaced), /clock {"on" if self.publish_clock else "off"}'
             + (f', faults {[f"{f.kind.value}@{f.time_s:g}" for f in faults]}' if faults else ''))
         self._stop = threading.Event()
+        self._plant_lock = threading.Lock()
         self.done = threading.Event()
         self._thread = threading.Thread(target=self._loop, name='plant', daemon=True)
 
@@ -132,6 +138,33 @@ class BenchSimulation(Node):
             self._next_clock_s = (math.floor(self.bench.time_s / period + 1e-6) + 1) * period
             self.pub_clock.publish(msg)
 
+    def truth_report(self) -> Report:
+        """The plant's ground truth now (true operating point, audible tones, unstable modes) as a status."""
+        with self._plant_lock:
+            state = self.bench.state
+            unstable = self.bench.unstable_modes()
+        values = {
+            'time_s': f'{state.time_s:.3f}',
+            'pressure_bar': f'{state.pressure_bar:.3f}',
+            'speed_rpm': f'{state.speed_rpm:.2f}',
+            'disc_temperature_c': f'{state.disc_temperature_c:.2f}',
+            'application_index': str(state.application_index),
+            'truth_model': self.bench.truth.name,
+            'seed': str(self.seed),
+            'tones': '; '.join(f'{t.frequency_hz:.0f} Hz {t.spl_db:.1f} dB ({t.label})' for t in state.tones),
+            'unstable_modes': '; '.join(f'{f:.0f} Hz {g:.1f}/s ({label})' for label, f, g in unstable),
+            'daq_queue_overflows': str(self.daq_backend.overflowed_blocks),
+            'faults_staged': ', '.join(f'{f.kind.value}@{f.time_s:g}' for f in self.runner.faults_staged),
+        }
+        squealing = [t for t in state.tones if t.spl_db >= self.bench.config.squeal.audible_spl_db]
+        message = ('squeal: ' + ', '.join(f'{t.frequency_hz:.0f} Hz' for t in squealing)) if squealing else 'quiet'
+        level = Level.WARN if self.daq_backend.overflowed_blocks else Level.OK
+        return Report('plant (ground truth)', level, message, values)
+
+    def _publish_truth(self) -> None:
+        self.pub_diag.publish(diagnostic_array([self.truth_report()], self.get_name(), 'simulated bench',
+                                               Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9))))
+
     def _loop(self) -> None:
         """Plant loop: one DAQ chunk per tick, paced at real_time_factor (0 = as fast as possible)."""
         name_os_thread('plant')
@@ -141,7 +174,8 @@ class BenchSimulation(Node):
             wall0 = time.monotonic()
             sim0 = self.bench.time_s
             while not self._stop.is_set() and self.context.ok():
-                self.runner.tick()
+                with self._plant_lock:
+                    self.runner.tick()
                 if self.duration_s and self.bench.time_s >= self.duration_s:
                     break
                 if self.real_time_factor > 0.0:

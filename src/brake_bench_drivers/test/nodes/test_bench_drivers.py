@@ -43,11 +43,13 @@ def _value(status: Any, key: str) -> str:
 
 def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, tmp_path: Path) -> None:
     """Setpoints go out as CAN frames the plant obeys; decoded values, units, continuity and squeal arrive."""
+    from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import FluidPressure, Temperature
 
     from brake_bench_msgs.msg import OperatingPoint, SignalChunk
     from brake_bench_msgs.srv import SetSetpoints
 
+    diag = ros.subscribe('/diagnostics', DiagnosticArray)
     nodes.start(MODULE, 'bench_drivers', params_file=_params(tmp_path))
     ros.wait_for_service('/bench/set_setpoints', SetSetpoints, timeout=30.0)
     refused = ros.call('/bench/set_setpoints', SetSetpoints,
@@ -98,6 +100,12 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
     band = (f > 1000) & (f < 9000)
     assert 3250.0 < f[band][np.argmax(pxx[band])] < 3550.0
     assert 20 * np.log10(np.sqrt(np.mean(pa**2)) / 20e-6) > 85.0           # dB SPL
+    # the plant's ground truth agrees: a squeal of its 5ND disc mode
+    truth = _status(diag.wait_for(lambda m: (s := _status(m, 'bench_drivers: plant (ground truth)')) is not None
+                                  and s.message.startswith('squeal'), timeout=20.0),
+                    'bench_drivers: plant (ground truth)')
+    assert 'disc 5ND' in _value(truth, 'tones')
+    assert float(_value(truth, 'pressure_bar')) == pytest.approx(3.9, abs=0.05)
 
 
 def test_injected_faults_are_reported_once_and_counted(ros, nodes, tmp_path: Path) -> None:
