@@ -95,9 +95,15 @@ class PeakFinder:
         self._i1 = np.minimum(self._i0 + 1, n_blocks - 1)
         self._w1 = pos - self._i0
         self._prominence_lin = 10.0 ** (settings.min_prominence_db / 10.0)
+        # Runs of bins between the same two block centres, for a cheap conservative threshold.
+        cuts = np.flatnonzero(np.diff(self._i0)) + 1
+        self._run_lengths = np.diff(np.concatenate(([0], cuts, [n])))
+        run_starts = np.concatenate(([0], cuts))
+        self._run_i0 = self._i0[run_starts]
+        self._run_i1 = self._i1[run_starts]
 
-    def background(self, power: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Mean noise power per bin under each bin, from robust order statistics of blocks of bins."""
+    def block_statistics(self, power: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Mean noise power per bin of each block of bins (frames, blocks), from a robust order statistic."""
         frames = power.shape[0]
         block, kth = self._block, self._kth
         full = power[:, : self._n_full * block].reshape(frames, self._n_full, block)
@@ -106,6 +112,11 @@ class PeakFinder:
             last = np.partition(power[:, -block:], kth, axis=1)[:, kth]
             stat = np.concatenate((stat, last[:, None]), axis=1)
         stat *= self._to_mean
+        return stat
+
+    def background(self, power: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Mean noise power per bin under each bin: the block statistics interpolated between block centres."""
+        stat = self.block_statistics(power)
         return stat[:, self._i0] * (1.0 - self._w1) + stat[:, self._i1] * self._w1
 
     def find(self, power: NDArray[np.float64]) -> PeakTable:
@@ -117,14 +128,18 @@ class PeakFinder:
         overall_dba = level_db(power @ self._a_lin, ref) if self._a_lin is not None else np.full(n_frames, np.nan)
         if n_frames == 0:
             return _empty_table(overall_db, overall_dba)
-        bg = self.background(power)
-        # Prominent bins first (sparse), then local maxima among them, inside the peak range.
-        fi, ki = np.nonzero(power > bg * self._prominence_lin)
+        stat = self.block_statistics(power)
+        # Prominent bins first (sparse): against the lower of the two neighbouring block values (a superset),
+        # then exactly against the interpolated background, then local maxima, inside the peak range.
+        low = np.minimum(stat[:, self._run_i0], stat[:, self._run_i1]) * self._prominence_lin
+        fi, ki = np.nonzero(power > np.repeat(low, self._run_lengths, axis=1))
         ok = self._peak_ok[ki]
         fi, ki = fi[ok], ki[ok]
+        w1 = self._w1[ki]
+        noise = stat[fi, self._i0[ki]] * (1.0 - w1) + stat[fi, self._i1[ki]] * w1
         centre = power[fi, ki]
-        ok = (centre > power[fi, ki - 1]) & (centre >= power[fi, ki + 1])
-        fi, ki = fi[ok], ki[ok]
+        ok = (centre > noise * self._prominence_lin) & (centre > power[fi, ki - 1]) & (centre >= power[fi, ki + 1])
+        fi, ki, noise = fi[ok], ki[ok], noise[ok]
         # Sub-bin frequency: log-parabolic interpolation corrected for the window's bias.
         a = np.log(np.maximum(power[fi, ki - 1], 1e-300))
         b = np.log(np.maximum(power[fi, ki], 1e-300))
@@ -140,7 +155,6 @@ class PeakFinder:
         k = self.plan.tone_half_width
         offsets = np.arange(-k, k + 1)
         lobe = power[fi[:, None], ki[:, None] + offsets[None, :]].sum(axis=1)
-        noise = bg[fi, ki]
         tone = np.maximum(lobe - (2 * k + 1) * noise, power[fi, ki] * 1e-3)
         peak_db = 10.0 * np.log10(power[fi, ki])
         prominence = 10.0 * np.log10(power[fi, ki] / noise)
