@@ -158,9 +158,9 @@ class SimulatedBench:
         v = self.speed.step(dt)
         self.thermal.step(dt, p, v)
         self._revolution_phase = (self._revolution_phase + 2.0 * math.pi * v / 60.0 * dt) % (2.0 * math.pi)
-        if self._grid_k % self._truth_every == 0:
-            self._ask_truth()
         rubbing = p > 0.05 and v > 0.1
+        if rubbing and self._grid_k % self._truth_every == 0:
+            self._ask_truth()   # only a rubbing brake can squeal: no truth needed while released
         growth = self._growth_now() if rubbing else np.full(self.n_modes, -self.config.squeal.min_decay_per_s)
         self.cycles.step(growth, dt)
         self._grid_k += 1

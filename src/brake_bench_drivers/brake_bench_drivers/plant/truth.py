@@ -7,6 +7,7 @@ and a fallback when the engine is absent). Both come from config/sim/truth.yaml.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -134,22 +135,41 @@ class CeaTruth:
             msg = f'cea_engine truth: cea_predictor.engine is not available ({exc})'
             raise DriverError(msg) from exc
         self._conditions = OperatingConditions
+        try:
+            from cea_predictor.conditions import LIMITS
+        except ImportError:
+            LIMITS = {'pressure_bar': (0.2, 100.0)}
+        self._limits: dict[str, tuple[float, float]] = dict(LIMITS)
         self._solve = solve
         self.effects = dict(effects)
         self.mu, self.pad_set, self.slot = mu, pad_set, slot
         self.growth_scale, self.growth_offset_per_s = growth_scale, growth_offset_per_s
         self.frequency_limit_hz = frequency_limit_hz
+        self._keep: list[int] | None = None
+        self._n_modes = 0
+
+    def _clamp(self, name: str, value: float) -> float:
+        low, high = self._limits.get(name, (-math.inf, math.inf))
+        return min(max(value, low), high)
 
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
-        """The engine's modes below the frequency limit, with scaled growth rates."""
-        conditions = self._conditions(pressure_bar=max(pressure_bar, 0.0), speed_rpm=max(speed_rpm, 0.0),
-                                      mu=self.mu, disc_temperature_c=disc_temperature_c,
+        """The engine's modes (those below the frequency limit at the first call, always the same ones)."""
+        # below the model's pressure range the pads barely touch: the plant lets every mode decay there anyway
+        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', pressure_bar),
+                                      speed_rpm=self._clamp('speed_rpm', speed_rpm), mu=self.mu,
+                                      disc_temperature_c=self._clamp('disc_temperature_c', disc_temperature_c),
                                       pad_set=self.pad_set, slot=self.slot)
         result = self._solve(conditions, self.effects)
+        modes = result.modes
+        if self._keep is None:
+            self._n_modes = len(modes)
+            self._keep = [i for i, m in enumerate(modes) if 0.0 < m.frequency_hz <= self.frequency_limit_hz]
+        if len(modes) != self._n_modes:
+            msg = f'cea_engine returned {len(modes)} modes at {conditions}, {self._n_modes} before'
+            raise DriverError(msg)
         out = []
-        for mode in result.modes:
-            if mode.frequency_hz > self.frequency_limit_hz or mode.frequency_hz <= 0.0:
-                continue
+        for i in self._keep:
+            mode = modes[i]
             growth = self.growth_scale * mode.real_part_per_s - self.growth_offset_per_s
             out.append(TruthMode(float(mode.frequency_hz), float(growth), str(mode.label),
                                  float(mode.disc_participation)))
