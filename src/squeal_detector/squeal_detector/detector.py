@@ -89,6 +89,16 @@ class ChannelDetector:
 
     def feed(self, chunk: Chunk) -> FrameResult:
         """Process one chunk; a changed sample rate or unit ends the live events and restarts the STFT."""
+        # Refuse a bad chunk before touching any state: it changes nothing.
+        reference_for_unit(chunk.unit, self.settings.vibration_reference_m_s2)
+        if not (math.isfinite(chunk.sample_rate_hz) and chunk.sample_rate_hz > 0.0):
+            msg = f'sample_rate_hz of channel {self.channel!r} must be a positive number, got {chunk.sample_rate_hz!r}'
+            raise DetectorError(msg)
+        if chunk.first_sample_index < 0:
+            msg = f'first_sample_index of channel {self.channel!r} must be >= 0, got {chunk.first_sample_index}'
+            raise DetectorError(msg)
+        if chunk.sample_rate_hz != self.sample_rate_hz or chunk.unit != self.unit:
+            StftPlan.build(self.settings, chunk.sample_rate_hz)  # raises if the rate does not suit the settings
         updates: list[EventUpdate] = []
         if chunk.sample_rate_hz != self.sample_rate_hz or chunk.unit != self.unit:
             if self.tracker is not None:
@@ -97,9 +107,6 @@ class ChannelDetector:
             self._start(chunk.sample_rate_hz, chunk.unit)
         assert self.plan is not None and self.stream is not None
         assert self.finder is not None and self.tracker is not None and self.reference is not None
-        if chunk.first_sample_index < 0:
-            msg = f'first_sample_index of channel {self.channel!r} must be >= 0, got {chunk.first_sample_index}'
-            raise DetectorError(msg)
         frames = self.stream.feed(chunk.data, chunk.first_sample_index, chunk.full_scale)
         centre = frames.start_index.astype(np.float64) + self.plan.window_samples / 2.0
         times = chunk.stamp_s + (centre - chunk.first_sample_index) / chunk.sample_rate_hz

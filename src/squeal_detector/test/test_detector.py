@@ -115,3 +115,24 @@ def test_nan_block_does_not_create_an_event_and_clipping_is_flagged() -> None:
     assert detect(_chunks('audio', 'Pa', y)).events == []
     flagged = np.concatenate([r.frames.quality for r in results])
     assert np.count_nonzero(flagged == 1) >= 30
+
+
+def test_bad_chunk_is_refused_and_changes_nothing() -> None:
+    """A chunk in volts, or at 0 Hz, inside a squeal is refused by name; the event goes on as one event."""
+    from squeal_detector.errors import DetectorError
+
+    x = synthesize(3.0, FS, [Tone(3400.0, 80.0, 0.5, 2.5)], noise_spl_db=40.0)
+    det = Detector()
+    ended = []
+    for i, c in enumerate(_chunks('audio', 'Pa', x)):
+        if i == 75:
+            with pytest.raises(DetectorError, match="'V'"):
+                det.feed(Chunk('audio', 'V', FS, c.first_sample_index, c.stamp_s, c.data))
+            with pytest.raises(DetectorError, match='sample_rate_hz'):
+                det.feed(Chunk('audio', 'Pa', 0.0, c.first_sample_index, c.stamp_s, c.data))
+        ended += [u for u in det.feed(c).updates if u.state is EventState.ENDED]
+    ended += det.finish()
+    assert len(ended) == 1
+    assert det.channels['audio'].restarts == 0
+    assert ended[0].event.start_s == pytest.approx(0.5, abs=0.03)
+    assert ended[0].event.end_s == pytest.approx(2.5, abs=0.03)
