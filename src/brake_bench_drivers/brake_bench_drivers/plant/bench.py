@@ -103,6 +103,7 @@ class SimulatedBench:
         self._grid_frequency = [self._truth_frequency.copy()]
         self._grid_first_k = 0
         self._revolution_phase = 0.0
+        self._was_rubbing = False
 
     # -- commands -------------------------------------------------------------------------------------
     def set_setpoints(self, pressure_bar: float | None = None, speed_rpm: float | None = None) -> None:
@@ -159,8 +160,9 @@ class SimulatedBench:
         self.thermal.step(dt, p, v)
         self._revolution_phase = (self._revolution_phase + 2.0 * math.pi * v / 60.0 * dt) % (2.0 * math.pi)
         rubbing = p > 0.05 and v > 0.1
-        if rubbing and self._grid_k % self._truth_every == 0:
+        if rubbing and (self._grid_k % self._truth_every == 0 or not self._was_rubbing):
             self._ask_truth()   # only a rubbing brake can squeal: no truth needed while released
+        self._was_rubbing = rubbing
         growth = self._growth_now() if rubbing else np.full(self.n_modes, -self.config.squeal.min_decay_per_s)
         self.cycles.step(growth, dt)
         self._grid_k += 1
