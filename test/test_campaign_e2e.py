@@ -104,6 +104,17 @@ def _chunk_gaps(recording: Path) -> dict[str, tuple[int, int]]:
     return out
 
 
+def _daq_drops(recording: Path) -> dict[str, str]:
+    """The DAQ driver's last reported dropped-chunk totals per channel (from the recorded /diagnostics)."""
+    out: dict[str, str] = {}
+    for m in read_messages(recording, ['/diagnostics']):
+        for status in m.msg.status:
+            for kv in status.values:
+                if kv.key == 'dropped_total' and status.name.startswith('daq_driver'):
+                    out[status.name] = kv.value
+    return out
+
+
 def _ended_events(messages: Sequence[Any]) -> list[tuple[str, float, float, float]]:
     """(channel, start [s], end [s], frequency [Hz]) of every ended squeal event, in order."""
     def t(stamp: Any) -> float:
@@ -130,7 +141,7 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     for topic in ('/bench/audio', '/bench/vibration'):
         count, n_gaps = gaps[topic]
         assert count > 100
-        assert n_gaps == 0, f'{topic}: {n_gaps} gaps in {count} chunks'
+        assert n_gaps == 0, f'{topic}: {n_gaps} gaps in {count} chunks; drivers report {_daq_drops(recording)}'
     steps = [s for s in index['steps'] if s['run_id'] == 'e2e_done']
     assert [s['step_index'] for s in steps] == [0, 1, 2, 3]
     assert steps[-1]['outcome'].startswith('DONE')

@@ -67,13 +67,13 @@ def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], m
                                          disc_temperature_c=t if math.isfinite(t) else 35.0)
         result = solve(conditions)
         disc = [m for m in result.unstable if m.disc_participation >= DISC_PARTICIPATION_MIN]
-        others = len(result.unstable) - len(disc)
+        others = [m for m in result.unstable if m.disc_participation < DISC_PARTICIPATION_MIN]
         measured = sorted({round(f) for f in tones.get(_key(r), []) if math.isfinite(f)})
         rows.append([
             r.get('step_index', ''), f'{p:.2f}', f'{v:.1f}', f'{t:.1f}' if math.isfinite(t) else '-',
             ', '.join(f'{f:d}' for f in measured) or 'silent',
             ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
-            str(others),
+            ', '.join(f'{m.frequency_hz:.0f} {m.label}' for m in others) or 'none',
         ])
     return rows
 
@@ -97,9 +97,9 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
             lines.append('Baseline CEA (thesis model, mu 0.4, no unmodelled effects) at each application\'s '
                          'measured operating point. Disc modes (disc participation >= '
                          f'{DISC_PARTICIPATION_MIN:g}) are the ones that radiate; other unstable modes '
-                         '(clip modes) are counted only.\n')
+                         '(clip modes) radiate little and are listed apart.\n')
             lines.append('| step | pressure [bar] | speed [rpm] | disc [degC] | measured squeal [Hz] | '
-                         'CEA unstable disc modes [Hz] (growth) | other unstable modes |')
+                         'CEA unstable disc modes [Hz] (growth) | other unstable modes [Hz] |')
             lines.append('|---|---|---|---|---|---|---|')
             lines.extend('| ' + ' | '.join(row) + ' |' for row in rows)
             lines.append('')

@@ -20,10 +20,21 @@ from brake_bench.errors import BenchError
 
 FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
 
+# On the simulated bench, sharing a busy machine, the plant's CAN frames and DAQ blocks can reach the drivers a
+# few hundred milliseconds of sim time late; the hardware staleness limits (10 missed 10 ms pressure frames) would
+# then report stale inputs that no sensor lost. The demo and the end-to-end tests relax them to 0.5 s (pressure)
+# and 3 s (DAQ). The controller's own staleness interlocks (bench_controller section) are unchanged.
+SIM_DRIVER_OVERRIDES: dict[str, dict[str, Any]] = {
+    'can_driver': {'stale_cycles': 50.0},
+    'daq_driver': {'stale_after_s': 3.0},
+}
+
 
 def prepare_params(config: Path, out: Path, *, rate: float, seed: int,
                    overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Path, list[tuple[str, str]]]:
     """Write out/params.yaml: config with the simulated bench at `rate`, the recorder into out/recording.
+
+    The drivers' staleness limits are relaxed for simulation on a shared machine (SIM_DRIVER_OVERRIDES).
 
     Nodes whose module is not installed are left out of the bring-up list (returned as (name, module)).
     `overrides` maps node name -> parameters to set on top (tests use it for fault injection and limits).
@@ -48,6 +59,8 @@ def prepare_params(config: Path, out: Path, *, rate: float, seed: int,
 
     section('bench_drivers').update({'real_time_factor': float(rate), 'seed': int(seed), 'publish_clock': True})
     section('bench_recorder')['output'] = str(out / 'recording')
+    for node, values in SIM_DRIVER_OVERRIDES.items():
+        section(node).update(values)
     for node, values in (overrides or {}).items():
         section(node).update(values)
     out.mkdir(parents=True, exist_ok=True)

@@ -86,7 +86,7 @@ class BenchPlayer(Node):
                     return
                 time.sleep(0.05)
 
-    def _clock(self, stamp_ns: int) -> None:
+    def _send_clock(self, stamp_ns: int) -> None:
         if self.clock_pub is not None:
             msg = Clock()
             msg.clock.sec, msg.clock.nanosec = divmod(int(stamp_ns), 1_000_000_000)
@@ -96,7 +96,7 @@ class BenchPlayer(Node):
         try:
             self._wait_for_subscribers()
             start_ns = self.reader.start_time
-            self._clock(start_ns)
+            self._send_clock(start_ns)
             time.sleep(0.2)           # let /clock reach the nodes before the first message
             t0 = time.monotonic()
             last_clock_wall = 0.0
@@ -106,14 +106,14 @@ class BenchPlayer(Node):
                     now = time.monotonic()
                     if now - last_clock_wall >= self.clock_period_s:
                         bag_now = start_ns + int((now - t0) * self.rate * 1e9)
-                        self._clock(min(bag_now, stamp_ns))
+                        self._send_clock(min(bag_now, stamp_ns))
                         last_clock_wall = now
                     if now >= target:
                         break
                     time.sleep(min(target - now, self.clock_period_s))
                 self.pubs[conn.topic].publish(bytes(raw))
                 self.published += 1
-            self._clock(self.reader.end_time)
+            self._send_clock(self.reader.end_time)
             time.sleep(self.linger_s)   # reliable delivery of the last messages
             self.get_logger().info(f'playback done: {self.published} messages')
         except BaseException as exc:
