@@ -180,6 +180,9 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
         print(f'  CAN {q}: {d.get("received_frames", "?")} frames, rate {d.get("rate_frames_per_s", "?")}/s '
               f'(sim time), dropped_total={d.get("dropped_total", "?")}')
     print(f'  operating points received: {ops["n"]} ({ops["n"] / max(sim_done, 1e-9):.1f} per simulated s)')
+    plant = diag.get('bench_drivers: plant (ground truth)', {})
+    print(f'  plant -> DAQ driver queue overflows (chunks dropped before the driver): '
+          f'{plant.get("daq_queue_overflows", "?")}')
     groups: dict[str, float] = defaultdict(float)
     for name, t in cpu1.items():
         groups[group(name)] += t - cpu0.get(name, 0.0)
