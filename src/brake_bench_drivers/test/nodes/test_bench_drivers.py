@@ -105,6 +105,16 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
                                   and s.message.startswith('squeal'), timeout=20.0),
                     'bench_drivers: plant (ground truth)')
     assert 'disc 5ND' in _value(truth, 'tones')
+    # rates, on simulated time: 20 chunks/s, CAN frames at their DBC cycle times, operating point at 20 Hz
+    msgs = diag.wait_for(lambda m: _status(m, 'daq_driver: audio') is not None and
+                         _status(m, 'can_driver: pressure') is not None, timeout=10.0)
+    assert float(_value(_status(msgs, 'daq_driver: audio'), 'rate_chunks_per_s')) == pytest.approx(20.0, abs=1.0)
+    for name, rate in (('pressure', 100.0), ('speed', 50.0), ('temperature', 10.0)):
+        status = _status(msgs, f'can_driver: {name}')
+        assert float(_value(status, 'rate_frames_per_s')) == pytest.approx(rate, rel=0.05)
+        assert status.level == b'\x00'
+    window = [o for o in ops.messages if start + 1.0 < _stamp(o) <= start + 4.0]
+    assert len(window) / 3.0 == pytest.approx(20.0, abs=2.0)
     assert float(_value(truth, 'pressure_bar')) == pytest.approx(3.9, abs=0.05)
 
 
