@@ -8,8 +8,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from cea_predictor.gap.campaign import Step
     from cea_predictor.gap.diagnose import DiagnosisConfig
-    from cea_predictor.gap.validate import TrialResult
+    from cea_predictor.gap.model import EffectInfo, SolveFn
+    from cea_predictor.gap.validate import TrialResult, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
 
@@ -35,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     v.add_argument('--matrix', type=Path, default=DEFAULT_VALIDATION_MATRIX,
                    help='campaign matrix of every trial (default: %(default)s)')
     v.add_argument('--workers', type=int, default=1, help='trials run in this many processes (default: 1)')
+    v.add_argument('--signal-trials', type=int, default=0,
+                   help='also run this many candidate trials at signal level: the simulated bench plant renders '
+                   'the microphone, the squeal detector finds the events (default: %(default)s)')
     _common(v)
 
 
@@ -47,6 +52,9 @@ def _common(p: argparse.ArgumentParser) -> None:
                    help='parameter values fitted over per candidate (default: 13)')
     p.add_argument('--bootstrap', type=int, default=None, help='bootstrap resamples (default: 300)')
     p.add_argument('--no-forward', action='store_true', help='do not try a second effect')
+    p.add_argument('--min-disc-participation', type=float, default=0.0,
+                   help='only unstable modes with at least this disc share count as predicted squeal '
+                   '(the disc radiates; default: %(default)s = every unstable mode)')
     p.add_argument('--quiet', action='store_true', help='no progress on stderr')
 
 
@@ -56,7 +64,8 @@ def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
     from cea_predictor.gap.diagnose import DiagnosisConfig
 
     cands = tuple(x.strip() for x in args.candidates.split(',') if x.strip()) or None
-    c = DiagnosisConfig(forward_selection=not args.no_forward, candidates=cands, seed=seed)
+    c = DiagnosisConfig(forward_selection=not args.no_forward, candidates=cands, seed=seed,
+                        min_disc_participation=args.min_disc_participation)
     if args.tolerance is not None:
         c = replace(c, tolerance_rel=args.tolerance)
     if args.grid_size is not None:
@@ -146,13 +155,41 @@ def _validate(args: argparse.Namespace) -> int:
             print(f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
                   f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)', file=sys.stderr, flush=True)
 
-    v = validate(args.trials, args.seed, steps, solve, effects, _config(args), progress=on_trial,
-                 workers=args.workers)
-    files = write_validation(v, args.out, effects, {'matrix': str(args.matrix), 'seed': args.seed})
+    config = _config(args)
+    v = validate(args.trials, args.seed, steps, solve, effects, config, progress=on_trial, workers=args.workers)
+    meta: dict[str, object] = {'matrix': str(args.matrix), 'seed': args.seed, 'level': 'event'}
+    files = write_validation(v, args.out, effects, meta)
     s = v.summary
     print(json.dumps(s, indent=2))
     print(f'wrote {files["json"]} and {files["report"]}')
+    if args.signal_trials > 0:
+        sv = _signal_trials(args, v, steps, solve, effects, config)
+        sfiles = write_validation(sv, args.out / 'signal', effects, {**meta, 'level': 'signal'})
+        print(json.dumps(sv.summary, indent=2))
+        print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
     return 0
+
+
+def _signal_trials(args: argparse.Namespace, v: Validation, steps: list[Step], solve: SolveFn,
+                   effects: dict[str, EffectInfo], config: DiagnosisConfig) -> Validation:
+    """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
+    from dataclasses import replace
+
+    from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
+    from cea_predictor.gap.validate import run_trial, summarise
+
+    plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
+    specs = [t.spec for t in v.trials if t.spec.kind == 'candidate'][: args.signal_trials]
+    results = []
+    for i, spec in enumerate(specs, 1):
+        _say(args, f'  signal-level trial {i}/{len(specs)}: rendering {len(plant_steps)} steps and detecting')
+        campaign = plant_campaign(plant_steps, seed=spec.seed, truth=cea_truth({spec.effect: spec.value}),
+                                  level='signal', source=f'signal{spec.index}')
+        r, _ = run_trial(spec, plant_steps, solve, effects, config, campaign=campaign)
+        results.append(r)
+        _say(args, f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
+                   f'{r.elapsed_s:.1f} s)')
+    return summarise(results, effects)
 
 
 def _say(args: argparse.Namespace, text: str) -> None:

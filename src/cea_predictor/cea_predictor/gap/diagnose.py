@@ -60,6 +60,7 @@ class DiagnosisConfig:
     forward_candidates: int = 2                    # second effects tried: the best-ranked others
     seed: int = 0
     candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
+    min_disc_participation: float = 0.0            # > 0: only modes moving the disc this much radiate (predicted)
     selection: SelectionConfig = field(default_factory=SelectionConfig)
 
     def __post_init__(self) -> None:
@@ -138,7 +139,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     """Diagnose the gap between a model (baseline = no effects) and a measured campaign."""
     t0 = time.perf_counter()
     config = config or DiagnosisConfig()
-    solver = solver or CachedSolver(solve)
+    solver = solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation)
     names = _candidates(effects, config.candidates)
     tol = config.tolerance_rel
     n_runs = len(campaign.runs)

@@ -82,6 +82,7 @@ class CachedSolver:
     pressure_step_bar: float = 0.1
     speed_step_rpm: float = 1.0
     temperature_step_c: float = 1.0
+    min_disc_participation: float = 0.0     # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
     _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
 
@@ -105,6 +106,11 @@ class CachedSolver:
         if hit is None:
             self.calls += 1
             hit = self.solve(key_point, dict(eff))
+            if self.min_disc_participation > 0 and hit.disc_participation is not None:
+                keep = hit.disc_participation >= self.min_disc_participation
+                hit = Prediction(hit.frequency_hz[keep], hit.real_part_per_s[keep],
+                                 tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
+                                 hit.disc_participation[keep])
             self._cache[key] = hit
         return hit
 

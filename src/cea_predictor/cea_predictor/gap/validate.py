@@ -23,6 +23,7 @@ from cea_predictor.gap.fit import predictions
 from cea_predictor.gap.metrics import run_stats
 from cea_predictor.gap.model import CachedSolver, EffectInfo, SolveFn
 from cea_predictor.gap.selection import shares
+from cea_predictor.gap.tables import Campaign
 
 NONE = 'none'
 NEGATIVE_EVERY = 4          # every 4th trial a negative control (alternating no effect / non-candidate)
@@ -107,12 +108,14 @@ def draw_trials(n: int, effects: Mapping[str, EffectInfo], seed: int) -> list[Tr
 
 def run_trial(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
               config: DiagnosisConfig, bench: BenchModel | None = None, solver: CachedSolver | None = None,
-              identifiable_share: float = 0.2) -> tuple[TrialResult, Diagnosis]:
-    """Simulate, diagnose blind, score one trial."""
+              identifiable_share: float = 0.2, campaign: Campaign | None = None) -> tuple[TrialResult, Diagnosis]:
+    """Simulate (unless a campaign made elsewhere, e.g. at signal level, is given), diagnose blind, score."""
     t0 = time.perf_counter()
     truth = {} if spec.effect == NONE else {spec.effect: spec.value}
-    campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=spec.seed, source=f'trial{spec.index}')
-    solver = solver or CachedSolver(solve)
+    if campaign is None:
+        campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=spec.seed,
+                                     source=f'trial{spec.index}')
+    solver = solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation)
     d = diagnose(campaign, solve, effects, config, solver=solver)
     top1 = d.decision.identified[0] if d.decision.identified else NONE
     negative = spec.kind != 'candidate'
@@ -202,7 +205,7 @@ def validate(n: int, seed: int, steps: Sequence[Step], solve: SolveFn, effects: 
     specs = draw_trials(n, effects, seed)
     results: list[TrialResult] = []
     if workers <= 1:
-        solver = CachedSolver(solve)
+        solver = CachedSolver(solve, min_disc_participation=config.min_disc_participation)
         for spec in specs:
             r, _ = run_trial(spec, steps, solve, effects, config, bench, solver)
             results.append(r)
