@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from squeal_detector.levels import LevelReference, level_db
+from squeal_detector.levels import LevelReference
 
 _MAX_COLUMNS = 1600
 _MAX_ROWS = 500
@@ -29,7 +29,7 @@ class ReducedSpectrogram:
     """Frames per column."""
     _cols: list[NDArray[np.float32]] = field(default_factory=list)
     _times: list[NDArray[np.float64]] = field(default_factory=list)
-    _pending: NDArray[np.float64] | None = None
+    _pending: NDArray[np.float32] | None = None
     _pending_t: NDArray[np.float64] | None = None
 
     @classmethod
@@ -45,15 +45,20 @@ class ReducedSpectrogram:
         if len(times_s) == 0:
             return
         n_rows = len(self.frequencies_hz)
-        pooled = power[:, : n_rows * self.row_group].reshape(len(times_s), n_rows, self.row_group).max(axis=2)
+        g = self.row_group
+        pooled = power[:, 0: n_rows * g: g].astype(np.float32)  # max over groups of g bins, slice by slice
+        for j in range(1, g):
+            np.maximum(pooled, power[:, j: n_rows * g: g], out=pooled, casting='same_kind')
         times = np.asarray(times_s, dtype=np.float64)
         if self._pending is not None:
             pooled = np.concatenate((self._pending, pooled))
             times = np.concatenate((self._pending_t, times))
         full = len(times) // self.pool * self.pool
         if full:
-            cols = pooled[:full].reshape(-1, self.pool, n_rows).max(axis=1)
-            self._cols.append(level_db(np.maximum(cols, 1e-30), self.reference.value).astype(np.float32))
+            cols = pooled[0:full:self.pool].copy()
+            for j in range(1, self.pool):
+                np.maximum(cols, pooled[j:full:self.pool], out=cols)
+            self._cols.append(_db(cols, self.reference.value))
             self._times.append(times[:full:self.pool])
         self._pending = pooled[full:] if full < len(times) else None
         self._pending_t = times[full:] if full < len(times) else None
@@ -67,7 +72,7 @@ class ReducedSpectrogram:
         self._cols = [np.maximum(cols[0:n:2], cols[1:n:2])]
         self._times = [times[0:n:2]]
         if len(cols) % 2:  # an odd last column waits, as levels, for its partner
-            extra = self.reference.value**2 * 10.0 ** (cols[-1:].astype(np.float64) / 10.0)
+            extra = (self.reference.value**2 * 10.0 ** (cols[-1:].astype(np.float64) / 10.0)).astype(np.float32)
             self._pending = extra if self._pending is None else np.concatenate((extra, self._pending))
             self._pending_t = times[-1:] if self._pending_t is None else np.concatenate((times[-1:],
                                                                                           self._pending_t))
@@ -78,9 +83,17 @@ class ReducedSpectrogram:
         cols = list(self._cols)
         times = list(self._times)
         if self._pending is not None and len(self._pending):
-            cols.append(level_db(np.maximum(self._pending.max(axis=0, keepdims=True), 1e-30),
-                                 self.reference.value).astype(np.float32))
+            cols.append(_db(self._pending.max(axis=0, keepdims=True), self.reference.value))
             times.append(self._pending_t[:1])
         if not cols:
             return np.empty(0), self.frequencies_hz, np.empty((len(self.frequencies_hz), 0), dtype=np.float32)
         return np.concatenate(times), self.frequencies_hz, np.concatenate(cols).T
+
+
+def _db(power: NDArray[np.float32], reference: float) -> NDArray[np.float32]:
+    """Levels in dB (float32) of per-bin powers re a reference RMS value."""
+    out = np.maximum(power, np.float32(1e-30))
+    np.log10(out, out=out)
+    out *= np.float32(10.0)
+    out -= np.float32(20.0 * np.log10(reference))
+    return out
