@@ -27,3 +27,4 @@ def test_empty_span_is_refused() -> None:
     """Limits whose minimum exceeds the maximum are refused."""
     with pytest.raises(DriverError, match='pressure limits'):
         SetpointLimits(pressure_min_bar=5.0, pressure_max_bar=1.0)
+

@@ -24,6 +24,7 @@ from brake_bench_drivers.nodes.can_driver import CanDriver
 from brake_bench_drivers.nodes.daq_driver import DaqDriver
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
+from brake_bench_drivers.parameters import positive
 from brake_bench_drivers.plant.bench import SimulatedBench
 from brake_bench_drivers.plant.can_peer import PlantCanPeer
 from brake_bench_drivers.plant.config import PlantConfig, load_plant_config
@@ -66,7 +67,7 @@ class BenchSimulation(Node):
         self.seed = int(p('seed', 0).value)
         self.real_time_factor = float(p('real_time_factor', 1.0).value)
         self.publish_clock = bool(p('publish_clock', True).value)
-        self.clock_period_s = float(p('clock_period_s', 0.02).value)
+        self.clock_period_s = positive('clock_period_s', float(p('clock_period_s', 0.02).value))
         self._next_clock_s = 0.0
         plant_path = str(p('plant_config', '').value)
         truth_path = str(p('truth_path', '').value)

@@ -21,6 +21,7 @@ from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
+from brake_bench_drivers.parameters import positive
 from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
@@ -73,10 +74,10 @@ class CanDriver(Node):
         bitrate = int(p('bitrate', 0).value)
         replay_path = str(p('replay_path', '').value)
         replay_realtime = bool(p('replay_realtime', True).value)
-        publish_rate_hz = float(p('publish_rate_hz', 20.0).value)
-        diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
-        stale_cycles = float(p('stale_cycles', 10.0).value)
-        setpoint_period_s = float(p('setpoint_period_s', 0.05).value)
+        publish_rate_hz = positive('publish_rate_hz', float(p('publish_rate_hz', 20.0).value))
+        diagnostics_period_s = positive('diagnostics_period_s', float(p('diagnostics_period_s', 1.0).value))
+        stale_cycles = positive('stale_cycles', float(p('stale_cycles', 10.0).value))
+        setpoint_period_s = positive('setpoint_period_s', float(p('setpoint_period_s', 0.05).value))
         self.frame_id = str(p('frame_id', 'brake_bench').value)
         self.hardware_id = str(p('hardware_id', 'bench CAN').value)
         self.limits = SetpointLimits(
@@ -132,7 +133,11 @@ class CanDriver(Node):
     # -- input ----------------------------------------------------------------------------------------
     def on_frame(self, msg: can.Message) -> None:
         """Decode one received frame (Notifier thread); faults are logged once and counted."""
-        if msg.is_error_frame or msg.is_remote_frame:
+        if msg.is_error_frame:
+            detail = f'CAN error frame (id 0x{msg.arbitration_id:X}, data {bytes(msg.data).hex()})'
+            self.on_bus_error(RuntimeError(detail))
+            return
+        if msg.is_remote_frame:
             return
         with self._lock:
             faults = self.inputs.on_frame(msg.arbitration_id, bytes(msg.data), float(msg.timestamp))

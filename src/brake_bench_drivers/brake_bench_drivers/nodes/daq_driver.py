@@ -22,6 +22,7 @@ from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealt
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
+from brake_bench_drivers.parameters import positive
 from brake_bench_msgs.msg import SignalChunk
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, run_node
 
@@ -39,13 +40,13 @@ class DaqDriver(Node):
         p = self.declare_parameter
         kind = str(p('backend', 'hardware').value)
         self.sample_rate_hz = float(p('sample_rate_hz', 20000.0).value)
-        chunk_duration_s = float(p('chunk_duration_s', 0.05).value)
+        chunk_duration_s = positive('chunk_duration_s', float(p('chunk_duration_s', 0.05).value))
         audio_v_per_pa = float(p('audio_sensitivity_v_per_pa', 0.050).value)
         vibration_v_per_g = float(p('vibration_sensitivity_v_per_g', 0.100).value)
         input_range_v = float(p('input_range_v', 10.0).value)
-        self.stale_after_s = float(p('stale_after_s', 1.0).value)
+        self.stale_after_s = positive('stale_after_s', float(p('stale_after_s', 1.0).value))
         self.wait_for_subscribers_s = float(p('wait_for_subscribers_s', 0.0).value)
-        diagnostics_period_s = float(p('diagnostics_period_s', 1.0).value)
+        diagnostics_period_s = positive('diagnostics_period_s', float(p('diagnostics_period_s', 1.0).value))
         depth = int(p('qos_depth', QOS_SIGNAL.depth).value)
         self.frame_id = str(p('frame_id', 'brake_bench').value)
         self.hardware_id = str(p('hardware_id', 'bench DAQ').value)
