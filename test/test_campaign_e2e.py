@@ -134,6 +134,7 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     recording = out / 'recording'
     index = read_index(recording)
     assert index['complete'] is True
+    assert all(split['first_ns'] > 0 for split in index['splits'])   # every message stamped with bench time
     topics = topics_in(recording)
     for topic in BENCH_TOPICS:
         assert topic in topics, f'{topic} not recorded; got {sorted(topics)}'

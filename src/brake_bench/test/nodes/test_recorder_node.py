@@ -37,8 +37,10 @@ def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type
         time.sleep(0.005)
 
 
-def test_recorder_records_every_chunk_and_closes_on_sigint(ros, nodes, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    """1000 chunks at 20 kHz x 2000 samples, sent quickly: all in the bag, in order, indices gap-free."""
+@pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
+def test_recorder_records_every_chunk_and_closes_on_signal(ros, nodes, tmp_path: Path,  # type: ignore[no-untyped-def]
+                                                           stop_signal: int) -> None:
+    """1000 chunks of 2000 samples, sent quickly: all in the bag, in order, gap-free; closed on SIGINT/SIGTERM."""
     out = tmp_path / 'rec'
     proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out))
     ros.publish('/bench/audio', _chunk(0))         # creates the publisher; this one may precede matching
@@ -54,7 +56,7 @@ def test_recorder_records_every_chunk_and_closes_on_sigint(ros, nodes, tmp_path:
     status2.header.stamp.sec = 6
     ros.publish('/bench/status', status2)
     time.sleep(1.0)
-    proc.signal(signal.SIGINT)
+    proc.signal(stop_signal)
     assert proc.popen.wait(timeout=20) == 0
     assert topics_in(out)['/bench/audio'] == CHUNK_TYPE
     indices = [m.msg.first_sample_index for m in read_messages(out, ['/bench/audio'])]
