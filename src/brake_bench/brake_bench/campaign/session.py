@@ -196,10 +196,13 @@ class BenchSession:
                 key = (status.step_index, status.state_name)
                 now = time.monotonic()
                 if log is not None and (key != last_key or now - last_line > 10.0):
+                    elapsed = now - wall0
+                    eta = (f', ~{elapsed * (1.0 - status.progress) / status.progress:4.0f} s to go'
+                           if 0.05 < status.progress < 1.0 else '')
                     log(f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
                         f'{status.speed_setpoint_rpm:5.1f} rpm  {status.pressure_setpoint_bar:4.2f} bar  '
                         f'{status.state_name:<15} squeal onsets so far: {onsets:3d}  '
-                        f'(wall {now - wall0:5.1f} s)  {status.message}')
+                        f'(wall {elapsed:5.1f} s{eta})  {status.message}')
                     last_key, last_line = key, now
                 if status.state_name in FINAL_STATES:
                     return status
