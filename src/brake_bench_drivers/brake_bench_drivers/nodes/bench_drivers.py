@@ -127,6 +127,12 @@ class BenchSimulation(Node):
         """Start the plant loop thread."""
         self._thread.start()
 
+    def _set_time_offset(self, offset_s: float) -> None:
+        """Stamp plant time t as offset_s + t everywhere (frames, chunks, /clock)."""
+        self.time_offset_s = offset_s
+        self.peer.time_offset_s = offset_s
+        self.runner.time_offset_s = offset_s
+
     def _publish_clock(self) -> None:
         """After every CAN cycle: set the drivers' clocks; every clock_period_s: publish /clock."""
         if self.pub_clock is None or self._time_source is None:
@@ -172,6 +178,8 @@ class BenchSimulation(Node):
         try:
             self._publish_clock()
             time.sleep(0.5)   # let the drivers' clocks and subscriptions come up
+            if not self.publish_clock:   # stamps on the wall clock: anchor plant time to it now
+                self._set_time_offset(time.time() - self.bench.time_s)
             wall0 = time.monotonic()
             sim0 = self.bench.time_s
             while not self._stop.is_set() and self.context.ok():

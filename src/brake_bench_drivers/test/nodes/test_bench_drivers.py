@@ -155,3 +155,20 @@ def test_injected_faults_are_reported_once_and_counted(ros, nodes, tmp_path: Pat
     assert log.count('unknown_frame on 0x7F0') == 1                        # reported once, then counted
     assert 'LINE_PRESSURE' in log
     assert '20 bar outside the sensor range' in log
+
+
+def test_without_clock_the_bench_runs_on_wall_time(ros, nodes, tmp_path: Path) -> None:
+    """publish_clock false: real time, stamps on the wall clock, inputs fresh (not stale)."""
+    import time
+
+    from brake_bench_msgs.msg import OperatingPoint, SignalChunk
+
+    ops = ros.subscribe('/bench/operating_point', OperatingPoint)
+    audio = ros.subscribe('/bench/audio', SignalChunk)
+    nodes.start(MODULE, 'bench_drivers', params_file=_params(tmp_path, sim={'publish_clock': False}))
+    msgs = ops.wait_for(25, timeout=30.0)
+    now = time.time()
+    assert abs(_stamp(msgs[-1]) - now) < 1.0
+    assert not any(o.stale for o in msgs[5:])
+    chunk = audio.wait_for(1, timeout=10.0)[-1]
+    assert abs(_stamp(chunk) - time.time()) < 1.5
