@@ -44,13 +44,16 @@ def run(args: argparse.Namespace) -> int:
     """Run the player node in this process until the recording has been played."""
     import sys
 
+    from brake_bench.bag import bag_paths
     from brake_bench.errors import BenchError
-    from brake_bench.nodes.player import main
 
     if not args.rate > 0:
         print(f'brake-bench play: --rate must be > 0 (1.0 = real time), got {args.rate}', file=sys.stderr)
         return 2
     try:
+        bag_paths(Path(args.bag).expanduser())        # refuse a path that is no recording before any ROS set-up
+        from brake_bench.nodes.player import main
+
         main(['brake-bench-play', *player_ros_args(args)])
     except BenchError as exc:
         print(f'brake-bench play: {exc}', file=sys.stderr)
