@@ -81,48 +81,109 @@ def _stamp_s(stamp: Any) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+class ChunkMerger:
+    """Joins consecutive chunks of a channel into blocks of about a second before analysis (much faster).
+
+    Only chunks that continue the previous one exactly (next sample index, same rate, unit and full scale, and a
+    stamp within 1 us of the one the sample count predicts) are joined, so frame times and results are those of
+    the chunk-by-chunk analysis the live node does; anything else is analysed as it is.
+    """
+
+    def __init__(self, sink: Any, block_s: float = 1.0) -> None:
+        self.sink = sink
+        self.block_s = block_s
+        self._parts: dict[str, list[Any]] = {}
+
+    def add(self, chunk: Any) -> None:
+        """Take one chunk; blocks are passed on when full or when the stream does not continue."""
+        parts = self._parts.get(chunk.channel)
+        if parts:
+            last = parts[-1]
+            first = parts[0]
+            n = len(last.data)
+            continues = (chunk.first_sample_index == last.first_sample_index + n
+                         and chunk.sample_rate_hz == first.sample_rate_hz and chunk.unit == first.unit
+                         and chunk.full_scale == first.full_scale
+                         and abs(chunk.stamp_s - (first.stamp_s + (chunk.first_sample_index - first.first_sample_index)
+                                                  / first.sample_rate_hz)) <= 1e-6)
+            if not continues:
+                self._flush(chunk.channel)
+        self._parts.setdefault(chunk.channel, []).append(chunk)
+        parts = self._parts[chunk.channel]
+        if sum(len(c.data) for c in parts) >= self.block_s * chunk.sample_rate_hz:
+            self._flush(chunk.channel)
+
+    def _flush(self, channel: str) -> None:
+        import dataclasses
+
+        import numpy as np
+
+        parts = self._parts.pop(channel, [])
+        if len(parts) == 1:
+            self.sink(parts[0])
+        elif parts:
+            self.sink(dataclasses.replace(parts[0], data=np.concatenate([c.data for c in parts])))
+
+    def flush(self) -> None:
+        """Pass on everything held."""
+        for channel in list(self._parts):
+            self._flush(channel)
+
+
 def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) -> Any:
     """Analyse one bench recording: every SignalChunk through the detector in recorded order, split by step."""
     import numpy as np
     from rosbags.highlevel import AnyReader
 
-    from brake_bench.bag import bag_paths, bench_typestore, read_messages, topics_in
+    from brake_bench.bag import bag_paths, bench_typestore
+    from brake_bench.errors import BenchError
     from brake_bench.recording.runlog import RunLog, read_index
     from squeal_detector.detector import Chunk
     from squeal_detector.offline.analysis import RecordingAnalyzer, Step
     from squeal_detector.operating_point import OperatingPoint
 
-    topics = topics_in(path)
-    wanted = [t for t, ty in topics.items() if ty in (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)]
-    if not any(ty == SIGNAL_CHUNK for ty in topics.values()):
-        from brake_bench.errors import BenchError
-
-        msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
-        raise BenchError(msg)
-    with AnyReader(bag_paths(path), default_typestore=bench_typestore()) as reader:
+    try:
+        reader = AnyReader(bag_paths(path), default_typestore=bench_typestore())
+        reader.open()
+    except BenchError:
+        raise
+    except Exception as exc:
+        msg = f'{path}: cannot open recording: {exc}'
+        raise BenchError(msg) from exc
+    try:
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        if SIGNAL_CHUNK not in topics.values():
+            msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
+            raise BenchError(msg)
+        wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
+        conns = [c for c in reader.connections if c.msgtype in wanted]
         start_ns, end_ns = reader.start_time, reader.end_time
-    analyzer = RecordingAnalyzer(path.name, str(path), settings)
-    analyzer.metadata['topics'] = ', '.join(sorted(wanted))
-    runlog = RunLog()
-    pressure_topic = any(topics[t] == FLUID_PRESSURE for t in wanted)
-    for i, m in enumerate(read_messages(path, wanted)):
-        msg = m.msg
-        if m.msgtype == SIGNAL_CHUNK:
-            analyzer.chunk(Chunk(msg.channel, msg.unit, float(msg.sample_rate_hz), int(msg.first_sample_index),
+        analyzer = RecordingAnalyzer(path.name, str(path), settings)
+        analyzer.metadata['topics'] = ', '.join(sorted(c.topic for c in conns))
+        runlog = RunLog()
+        merger = ChunkMerger(analyzer.chunk)
+        for i, (conn, timestamp_ns, raw) in enumerate(reader.messages(connections=conns)):
+            msgtype = conn.msgtype
+            msg = reader.deserialize(raw, msgtype)
+            if msgtype == SIGNAL_CHUNK:
+                merger.add(Chunk(msg.channel, msg.unit, float(msg.sample_rate_hz), int(msg.first_sample_index),
                                  _stamp_s(msg.header.stamp), np.asarray(msg.data), float(msg.full_scale)))
-        elif m.msgtype == OPERATING_POINT:
-            analyzer.operating_point(_stamp_s(msg.header.stamp), OperatingPoint(
-                msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
-        elif m.msgtype == FLUID_PRESSURE and pressure_topic:
-            analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
-        elif m.msgtype == BENCH_STATUS:
-            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or m.timestamp_ns
-            runlog.update(stamp_ns, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
-                          state=msg.state, state_name=msg.state_name,
-                          pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                          speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
-        if progress is not None and i % 200 == 0 and end_ns > start_ns:
-            progress((m.timestamp_ns - start_ns) / (end_ns - start_ns))
+            elif msgtype == OPERATING_POINT:
+                analyzer.operating_point(_stamp_s(msg.header.stamp), OperatingPoint(
+                    msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
+            elif msgtype == FLUID_PRESSURE:
+                analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+            elif msgtype == BENCH_STATUS:
+                stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
+                runlog.update(stamp_ns, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
+                              state=msg.state, state_name=msg.state_name,
+                              pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                              speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
+            if progress is not None and i % 200 == 0 and end_ns > start_ns:
+                progress((timestamp_ns - start_ns) / (end_ns - start_ns))
+    finally:
+        reader.close()
+    merger.flush()
     spans = runlog.steps
     if not spans and path.is_dir():
         try:

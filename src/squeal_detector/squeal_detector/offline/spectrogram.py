@@ -31,6 +31,7 @@ class ReducedSpectrogram:
     _times: list[NDArray[np.float64]] = field(default_factory=list)
     _pending: NDArray[np.float32] | None = None
     _pending_t: NDArray[np.float64] | None = None
+    _n_cols: int = 0
 
     @classmethod
     def for_band(cls, reference: LevelReference, band_frequencies_hz: NDArray[np.float64]) -> ReducedSpectrogram:
@@ -60,9 +61,10 @@ class ReducedSpectrogram:
                 np.maximum(cols, pooled[j:full:self.pool], out=cols)
             self._cols.append(_db(cols, self.reference.value))
             self._times.append(times[:full:self.pool])
+            self._n_cols += len(cols)
         self._pending = pooled[full:] if full < len(times) else None
         self._pending_t = times[full:] if full < len(times) else None
-        if sum(len(c) for c in self._cols) > _MAX_COLUMNS:
+        if self._n_cols > _MAX_COLUMNS:
             self._halve()
 
     def _halve(self) -> None:
@@ -71,6 +73,7 @@ class ReducedSpectrogram:
         n = len(cols) // 2 * 2
         self._cols = [np.maximum(cols[0:n:2], cols[1:n:2])]
         self._times = [times[0:n:2]]
+        self._n_cols = len(self._cols[0])
         if len(cols) % 2:  # an odd last column waits, as levels, for its partner
             extra = (self.reference.value**2 * 10.0 ** (cols[-1:].astype(np.float64) / 10.0)).astype(np.float32)
             self._pending = extra if self._pending is None else np.concatenate((extra, self._pending))
