@@ -3,6 +3,12 @@
 Per-run counts are kept additive (`STATS` columns), so that the metrics of any subset of runs (a
 training fold, a bootstrap resample) are one weighted sum away, without matching again.
 Frequency error is measured minus predicted (Hz): negative means the bench squeals below the model.
+
+A false alarm whose run also has a missed tone within DISPLACED_FACTOR tolerances (matched one to one
+among the leftovers) is a *displaced* mode: heard, but shifted beyond the tolerance. The reported
+metrics count it as a false alarm and a miss, as defined; the gap score forgives the false alarm and
+keeps the miss, so that a candidate gains nothing by deleting a shifted mode (only by moving it onto its
+tone), while removing a mode that is truly silent still gains.
 """
 
 from __future__ import annotations
@@ -18,8 +24,11 @@ from cea_predictor.gap.matching import match
 from cea_predictor.gap.model import Prediction
 from cea_predictor.gap.tables import Campaign
 
-STATS = ('tp', 'fp', 'fn', 'sum_err_hz', 'sum_abs_err_hz', 'sum_norm_err', 'run_pred', 'run_heard', 'run_both')
-TP, FP, FN, SUM_ERR, SUM_ABS, SUM_NORM, RUN_PRED, RUN_HEARD, RUN_BOTH = range(len(STATS))
+STATS = ('tp', 'fp', 'fn', 'sum_err_hz', 'sum_abs_err_hz', 'sum_norm_err', 'run_pred', 'run_heard', 'run_both',
+         'fp_displaced')
+TP, FP, FN, SUM_ERR, SUM_ABS, SUM_NORM, RUN_PRED, RUN_HEARD, RUN_BOTH, FP_DISPLACED = range(len(STATS))
+DISPLACED_FACTOR = 3.0
+"""A false alarm with a missed tone within this many tolerances in the same run is a displaced mode."""
 
 
 @dataclass(frozen=True)
@@ -60,8 +69,9 @@ class GapMetrics:
     mean_error_hz: float            # measured - predicted, matched pairs
     mean_abs_error_hz: float
     normalised_error: float         # mean |error| / tolerance over matched pairs, 1 when none matched
-    score: float                    # (1 - F1) + normalised_error: the gap, 0 = none, 2 = all
+    score: float                    # (1 - F1') + normalised_error, F1' forgiving displaced false alarms
     run_agreement: float            # share of runs where "squeals" (any unstable mode) agrees with the bench
+    displaced: int = 0              # false alarms with a missed tone within 3 tolerances (shifted modes)
     growth_level_spearman: float = math.nan
 
     def to_dict(self) -> dict[str, float | int]:
@@ -91,6 +101,11 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
         out[i, RUN_PRED] = float(pred.n > 0)
         out[i, RUN_HEARD] = float(meas.size > 0)
         out[i, RUN_BOTH] = float(pred.n > 0) * float(meas.size > 0)
+        if tp < pred.n and tp < meas.size:
+            left_p = np.setdiff1d(np.arange(pred.n), pi)
+            left_m = np.setdiff1d(np.arange(meas.size), mi)
+            dp, _ = match(pred.frequency_hz[left_p], meas[left_m], min(DISPLACED_FACTOR * tolerance_rel, 0.5))
+            out[i, FP_DISPLACED] = dp.size
         if pairs is not None:
             pairs.extend(Pair(i, float(pred.frequency_hz[a]), float(meas[b]), float(pred.real_part_per_s[a]),
                               tones[b].level_dba, pred.labels[a]) for a, b in zip(pi, mi, strict=True))
@@ -105,7 +120,7 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
 
 def score_of_sums(sums: np.ndarray) -> np.ndarray:
     """Gap score (1 - F1) + normalised frequency error, vectorised over the leading axes of summed STATS."""
-    tp, fp, fn = sums[..., TP], sums[..., FP], sums[..., FN]
+    tp, fp, fn = sums[..., TP], sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN]
     denom = 2 * tp + fp + fn
     f1 = np.where(denom > 0, 2 * tp / np.where(denom > 0, denom, 1), 1.0)
     norm = np.where(tp > 0, sums[..., SUM_NORM] / np.where(tp > 0, tp, 1), 1.0)
@@ -135,6 +150,7 @@ def metrics_of_sums(sums: np.ndarray, n_runs: int, spearman: float = math.nan) -
         normalised_error=(sums[SUM_NORM] / tp if tp else (1.0 if denom else 0.0)),
         score=float(score_of_sums(sums)),
         run_agreement=float(agree),
+        displaced=round(float(sums[FP_DISPLACED])),
         growth_level_spearman=spearman,
     )
 

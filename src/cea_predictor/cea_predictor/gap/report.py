@@ -85,7 +85,8 @@ def _fmt(v: float, spec: str = '.3f', unit: str = '') -> str:
 
 def _metrics_rows(m: GapMetrics) -> list[tuple[str, str]]:
     return [('runs', str(m.n_runs)), ('true hits', str(m.true_hits)), ('false alarms', str(m.false_alarms)),
-            ('misses', str(m.misses)), ('precision', _fmt(m.precision)), ('recall', _fmt(m.recall)),
+            ('misses', str(m.misses)), ('false alarms displaced (a missed tone within 3 tolerances)', str(m.displaced)),
+            ('precision', _fmt(m.precision)), ('recall', _fmt(m.recall)),
             ('F1', _fmt(m.f1)), ('mean error (measured - predicted)', _fmt(m.mean_error_hz, '+.1f', ' Hz')),
             ('mean absolute error', _fmt(m.mean_abs_error_hz, '.1f', ' Hz')),
             ('gap score (1 - F1 + normalised error)', _fmt(m.score)),

@@ -66,3 +66,16 @@ def test_spearman_of_growth_with_level():
     preds = [_pred((3514, 10.0 * (i + 1), 'd')) for i in range(5)]
     m, _, _ = evaluate(camp, preds, 0.05)
     assert m.growth_level_spearman == pytest.approx(1.0)
+
+
+def test_displaced_mode_is_a_false_alarm_and_a_miss_but_the_score_forgives_the_false_alarm():
+    """A mode 10 % off its tone: reported as 1 false alarm + 1 miss; deleting it gains nothing in the score."""
+    camp = _campaign([[(3000.0, 90.0), (3514.0, 95.0)]])
+    shifted, _, _ = evaluate(camp, [_pred((3300, 10, 'pad'), (3514, 20, 'disc'))], 0.05)
+    deleted, _, _ = evaluate(camp, [_pred((3514, 20, 'disc'))], 0.05)
+    far, _, _ = evaluate(camp, [_pred((3514, 20, 'disc'), (4500, 10, 'clip'))], 0.05)
+    assert (shifted.true_hits, shifted.false_alarms, shifted.misses, shifted.displaced) == (1, 1, 1, 1)
+    assert shifted.f1 == pytest.approx(0.5)
+    assert shifted.score == pytest.approx(deleted.score) == pytest.approx(1 - 2 / 3)
+    assert far.displaced == 0
+    assert far.score == pytest.approx(0.5)
