@@ -12,7 +12,7 @@
 # The sim-to-real gap this truth makes, against the baseline CEA (thesis chapter 6: 3514 Hz unstable at 3-4 bar,
 # seven unstable modes, six of them clip modes):
 #   * dominant squeal near 3400 Hz (not 3514 Hz) in 3.3-4.3 bar (not 3-4 bar), strongest at 40-60 rpm,
-#     heard up to 90 rpm: the pad material is softer and more compressible than the FE pad set A
+#     heard up to 90 rpm, silent at 100-240 rpm, back at 3-4 bar around 338 rpm (the thesis's Fig. 5.4 run): the pad material is softer and more compressible than the FE pad set A
 #     (pad_compressibility: contact stiffness rises with pressure, which shifts the window up by ~0.3 bar and
 #     the frequency down), and warm pads are softer (pad_modulus_temperature: -0.4 Hz/degC);
 #   * the 2400 Hz events are rare (2 of 30 in the thesis, 3.8-4.0 bar): a pad-scatter-dependent mode that goes
@@ -63,6 +63,18 @@ instability_map:
     speed_rpm: [36, 50, 92]
     temperature_c: [-20, 35, 110]
     frequency_per_bar_hz: 20
+    frequency_per_c_hz: -0.4
+  - label: disc 5ND
+    # the same disc mode at high speed, as in the thesis's 0-5 bar run at 338 rpm (Fig. 5.4): squeal at 3-4 bar
+    # on the way up and down, its frequency rising with pressure (about 3400 -> 3600 Hz toward 4 bar)
+    frequency_hz: 3450
+    disc_participation: 0.70
+    growth_max_per_s: 20
+    pressure_bar: [2.9, 3.5, 4.1]
+    speed_rpm: [250, 338, 420]
+    temperature_c: [-20, 35, 110]
+    reference_pressure_bar: 3.5
+    frequency_per_bar_hz: 120
     frequency_per_c_hz: -0.4
   - label: clip 3786
     frequency_hz: 3786

@@ -110,3 +110,12 @@ def test_51k2_rendering_keeps_third_harmonic_under_nyquist() -> None:
     peak, prominence = _peak_hz(audio, 51200.0, band=(9500.0, 11000.0))
     assert 9900.0 < peak < 10500.0
     assert prominence > 15.0
+
+
+def test_fig_5_4_high_speed_run_squeals_at_3_to_4_bar() -> None:
+    """At 338 rpm (thesis Fig. 5.4) the disc mode squeals at 3.5 bar and is quiet at 4.6 bar and at 160 rpm."""
+    def tones(p: float, v: float) -> list[str]:
+        return [t.label for t in run_application(_bench(1), p, v, hold_s=4.0).tones]
+    assert tones(3.5, 338.0) == ['disc 5ND']
+    assert tones(4.6, 338.0) == []
+    assert tones(3.5, 160.0) == []
