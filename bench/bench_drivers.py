@@ -116,7 +116,12 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
             s['first_t'] = t if s['first_t'] < 0 else s['first_t']
             s['last_t'] = t
 
-    ops = {'n': 0}
+    ops = {'n': 0, 'stale': 0}
+
+    def on_op(msg: OperatingPoint) -> None:
+        ops['n'] += 1
+        ops['stale'] += int(msg.stale)
+
     diag: dict[str, dict[str, str]] = {}
 
     def on_diag(msg: DiagnosticArray) -> None:
@@ -125,8 +130,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
 
     node.create_subscription(SignalChunk, '/bench/audio', on_chunk, QOS_SIGNAL)
     node.create_subscription(SignalChunk, '/bench/vibration', on_chunk, QOS_SIGNAL)
-    node.create_subscription(OperatingPoint, '/bench/operating_point',
-                             lambda _m: ops.__setitem__('n', ops['n'] + 1), QOS_EVENTS)
+    node.create_subscription(OperatingPoint, '/bench/operating_point', on_op, QOS_EVENTS)
     node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, QOS_EVENTS)
     client = node.create_client(SetSetpoints, '/bench/set_setpoints')
     executor = MultiThreadedExecutor(num_threads=2)
@@ -179,7 +183,8 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
         d = diag.get(f'can_driver: {q}', {})
         print(f'  CAN {q}: {d.get("received_frames", "?")} frames, rate {d.get("rate_frames_per_s", "?")}/s '
               f'(sim time), dropped_total={d.get("dropped_total", "?")}')
-    print(f'  operating points received: {ops["n"]} ({ops["n"] / max(sim_done, 1e-9):.1f} per simulated s)')
+    print(f'  operating points received: {ops["n"]} ({ops["n"] / max(sim_done, 1e-9):.1f} per simulated s), '
+          f'{ops["stale"]} flagged stale (default staleness limits: 10 frame cycles)')
     plant = diag.get('bench_drivers: plant (ground truth)', {})
     print(f'  plant -> DAQ driver queue overflows (chunks dropped before the driver): '
           f'{plant.get("daq_queue_overflows", "?")}')
