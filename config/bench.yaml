@@ -116,6 +116,7 @@ daq_driver:
     diagnostics_period_s: 1.0
     qos_depth: 100
     device: ""                    # sounddevice input device (name or index; "" = default)
+    input_channels: [0, 1]        # device/file columns of the microphone and the accelerometer
     volts_per_full_scale: 10.0    # hardware: volts at the DAQ input for a full-scale sample
     replay_path: ""               # 2-channel WAV/FLAC holding volts (audio, vibration)
     replay_realtime: true
@@ -151,3 +152,11 @@ squeal_detector:
     confirm_tolerance: 0.005      # microphone and accelerometer tones agree within 0.5 %
     ongoing_period_s: 0.5         # ONGOING updates of an event at most this often
     publish_peaks: true
+    idle_end_s: 2.0               # no samples for this long (wall time): open events are ended
+
+# CEA predictor: looks the CEA table up at /bench/operating_point, serves /bench/cea/query (docs/cea.md).
+cea_predictor:
+  ros__parameters:
+    table_path: ""                # CEA table file; "" = config/cea/tables/baseline.npz (brake-bench cea sweep)
+    mu: .nan                      # friction coefficient of live predictions [-]; NaN = the table's default (0.4)
+    publish_stale: false          # also predict for operating points flagged stale

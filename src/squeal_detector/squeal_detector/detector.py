@@ -159,6 +159,13 @@ class Detector:
         result.updates.extend(self._release(final=False))
         return result
 
+    @property
+    def open_events(self) -> int:
+        """Events started and not yet reported ENDED (live ones and ENDED updates still held)."""
+        live = sum(1 for d in self.channels.values() if d.tracker is not None for tr in d.tracker.tracks
+                   if tr.is_event)
+        return live + len(self._held)
+
     def finish(self) -> list[EventUpdate]:
         """End every live event of every channel."""
         for name, det in self.channels.items():

@@ -11,7 +11,7 @@ from typing import Any
 from squeal_detector.errors import DetectorError
 
 WINDOWS = ('hamming', 'hann', 'blackmanharris', 'flattop')
-NODE_PARAMETERS = ('ongoing_period_s', 'publish_peaks', 'audio_topic', 'vibration_topic', 'use_sim_time')
+NODE_PARAMETERS = ('ongoing_period_s', 'publish_peaks', 'idle_end_s', 'audio_topic', 'vibration_topic', 'use_sim_time')
 """Parameters of the squeal_detector node's section that are not detector settings."""
 
 

@@ -138,6 +138,7 @@ class SquealDetectorNode(Node):
             raise
         self.ongoing_period_s = float(self.declare_parameter('ongoing_period_s', 0.5).value)
         self.publish_peaks = bool(self.declare_parameter('publish_peaks', True).value)
+        self.idle_end_s = float(self.declare_parameter('idle_end_s', 2.0).value)
         audio_topic = str(self.declare_parameter('audio_topic', Topics.AUDIO).value)
         vibration_topic = str(self.declare_parameter('vibration_topic', Topics.VIBRATION).value)
         self.detector = Detector(self.settings)
@@ -152,7 +153,10 @@ class SquealDetectorNode(Node):
         self.create_subscription(SignalChunk, audio_topic, self._on_chunk, QOS_SIGNAL)
         self.create_subscription(SignalChunk, vibration_topic, self._on_chunk, QOS_SIGNAL)
         self.create_subscription(OperatingPointMsg, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
-        self.create_timer(1.0, self._publish_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        self.create_timer(0.25, self._end_when_idle, clock=steady)
+        self._last_chunk = time.monotonic()
         s = self.settings
         self.get_logger().info(
             f'squeal detector ready: {s.window} {s.window_length_s:g} s, {100 * s.overlap:g} % overlap; squeal = '
@@ -164,7 +168,15 @@ class SquealDetectorNode(Node):
             from_time(msg.header.stamp),
             OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
 
+    def _end_when_idle(self) -> None:
+        """When no chunk came for idle_end_s (the DAQ stopped), end the open events instead of holding them."""
+        if time.monotonic() - self._last_chunk > self.idle_end_s and self.detector.open_events:
+            self.get_logger().info(f'no samples for {self.idle_end_s:g} s: ending {self.detector.open_events} '
+                                   'open event(s)')
+            self._publish_updates(self.detector.finish())
+
     def _on_chunk(self, msg: SignalChunk) -> None:
+        self._last_chunk = time.monotonic()
         started = time.thread_time()
         try:
             result = self.detector.feed(chunk_from_msg(msg))

@@ -120,3 +120,40 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
     assert {SpectrumPeaks.QUALITY_GAP, SpectrumPeaks.QUALITY_NAN} <= qualities
     assert all(np.isnan(m.overall_dba) for m in msgs if m.channel == 'vibration')
     assert proc.stop(10.0) == 0
+
+
+def test_node_ends_open_events_when_the_samples_stop_and_reports_bad_chunks(ros, nodes) -> None:
+    """A squeal still sounding when the DAQ stops is ENDED after idle_end_s; a chunk in volts is counted."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    from brake_bench_msgs.msg import SquealEvent
+    from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics
+    from squeal_detector.nodes.detector import from_time
+
+    x = synthesize(2.0, FS, [Tone(3400.0, 85.0, 0.5, 5.0)], noise_spl_db=45.0, seed=3)
+    chunks = _chunks('audio', 'Pa', x)
+    bad = Chunk('audio', 'V', FS, len(x), T0 + len(x) / FS, np.zeros(CHUNK, dtype=np.float32), 0.0)
+    nodes.start('squeal_detector.nodes.detector', 'squeal_detector', params={'idle_end_s': 1.0})
+    ros.wait_for_subscriber(Topics.AUDIO, timeout=30.0)
+    events = ros.subscribe(Topics.EVENTS, SquealEvent, QOS_EVENTS)
+    diagnostics = ros.subscribe(Topics.DIAGNOSTICS, DiagnosticArray, QOS_EVENTS)
+    ros.wait_for_topic(Topics.EVENTS)
+    time.sleep(0.5)
+    for c in [*chunks, bad]:
+        ros.publish(Topics.AUDIO, _chunk_msg(c), QOS_SIGNAL)
+        time.sleep(0.004)
+    got = events.wait_for(lambda ms: any(m.state == SquealEvent.STATE_ENDED for m in ms), 30.0)
+    (ended,) = [m for m in got if m.state == SquealEvent.STATE_ENDED]
+    assert from_time(ended.start) - T0 == pytest.approx(0.5, abs=0.03)
+    assert from_time(ended.end) - T0 == pytest.approx(2.0 - 0.05, abs=0.06)  # the last frame centre
+
+    def refused(ms: list) -> bool:
+        for m in ms:
+            for s in m.status:
+                if s.name == 'squeal_detector: input':
+                    values = {kv.key: kv.value for kv in s.values}
+                    if values.get('bad_chunks') == '1':
+                        return "'V'" in s.message
+        return False
+
+    diagnostics.wait_for(refused, 10.0)
