@@ -17,7 +17,7 @@ from rclpy.time import Time
 
 from brake_bench_drivers.backends.daq import DaqBackend, DaqBackendKind, make_daq_backend
 from brake_bench_drivers.calibration import accelerometer, microphone
-from brake_bench_drivers.daq import ChunkProcessor
+from brake_bench_drivers.daq import ChunkProcessor, DaqBlock
 from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealth
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
@@ -65,6 +65,11 @@ class DaqDriver(Node):
                              accelerometer(vibration_v_per_g, input_range_v, 'vibration'))
         self.topics = (Topics.AUDIO, Topics.VIBRATION)
         self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)
+        # device (or file) columns holding audio and vibration; the backend opens max + 1 channels
+        self.input_channels = [int(c) for c in p('input_channels', [0, 1]).value]
+        if len(self.input_channels) != len(self.calibrations) or min(self.input_channels) < 0:
+            msg = f'parameter input_channels = {self.input_channels} must give {len(self.calibrations)} columns >= 0'
+            raise DriverError(msg)
         chunk_rate = self.sample_rate_hz / self.chunk_samples
         self.health = [StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks')
                        for c in self.calibrations]
@@ -88,7 +93,7 @@ class DaqDriver(Node):
         self._thread.start()
 
     def _make_backend(self, kind: str, options: dict[str, Any]) -> DaqBackend | None:
-        n = len(self.calibrations)
+        n = max(self.input_channels) + 1
         try:
             k = DaqBackendKind(kind)
             if k is DaqBackendKind.SIM:
@@ -138,6 +143,10 @@ class DaqDriver(Node):
                 if self.backend.finished:
                     break
                 continue
+            if block.volts.ndim == 2 and block.volts.shape[1] > max(self.input_channels) and \
+                    self.input_channels != list(range(block.volts.shape[1])):
+                block = DaqBlock(block.first_sample_index, block.start_time_s, block.sample_rate_hz,
+                                 block.volts[:, self.input_channels])
             try:
                 result = self.processor.process(block)
             except DriverError as exc:

@@ -19,19 +19,20 @@ def _level(status) -> int:
 
 
 def test_daq_driver_replays_a_file_calibrated(ros, nodes, tmp_path: Path) -> None:
-    """A 2-channel volts file comes out as Pa and m/s^2 with contiguous indices."""
+    """A 3-column volts file, audio in column 2 and vibration in 0, comes out as Pa and m/s^2, contiguous."""
     from brake_bench_msgs.msg import SignalChunk
 
     rate = 20000
     n = rate // 2
-    volts = np.column_stack([np.full(n, 0.05), np.full(n, -0.1)])   # 1 Pa, -1 g
-    volts[:, 0] *= np.where(np.sin(np.arange(n)) >= 0.0, 1.0, -1.0)  # not constant: +-1 Pa
+    audio_v = 0.05 * np.where(np.sin(np.arange(n)) >= 0.0, 1.0, -1.0)   # +-1 Pa
+    volts = np.column_stack([np.full(n, -0.1), np.full(n, 3.0), audio_v])   # -1 g, an unused channel, audio
     soundfile.write(str(tmp_path / 'run.wav'), volts, rate, subtype='FLOAT')
     audio = ros.subscribe('/bench/audio', SignalChunk)
     vibration = ros.subscribe('/bench/vibration', SignalChunk)
     nodes.start('brake_bench_drivers.nodes.daq_driver', 'daq_driver', params={
         'backend': 'replay', 'replay_path': str(tmp_path / 'run.wav'), 'replay_realtime': False,
-        'sample_rate_hz': float(rate), 'chunk_duration_s': 0.05, 'wait_for_subscribers_s': 20.0})
+        'sample_rate_hz': float(rate), 'chunk_duration_s': 0.05, 'wait_for_subscribers_s': 20.0,
+        'input_channels': [2, 0]})
     chunks = audio.wait_for(10, timeout=30.0)
     assert [c.first_sample_index for c in chunks] == list(range(0, 10000, 1000))
     data = np.concatenate([np.asarray(c.data) for c in chunks])
