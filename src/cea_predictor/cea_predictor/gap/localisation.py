@@ -266,7 +266,7 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
         if len(rows) < 2:
             continue
         worst = max(rows, key=lambda b: b.score)
-        if worst.score > overall.score + 0.2:
+        if worst.score > overall.score + 0.15:
             out.append(f'the gap concentrates at {var} {worst.low:.3g}-{worst.high:.3g} {VARIABLES[var]} '
                        f'(score {worst.score:.2f} vs {overall.score:.2f} overall; '
                        f'{worst.false_alarms} false alarms, {worst.misses} misses in {worst.n_runs} runs)')

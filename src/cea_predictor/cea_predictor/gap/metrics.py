@@ -69,7 +69,7 @@ class GapMetrics:
     mean_error_hz: float            # measured - predicted, matched pairs
     mean_abs_error_hz: float
     normalised_error: float         # mean |error| / tolerance over matched pairs, 1 when none matched
-    score: float                    # (1 - F1') + normalised_error, F1' forgiving displaced false alarms
+    score: float                    # 1 - F1' (1 - normalised_error), F1' forgiving displaced false alarms
     run_agreement: float            # share of runs where "squeals" (any unstable mode) agrees with the bench
     displaced: int = 0              # false alarms with a missed tone within 3 tolerances (shifted modes)
     growth_level_spearman: float = math.nan
@@ -119,14 +119,18 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
 
 
 def score_of_sums(sums: np.ndarray) -> np.ndarray:
-    """Gap score (1 - F1) + normalised frequency error, vectorised over the leading axes of summed STATS."""
+    """Gap score 1 - F1' x (1 - e), vectorised over the leading axes of summed STATS.
+
+    F1' counts displaced false alarms as forgiven; e is the mean |error| / tolerance of the matched pairs
+    (in [0, 1]). 0 = no gap (everything heard was predicted at its frequency, nothing else predicted),
+    1 = nothing agrees. A model that predicts everything unstable gains little: its F1 stays small
+    however close its few right guesses are.
+    """
     tp, fp, fn = sums[..., TP], sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN]
     denom = 2 * tp + fp + fn
     f1 = np.where(denom > 0, 2 * tp / np.where(denom > 0, denom, 1), 1.0)
-    norm = np.where(tp > 0, sums[..., SUM_NORM] / np.where(tp > 0, tp, 1), 1.0)
-    # no tones and no predictions at all: nothing to disagree on
-    norm = np.where(denom > 0, norm, 0.0)
-    return (1.0 - f1) + norm
+    norm = np.where(tp > 0, sums[..., SUM_NORM] / np.where(tp > 0, tp, 1), 0.0)
+    return 1.0 - f1 * (1.0 - np.clip(norm, 0.0, 1.0))
 
 
 def metrics_of_sums(sums: np.ndarray, n_runs: int, spearman: float = math.nan) -> GapMetrics:

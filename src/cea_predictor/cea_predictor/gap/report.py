@@ -89,7 +89,7 @@ def _metrics_rows(m: GapMetrics) -> list[tuple[str, str]]:
             ('precision', _fmt(m.precision)), ('recall', _fmt(m.recall)),
             ('F1', _fmt(m.f1)), ('mean error (measured - predicted)', _fmt(m.mean_error_hz, '+.1f', ' Hz')),
             ('mean absolute error', _fmt(m.mean_abs_error_hz, '.1f', ' Hz')),
-            ('gap score (1 - F1 + normalised error)', _fmt(m.score)),
+            ("gap score 1 - F1' (1 - normalised error)", _fmt(m.score)),
             ('run-level squeal agreement', _fmt(m.run_agreement, '.1%')),
             ('rank correlation growth rate vs level', _fmt(m.growth_level_spearman, '+.2f'))]
 
@@ -181,7 +181,7 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
     for j, (title, sc) in enumerate(panels):
         ax = axes[0, j]
         im = ax.scatter(p + np.random.default_rng(0).normal(0, 0.02, p.size), v, c=sc, s=20 + 0.3 * (t - t.min()),
-                        cmap='viridis_r', vmin=0, vmax=2, edgecolors='k', linewidths=0.3)
+                        cmap='viridis_r', vmin=0, vmax=1, edgecolors='k', linewidths=0.3)
         ax.set(xlabel='pressure [bar]', ylabel='speed [rpm]', title=f'per-run gap score, {title}')
         fig.colorbar(im, ax=ax, label='gap score [-] (marker size: temperature)')
         ax = axes[1, j]

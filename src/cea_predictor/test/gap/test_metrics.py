@@ -35,7 +35,7 @@ def test_thesis_like_run_counts_hits_false_alarms_and_misses():
     assert m.f1 == pytest.approx(2 / (2 + 6 + 1))
     assert m.mean_error_hz == pytest.approx(-114.0)
     assert m.mean_abs_error_hz == pytest.approx(114.0)
-    assert m.score == pytest.approx(1 - 2 / 9 + 114.0 / (0.05 * 3514))
+    assert m.score == pytest.approx(1 - 2 / 9 * (1 - 114.0 / (0.05 * 3514)))
     assert pairs[0].label == 'disc 5ND'
     assert sorted(u.kind for u in unmatched).count('false_alarm') == 6
 
@@ -66,6 +66,17 @@ def test_spearman_of_growth_with_level():
     preds = [_pred((3514, 10.0 * (i + 1), 'd')) for i in range(5)]
     m, _, _ = evaluate(camp, preds, 0.05)
     assert m.growth_level_spearman == pytest.approx(1.0)
+
+
+def test_predicting_everything_unstable_does_not_close_the_gap():
+    """A shotgun model (20 unstable modes, one near the tone) scores almost as badly as predicting nothing."""
+    camp = _campaign([[(3400.0, 95.0)]])
+    shotgun = _pred(*[(1000.0 + 400.0 * k, 5.0, 'm') for k in range(20)])
+    m, _, _ = evaluate(camp, [shotgun], 0.05)
+    nothing, _, _ = evaluate(camp, [_pred()], 0.05)
+    assert m.true_hits == 1 and m.false_alarms == 19
+    assert nothing.score == 1.0
+    assert m.score > 0.9
 
 
 def test_displaced_mode_is_a_false_alarm_and_a_miss_but_the_score_forgives_the_false_alarm():
