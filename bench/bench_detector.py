@@ -201,6 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--no-live', action='store_true')
     args = parser.parse_args(argv)
     print('## Squeal detector')
+    print(f'load average at start: {os.getloadavg()[0]:.1f} (2-core machine shared with others: best of N is reported)')
     acc = accuracy(args.trials)
     print(f"accuracy over {acc['trials']} random tones (1.3-9.5 kHz, 72-100 dB, in 40-60 dB noise): "
           f"frequency error max {acc['max_freq_error_pct']:.4f} % (median {acc['median_freq_error_pct']:.5f} %), "
