@@ -63,6 +63,33 @@ def accuracy(trials: int = 200, seed: int = 7) -> dict[str, float]:
             'max_onset_error_hops': max(on_err), 'max_offset_error_hops': max(off_err)}
 
 
+def peak_accuracy(trials: int = 100, seed: int = 11) -> dict[str, float]:
+    """Worst frequency and SPL errors of the per-frame peaks of tones of 60-100 dB in broadband noise."""
+    from squeal_detector.levels import SOUND_REFERENCE
+    from squeal_detector.peaks import PeakFinder
+    from squeal_detector.settings import DetectorSettings
+    from squeal_detector.stft import StftPlan
+    from squeal_detector.synthetic import Tone, synthesize
+
+    rng = np.random.default_rng(seed)
+    s = DetectorSettings()
+    plan = StftPlan.build(s, FS)
+    finder = PeakFinder(plan, s, SOUND_REFERENCE)
+    f_err, l_err, frames = [], [], 0
+    for k in range(trials):
+        f0 = float(rng.uniform(1300.0, 9500.0))
+        spl = float(rng.uniform(60.0, 100.0))
+        noise = float(rng.uniform(40.0, min(60.0, spl - 5.0)))
+        x = synthesize(1.0, FS, [Tone(f0, spl)], noise_spl_db=noise, seed=k)
+        table = finder.find(plan.power(x))
+        top = table.frame_slices(plan.n_frames(len(x)))[:-1]
+        frames += len(top)
+        f_err.append(float(np.max(np.abs(table.frequency_hz[top] - f0) / f0)))
+        l_err.append(float(np.max(np.abs(table.level_db[top] - spl))))
+    return {'trials': trials, 'frames': frames, 'max_freq_error_pct': 100 * max(f_err),
+            'max_spl_error_db': max(l_err)}
+
+
 def _signal(seconds: float) -> np.ndarray:
     from squeal_detector.synthetic import Tone, synthesize
 
@@ -208,6 +235,10 @@ def main(argv: list[str] | None = None) -> int:
           f"SPL error max {acc['max_spl_error_db']:.3f} dB (median {acc['median_spl_error_db']:.3f} dB), "
           f"onset error max {acc['max_onset_error_hops']:.2f} hop, offset error max "
           f"{acc['max_offset_error_hops']:.2f} hop; {acc['not_exactly_one_event']} trials without exactly one event")
+    pk = peak_accuracy()
+    print(f"peaks of {pk['trials']} random tones (1.3-9.5 kHz, 60-100 dB, in 40-60 dB broadband noise, at least 5 dB "
+          f"under the tone), every frame ({pk['frames']}): frequency error max {pk['max_freq_error_pct']:.4f} %, "
+          f"SPL error max {pk['max_spl_error_db']:.3f} dB")
     off = offline(args.seconds, args.repeats)
     print(f"offline, one 20 kHz channel, {off['signal_s']:.0f} s float WAV ({off['events']} events), best of "
           f"{args.repeats}: analysis (file read, STFT, peaks, events, spectrogram) {off['analysis_s'] * 1000:.0f} ms "
