@@ -157,7 +157,8 @@ def _validate(args: argparse.Namespace) -> int:
 
     config = _config(args)
     v = validate(args.trials, args.seed, steps, solve, effects, config, progress=on_trial, workers=args.workers)
-    meta: dict[str, object] = {'matrix': str(args.matrix), 'seed': args.seed, 'level': 'event'}
+    meta: dict[str, object] = {'matrix': str(args.matrix), 'seed': args.seed, 'level': 'event',
+                               'engine_revision': _revision()}
     files = write_validation(v, args.out, effects, meta)
     s = v.summary
     print(json.dumps(s, indent=2))
@@ -190,6 +191,20 @@ def _signal_trials(args: argparse.Namespace, v: Validation, steps: list[Step], s
         _say(args, f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
                    f'{r.elapsed_s:.1f} s)')
     return summarise(results, effects)
+
+
+def _revision() -> str:
+    """Git revision of the CEA engine's code and model (with '+dirty' when they differ from it)."""
+    import subprocess
+
+    try:
+        rev = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
+                             check=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor',
+                                'config/cea'], capture_output=True, text=True, check=True, timeout=10).stdout
+    except (OSError, subprocess.SubprocessError):
+        return 'unknown'
+    return rev + ('+dirty' if dirty.strip() else '')
 
 
 def _say(args: argparse.Namespace, text: str) -> None:
