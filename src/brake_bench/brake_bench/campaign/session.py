@@ -20,13 +20,15 @@ from brake_bench.errors import BenchError
 
 FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
 
-# On the simulated bench, sharing a busy machine, the plant's CAN frames and DAQ blocks can reach the drivers a
-# few hundred milliseconds of sim time late; the hardware staleness limits (10 missed 10 ms pressure frames) would
-# then report stale inputs that no sensor lost. The demo and the end-to-end tests relax them to 0.5 s (pressure)
-# and 3 s (DAQ). The controller's own staleness interlocks (bench_controller section) are unchanged.
+# On the simulated bench, sharing a busy 2-core machine, the plant publishes /clock ahead of the drivers, whose
+# CAN frames and DAQ blocks then reach the graph up to ~0.7 s of sim time late: the hardware staleness limits
+# (10 missed 10 ms pressure frames; the controller's 0.5 s) would report stale inputs that no sensor lost. The demo
+# and the end-to-end tests relax them (drivers: 0.5 s pressure, 3 s DAQ; controller: 1.5 s pressure and speed,
+# 3 s temperature); a muted sensor or a dead simulator still trips within a second of these limits.
 SIM_DRIVER_OVERRIDES: dict[str, dict[str, Any]] = {
     'can_driver': {'stale_cycles': 50.0},
     'daq_driver': {'stale_after_s': 3.0},
+    'bench_controller': {'stale_pressure_s': 1.5, 'stale_speed_s': 1.5, 'stale_temperature_s': 3.0},
 }
 
 

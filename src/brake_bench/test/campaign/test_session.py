@@ -34,9 +34,10 @@ def test_prepare_params_sets_rate_output_and_skips_missing_nodes(tmp_path: Path)
     drivers = data['bench_drivers']['ros__parameters']
     assert drivers['real_time_factor'] == 2.5 and drivers['seed'] == 3 and drivers['publish_clock'] is True
     assert data['bench_recorder']['ros__parameters'] == {'output': str(out / 'recording'), 'split_s': 5.0}
-    assert data['bench_controller']['ros__parameters'] == {'max_pressure_bar': 6.0}
-    for node, values in SIM_DRIVER_OVERRIDES.items():
-        assert data[node]['ros__parameters'] == values
+    assert data['bench_controller']['ros__parameters'] == {**SIM_DRIVER_OVERRIDES['bench_controller'],
+                                                           'max_pressure_bar': 6.0}
+    for node in ('can_driver', 'daq_driver'):
+        assert data[node]['ros__parameters'] == SIM_DRIVER_OVERRIDES[node]
 
 
 def test_recording_summary_reads_the_index(tmp_path: Path) -> None:
