@@ -1,0 +1,44 @@
+from __future__ import annotations
+
+import json
+
+from cea_predictor.gap.campaign import grid_steps, simulate_campaign
+from cea_predictor.gap.diagnose import DiagnosisConfig, diagnose
+from cea_predictor.gap.model import engine_solver
+from cea_predictor.gap.report import to_json, write, write_section
+from cea_predictor.gap.tables import write_events_csv, write_runs_csv
+
+
+def test_write_section_appends_the_gap_of_a_small_demo_campaign(tmp_path):
+    """Four applications (the demo matrix's size): the section states the gap and why no hold-out."""
+    solve, effects = engine_solver()
+    camp = simulate_campaign(grid_steps([2.0, 4.0], [45.0, 80.0]), {}, solve, effects, seed=1)
+    ana = tmp_path / 'analysis'
+    ana.mkdir()
+    write_events_csv(ana / 'events.csv', camp.events)
+    write_runs_csv(ana / 'runs.csv', camp)
+    report = tmp_path / 'report.md'
+    report.write_text('# Demo report\n')
+    d = write_section(report, [ana], tmp_path / 'gap')
+    text = report.read_text()
+    assert text.startswith('# Demo report\n')
+    assert '## Sim-to-real gap diagnosis' in text
+    assert 'too few to hold runs out' in text
+    assert d.n_runs == 4 and d.ranked == []
+    doc = json.loads((tmp_path / 'gap' / 'gap.json').read_text())
+    assert doc['decision']['identified'] is None
+    assert '](gap/gap_residual_maps.png)' in text
+
+
+def test_gap_json_is_strict_json_and_carries_the_decision(tmp_path, toy, toy_mid, toy_steps):
+    """No NaN in gap.json (null instead); decision, model and shrink as documented."""
+    solve, effects = toy
+    camp = simulate_campaign(toy_steps, {'material_damping': toy_mid['material_damping']}, solve, effects, seed=3)
+    d = diagnose(camp, solve, effects, DiagnosisConfig(bootstrap=50, forward_selection=False))
+    files = write(d, tmp_path)
+    doc = json.loads(files['gap.json'].read_text(), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
+    assert doc == json.loads(json.dumps(to_json(d))) | {'created_utc': doc['created_utc']}
+    assert doc['decision']['identified'] == ['material_damping']
+    assert doc['model']['parameters'][0]['unit'] == '-'
+    assert doc['heldout']['shrink']['one_minus_f1']['value'] > 0
+    assert '**Identified effect: material_damping**' in files['report'].read_text()
