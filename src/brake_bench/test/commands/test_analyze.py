@@ -90,6 +90,9 @@ def test_campaign_bag_is_split_into_brake_applications(tmp_path: Path) -> None:
     assert summary['occurrence']['applications'] == 3
     assert summary['occurrence']['applications_with_squeal'] == 2
     assert summary['recordings'][0]['t0_s'] == pytest.approx(T0)
+    by_pressure = {c['setpoint']: (c['applications'], c['share']) for c in summary['occurrence']['by_pressure']}
+    assert by_pressure == {2.0: (1, 0.0), 3.8: (1, 1.0), 4.2: (1, 1.0)}
+    assert [float(r['pressure_setpoint_bar']) for r in runs] == [3.8, 2.0, 4.2]
     for name in ('spectrogram_campaign_audio.png', 'squeal_frequency_vs_pressure.png',
                  'squeal_frequency_vs_speed.png', 'squeal_levels.png', 'report.md'):
         assert (out / name).stat().st_size > 1000

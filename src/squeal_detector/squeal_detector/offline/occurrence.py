@@ -33,6 +33,26 @@ def _bins(values: Sequence[float], width: float) -> list[tuple[float, float]]:
     return [(lo + k * width, lo + (k + 1) * width) for k in range(round((hi - lo) / width) + 1)]
 
 
+def _by_condition(runs: Sequence[RunRow], attr: str, setpoint: str | None, width: float) -> list[dict[str, Any]]:
+    """Applications grouped by setpoint when every one has one (the matrix's conditions), else by value bins."""
+    rows = []
+    if setpoint is not None and runs and all(math.isfinite(getattr(r, setpoint)) for r in runs):
+        for value in sorted({round(getattr(r, setpoint), 3) for r in runs}):
+            inside = [r for r in runs if round(getattr(r, setpoint), 3) == value]
+            n = sum(1 for r in inside if r.squeal)
+            rows.append({'setpoint': value, 'range': [value, value], 'applications': len(inside),
+                         'applications_with_squeal': n, 'share': _share(n, len(inside))})
+        return rows
+    for lo, hi in _bins([getattr(r, attr) for r in runs], width):
+        inside = [r for r in runs if lo <= getattr(r, attr) < hi]
+        if not inside:
+            continue
+        n = sum(1 for r in inside if r.squeal)
+        rows.append({'range': [lo, hi], 'applications': len(inside), 'applications_with_squeal': n,
+                     'share': _share(n, len(inside))})
+    return rows
+
+
 def _share(n: int, total: int) -> float:
     return n / total if total else math.nan
 
@@ -41,7 +61,8 @@ def occurrence_summary(runs: Sequence[RunRow], *, pressure_bin_bar: float = 0.5,
                        temperature_bin_c: float = 10.0) -> dict[str, Any]:
     """Share of brake applications with squeal: overall, per band, per level class and per operating condition.
 
-    Bands are one-third octaves of 1.25-16 kHz; conditions are bins of pressure, speed and disc temperature.
+    Bands are one-third octaves of 1.25-16 kHz; conditions are the steps' pressure and speed setpoints (bins of
+    the measured values when setpoints are unknown) and bins of disc temperature.
     Each share is (applications with squeal) / (applications) of its group.
     """
     total = len(runs)
@@ -62,18 +83,11 @@ def occurrence_summary(runs: Sequence[RunRow], *, pressure_bin_bar: float = 0.5,
         by_level.append({'level_dba': [lo, hi if math.isfinite(hi) else None], 'applications': n,
                          'share': _share(n, total)})
     out['by_level'] = by_level
-    conditions = (('by_pressure', 'pressure_bar', pressure_bin_bar), ('by_speed', 'speed_rpm', speed_bin_rpm),
-                  ('by_temperature', 'disc_temperature_c', temperature_bin_c))
-    for key, attr, width in conditions:
-        rows = []
-        for lo, hi in _bins([getattr(r, attr) for r in runs], width):
-            inside = [r for r in runs if lo <= getattr(r, attr) < hi]
-            if not inside:
-                continue
-            n = sum(1 for r in inside if r.squeal)
-            rows.append({'range': [lo, hi], 'applications': len(inside), 'applications_with_squeal': n,
-                         'share': _share(n, len(inside))})
-        out[key] = rows
+    conditions = (('by_pressure', 'pressure_bar', 'pressure_setpoint_bar', pressure_bin_bar),
+                  ('by_speed', 'speed_rpm', 'speed_setpoint_rpm', speed_bin_rpm),
+                  ('by_temperature', 'disc_temperature_c', None, temperature_bin_c))
+    for key, attr, setpoint, width in conditions:
+        out[key] = _by_condition(runs, attr, setpoint, width)
     freqs = [f for r in runs for f in r.squeal_frequencies_hz]
     out['squeal_frequencies_hz'] = {'count': len(freqs),
                                     'median': float(np.median(freqs)) if freqs else None}

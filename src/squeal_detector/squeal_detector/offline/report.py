@@ -142,8 +142,8 @@ def analysis_sections(analyses: Sequence[RecordingAnalysis], events: Sequence[Ev
     body += 'By loudest squeal [dB(A)]:\n\n' + markdown_table(['level [dB(A)]', 'applications', 'share'], levels)
     for key, label in (('by_pressure', 'pressure [bar]'), ('by_speed', 'speed [rpm]'),
                        ('by_temperature', 'disc temperature [degC]')):
-        cond = [[f"{c['range'][0]:g}-{c['range'][1]:g}", c['applications'], c['applications_with_squeal'],
-                 _pct(c['share'])] for c in occ[key]]
+        cond = [[f"{c['setpoint']:g} (setpoint)" if 'setpoint' in c else f"{c['range'][0]:g}-{c['range'][1]:g}",
+                 c['applications'], c['applications_with_squeal'], _pct(c['share'])] for c in occ[key]]
         if cond:
             body += f'\n\nBy {label}:\n\n' + markdown_table([label, 'applications', 'with squeal', 'share'], cond)
     sections.append(ReportSection('Squeal occurrence (SAE J2521 spirit)', body, images.get('campaign', [])))

@@ -53,6 +53,8 @@ class RunRow:
     max_spl_dba: float
     """Loudest squeal [dB(A)]; NaN when silent."""
     squeal_frequencies_hz: tuple[float, ...] = ()
+    pressure_setpoint_bar: float = math.nan
+    speed_setpoint_rpm: float = math.nan
 
     @property
     def squeal(self) -> bool:
@@ -113,5 +115,6 @@ def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
             start_s=s.start_s - analysis.t0_s, end_s=s.end_s - analysis.t0_s,
             pressure_bar=p, speed_rpm=v, disc_temperature_c=temp, n_events=len(inside),
             max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
-            squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside))))
+            squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
+            pressure_setpoint_bar=s.pressure_setpoint_bar, speed_setpoint_rpm=s.speed_setpoint_rpm))
     return rows

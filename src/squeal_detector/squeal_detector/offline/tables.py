@@ -23,9 +23,9 @@ EVENT_COLUMNS = (
 RUN_COLUMNS = (
     'source', 'run_id', 'step_index', 'start_s', 'end_s', 'pressure_bar', 'speed_rpm', 'disc_temperature_c',
     'squeal', 'n_events', 'max_spl_dba',
-    'squeal_frequencies_hz',
+    'squeal_frequencies_hz', 'pressure_setpoint_bar', 'speed_setpoint_rpm',
 )
-"""runs.csv columns: the fixed ones, then the squeal frequencies of the application (';'-separated)."""
+"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated) and the step's setpoints."""
 
 
 def _num(value: float, digits: int) -> str:
@@ -64,7 +64,8 @@ def write_runs_csv(path: Path, rows: Sequence[RunRow]) -> Path:
             w.writerow([r.source, r.run_id, str(r.step_index), _num(r.start_s, 3), _num(r.end_s, 3),
                         _num(r.pressure_bar, 3), _num(r.speed_rpm, 2), _num(r.disc_temperature_c, 2),
                         str(int(r.squeal)), str(r.n_events), _num(r.max_spl_dba, 2),
-                        ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz)])
+                        ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz),
+                        _num(r.pressure_setpoint_bar, 3), _num(r.speed_setpoint_rpm, 2)])
     return path
 
 

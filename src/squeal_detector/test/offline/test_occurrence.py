@@ -51,3 +51,17 @@ def test_empty_campaign() -> None:
     s = occurrence_summary([])
     assert s['applications'] == 0
     assert math.isnan(s['share_with_squeal'])
+
+
+def test_conditions_are_the_setpoints_when_known() -> None:
+    """With setpoints on every application, pressure and speed groups are the setpoints, not value bins."""
+    import dataclasses
+
+    def at(run: RunRow, p: float, v: float) -> RunRow:
+        return dataclasses.replace(run, pressure_setpoint_bar=p, speed_setpoint_rpm=v)
+
+    runs = [at(_run(0, 3.97, 44.8, (3400.0,), 85.0), 4.0, 45.0), at(_run(1, 4.02, 45.3, ()), 4.0, 45.0),
+            at(_run(2, 1.99, 80.1, ()), 2.0, 80.0)]
+    s = occurrence_summary(runs)
+    assert [(c['setpoint'], c['applications'], c['share']) for c in s['by_pressure']] == [(2.0, 1, 0.0), (4.0, 2, 0.5)]
+    assert [c['setpoint'] for c in s['by_speed']] == [45.0, 80.0]
