@@ -41,6 +41,10 @@ class SimDaqBackend:
                 except queue.Empty:
                     pass
 
+    def pending(self) -> int:
+        """Blocks pushed but not yet read by the driver."""
+        return self._queue.qsize()
+
     def read(self, timeout_s: float) -> DaqBlock | None:
         """The next block, or None after the timeout."""
         try:

@@ -75,6 +75,10 @@ class BenchSimulation(Node):
         initial_temperature_c = float(p('initial_temperature_c', float('nan')).value)
         faults = parse_faults([str(f) for f in p('inject_faults', ['']).value])
         self.duration_s = float(p('duration_s', 0.0).value)
+        self.max_driver_lag_s = positive('max_driver_lag_s', float(p('max_driver_lag_s', 0.15).value))
+        self.max_driver_wait_s = positive('max_driver_wait_s', float(p('max_driver_wait_s', 2.0).value))
+        self.driver_wait_s = 0.0
+        self.driver_wait_timeouts = 0
         if self.real_time_factor < 0.0:
             msg = f'real_time_factor = {self.real_time_factor} must be >= 0 (0 = as fast as possible)'
             raise DriverError(msg)
@@ -161,6 +165,8 @@ class BenchSimulation(Node):
             'tones': '; '.join(f'{t.frequency_hz:.0f} Hz {t.spl_db:.1f} dB ({t.label})' for t in state.tones),
             'unstable_modes': '; '.join(f'{f:.0f} Hz {g:.1f}/s ({label})' for label, f, g in unstable),
             'daq_queue_overflows': str(self.daq_backend.overflowed_blocks),
+            'waited_for_drivers_s': f'{self.driver_wait_s:.2f}',
+            'driver_wait_timeouts': str(self.driver_wait_timeouts),
             'faults_staged': ', '.join(f'{f.kind.value}@{f.time_s:g}' for f in self.runner.faults_staged),
         }
         squealing = [t for t in state.tones if t.spl_db >= self.bench.config.squeal.audible_spl_db]
@@ -171,6 +177,26 @@ class BenchSimulation(Node):
     def _publish_truth(self) -> None:
         self.pub_diag.publish(diagnostic_array([self.truth_report()], self.get_name(), 'simulated bench',
                                                Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9))))
+
+    def _wait_for_drivers(self) -> float:
+        """Hold the plant while the drivers lag (a starved CPU): simulated time never outruns its consumers.
+
+        Returns the wall seconds waited (the pacing does not catch them up). Gives up after
+        max_driver_wait_s and counts it, so a wedged driver cannot freeze the plant.
+        """
+        start = time.monotonic()
+        while not self._stop.is_set():
+            now = self.time_offset_s + self.bench.time_s
+            can_lag = 0.0 if self.can.last_publish_s is None else now - self.can.last_publish_s
+            if can_lag <= self.max_driver_lag_s and self.daq_backend.pending() <= 4:
+                break
+            if time.monotonic() - start > self.max_driver_wait_s:
+                self.driver_wait_timeouts += 1
+                break
+            time.sleep(0.002)
+        waited = time.monotonic() - start
+        self.driver_wait_s += waited
+        return waited
 
     def _loop(self) -> None:
         """Plant loop: one DAQ chunk per tick, paced at real_time_factor (0 = as fast as possible)."""
@@ -183,6 +209,7 @@ class BenchSimulation(Node):
             wall0 = time.monotonic()
             sim0 = self.bench.time_s
             while not self._stop.is_set() and self.context.ok():
+                wall0 += self._wait_for_drivers()
                 with self._plant_lock:
                     self.runner.tick()
                 if self.duration_s and self.bench.time_s >= self.duration_s:

@@ -99,6 +99,7 @@ class CanDriver(Node):
         self._player: CanLogPlayer | None = None
         self._own_bus = bus is None
         self._closed = False
+        self.last_publish_s: float | None = None   # node-clock time of the last publishing tick (lag watch)
         self._published_stamps: dict[Quantity, float] = {}
         try:
             kind = CanBackendKind(backend)
@@ -195,6 +196,7 @@ class CanDriver(Node):
     def _publish(self) -> None:
         now = self.get_clock().now()
         now_s = now.nanoseconds * 1e-9
+        self.last_publish_s = now_s
         with self._lock:
             values = dict(self.inputs.values)
             stamps = dict(self.inputs.stamps)
