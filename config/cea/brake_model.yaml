@@ -11,42 +11,49 @@ piston_area_m2: 2.29e-3           # [geom] 54 mm piston: clamp force = pressure 
 disc:
   modal_mass_kg: 1.9              # [geom] ~7.6 kg disc, ring modal mass of ND modes
   friction_radius_m: 0.125        # [geom] mean friction radius
-  thickness_m: 0.022              # [geom] solid disc
+  thickness_m: 0.011              # [cal] friction lever of the out-of-plane modes (2 x surface offset)
   inner_row_amplitude: 0.75       # [geom] out-of-plane ND shape at the inner contact row relative to the outer row
   youngs_temperature_coefficient_per_k: -2.0e-4   # grey cast iron E(T), reference 20 degC
   # [EMA] Table 3.1, free-free. Assignment to nodal diameters is this model's reading of the table (docs/cea.md).
   nodal_diameter_modes_hz: {2: 932.0, 3: 1784.0, 4: 2630.0, 5: 3676.0, 6: 4934.0, 7: 6330.0, 8: 7856.0}
   other_modes_hz: [1510.0, 2026.0, 2356.0]   # [EMA] not out-of-plane ND modes: no contact participation
   mounting_stiffening: 0.0        # [cal] hub bolting: f = f_free * sqrt(1 + c / n^2)
-  doublet_split: 0.0              # [cal] relative cos/sin split of each ND doublet in the assembly (asymmetry)
+  # [cal] assembly factor and relative cos/sin split of each ND doublet in the assembly: the hub/hat constraint and
+  # the asymmetry (bolt holes, caliper and carrier) that the reduced model does not resolve (docs/cea.md)
+  assembly_factor: {2: 1.0, 3: 1.0, 4: 1.0, 5: 0.947, 6: 1.0, 7: 1.0, 8: 1.0}
+  doublet_split: {2: 0.0263, 3: 0.0315, 4: 0.0063, 5: -0.006, 6: 0.0270, 7: 0.0197, 8: 0.0320}
   nd_law_exponent: 1.72           # fit of f(n) over n = 2..8, used only to add modes above 8 ND (convergence study)
 
 pad:
   mass_kg: 0.45                   # [geom] back plate + friction material
-  length_m: 0.110                 # [geom] arc length
+  length_m: 0.1234               # [cal] pad arc length (sets the contact's wave-number filter, docs/cea.md)
   width_m: 0.050                  # [geom] radial width
   friction_layer_thickness_m: 0.010   # [geom]
   surface_offset_m: 0.008         # [geom] centre of mass to friction surface
   modes_hz: {bending: 3720.0, torsion: 5590.0, bending2: 7780.0}   # [EMA] one pad, shim removed
   friction_layer_bending_share: 0.3   # [geom] share of pad bending/torsion stiffness carried by the friction layer
-  modulus_z_pa: 4.0e+8             # [cal] friction material out-of-plane modulus Ez of set A
+  modulus_z_pa: 5.8e+7           # [cal] friction material out-of-plane modulus Ez of set A (effective)
   contact_points: {along: 7, across: 2}
 
 contact:                          # pad/disc contact from the pressure step
-  stiffness_ref_n_per_m3: 6.0e+11  # [cal] contact stiffness per area at the reference pressure
-  pressure_exponent: 0.6          # [cal] k ~ p^beta (rough-surface contact)
-  area_fraction_min: 0.55         # [cal] share of the pad length in contact at vanishing pressure
-  area_pressure_scale_bar: 2.5    # [cal] contact length grows as 1 - exp(-p / scale)
+  stiffness_ref_n_per_m3: 1.75e+11   # [cal] contact stiffness per area at the reference pressure
+  pressure_exponent: 1.0          # [cal] k ~ p^beta (rough-surface contact)
+  area_fraction_min: 0.71         # [cal] share of the pad length in contact at vanishing pressure
+  area_pressure_scale_bar: 2.95    # [cal] contact length grows as 1 - exp(-p / scale)
   area_edge_width: 0.08           # smoothness of the contact edge, share of the pad half-length
 
 caliper:
   modes_hz: [1836.0, 2812.0, 3122.0, 3484.0, 3910.0, 4694.0, 5104.0, 5932.0]   # [EMA] caliper table
   # mode-shape amplitudes [1/sqrt(kg)] at piston (inner pad centre), leading finger, trailing finger (outer pad)
-  amplitudes: [[0.3, 0.3, 0.3], [0.2, 0.4, -0.4], [0.2, 0.3, 0.3], [0.1, 1.2, -1.2],
-               [0.2, 0.3, 0.3], [0.2, 0.3, -0.3], [0.2, 0.3, 0.3], [0.2, 0.3, -0.3]]
+  amplitudes: [[0.05, 0.05, 0.05], [0.05, 0.05, -0.05], [0.05, 0.05, 0.05], [0.1, 0.6, 0.6],
+               [0.05, 0.05, 0.05], [0.05, 0.05, -0.05], [0.05, 0.05, 0.05], [0.05, 0.05, -0.05]]
+  # tangential mode-shape amplitudes [1/sqrt(kg)] at the same three points (the stuck back-plate interfaces)
+  tangential_amplitudes: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.5, 0.5],
+                          [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+  tangential_stiffness_ref_n_per_m: 5.0e+7   # [cal] stick stiffness of each piston/finger interface at 4 bar
   finger_position_m: 0.035        # [geom] fingers at +-35 mm from the pad centre
-  piston_stiffness_ref_n_per_m: 3.0e+8   # [cal] piston/back plate contact at the reference pressure
-  finger_stiffness_ref_n_per_m: 1.5e+8   # [cal] each finger/back plate contact at the reference pressure
+  piston_stiffness_ref_n_per_m: 3.4e+8   # [cal] piston/back plate contact at the reference pressure
+  finger_stiffness_ref_n_per_m: 1.7e+8   # [cal] each finger/back plate contact at the reference pressure
   pressure_exponent: 0.6          # [cal]
 
 carrier:

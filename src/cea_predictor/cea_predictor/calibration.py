@@ -50,22 +50,14 @@ class Parameter:
 
 
 PARAMETERS: tuple[Parameter, ...] = (
-    Parameter('contact.stiffness_ref_n_per_m3', 10.0, 12.5, log=True),
-    Parameter('contact.pressure_exponent', 0.2, 1.2),
-    Parameter('contact.area_fraction_min', 0.2, 0.9),
-    Parameter('contact.area_pressure_scale_bar', 0.5, 8.0),
-    Parameter('pad.modulus_z_pa', 7.5, 9.5, log=True),
-    Parameter('pad.length_m', 0.08, 0.13),
-    Parameter('caliper.finger_stiffness_ref_n_per_m', 7.0, 9.5, log=True),
-    Parameter('caliper.piston_stiffness_ref_n_per_m', 7.0, 9.5, log=True),
-    Parameter('caliper.pressure_exponent', 0.2, 1.5),
-    Parameter('disc.modal_mass_kg', 1.0, 4.0),
-    Parameter('disc.mounting_stiffening', 0.0, 3.0),
-    Parameter('disc.doublet_split', 0.0, 0.03),
-    Parameter('caliper.amplitudes.3.0', -1.5, 1.5),
-    Parameter('caliper.amplitudes.3.1', -2.0, 2.0),
-    Parameter('caliper.amplitudes.3.2', -2.0, 2.0),
-    Parameter('pad.surface_offset_m', 0.004, 0.012),
+    Parameter('pad.modulus_z_pa', 7.5, 8.3, log=True),
+    Parameter('contact.pressure_exponent', 0.6, 1.4),
+    Parameter('caliper.finger_stiffness_ref_n_per_m', 8.0, 8.5, log=True),
+    Parameter('caliper.piston_stiffness_ref_n_per_m', 8.3, 8.8, log=True),
+    Parameter('caliper.pressure_exponent', 0.3, 1.2),
+    Parameter('disc.doublet_split.5', -0.008, -0.002),
+    Parameter('disc.thickness_m', 0.012, 0.018),
+    Parameter('pad.friction_layer_bending_share', 0.1, 0.5),
 )
 
 
@@ -73,8 +65,15 @@ def get_path(params: dict[str, Any], path: str) -> Any:
     """Value at a dotted path of the model file."""
     node: Any = params
     for key in path.split('.'):
-        node = node[int(key)] if isinstance(node, list) else node[key]
+        node = node[_key(node, key)]
     return node
+
+
+def _key(node: Any, key: str) -> Any:
+    """Index of a list, integer key of a dict with integer keys, or the string key."""
+    if isinstance(node, list) or (isinstance(node, dict) and key.isdigit() and int(key) in node):
+        return int(key)
+    return key
 
 
 def set_path(params: dict[str, Any], path: str, value: float) -> None:
@@ -82,11 +81,8 @@ def set_path(params: dict[str, Any], path: str, value: float) -> None:
     keys = path.split('.')
     node: Any = params
     for key in keys[:-1]:
-        node = node[int(key)] if isinstance(node, list) else node[key]
-    if isinstance(node, list):
-        node[int(keys[-1])] = value
-    else:
-        node[keys[-1]] = value
+        node = node[_key(node, key)]
+    node[_key(node, keys[-1])] = value
 
 
 def to_params(base: dict[str, Any], x: Sequence[float], parameters: Sequence[Parameter] = PARAMETERS) -> dict:
@@ -118,7 +114,7 @@ def residuals(model: BrakeModel, thesis: dict[str, Any]) -> dict[str, float]:
     re4 = squeal_real_part(base)
     res['baseline disc mode unstable'] = hinge(10.0 - re4) / 5.0
     spurious = [m.real_part_per_s for m in base.modes if m.label != 'clip' and m is not mode]
-    res['no other unstable non-clip mode'] = math.sqrt(sum(hinge(r + 0.5) ** 2 for r in spurious)) / 2.0
+    res['no other unstable non-clip mode'] = math.sqrt(sum(hinge(r) ** 2 for r in spurious)) / 2.0
     assembly = run(2.0, mu=0.0)
     for f in thesis['assembly_2bar_hz']:
         near = assembly.nearest(float(f), 'disc')
@@ -129,9 +125,9 @@ def residuals(model: BrakeModel, thesis: dict[str, Any]) -> dict[str, float]:
     if m3 is not None and mode is not None:
         res['frequency rises 3 -> 4 bar'] = hinge(m3.frequency_hz - mode.frequency_hz + 2.0) / 5.0
     for p in (2.0, 5.0, 6.0):
-        res[f'stable at {p:g} bar'] = hinge(squeal_real_part(run(p)) + 1.0) / 2.0
+        res[f'stable at {p:g} bar'] = hinge(squeal_real_part(run(p))) / 2.0
     for s in ('B', 'C'):
-        res[f'set {s} suppresses'] = hinge(squeal_real_part(run(4.0, pad_set=s)) + 1.0) / 2.0
+        res[f'set {s} suppresses'] = hinge(squeal_real_part(run(4.0, pad_set=s))) / 2.0
     res['set D raises real part'] = hinge(1.3 * re4 - squeal_real_part(run(4.0, pad_set='D'))) / 5.0
     slot_base = squeal_real_part(run(4.0, 0.6, 80.0))
     res['slot baseline unstable'] = hinge(10.0 - slot_base) / 5.0

@@ -113,13 +113,10 @@ class _Labeller:
         return labels, (self.disc @ energy) / total
 
 
-_LABELLERS: dict[int, _Labeller] = {}
-
-
 def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
-    lab = _LABELLERS.get(id(model))
+    lab = getattr(model, '_labeller', None)
     if lab is None:
-        lab = _LABELLERS[id(model)] = _Labeller(model)
+        lab = model._labeller = _Labeller(model)
     freq = values.imag / TWO_PI
     keep = (freq > 1.0) & (freq <= model.max_frequency_hz)
     values, vectors, freq = values[keep], vectors[:, keep], freq[keep]
@@ -139,16 +136,28 @@ def matrices(conditions: OperatingConditions, effects: Mapping[str, float] | Non
     return model.stiffness(s), model.damping(s)
 
 
+def _solve_matrices(model: BrakeModel, K: np.ndarray, C: np.ndarray, method: str) -> tuple[np.ndarray, np.ndarray]:
+    if method == 'auto':
+        method = 'modal' if not np.any(C) else 'exact'
+    if method == 'modal':
+        return qep.solve_modal(K, C, cluster_factor=100.0)
+    if method == 'exact':
+        return qep.solve_exact(np.eye(model.ndof), C, K)
+    msg = f"method = {method!r} is not 'auto', 'modal' or 'exact'"
+    raise CeaError(msg)
+
+
 def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
-          model: BrakeModel | None = None, method: str = 'modal') -> CeaResult:
+          model: BrakeModel | None = None, method: str = 'auto') -> CeaResult:
     """Complex eigenvalue analysis of the brake at one operating point.
 
     Args:
         conditions: the operating point and pad design.
         effects: effect name -> physical parameter value (see effects.EFFECTS); None/absent = baseline.
         model: the model (default: config/cea/brake_model.yaml).
-        method: 'modal' (fast: eigenbasis of K, damping coupled within frequency clusters) or 'exact'
-            (state-space form; the reference).
+        method: 'auto' (default: the eigenproblem of K when there is no damping, which is then exact, else the
+            state-space form), 'exact' (always the state-space form) or 'modal' (K's eigenbasis with damping
+            coupled within frequency clusters: faster with damping, error second order in the damping coupling).
 
     Returns:
         The modes up to the model's max_frequency_hz, sorted by frequency.
@@ -159,31 +168,36 @@ def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None =
     model = model or default_model()
     active = check_effects(effects)
     s = scalars(model, conditions, active)
-    K, C = model.stiffness(s), model.damping(s)
-    if method == 'modal':
-        values, vectors = qep.solve_modal(K, C)
-    elif method == 'exact':
-        values, vectors = qep.solve_exact(np.eye(model.ndof), C, K)
-    else:
-        msg = f"method = {method!r} is not 'modal' or 'exact'"
-        raise CeaError(msg)
+    values, vectors = _solve_matrices(model, model.stiffness(s), model.damping(s), method)
     return CeaResult(conditions, _modes(model, values, vectors), active)
 
 
 def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, float] | None = None,
                model: BrakeModel | None = None, chunk: int = 256) -> list[CeaResult]:
-    """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'modal'))."""
+    """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'auto'))."""
     model = model or default_model()
     active = check_effects(effects)
     out: list[CeaResult] = []
+    n = model.ndof
     for start in range(0, len(conditions), chunk):
         batch = conditions[start:start + chunk]
         sc = [scalars(model, c, active) for c in batch]
         Ks = np.stack([model.stiffness(s) for s in sc])
-        nus, Xs = np.linalg.eig(Ks)
-        for c, s, nu, X in zip(batch, sc, nus, Xs, strict=True):
-            values, vectors = qep.modal_from_eig(nu, X, model.damping(s))
-            out.append(CeaResult(c, _modes(model, values, vectors), active))
+        Cs = np.stack([model.damping(s) for s in sc])
+        if not np.any(Cs):
+            nus, Xs = np.linalg.eig(Ks)
+            for c, nu, X in zip(batch, nus, Xs, strict=True):
+                values, vectors = qep.modal_from_eig(nu, X, None)
+                out.append(CeaResult(c, _modes(model, values, vectors), active))
+            continue
+        A = np.zeros((len(batch), 2 * n, 2 * n))
+        A[:, :n, n:] = np.eye(n)
+        A[:, n:, :n] = -Ks
+        A[:, n:, n:] = -Cs
+        lams, vecs = np.linalg.eig(A)
+        for c, lam, vec in zip(batch, lams, vecs, strict=True):
+            order = np.argsort(-lam.imag, kind='stable')[:n]
+            out.append(CeaResult(c, _modes(model, lam[order], vec[:n, order]), active))
     return out
 
 

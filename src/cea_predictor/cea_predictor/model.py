@@ -129,10 +129,13 @@ class BrakeModel:
             for n in range(int(ns.max()) + 1, int(ns.max()) + 1 + extra_nd):
                 nd[n] = coef * n**expo
         c_mount = float(disc['mounting_stiffening'])
-        split = float(disc.get('doublet_split', 0.0))
+        splits = disc.get('doublet_split', 0.0)
+        factors = disc.get('assembly_factor', 1.0)
         disc_nd: list[tuple[int, int, int]] = []
         for n in sorted(nd):
-            f = nd[n] * math.sqrt(1.0 + c_mount / n**2)
+            split = float(splits.get(n, 0.0) if isinstance(splits, dict) else splits)
+            factor = float(factors.get(n, 1.0) if isinstance(factors, dict) else factors)
+            f = nd[n] * factor * math.sqrt(1.0 + c_mount / n**2)
             if f > fmax:
                 continue
             ic = add(f'disc {n}ND cos', f'disc {n}ND', 'disc', f * (1.0 - split / 2.0))
@@ -194,8 +197,11 @@ class BrakeModel:
         N = np.zeros((2 * X.size, ndof))
         T = np.zeros((2 * X.size, ndof))
 
-        def pad_rows(side: str, x: Array, y: Array, Nb: Array, Tb: Array) -> None:
-            """Fill pad-side normal (pad displacement toward the disc) and tangential amplitudes at points (x, y)."""
+        def pad_rows(side: str, x: Array, y: Array, Nb: Array, Tb: Array, back_plate: bool = False) -> None:
+            """Fill pad-side normal (pad displacement toward the disc) and tangential amplitudes at points (x, y).
+
+            Tangential amplitudes are those of the friction surface, or of the back plate with back_plate=True.
+            """
             sgn = SIDES[side]
             idx = pad_idx[side]
             w_cols: dict[int, Array] = {idx['normal']: np.full_like(x, 1.0 / math.sqrt(m_p)),
@@ -214,8 +220,9 @@ class BrakeModel:
             for col, w in w_cols.items():
                 Nb[:, col] += -sgn * w            # compression = side * (w_disc - w_pad)
             Tb[:, idx['tangential']] += 1.0 / math.sqrt(m_p)
+            lever = -e if back_plate else e
             for col, slope in slope_cols.items():
-                Tb[:, col] += sgn * e * slope     # friction surface lies e toward the disc: u = -dz * dw/dx
+                Tb[:, col] += sgn * lever * slope   # friction surface lies e toward the disc: u = -dz * dw/dx
 
         def disc_rows(side: str, x: Array, radial: Array, Nb: Array, Tb: Array) -> None:
             """Fill disc-side amplitudes: compression from disc out-of-plane motion, surface tangential motion."""
@@ -236,22 +243,27 @@ class BrakeModel:
             disc_rows(side, X, rows_amp, Nb, Tb)
         self.N_contact, self.T_contact = N, T
 
-        # Caliper connections: piston to inner pad centre, fingers to outer pad at +-x_f (normal direction).
+        # Caliper connections: piston to inner pad centre, fingers to outer pad at +-x_f. Normal: the contact under
+        # the clamp force; tangential: the stuck piston/finger-to-back-plate interface (stick stiffness).
         x_f = float(cal['finger_position_m'])
         amps = np.asarray(cal['amplitudes'], dtype=float)
-        conn = []
+        t_amps = np.asarray(cal.get('tangential_amplitudes', np.zeros_like(amps)), dtype=float)
+        conn, conn_t = [], []
         points = (('piston', 'inner', 0.0), ('leading finger', 'outer', -x_f), ('trailing finger', 'outer', x_f))
-        for where, side, x in points:
+        for col, (_, side, x) in enumerate(points):
             row_n = np.zeros((1, ndof))
             row_t = np.zeros((1, ndof))
-            pad_rows(side, np.array([x]), np.array([0.0]), row_n, row_t)
+            pad_rows(side, np.array([x]), np.array([0.0]), row_n, row_t, back_plate=True)
             vec = -SIDES[side] * row_n[0]          # pad back-plate displacement (+z)
-            col = {'piston': 0, 'leading finger': 1, 'trailing finger': 2}[where]
+            vec_t = row_t[0].copy()                # pad back-plate tangential displacement
             for j, i_c in enumerate(cal_idx):
                 vec[i_c] -= amps[j, col]            # relative to the caliper's displacement there
+                vec_t[i_c] -= t_amps[j, col]
             conn.append(vec)
+            conn_t.append(vec_t)
         self.C_piston = conn[0]
         self.C_fingers = np.array(conn[1:])
+        self.C_tangential = np.array(conn_t)
         # Carrier abutments: pad tangential motion against carrier abutment motion, through the clip.
         car_amps = np.asarray(car['amplitudes'], dtype=float)
         abut = []
@@ -370,6 +382,10 @@ class BrakeModel:
         k_pis, k_fin = self.connection_stiffness(s)
         K += k_pis * np.outer(self.C_piston, self.C_piston)
         K += k_fin * (self.C_fingers.T @ self.C_fingers)
+        k_stick = float(self.params['caliper'].get('tangential_stiffness_ref_n_per_m', 0.0)) * (
+            s.pressure_bar / self.reference.pressure_bar) ** float(self.params['caliper']['pressure_exponent'])
+        if k_stick:
+            K += k_stick * (self.C_tangential.T @ self.C_tangential)
         K += self.k_abutment * (self.C_abutments.T @ self.C_abutments)
         ratio = (s.pressure_bar / self.reference.pressure_bar) ** float(self.params['clips']['pressure_exponent'])
         m_c = float(self.params['clips']['mass_kg'])

@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest='cea_action', metavar='ACTION', required=True)
     sw = sub.add_parser('sweep', help='solve the engine over a grid and save the table (progress on stderr)')
     sw.add_argument('--pressure-bar', default=None, help='axis START:STOP:STEP or V1,V2 (default 0.5:10:0.25)')
-    sw.add_argument('--speed-rpm', default=None, help='axis (default 0,100,200,400)')
+    sw.add_argument('--speed-rpm', default=None, help='axis (default 0,400)')
     sw.add_argument('--mu', default=None, help='axis (default 0.2:0.6:0.1)')
     sw.add_argument('--temperature-c', default=None, help='disc temperature axis (default 20,35,60,100)')
     sw.add_argument('--pad-set', default='A', choices=['A', 'B', 'C', 'D'])

@@ -1,0 +1,78 @@
+"""The predictor node as a real process over DDS: live predictions at the operating point, the query service."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from cea_predictor.table import CeaTable, sweep
+
+pytestmark = pytest.mark.dds
+
+AXES = {'pressure_bar': [2.0, 3.0, 4.0, 5.0], 'speed_rpm': [0.0, 100.0], 'mu': [0.3, 0.4, 0.5],
+        'disc_temperature_c': [20.0, 60.0]}
+
+
+@pytest.fixture(scope='module')
+def table_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small engine table on disk."""
+    return sweep(AXES).save(tmp_path_factory.mktemp('cea') / 'small.npz')
+
+
+def _request(p: float, s: float, t: float, mu: float):
+    from brake_bench_msgs.srv import QueryCea
+
+    req = QueryCea.Request()
+    req.pressure_bar, req.speed_rpm, req.disc_temperature_c, req.mu = p, s, t, mu
+    return req
+
+
+def test_predicts_at_the_operating_point_and_answers_queries(ros, nodes, table_file: Path) -> None:
+    """Published predictions and service answers equal the in-process lookup; bad queries are refused."""
+    from brake_bench_ros.topics import QOS_EVENTS, Topics
+
+    from brake_bench_msgs.msg import CeaPrediction, OperatingPoint
+    from brake_bench_msgs.srv import QueryCea
+
+    table = CeaTable.load(table_file)
+    nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'table_path': str(table_file)})
+    ros.wait_for_service(Topics.CEA_QUERY, QueryCea, timeout=60.0)
+    ros.wait_for_subscriber(Topics.OPERATING_POINT, timeout=30.0)
+    preds = ros.subscribe(Topics.CEA_PREDICTION, CeaPrediction, QOS_EVENTS)
+    ros.wait_for_topic(Topics.CEA_PREDICTION)
+
+    points = [(3.5, 45.0, 35.0, False), (4.0, 0.0, 20.0, False), (7.0, 45.0, 35.0, False), (4.0, 45.0, 35.0, True)]
+    for p, s, t, stale in points:
+        msg = OperatingPoint()
+        msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, msg.stale = p, s, t, stale
+        ros.publish(Topics.OPERATING_POINT, msg, QOS_EVENTS)
+    got = preds.wait_for(3, timeout=30.0)
+    assert len(got) == 3   # the stale point is not predicted
+    for msg, (p, s, t, _) in zip(got, points[:3], strict=True):
+        ref = table.lookup(p, s, t, None)
+        assert msg.table_id == table.table_id
+        assert (msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, msg.mu) == (p, s, t, 0.4)
+        assert msg.outside_grid == ref.outside_grid
+        assert msg.grid_distance == pytest.approx(ref.grid_distance)
+        assert [m.frequency_hz for m in msg.unstable_modes] == pytest.approx([m.frequency_hz for m in ref.unstable])
+        assert [m.label for m in msg.unstable_modes] == [m.label for m in ref.unstable]
+    assert got[1].grid_distance == 0.0
+    assert got[2].outside_grid and len(got[2].unstable_modes) == 0
+
+    ok = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 45.0, 35.0, 0.5))
+    assert ok.accepted and ok.prediction.mu == 0.5
+    ref = table.lookup(4.0, 45.0, 35.0, 0.5)
+    assert [m.real_part_per_s for m in ok.prediction.unstable_modes] == pytest.approx(
+        [m.real_part_per_s for m in ref.unstable])
+    default_mu = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 45.0, 35.0, math.nan))
+    assert default_mu.accepted and default_mu.prediction.mu == 0.4
+    outside = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 45.0, 35.0, 0.7))
+    assert outside.accepted and outside.prediction.outside_grid and not outside.prediction.unstable_modes
+    for req, field in ((_request(math.nan, 45.0, 35.0, 0.4), 'pressure_bar'),
+                       (_request(4.0, -5.0, 35.0, 0.4), 'speed_rpm'),
+                       (_request(4.0, 45.0, math.inf, 0.4), 'disc_temperature_c'),
+                       (_request(4.0, 45.0, 35.0, 3.0), 'mu')):
+        refused = ros.call(Topics.CEA_QUERY, QueryCea, req)
+        assert not refused.accepted and field in refused.reason
