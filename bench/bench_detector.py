@@ -117,25 +117,33 @@ def offline(seconds: float, repeats: int) -> dict[str, float]:
         path = Path(tmp) / 'one_channel.wav'
         write_audio_file(path, x, FS)
         t_bare, t_full, t_core = [], [], []
+        cpu_bare, cpu_full, cpu_core = [], [], []
         events = 0
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            bare.stft(x)
-            t_bare.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            a = analyze_audio_file(path)
-            t_full.append(time.perf_counter() - t0)
-            events = len(a.sound_events)
-            import soundfile
+        import soundfile
 
-            t0 = time.perf_counter()
+        def timed(fn: object, wall: list[float], cpu: list[float]) -> object:
+            t0, c0 = time.perf_counter(), time.process_time()
+            out = fn()
+            wall.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+            return out
+
+        def core() -> None:
             data, _ = soundfile.read(str(path), dtype='float64')
             det = Detector(s, ongoing_period_s=float('inf'))
             det.feed(Chunk('audio', 'Pa', FS, 0, 0.0, data))
             det.finish()
-            t_core.append(time.perf_counter() - t0)
+
+        for _ in range(repeats):
+            timed(lambda: bare.stft(x), t_bare, cpu_bare)
+            a = timed(lambda: analyze_audio_file(path), t_full, cpu_full)
+            events = len(a.sound_events)
+            timed(core, t_core, cpu_core)
     b, f, c = min(t_bare), min(t_full), min(t_core)
-    return {'signal_s': seconds, 'events': events, 'bare_shorttimefft_s': b, 'analysis_s': f, 'detector_s': c,
+    cb, cf, cc = min(cpu_bare), min(cpu_full), min(cpu_core)
+    return {'cpu_analysis_x_real_time': seconds / cf, 'cpu_detector_x_real_time': seconds / cc,
+            'cpu_bare_x_real_time': seconds / cb, 'cpu_analysis_over_bare': cf / cb, 'cpu_detector_over_bare': cc / cb,
+            'signal_s': seconds, 'events': events, 'bare_shorttimefft_s': b, 'analysis_s': f, 'detector_s': c,
             'analysis_x_real_time': seconds / f, 'detector_x_real_time': seconds / c,
             'bare_x_real_time': seconds / b, 'analysis_over_bare': f / b, 'detector_over_bare': c / b}
 
@@ -247,6 +255,10 @@ def main(argv: list[str] | None = None) -> int:
           f"{off['bare_shorttimefft_s'] * 1000:.0f} ms = {off['bare_x_real_time']:.0f}x; "
           f"analysis / bare STFT = {off['analysis_over_bare']:.2f}, detector / bare STFT = "
           f"{off['detector_over_bare']:.2f}")
+    print(f"  the same in CPU time of this process (less sensitive to other processes on the machine): analysis "
+          f"{off['cpu_analysis_x_real_time']:.0f}x, detector {off['cpu_detector_x_real_time']:.0f}x, bare STFT "
+          f"{off['cpu_bare_x_real_time']:.0f}x real time; analysis / bare = {off['cpu_analysis_over_bare']:.2f}, "
+          f"detector / bare = {off['cpu_detector_over_bare']:.2f}")
     if not args.no_live:
         lv = live(args.live_seconds)
         print(f"live node, one 20 kHz channel in 50 ms chunks for {lv['seconds']:.0f} s over DDS: latency chunk -> "
