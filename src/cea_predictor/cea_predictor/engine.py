@@ -10,6 +10,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from types import MappingProxyType
 
 import numpy as np
 
@@ -167,14 +168,25 @@ def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None =
         raise CeaError(msg)
     model = model or default_model()
     active = check_effects(effects)
-    s = scalars(model, conditions, active)
+    return _solve_cached(conditions, tuple(sorted(active.items())), model, method)
+
+
+@lru_cache(maxsize=8192)
+def _solve_cached(conditions: OperatingConditions, active: tuple[tuple[str, float], ...], model: BrakeModel,
+                  method: str) -> CeaResult:
+    """solve() behind a cache: results are immutable, repeated points (fits, sweeps) cost a dict lookup."""
+    effects = dict(active)
+    s = scalars(model, conditions, effects)
     values, vectors = _solve_matrices(model, model.stiffness(s), model.damping(s), method)
-    return CeaResult(conditions, _modes(model, values, vectors), active)
+    return CeaResult(conditions, _modes(model, values, vectors), MappingProxyType(effects))
 
 
 def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, float] | None = None,
                model: BrakeModel | None = None, chunk: int = 256) -> list[CeaResult]:
-    """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'auto'))."""
+    """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'auto')).
+
+    Not cached (each call solves); for repeated points use solve(), which keeps the last 8192 results.
+    """
     model = model or default_model()
     active = check_effects(effects)
     out: list[CeaResult] = []

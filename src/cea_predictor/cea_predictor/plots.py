@@ -37,6 +37,7 @@ def complex_plane(result: CeaResult, path: Path) -> Path:
         ax.annotate(f'{m.frequency_hz:.0f} Hz\n{m.label}', (m.frequency_hz, m.real_part_per_s), fontsize=7,
                     xytext=(3, 3), textcoords='offset points')
     ax.axhline(0.0, color='k', lw=0.6)
+    ax.margins(y=0.2)
     c = result.conditions
     ax.set(xlabel='frequency (imaginary part / 2 pi) [Hz]', ylabel='real part [1/s]',
            title=f'CEA {c.pressure_bar:g} bar, {c.speed_rpm:g} rpm, mu {c.mu:g}: {len(unstable)} unstable')

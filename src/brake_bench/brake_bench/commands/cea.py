@@ -118,8 +118,9 @@ def _query(args: argparse.Namespace) -> int:
             _print_modes(modes, f'{pred.table_id}: {flag}; {len(pred.unstable)} unstable')
         return 0
     from cea_predictor.conditions import OperatingConditions
-    from cea_predictor.engine import solve
+    from cea_predictor.engine import default_model, solve
 
+    default_model()   # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)
     t0 = time.perf_counter()
     result = solve(c, args.effects or None)
