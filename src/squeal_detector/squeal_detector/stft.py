@@ -63,7 +63,10 @@ class StftPlan:
         hop = max(1, round(n * settings.hop_fraction))
         win = get_window(settings.window, n, fftbins=True)
         # phase_shift=None: only magnitudes are used, so the per-slice roll that aligns phases is skipped.
-        stft = ShortTimeFFT(win, hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd', phase_shift=None)
+        # A float32 window keeps the FFTs in single precision (as the samples come: SignalChunk is float32),
+        # about 25 % faster; its rounding floor lies some 140 dB under the loudest tone.
+        stft = ShortTimeFFT(win.astype(np.float32), hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd',
+                            phase_shift=None)
         df = stft.delta_f
         nyquist = sample_rate_hz / 2.0
         f_hi = min(settings.f_max_hz, nyquist)
@@ -101,7 +104,7 @@ class StftPlan:
         return (n_samples - self.window_samples) // self.hop_samples + 1
 
     def power(self, samples: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Power per bin (mean square per bin, unit^2) of the band for every complete frame of samples.
+        """Power per bin (mean square per bin, unit^2) of the band for every complete frame of samples (float32).
 
         samples[0] must be the first sample of a frame. Returns an array (frames, band bins).
         Long signals run through ShortTimeFFT as many rows at once (its loop runs over the frames of a
@@ -111,6 +114,7 @@ class StftPlan:
         n_bins = self.band.stop - self.band.start
         if n_frames == 0:
             return np.empty((0, n_bins))
+        samples = np.asarray(samples, dtype=np.float32)
         hop, n = self.hop_samples, self.window_samples
         k_offset = self.stft.m_num_mid
         per_row = max(8, min(_MAX_FRAMES_PER_ROW, math.isqrt(n_frames)))
@@ -122,7 +126,7 @@ class StftPlan:
             row_len = (per_row - 1) * hop + n
             needed = (rows - 1) * per_row * hop + row_len
             padded = samples if len(samples) >= needed else np.concatenate(
-                (samples, np.zeros(needed - len(samples))))
+                (samples, np.zeros(needed - len(samples), dtype=np.float32)))
             view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[::per_row * hop][:rows]
             spec = self.stft.stft(view, p0=0, p1=per_row, k_offset=k_offset)[:, self.band, :]
             sq = spec.real * spec.real + spec.imag * spec.imag  # (rows, bins, frames of the row)
@@ -197,7 +201,7 @@ class StreamingStft:
     """
 
     plan: StftPlan
-    _buffer: NDArray[np.float64] = field(default_factory=lambda: np.empty(0))
+    _buffer: NDArray[np.float32] = field(default_factory=lambda: np.empty(0, dtype=np.float32))
     _flags: NDArray[np.uint8] = field(default_factory=lambda: np.empty(0, dtype=np.uint8))
     _buffer_start: int = 0
     _expected: int | None = None
@@ -209,7 +213,7 @@ class StreamingStft:
 
     def feed(self, data: NDArray[np.floating], first_sample_index: int, full_scale: float = 0.0) -> FrameBlock:
         """Add a block of samples whose first one has running index first_sample_index; return new frames."""
-        x = np.asarray(data, dtype=np.float64)
+        x = np.asarray(data, dtype=np.float32)
         hop = self.plan.hop_samples
         if self._expected is None or (first_sample_index == 0 and self._expected > 0):
             self._restart(first_sample_index, gap=False)
@@ -231,7 +235,7 @@ class StreamingStft:
         flags = np.zeros(len(x), dtype=np.uint8)
         nan = np.isnan(x)
         if nan.any():
-            x = np.where(nan, 0.0, x)
+            x = np.where(nan, np.float32(0.0), x)
             flags[nan] = QUALITY_NAN
         if full_scale > 0.0:
             flags[(np.abs(x) >= full_scale) & ~nan] = QUALITY_CLIPPED
@@ -267,7 +271,7 @@ class StreamingStft:
 
     def _restart(self, first_sample_index: int, *, gap: bool) -> None:
         hop = self.plan.hop_samples
-        self._buffer = np.empty(0)
+        self._buffer = np.empty(0, dtype=np.float32)
         self._flags = np.empty(0, dtype=np.uint8)
         self._buffer_start = -(-first_sample_index // hop) * hop
         self._gap_pending = gap

@@ -41,8 +41,8 @@ def test_power_is_calibrated_mean_square(plan: StftPlan) -> None:
 
 
 def test_batched_rows_equal_one_row_shorttimefft(plan: StftPlan) -> None:
-    """The many-rows path gives the same spectra as a plain ShortTimeFFT over the signal."""
-    x = np.random.default_rng(3).standard_normal(int(FS * 7.3))
+    """The many-rows path gives the same spectra as a plain ShortTimeFFT over the same (float32) samples."""
+    x = np.random.default_rng(3).standard_normal(int(FS * 7.3)).astype(np.float32)
     n = plan.n_frames(len(x))
     assert n > 64
     bare = plan.stft.stft(x, p0=0, p1=n, k_offset=plan.stft.m_num_mid)[plan.band].T
