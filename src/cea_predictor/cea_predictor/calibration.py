@@ -56,7 +56,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter('caliper.piston_stiffness_ref_n_per_m', 8.3, 8.8, log=True),
     Parameter('caliper.pressure_exponent', 0.3, 1.2),
     Parameter('disc.doublet_split.5', -0.008, -0.002),
-    Parameter('disc.thickness_m', 0.012, 0.018),
+    Parameter('disc.thickness_m', 0.009, 0.016),
     Parameter('pad.friction_layer_bending_share', 0.1, 0.5),
 )
 
