@@ -217,7 +217,8 @@ def live(seconds: float, chunk_s: float = 0.05) -> dict[str, float]:
             lat.append(arrival - published[k])
     proc.terminate()
     proc.wait(10)
-    ex.shutdown()
+    ex.shutdown(timeout_sec=2.0)
+    spin.join(timeout=5.0)
     node.destroy_node()
     rclpy.try_shutdown()
     lat_ms = np.asarray(lat) * 1000.0
