@@ -124,9 +124,9 @@ def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[
     order = np.argsort(freq, kind='stable')
     values, vectors, freq = values[order], vectors[:, order], freq[order]
     labels, disc = lab.label(vectors)
-    mag = np.abs(values)
-    return tuple(Mode(float(f), float(v.real), float(-v.real / a), lb, float(d))
-                 for f, v, a, lb, d in zip(freq, values, mag, labels, disc, strict=True))
+    real = values.real
+    damping = -real / np.abs(values)
+    return tuple(map(Mode, freq.tolist(), real.tolist(), damping.tolist(), labels, disc.tolist()))
 
 
 def matrices(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
