@@ -122,38 +122,54 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
     assert proc.stop(10.0) == 0
 
 
-def test_node_ends_open_events_when_the_samples_stop_and_reports_bad_chunks(ros, nodes) -> None:
-    """A squeal still sounding when the DAQ stops is ENDED after idle_end_s; a chunk in volts is counted."""
+def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_bad_chunks(ros, nodes) -> None:
+    """20 kHz then 48 kHz: the first squeal ends at the switch, the STFT restarts, the second is found.
+
+    The 48 kHz squeal still sounding when the samples stop is ENDED after idle_end_s; a chunk in volts is refused.
+    """
     from diagnostic_msgs.msg import DiagnosticArray
 
-    from brake_bench_msgs.msg import SquealEvent
+    from brake_bench_msgs.msg import SpectrumPeaks, SquealEvent
     from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics
     from squeal_detector.nodes.detector import from_time
 
     x = synthesize(2.0, FS, [Tone(3400.0, 85.0, 0.5, 5.0)], noise_spl_db=45.0, seed=3)
+    fs2 = 48000.0
+    y = synthesize(1.5, fs2, [Tone(12000.0, 85.0, 0.3, 5.0)], noise_spl_db=45.0, seed=4)
+    t1 = T0 + 2.0
     chunks = _chunks('audio', 'Pa', x)
-    bad = Chunk('audio', 'V', FS, len(x), T0 + len(x) / FS, np.zeros(CHUNK, dtype=np.float32), 0.0)
+    chunks += [Chunk('audio', 'Pa', fs2, i, t1 + i / fs2, y[i:i + 960].astype(np.float32), 0.0)
+               for i in range(0, len(y), 960)]
+    bad = Chunk('audio', 'V', fs2, len(y), t1 + len(y) / fs2, np.zeros(960, dtype=np.float32), 0.0)
     nodes.start('squeal_detector.nodes.detector', 'squeal_detector', params={'idle_end_s': 1.0})
     ros.wait_for_subscriber(Topics.AUDIO, timeout=30.0)
     events = ros.subscribe(Topics.EVENTS, SquealEvent, QOS_EVENTS)
+    peaks = ros.subscribe(Topics.PEAKS, SpectrumPeaks, QOS_EVENTS)
     diagnostics = ros.subscribe(Topics.DIAGNOSTICS, DiagnosticArray, QOS_EVENTS)
     ros.wait_for_topic(Topics.EVENTS)
     time.sleep(0.5)
     for c in [*chunks, bad]:
         ros.publish(Topics.AUDIO, _chunk_msg(c), QOS_SIGNAL)
         time.sleep(0.004)
-    got = events.wait_for(lambda ms: any(m.state == SquealEvent.STATE_ENDED for m in ms), 30.0)
-    (ended,) = [m for m in got if m.state == SquealEvent.STATE_ENDED]
-    assert from_time(ended.start) - T0 == pytest.approx(0.5, abs=0.03)
-    assert from_time(ended.end) - T0 == pytest.approx(2.0 - 0.05, abs=0.06)  # the last frame centre
+    got = events.wait_for(lambda ms: sum(m.state == SquealEvent.STATE_ENDED for m in ms) >= 2, 30.0)
+    first, second = sorted((m for m in got if m.state == SquealEvent.STATE_ENDED), key=lambda m: from_time(m.start))
+    assert first.frequency_hz == pytest.approx(3400.0, rel=1e-3)
+    assert from_time(first.start) - T0 == pytest.approx(0.5, abs=0.03)
+    assert from_time(first.end) - T0 == pytest.approx(2.0 - 0.05, abs=0.06)  # its last frame before the switch
+    assert second.frequency_hz == pytest.approx(12000.0, rel=1e-3)
+    assert from_time(second.start) - t1 == pytest.approx(0.3, abs=0.03)
+    assert from_time(second.end) - t1 == pytest.approx(1.5 - 0.05, abs=0.06)
+    # Peaks above the 10 kHz Nyquist frequency of 20 kHz come only from the restarted 48 kHz STFT.
+    peaks.wait_for(lambda ms: any(from_time(m.header.stamp) > t1 and any(f > 11000.0 for f in m.frequencies_hz)
+                                  for m in ms), 10.0)
 
-    def refused(ms: list) -> bool:
+    def restarted_and_refused(ms: list) -> bool:
         for m in ms:
-            for s in m.status:
-                if s.name == 'squeal_detector: input':
-                    values = {kv.key: kv.value for kv in s.values}
-                    if values.get('bad_chunks') == '1':
-                        return "'V'" in s.message
+            for st in m.status:
+                if st.name == 'squeal_detector: input':
+                    v = {kv.key: kv.value for kv in st.values}
+                    if v.get('bad_chunks') == '1' and v.get('audio.stft_restarts') == '1':
+                        return v.get('audio.sample_rate_hz') == '48000' and "'V'" in st.message
         return False
 
-    diagnostics.wait_for(refused, 10.0)
+    diagnostics.wait_for(restarted_and_refused, 10.0)
