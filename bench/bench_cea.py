@@ -34,11 +34,11 @@ def main() -> int:
     """Print the benchmark lines."""
     model = default_model()
     base = OperatingConditions(4.0, 45.0, 0.4)
-    solve(base)
-    one = timed(lambda: solve(OperatingConditions(4.0 + 1e-9 * time.perf_counter(), 45.0, 0.4)), 200)  # uncached
+    fresh = iter(OperatingConditions(4.0 + 1e-7 * i, 45.0, 0.4) for i in range(10**6))   # distinct: no cache hits
+    timed(lambda: solve(next(fresh)), 50)   # warm-up
+    one = timed(lambda: solve(next(fresh)), 300)
     cached = timed(lambda: solve(base), 2000)
-    damped = timed(lambda: solve(OperatingConditions(4.0 + 1e-9 * time.perf_counter(), 45.0, 0.4),
-                                 {'material_damping': 0.002, 'disc_gyroscopic': 1.0}), 50)
+    damped = timed(lambda: solve(next(fresh), {'material_damping': 0.002, 'disc_gyroscopic': 1.0}), 50)
     points = [OperatingConditions(1.0 + 0.009 * i, 45.0, 0.4) for i in range(1000)]
     many = timed(lambda: solve_many(points), 3)
     axes = {'pressure_bar': [1.0 + 0.25 * i for i in range(25)], 'speed_rpm': [0.0, 100.0],
@@ -55,7 +55,7 @@ def main() -> int:
     print(f'cea model: {model.ndof} DOFs ({os.cpu_count()} CPUs, OPENBLAS_NUM_THREADS='
           f'{os.environ.get("OPENBLAS_NUM_THREADS")})')
     print(f'solve (baseline, undamped)        median {1e3 * statistics.median(one):7.2f} ms   '
-          f'p90 {1e3 * sorted(one)[int(0.9 * len(one))]:7.2f} ms   goal < 5 ms')
+          f'p90 {1e3 * sorted(one)[int(0.9 * len(one))]:7.2f} ms   min {1e3 * min(one):5.2f} ms   goal < 5 ms')
     print(f'solve (repeated point, cached)    median {1e3 * statistics.median(cached):7.3f} ms')
     print(f'solve (damped + gyroscopic)       median {1e3 * statistics.median(damped):7.2f} ms')
     print(f'solve_many, 1000 points           median {statistics.median(many):7.2f} s    '
