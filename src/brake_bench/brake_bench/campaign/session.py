@@ -24,10 +24,11 @@ FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
 # CAN frames and DAQ blocks then reach the graph up to ~0.7 s of sim time late: the hardware staleness limits
 # (10 missed 10 ms pressure frames; the controller's 0.5 s) would report stale inputs that no sensor lost. The demo
 # and the end-to-end tests relax them (drivers: 0.5 s pressure, 3 s DAQ; controller: 1.5 s pressure and speed,
-# 3 s temperature); a muted sensor or a dead simulator still trips within a second of these limits.
+# 3 s temperature); a muted sensor or a dead simulator still trips within a second of these limits. The DAQ's
+# publisher history is deepened (1000 chunks) so that a subscriber starved for a few seconds loses nothing.
 SIM_DRIVER_OVERRIDES: dict[str, dict[str, Any]] = {
     'can_driver': {'stale_cycles': 50.0},
-    'daq_driver': {'stale_after_s': 3.0},
+    'daq_driver': {'stale_after_s': 3.0, 'qos_depth': 1000},
     'bench_controller': {'stale_pressure_s': 1.5, 'stale_speed_s': 1.5, 'stale_temperature_s': 3.0},
 }
 
