@@ -13,5 +13,7 @@ if [ -f "$_bb_root/install/setup.bash" ]; then
 fi
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export BRAKE_BENCH_ROOT="$_bb_root"
+# The CEA's small dense matrices run ~10x slower with threaded BLAS on this 2-core machine full of processes.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 case "$_bb_flags" in *u*) set -u ;; esac
 unset _bb_root _bb_flags
