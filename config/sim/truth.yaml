@@ -22,19 +22,28 @@
 #   * the 6800 Hz tone is the limit cycle's 2nd harmonic (plant acoustics), not a separate mode.
 model: instability_map
 
-# Truth with the CEA engine (switched on once cea_predictor.engine exists; see docs/drivers.md).
-# growth = growth_scale * real_part_per_s - growth_offset_per_s
+# Truth with the CEA engine (model: cea_engine). NOT the default yet: checked at 08:10 against the CEA engine of the
+# working tree (baseline now 7 unstable modes, disc 5ND at 3528 Hz), no candidate effect moves the disc-dominated
+# mode from ~3527 Hz to 3400 Hz, the 855-881 Hz clip mode stays weakly unstable with some disc participation
+# (audible, unlike the thesis), and a solve takes 20-30 ms on this loaded machine (a plant application then
+# costs seconds). The terms below are the current best attempt; see docs/drivers.md.
+# growth = growth_scale * real_part_per_s - growth_offset_per_s; then the bench terms no CEA effect models:
+# pressure_loss_bar (seal/guide-pin friction), speed_windows_rpm (friction-driven growth only in sliding-speed
+# bands, [low, peak, high]), frequency_shift_hz (per label prefix).
 cea_engine:
   mu: 0.4
   pad_set: A
   slot: none
-  growth_scale: 1.0
+  growth_scale: 2.5
   growth_offset_per_s: 0.0
   frequency_limit_hz: 10000.0
+  pressure_loss_bar: 0.3
+  speed_windows_rpm: [[36, 50, 92], [250, 338, 420]]
+  speed_damping_per_s: 10.0
+  frequency_shift_hz: {disc 5ND: -120.0}
   effects:                        # parameter values in the units of cea_predictor.effects.EFFECTS
-    pad_compressibility: 0.10       # pad_stiffening_per_bar [1/bar]: Ez(p) = Ez (1 + 0.10 p)
-    pad_modulus_temperature: -0.004 # [1/K]: pads 4 %/10 K softer when warm
-    material_damping: 0.005         # disc damping ratio [-] (pads 10x, caliper/carrier/clips 3x)
+    material_damping: 0.0008        # disc damping ratio [-] (pads 10x, caliper/carrier/clips 3x): most clips stable
+    pad_scatter: 200.0              # pad_frequency_offset_hz [Hz]: the fitted pads' first bending 200 Hz above 3720
 
 # The configured stand-in: growth = growth_max_per_s * min(margin(p), margin(v), margin(T)), where a margin is
 # 1 at the window's peak, 0 at its edges (low, high) and negative outside (down to -1). Frequencies drift

@@ -15,6 +15,13 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>cea_predictor</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-can</exec_depend>
+  <exec_depend>python3-cantools</exec_depend>
+  <exec_depend>python3-soundfile</exec_depend>
+  <exec_depend>python3-sounddevice</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

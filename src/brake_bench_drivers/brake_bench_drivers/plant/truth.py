@@ -120,13 +120,23 @@ class InstabilityMap:
 
 
 class CeaTruth:
-    """Truth from the CEA engine of cea_predictor, run with the truth effects switched on."""
+    """Truth from the CEA engine of cea_predictor, run with the truth effects switched on.
+
+    Besides the engine's candidate effects, three terms of the real bench that no CEA effect models can be
+    configured (all off by default): `pressure_loss_bar` (piston-seal and guide-pin friction: the contact sees
+    the line pressure less this), `speed_windows_rpm` (friction-driven growth only in sliding-speed bands, as
+    stick-slip friction does: positive growth scaled by the window margin, stable outside), and
+    `frequency_shift_hz` (per label prefix, e.g. the real disc's mode lower than the FE disc's).
+    """
 
     name = 'cea_engine'
 
     def __init__(self, effects: Mapping[str, float], mu: float = 0.4, pad_set: str = 'A', slot: str = 'none',
                  growth_scale: float = 1.0, growth_offset_per_s: float = 0.0,
-                 frequency_limit_hz: float = 10000.0) -> None:
+                 frequency_limit_hz: float = 10000.0, pressure_loss_bar: float = 0.0,
+                 speed_windows_rpm: Sequence[Sequence[float]] | None = None,
+                 speed_damping_per_s: float = 10.0,
+                 frequency_shift_hz: Mapping[str, float] | None = None) -> None:
         """Bind the engine; growth = scale * real part - offset (the reduced model's real parts are uncalibrated)."""
         try:
             from cea_predictor.conditions import OperatingConditions
@@ -145,6 +155,14 @@ class CeaTruth:
         self.mu, self.pad_set, self.slot = mu, pad_set, slot
         self.growth_scale, self.growth_offset_per_s = growth_scale, growth_offset_per_s
         self.frequency_limit_hz = frequency_limit_hz
+        self.pressure_loss_bar = pressure_loss_bar
+        self.speed_windows = [tuple(float(v) for v in w) for w in (speed_windows_rpm or [])]
+        for w in self.speed_windows:
+            if len(w) != 3 or not w[0] <= w[1] <= w[2]:
+                msg = f'cea_engine.speed_windows_rpm entry {list(w)} must be [low, peak, high], ascending'
+                raise DriverError(msg)
+        self.speed_damping_per_s = speed_damping_per_s
+        self.frequency_shift_hz = {str(k): float(v) for k, v in (frequency_shift_hz or {}).items()}
         self._keep: list[int] | None = None
         self._n_modes = 0
 
@@ -155,7 +173,7 @@ class CeaTruth:
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
         """The engine's modes (those below the frequency limit at the first call, always the same ones)."""
         # below the model's pressure range the pads barely touch: the plant lets every mode decay there anyway
-        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', pressure_bar),
+        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', pressure_bar - self.pressure_loss_bar),
                                       speed_rpm=self._clamp('speed_rpm', speed_rpm), mu=self.mu,
                                       disc_temperature_c=self._clamp('disc_temperature_c', disc_temperature_c),
                                       pad_set=self.pad_set, slot=self.slot)
@@ -167,11 +185,15 @@ class CeaTruth:
         if len(modes) != self._n_modes:
             msg = f'cea_engine returned {len(modes)} modes at {conditions}, {self._n_modes} before'
             raise DriverError(msg)
+        margin = max((_window(speed_rpm, *w) for w in self.speed_windows), default=1.0)
         out = []
         for i in self._keep:
             mode = modes[i]
             growth = self.growth_scale * mode.real_part_per_s - self.growth_offset_per_s
-            out.append(TruthMode(float(mode.frequency_hz), float(growth), str(mode.label),
+            if growth > 0.0:   # friction-driven: scaled inside the speed bands, damped outside
+                growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s
+            shift = next((v for k, v in self.frequency_shift_hz.items() if str(mode.label).startswith(k)), 0.0)
+            out.append(TruthMode(float(mode.frequency_hz) + shift, float(growth), str(mode.label),
                                  float(mode.disc_participation)))
         return tuple(out)
 

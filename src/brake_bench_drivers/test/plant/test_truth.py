@@ -81,3 +81,25 @@ def test_truth_file_engine_effects_are_valid_for_the_engine() -> None:
     active = effects_mod.check_effects(section['effects'])
     assert active   # the truth differs from the baseline
     assert all(effects_mod.EFFECTS[name].candidate for name in active)
+
+
+def test_cea_truth_bench_terms() -> None:
+    """Pressure loss, speed bands and frequency shift act as documented on the engine's modes."""
+    pytest.importorskip('cea_predictor.engine')
+    from brake_bench_drivers.plant.truth import CeaTruth
+
+    plain = CeaTruth({})
+    bench = CeaTruth({}, pressure_loss_bar=0.5, speed_windows_rpm=[[30, 50, 90]], speed_damping_per_s=10.0,
+                     frequency_shift_hz={'disc': -100.0})
+    ref = plain.modes(3.5, 50.0, 35.0)          # what the bench sees at 4.0 bar line pressure and 50 rpm (peak)
+    got = bench.modes(4.0, 50.0, 35.0)
+    for r, g in zip(ref, got, strict=True):
+        assert g.growth_per_s == pytest.approx(r.growth_per_s)
+        assert g.frequency_hz == pytest.approx(r.frequency_hz - (100.0 if r.label.startswith('disc') else 0.0))
+    outside = bench.modes(4.0, 150.0, 35.0)
+    assert all(m.growth_per_s <= 0.0 for m in outside)
+    edge = bench.modes(4.0, 70.0, 35.0)          # margin 1 - (20/40)^2 = 0.75 of the unstable growth
+    unstable = [(r, g) for r, g in zip(plain.modes(3.5, 70.0, 35.0), edge, strict=True) if r.growth_per_s > 0]
+    assert unstable
+    for r, g in unstable:
+        assert g.growth_per_s == pytest.approx(0.75 * r.growth_per_s)
