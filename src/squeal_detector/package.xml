@@ -11,6 +11,13 @@
   <exec_depend>brake_bench_msgs</exec_depend>
   <exec_depend>brake_bench_ros</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-soundfile</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
