@@ -125,8 +125,8 @@ def _ended_events(messages: Sequence[Any]) -> list[tuple[str, float, float, floa
 
 # --------------------------------------------------------------------------------------------------------------
 def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    """The demo matrix ends DONE; the recording is closed complete, holds every bench topic, chunks gap-free."""
-    with bench_graph(tmp_path, ros, WITH_DETECTOR) as (_graph, session, out):
+    """The demo matrix on the whole graph ends DONE; the bag is closed complete, holds every topic, chunks gap-free."""
+    with bench_graph(tmp_path, ros, (*WITH_DETECTOR, 'cea_predictor')) as (_graph, session, out):
         final = session.run_matrix('demo', 'e2e_done', timeout_s=240.0)
         assert final.state_name == 'DONE', final.message
         assert final.step_count == 4
@@ -136,7 +136,11 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     assert index['complete'] is True
     assert all(split['first_ns'] > 0 for split in index['splits'])   # every message stamped with bench time
     topics = topics_in(recording)
-    for topic in BENCH_TOPICS:
+    running = _installed(out / 'params.yaml')
+    expected = [*BENCH_TOPICS,
+                *(['/bench/squeal/peaks', '/bench/squeal/events'] if 'squeal_detector' in running else []),
+                *(['/bench/cea/prediction'] if 'cea_predictor' in running else [])]
+    for topic in expected:
         assert topic in topics, f'{topic} not recorded; got {sorted(topics)}'
     gaps = _chunk_gaps(recording)
     for topic in ('/bench/audio', '/bench/vibration'):

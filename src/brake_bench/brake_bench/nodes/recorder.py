@@ -126,7 +126,7 @@ class BenchRecorder(Node):
         return on_message
 
     def _put(self, topic: str, msgtype: str, data: bytes) -> None:
-        """Stamp with the receive time on the node clock (sim time in simulation), never going backwards.
+        """Stamp with the receive time on the node clock (sim time in simulation), strictly increasing.
 
         With sim time, messages that arrive before the first /clock are held and stamped with the first
         clock value, so that no message carries time 0.
@@ -135,12 +135,14 @@ class BenchRecorder(Node):
         if now == 0:
             self._pending.append((topic, msgtype, data))
             return
-        if self._pending:
-            pending, self._pending = self._pending, []
-            for item in pending:
-                self.recorder.put(item[0], item[1], now, item[2])
-        self._last_ns = stamp = max(now, self._last_ns)
-        self.recorder.put(topic, msgtype, stamp, data)
+        for item in self._pending:
+            self._last_ns = max(now, self._last_ns + 1)
+            self.recorder.put(item[0], item[1], self._last_ns, item[2])
+        self._pending = []
+        # Strictly increasing: sim time moves in /clock steps, so many messages share one receive time, and
+        # readers do not keep the order of equal timestamps; +1 ns keeps the bag's order the arrival order.
+        self._last_ns = max(now, self._last_ns + 1)
+        self.recorder.put(topic, msgtype, self._last_ns, data)
 
     def _on_status(self, msg: BenchStatus) -> None:
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
