@@ -78,7 +78,7 @@ bench_drivers:
     publish_clock: true           # publish /clock (the drivers then use sim time)
     clock_period_s: 0.02          # /clock every this many simulated seconds
     duration_s: 0.0               # stop the plant after this much simulated time (0 = run until stopped)
-    max_driver_lag_s: 0.15        # the plant waits while the CAN driver's publishing lags more than this [sim s]
+    max_driver_lag_s: 0.075       # the plant waits while the CAN driver's publishing lags more than this [sim s]
     max_driver_wait_s: 2.0        # ... but at most this long per chunk [wall s] (then counted as a timeout)
     plant_config: ""              # YAML with a `plant:` mapping ("" = built-in defaults, see docs/drivers.md)
     truth_path: ""                # truth model YAML ("" = config/sim/truth.yaml)

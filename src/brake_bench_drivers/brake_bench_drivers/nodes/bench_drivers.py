@@ -75,7 +75,7 @@ class BenchSimulation(Node):
         initial_temperature_c = float(p('initial_temperature_c', float('nan')).value)
         faults = parse_faults([str(f) for f in p('inject_faults', ['']).value])
         self.duration_s = float(p('duration_s', 0.0).value)
-        self.max_driver_lag_s = positive('max_driver_lag_s', float(p('max_driver_lag_s', 0.15).value))
+        self.max_driver_lag_s = positive('max_driver_lag_s', float(p('max_driver_lag_s', 0.075).value))
         self.max_driver_wait_s = positive('max_driver_wait_s', float(p('max_driver_wait_s', 2.0).value))
         self.driver_wait_s = 0.0
         self.driver_wait_timeouts = 0
@@ -181,13 +181,15 @@ class BenchSimulation(Node):
     def _wait_for_drivers(self) -> float:
         """Hold the plant while the drivers lag (a starved CPU): simulated time never outruns its consumers.
 
+        Lag: plant time minus the newest CAN frame time the CAN driver has processed, and DAQ blocks waiting.
+
         Returns the wall seconds waited (the pacing does not catch them up). Gives up after
         max_driver_wait_s and counts it, so a wedged driver cannot freeze the plant.
         """
         start = time.monotonic()
         while not self._stop.is_set():
             now = self.time_offset_s + self.bench.time_s
-            can_lag = 0.0 if self.can.last_publish_s is None else now - self.can.last_publish_s
+            can_lag = 0.0 if self.can.newest_frame_s is None else now - self.can.newest_frame_s
             if can_lag <= self.max_driver_lag_s and self.daq_backend.pending() <= 4:
                 break
             if time.monotonic() - start > self.max_driver_wait_s:

@@ -99,7 +99,8 @@ class CanDriver(Node):
         self._player: CanLogPlayer | None = None
         self._own_bus = bus is None
         self._closed = False
-        self.last_publish_s: float | None = None   # node-clock time of the last publishing tick (lag watch)
+        self.newest_frame_s: float | None = None   # newest frame time processed (the plant's lag watch)
+        self._last_emit_s: float | None = None
         self._published_stamps: dict[Quantity, float] = {}
         try:
             kind = CanBackendKind(backend)
@@ -124,7 +125,8 @@ class CanDriver(Node):
         self.pub_temperature = self.create_publisher(Temperature, Topics.DISC_TEMPERATURE, QOS_EVENTS)
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
-        self.create_timer(1.0 / publish_rate_hz, self._publish)
+        self._publish_period_s = 1.0 / publish_rate_hz
+        self.create_timer(self._publish_period_s, self._watchdog)
         self.create_timer(setpoint_period_s, self._send_setpoints)
         self.create_timer(diagnostics_period_s, self._publish_diagnostics)
         self.notifier = can.Notifier(self.bus, [_Listener(self)], timeout=0.1)
@@ -140,8 +142,13 @@ class CanDriver(Node):
             return
         if msg.is_remote_frame:
             return
+        stamp = float(msg.timestamp)
         with self._lock:
-            faults = self.inputs.on_frame(msg.arbitration_id, bytes(msg.data), float(msg.timestamp))
+            faults = self.inputs.on_frame(msg.arbitration_id, bytes(msg.data), stamp)
+            self.newest_frame_s = stamp if self.newest_frame_s is None else max(self.newest_frame_s, stamp)
+            due = self._last_emit_s is None or stamp - self._last_emit_s >= self._publish_period_s - 1e-6
+        if due and self.codec.is_known(msg.arbitration_id):
+            self._emit(stamp)   # published on frame time: exact rate on simulated time, stamps of the data
         for fault in faults:
             if fault.first:
                 self.get_logger().warning(f'{fault.kind} on {fault.where}: {fault.detail} '
@@ -193,18 +200,19 @@ class CanDriver(Node):
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def _publish(self) -> None:
-        now = self.get_clock().now()
-        now_s = now.nanoseconds * 1e-9
-        self.last_publish_s = now_s
+    def _emit(self, now_s: float) -> None:
+        """Publish the operating point (stale flag as of now_s) and the fresh standard messages."""
         with self._lock:
             values = dict(self.inputs.values)
             stamps = dict(self.inputs.stamps)
             stale = self.inputs.stale(now_s)
+            self._last_emit_s = now_s
+            fresh = {q for q, t in stamps.items() if self._published_stamps.get(q) != t}
+            self._published_stamps.update(stamps)
         if not values:
             return
         op = OperatingPoint()
-        op.header.stamp = now.to_msg()
+        op.header.stamp = Time(nanoseconds=round(now_s * 1e9)).to_msg()
         op.header.frame_id = self.frame_id
         nan = float('nan')
         op.pressure_bar = values.get(Quantity.PRESSURE, nan)
@@ -212,22 +220,27 @@ class CanDriver(Node):
         op.disc_temperature_c = values.get(Quantity.TEMPERATURE, nan)
         op.stale = stale
         self.pub_op.publish(op)
-        fresh = {q for q, t in stamps.items() if self._published_stamps.get(q) != t}
-        self._published_stamps.update(stamps)
         if Quantity.PRESSURE in fresh:
             msg = FluidPressure()
-            msg.header.stamp = Time(nanoseconds=int(stamps[Quantity.PRESSURE] * 1e9)).to_msg()
+            msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.PRESSURE] * 1e9)).to_msg()
             msg.header.frame_id = self.frame_id
             msg.fluid_pressure = values[Quantity.PRESSURE] * BAR_TO_PA
             msg.variance = 0.0
             self.pub_pressure.publish(msg)
         if Quantity.TEMPERATURE in fresh:
             msg = Temperature()
-            msg.header.stamp = Time(nanoseconds=int(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
+            msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
             msg.header.frame_id = self.frame_id
             msg.temperature = values[Quantity.TEMPERATURE]
             msg.variance = 0.75**2   # IR thermometer, +-1.5 degC taken as 2 sigma
             self.pub_temperature.publish(msg)
+
+    def _watchdog(self) -> None:
+        """Publish on the clock when frames stopped (dead bus or sensors), so consumers see stale = true."""
+        now_s = self._now_s()
+        last = self._last_emit_s
+        if last is None or now_s - last > 2.0 * self._publish_period_s:
+            self._emit(now_s)
 
     def reports(self) -> list[Report]:
         """Health of the three sensor streams and of the bus."""

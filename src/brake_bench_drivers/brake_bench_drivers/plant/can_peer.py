@@ -30,6 +30,12 @@ class PlantCanPeer:
         self.log = FaultLog()
         self.sent = 0
 
+    def take_counter(self, quantity: Quantity) -> int:
+        """The rolling counter for the next frame of a quantity (and advance it)."""
+        counter = self._counter[quantity] % 16
+        self._counter[quantity] += 1
+        return counter
+
     def poll_setpoints(self) -> int:
         """Apply every setpoint frame waiting on the bus; return how many were applied."""
         applied = 0
@@ -67,8 +73,7 @@ class PlantCanPeer:
                     continue
                 span = self.codec.signal_range(q)
                 value = min(max(self._reading(q), span.minimum), span.maximum)
-                frame_id, data = self.codec.encode(q, value, self._counter[q])
-                self._counter[q] += 1
+                frame_id, data = self.codec.encode(q, value, self.take_counter(q))
                 self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False, timestamp=stamp))
                 sent += 1
         self.sent += sent

@@ -56,14 +56,13 @@ class SimRunner:
             bus.send(can.Message(arbitration_id=frame_id, data=b'\x10', is_extended_id=False, timestamp=stamp))
         elif kind is FaultKind.PRESSURE_OUT_OF_RANGE:
             frame_id = self.peer.codec.frame_id(Quantity.PRESSURE)
-            counter = self.peer._counter[Quantity.PRESSURE] % 16
-            self.peer._counter[Quantity.PRESSURE] += 1
+            counter = self.peer.take_counter(Quantity.PRESSURE)
             data = (20000).to_bytes(2, 'little') + bytes([counter, 0])   # 20.000 bar at 0.001 bar/bit
             bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False, timestamp=stamp))
         elif kind is FaultKind.MUTE_TEMPERATURE:
             self.peer.muted.add(Quantity.TEMPERATURE)
         elif kind is FaultKind.DROP_CAN_FRAME:
-            self.peer._counter[Quantity.SPEED] += 1   # the next speed frame's predecessor never arrives
+            self.peer.take_counter(Quantity.SPEED)   # a speed frame the bus lost: its counter value is skipped
 
     def tick(self) -> np.ndarray | None:
         """Advance one chunk; return the volts handed to the DAQ (None when the chunk was dropped)."""

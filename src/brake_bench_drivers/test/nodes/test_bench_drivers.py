@@ -100,10 +100,14 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
     band = (f > 1000) & (f < 9000)
     assert 3250.0 < f[band][np.argmax(pxx[band])] < 3550.0
     assert 20 * np.log10(np.sqrt(np.mean(pa**2)) / 20e-6) > 85.0           # dB SPL
-    # the plant's ground truth agrees: a squeal of its 5ND disc mode
-    truth = _status(diag.wait_for(lambda m: (s := _status(m, 'bench_drivers: plant (ground truth)')) is not None
-                                  and s.message.startswith('squeal'), timeout=20.0),
-                    'bench_drivers: plant (ground truth)')
+    # the plant's ground truth agrees: a squeal of its 5ND disc mode, during the hold
+    name = 'bench_drivers: plant (ground truth)'
+
+    def held_truth(arrays: list[Any]) -> list[Any]:
+        return [st for a in arrays if _stamp(a) > start + 2.5 for st in a.status if st.name == name]
+
+    truth = held_truth(diag.wait_for(lambda m: any(st.message.startswith('squeal') for st in held_truth(m)),
+                                     timeout=20.0))[-1]
     assert 'disc 5ND' in _value(truth, 'tones')
     # rates, on simulated time: 20 chunks/s, CAN frames at their DBC cycle times, operating point at 20 Hz
     msgs = diag.wait_for(lambda m: _status(m, 'daq_driver: audio') is not None and
