@@ -265,7 +265,10 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
     for var, rows in loc.bins.items():
         if len(rows) < 2:
             continue
-        worst = max(rows, key=lambda b: b.score)
+        enough = [b for b in rows if b.n_runs >= max(5, 0.05 * stats.shape[0])]
+        if not enough:
+            continue
+        worst = max(enough, key=lambda b: b.score)
         if worst.score > overall.score + 0.15:
             out.append(f'the gap concentrates at {var} {worst.low:.3g}-{worst.high:.3g} {VARIABLES[var]} '
                        f'(score {worst.score:.2f} vs {overall.score:.2f} overall; '
