@@ -131,6 +131,7 @@ class Diagnosis:
     campaign: Campaign
     elapsed_s: float
     n_solves: int
+    excluded_runs: list[dict[str, object]] = field(default_factory=list)   # runs the model cannot be asked at
 
 
 def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
@@ -142,6 +143,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     solver = solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation)
     names = _candidates(effects, config.candidates)
     tol = config.tolerance_rel
+    campaign, excluded = _askable(campaign, solver)
     n_runs = len(campaign.runs)
 
     base_preds = predictions(campaign, solver, {})
@@ -157,7 +159,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
             localisation=loc, ranked=[], decision=Decision((), (), '', 0.0, 1.0, reason), model=None,
             second_effect_tried=[], comparison=None, corrected_localisation=None, separating_points=[],
             splits=[], baseline_predictions=base_preds, corrected_predictions=None, campaign=campaign,
-            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls)
+            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded)
 
     splits = make_splits(campaign, config.folds, config.seed)
     groups = cell_groups(campaign)
@@ -211,8 +213,27 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
         localisation=loc, ranked=ranked, decision=decision, model=model, second_effect_tried=tried,
         comparison=comparison, corrected_localisation=corrected_loc, separating_points=separating,
         splits=splits, baseline_predictions=base_preds, corrected_predictions=corrected_preds,
-        campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls,
+        campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded,
     )
+
+
+def _askable(campaign: Campaign, solver: CachedSolver) -> tuple[Campaign, list[dict[str, object]]]:
+    """Leave out the runs the model refuses (e.g. a released brake at 0 bar), naming each and why."""
+    from cea_predictor.errors import CeaError
+
+    keep, excluded = [], []
+    for i, r in enumerate(campaign.runs):
+        try:
+            solver(r.point, {})
+        except CeaError as exc:
+            excluded.append({'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index,
+                             'reason': str(exc)})
+            continue
+        keep.append(i)
+    if not keep:
+        msg = f'the model cannot be asked at any of the {len(campaign.runs)} runs: {excluded[0]["reason"]}'
+        raise GapError(msg)
+    return (campaign if len(keep) == len(campaign.runs) else campaign.subset(keep)), excluded
 
 
 def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None) -> list[str]:

@@ -55,6 +55,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'pressure_range_bar': _range(camp.column('pressure_bar')),
             'speed_range_rpm': _range(camp.column('speed_rpm')),
             'disc_temperature_range_c': _range(camp.column('disc_temperature_c')),
+            'excluded_runs': d.excluded_runs,
         },
         'baseline': d.baseline.to_dict(),
         'localisation': d.localisation.to_dict(),
@@ -114,6 +115,9 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
     lines += ['', f'Campaign: {d.n_runs} brake applications, {d.n_squeal_runs} with squeal. '
               f'Tolerance {d.config.tolerance_rel:.0%} of the predicted frequency. '
               f'Diagnosis time {d.elapsed_s:.1f} s ({d.n_solves} CEA solves).', '']
+    if d.excluded_runs:
+        lines += [f'{len(d.excluded_runs)} run(s) left out, the model cannot be asked there: '
+                  + '; '.join(f'{x["run_id"]}/{x["step_index"]}: {x["reason"]}' for x in d.excluded_runs[:5]), '']
     lines += [f'{h}# Gap of the baseline CEA (all runs)', '', '| metric | value |', '|---|---|']
     lines += [f'| {k} | {v} |' for k, v in _metrics_rows(d.baseline)]
     lines += ['', f'{h}# Where it lies', '']

@@ -42,3 +42,24 @@ def test_gap_json_is_strict_json_and_carries_the_decision(tmp_path, toy, toy_mid
     assert doc['model']['parameters'][0]['unit'] == '-'
     assert doc['heldout']['shrink']['one_minus_f1']['value'] > 0
     assert '**Identified effect: material_damping**' in files['report'].read_text()
+
+
+def test_runs_the_model_cannot_be_asked_at_are_left_out_and_named(tmp_path):
+    """A released brake (0 bar) among the runs: left out with the engine's reason; the rest diagnosed."""
+    solve, effects = engine_solver()
+    camp = simulate_campaign(grid_steps([2.0, 3.0, 4.0], [45.0, 80.0]), {}, solve, effects, seed=2)
+    ana = tmp_path / 'analysis'
+    ana.mkdir()
+    write_events_csv(ana / 'events.csv', camp.events)
+    write_runs_csv(ana / 'runs.csv', camp)
+    lines = (ana / 'runs.csv').read_text().splitlines()
+    cells = lines[1].split(',')
+    cells[2], cells[5] = '99', '0.000'
+    (ana / 'runs.csv').write_text('\n'.join([*lines, ','.join(cells)]) + '\n')
+    from cea_predictor.gap.tables import read_campaign
+
+    d = diagnose(read_campaign([ana], 0.05), solve, effects,
+                 DiagnosisConfig(candidates=('material_damping',), bootstrap=20, forward_selection=False))
+    assert d.n_runs == 6
+    assert len(d.excluded_runs) == 1 and d.excluded_runs[0]['step_index'] == 99
+    assert 'pressure_bar' in d.excluded_runs[0]['reason']
