@@ -110,6 +110,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
         with lock:
             if s['next'] >= 0 and msg.first_sample_index != s['next']:
                 s['gaps'] += 1
+                s.setdefault('where', []).append(round(t - s['first_t'], 2))  # type: ignore[attr-defined]
                 s['lost'] += (msg.first_sample_index - s['next']) / len(msg.data)
             s['next'] = msg.first_sample_index + len(msg.data)
             s['n'] += 1
@@ -175,7 +176,8 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
     expected = sim_done / 0.05 + 1
     for ch, s in stats.items():
         print(f'  {ch}: {int(s["n"])} chunks received of {expected:.0f} expected, {int(s["gaps"])} gaps, '
-              f'{s["lost"]:.0f} chunks lost at the subscriber')
+              f'{s["lost"]:.0f} chunks lost at the subscriber' +
+              (f' (gaps at simulated s {s["where"][:10]})' if s.get('where') else ''))
         d = diag.get(f'daq_driver: {ch}', {})
         print(f'  {ch}: DAQ driver counted dropped_total={d.get("dropped_total", "?")}, '
               f'rate {d.get("rate_chunks_per_s", "?")} chunks/s (sim time), last state: {d.get("_message", "?")}')
