@@ -20,30 +20,40 @@
 #   * the clip modes the CEA calls unstable are damped by material damping the CEA neglects
 #     (material_damping) and radiate little (disc participation <= 0.1): silent at the microphone;
 #   * the 6800 Hz tone is the limit cycle's 2nd harmonic (plant acoustics), not a separate mode.
-model: instability_map
+model: cea_engine
 
-# Truth with the CEA engine (model: cea_engine). NOT the default yet: checked at 08:10 against the CEA engine of the
-# working tree (baseline now 7 unstable modes, disc 5ND at 3528 Hz), no candidate effect moves the disc-dominated
-# mode from ~3527 Hz to 3400 Hz, the 855-881 Hz clip mode stays weakly unstable with some disc participation
-# (audible, unlike the thesis), and a solve takes 20-30 ms on this loaded machine (a plant application then
-# costs seconds). The terms below are the current best attempt; see docs/drivers.md.
-# growth = growth_scale * real_part_per_s - growth_offset_per_s; then the bench terms no CEA effect models:
-# pressure_loss_bar (seal/guide-pin friction), speed_windows_rpm (friction-driven growth only in sliding-speed
-# bands, [low, peak, high]), frequency_shift_hz (per label prefix).
+# Truth with the CEA engine (model: cea_engine, the default): cea_predictor.engine.solve(conditions, effects) with
+# the candidate effects below switched on, plus bench terms no CEA effect models (see the header and docs/drivers.md).
+# growth = growth_scale * real_part_per_s - growth_offset_per_s (the reduced model's real parts are uncalibrated
+# against the bench: a scale and a threshold of what grows into an audible limit cycle); then the bench terms:
+# pressure_loss_bar (seal/guide-pin friction: the contact sees line pressure minus this), speed_windows_rpm
+# (friction-driven growth only in sliding-speed bands, [low, peak, high]; the engine has no speed dependence),
+# frequency_shift_hz (per label prefix: the real parts' frequencies, unexplained by any candidate effect).
 cea_engine:
   mu: 0.4
   pad_set: A
   slot: none
-  growth_scale: 2.5
-  growth_offset_per_s: 0.0
+  method: modal                   # the engine's fast damped solver (within 0.5 Hz / 0.5 1/s of 'exact': tested)
+  pressure_step_bar: 0.05         # engine grid, interpolated linearly (contact pressure)
+  temperature_step_c: 10.0        # engine grid (disc temperature)
+  engine_speed_rpm: 45.0          # the truth effects do not depend on speed: solved at this speed
+  growth_scale: 4.0
+  growth_offset_per_s: 7.0        # modes with real part < 1.75 1/s stay below the limit-cycle threshold
   frequency_limit_hz: 10000.0
-  pressure_loss_bar: 0.3
-  speed_windows_rpm: [[36, 50, 92], [250, 338, 420]]
+  pressure_loss_bar: 0.2
+  speed_windows_rpm: [[36, 55, 100], [250, 338, 420, -0.4]]   # [low, peak, high(, extra pressure loss bar)]
   speed_damping_per_s: 10.0
-  frequency_shift_hz: {disc 5ND: -120.0}
+  frequency_shift_hz: {disc 5ND: -120.0, disc 4ND: -355.0}
   effects:                        # parameter values in the units of cea_predictor.effects.EFFECTS
-    material_damping: 0.0008        # disc damping ratio [-] (pads 10x, caliper/carrier/clips 3x): most clips stable
+    material_damping: 0.0008        # disc damping ratio [-] (pads 10x, caliper/carrier/clips 3x): 5 of 6 clips stable
     pad_scatter: 200.0              # pad_frequency_offset_hz [Hz]: the fitted pads' first bending 200 Hz above 3720
+  occasional:                     # pads of another batch in some applications: their disc 4ND mode goes unstable
+    label: disc 4ND
+    band_hz: [2500, 2900]
+    occurrence_probability: 0.35
+    effects:
+      material_damping: 0.0008
+      pad_compressibility: 0.1      # pad_stiffening_per_bar [1/bar]: a more compressible friction material
 
 # The configured stand-in: growth = growth_max_per_s * min(margin(p), margin(v), margin(T)), where a margin is
 # 1 at the window's peak, 0 at its edges (low, high) and negative outside (down to -1). Frequencies drift

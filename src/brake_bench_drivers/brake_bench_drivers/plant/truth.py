@@ -119,14 +119,37 @@ class InstabilityMap:
         return cls(modes)
 
 
+@dataclass(frozen=True)
+class _Placeholder:
+    """A slot's stand-in where its label has fewer modes at a point than at the reference (stable)."""
+
+    frequency_hz: float
+    real_part_per_s: float
+    label: str
+    disc_participation: float
+
+
+_EngineAnswer = tuple[tuple[float, ...], tuple[float, ...], tuple[str, ...], tuple[float, ...]]
+_ENGINE_CACHE: dict[tuple[Any, ...], _EngineAnswer] = {}   # engine answers of this process, shared by the benches
+
+
 class CeaTruth:
     """Truth from the CEA engine of cea_predictor, run with the truth effects switched on.
 
     Besides the engine's candidate effects, three terms of the real bench that no CEA effect models can be
     configured (all off by default): `pressure_loss_bar` (piston-seal and guide-pin friction: the contact sees
     the line pressure less this), `speed_windows_rpm` (friction-driven growth only in sliding-speed bands, as
-    stick-slip friction does: positive growth scaled by the window margin, stable outside), and
+    stick-slip friction does: positive growth scaled by the window margin, stable outside; an optional 4th value
+    adds a pressure loss [bar] in that band, negative = the window lies lower at that speed), and
     `frequency_shift_hz` (per label prefix, e.g. the real disc's mode lower than the FE disc's).
+
+    An optional `occasional` mode stands for the pads of another kind fitted in some applications: the most
+    unstable mode of one label (within a frequency band) solved with those pads' effects, reported as one extra
+    mode with its `occurrence_probability`.
+
+    The engine is solved on a grid of contact pressure (`pressure_step_bar`) and disc temperature
+    (`temperature_step_c`) at `engine_speed_rpm` (the truth effects do not depend on speed; the speed bands
+    do) and interpolated linearly between grid points; the grid answers are cached for the process.
     """
 
     name = 'cea_engine'
@@ -136,7 +159,10 @@ class CeaTruth:
                  frequency_limit_hz: float = 10000.0, pressure_loss_bar: float = 0.0,
                  speed_windows_rpm: Sequence[Sequence[float]] | None = None,
                  speed_damping_per_s: float = 10.0,
-                 frequency_shift_hz: Mapping[str, float] | None = None) -> None:
+                 frequency_shift_hz: Mapping[str, float] | None = None,
+                 method: str = 'modal', pressure_step_bar: float = 0.0, temperature_step_c: float = 0.0,
+                 engine_speed_rpm: float = 45.0, doublet_tolerance_hz: float = 15.0,
+                 occasional: Mapping[str, Any] | None = None) -> None:
         """Bind the engine; growth = scale * real part - offset (the reduced model's real parts are uncalibrated)."""
         try:
             from cea_predictor.conditions import OperatingConditions
@@ -152,49 +178,198 @@ class CeaTruth:
         self._limits: dict[str, tuple[float, float]] = dict(LIMITS)
         self._solve = solve
         self.effects = dict(effects)
+        if 'disc_gyroscopic' in self.effects and (pressure_step_bar > 0.0 or temperature_step_c > 0.0):
+            msg = ('cea_engine.effects.disc_gyroscopic depends on speed: '
+                   'it cannot be used with the pressure/temperature grid')
+            raise DriverError(msg)
         self.mu, self.pad_set, self.slot = mu, pad_set, slot
         self.growth_scale, self.growth_offset_per_s = growth_scale, growth_offset_per_s
         self.frequency_limit_hz = frequency_limit_hz
         self.pressure_loss_bar = pressure_loss_bar
         self.speed_windows = [tuple(float(v) for v in w) for w in (speed_windows_rpm or [])]
         for w in self.speed_windows:
-            if len(w) != 3 or not w[0] <= w[1] <= w[2]:
-                msg = f'cea_engine.speed_windows_rpm entry {list(w)} must be [low, peak, high], ascending'
+            if len(w) not in (3, 4) or not w[0] <= w[1] <= w[2]:
+                msg = (f'cea_engine.speed_windows_rpm entry {list(w)} must be [low, peak, high] ascending, '
+                       'optionally with a 4th value: extra pressure loss in that band [bar]')
                 raise DriverError(msg)
         self.speed_damping_per_s = speed_damping_per_s
         self.frequency_shift_hz = {str(k): float(v) for k, v in (frequency_shift_hz or {}).items()}
-        self._keep: list[int] | None = None
-        self._n_modes = 0
+        if method not in ('auto', 'exact', 'modal'):
+            msg = f"cea_engine.method = {method!r} is unknown (known: auto, exact, modal)"
+            raise DriverError(msg)
+        for key, value in (('pressure_step_bar', pressure_step_bar), ('temperature_step_c', temperature_step_c)):
+            if not (math.isfinite(value) and value >= 0.0):
+                msg = f'cea_engine.{key} = {value!r} must be >= 0 (0 = solve at every point asked)'
+                raise DriverError(msg)
+        self.method = method
+        self.pressure_step_bar, self.temperature_step_c = pressure_step_bar, temperature_step_c
+        self.engine_speed_rpm = engine_speed_rpm
+        self.doublet_tolerance_hz = doublet_tolerance_hz
+        self.occasional = self._parse_occasional(occasional)
+        self._slots: list[tuple[str, int, Any]] | None = None
+
+    @staticmethod
+    def _parse_occasional(section: Mapping[str, Any] | None) -> dict[str, Any] | None:
+        if not section:
+            return None
+        known = {'label', 'band_hz', 'effects', 'occurrence_probability'}
+        unknown = set(section) - known
+        if unknown:
+            msg = f'cea_engine.occasional: unknown keys {sorted(unknown)} (known: {sorted(known)})'
+            raise DriverError(msg)
+        try:
+            band = tuple(float(v) for v in section['band_hz'])
+            out = {'label': str(section['label']), 'band_hz': band,
+                   'effects': {str(k): float(v) for k, v in dict(section['effects']).items()},
+                   'occurrence_probability': float(section['occurrence_probability'])}
+        except (KeyError, TypeError, ValueError) as exc:
+            msg = f'cea_engine.occasional: {exc!r} (needs label, band_hz [low, high], effects, occurrence_probability)'
+            raise DriverError(msg) from exc
+        if len(band) != 2 or not band[0] < band[1]:
+            msg = f'cea_engine.occasional.band_hz = {list(band)} must be [low, high], ascending'
+            raise DriverError(msg)
+        if not 0.0 <= out['occurrence_probability'] <= 1.0:
+            msg = f"cea_engine.occasional.occurrence_probability = {out['occurrence_probability']} must be in [0, 1]"
+            raise DriverError(msg)
+        return out
 
     def _clamp(self, name: str, value: float) -> float:
         low, high = self._limits.get(name, (-math.inf, math.inf))
         return min(max(value, low), high)
 
+    def _engine_modes(self, contact_bar: float, speed_rpm: float, temperature_c: float,
+                      effects: Mapping[str, float]) -> list[Any]:
+        """The engine's modes at one point, in frequency order except inside a doublet: most unstable first.
+
+        The two members of a disc doublet swap their frequency order where they merge; ordering a near-degenerate
+        pair by real part keeps the unstable member in one slot, so the plant's limit cycle does not jump slots.
+        """
+        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', contact_bar),
+                                      speed_rpm=self._clamp('speed_rpm', speed_rpm), mu=self.mu,
+                                      disc_temperature_c=self._clamp('disc_temperature_c', temperature_c),
+                                      pad_set=self.pad_set, slot=self.slot)
+        modes = list(self._solve(conditions, effects, method=self.method).modes)
+        ordered: list[Any] = []
+        group: list[Any] = []
+        for mode in modes:   # groups: runs of one label whose neighbours lie closer than the tolerance
+            if group and (mode.label != group[-1].label
+                          or mode.frequency_hz - group[-1].frequency_hz >= self.doublet_tolerance_hz):
+                ordered.extend(sorted(group, key=lambda m: -m.real_part_per_s))
+                group = []
+            group.append(mode)
+        ordered.extend(sorted(group, key=lambda m: -m.real_part_per_s))
+        return ordered
+
+    def _slotted(self, modes: list[Any]) -> list[Any]:
+        """The engine's modes in the fixed slots: (label, k-th of that label), set at the reference point.
+
+        Frequency order alone does not identify a mode: the pads' rigid modes rise with pressure through the
+        others. A slot is the k-th mode of one label (by frequency, doublets most unstable first), as found at
+        the reference point (4 bar contact, 35 degC); a slot whose label has fewer modes at a point is filled
+        with a stable placeholder at its reference frequency.
+        """
+        if self._slots is None:
+            reference = self._engine_modes(4.0, self.engine_speed_rpm, 35.0, self.effects)
+            counts: dict[str, int] = {}
+            slots = []
+            for mode in reference:
+                k = counts.get(mode.label, 0)
+                counts[mode.label] = k + 1
+                if 0.0 < mode.frequency_hz <= self.frequency_limit_hz:
+                    slots.append((mode.label, k, mode))
+            self._slots = slots
+        by_label: dict[str, list[Any]] = {}
+        for mode in modes:
+            by_label.setdefault(mode.label, []).append(mode)
+        out = []
+        for label, k, ref in self._slots:
+            members = by_label.get(label, [])
+            out.append(members[k] if k < len(members) else _Placeholder(ref.frequency_hz, -1000.0, label, 0.0))
+        return out
+
+    def _raw(self, contact_bar: float, speed_rpm: float, temperature_c: float) -> _EngineAnswer:
+        """(frequencies, real parts, labels, disc shares) of the tracked modes at one engine point (cached)."""
+        key = (tuple(sorted(self.effects.items())), self.mu, self.pad_set, self.slot, self.method,
+               self.frequency_limit_hz, self.doublet_tolerance_hz, repr(self.occasional),
+               round(contact_bar, 9), round(speed_rpm, 9), round(temperature_c, 9))
+        cached = _ENGINE_CACHE.get(key)
+        if cached is not None:
+            return cached
+        kept = self._slotted(self._engine_modes(contact_bar, speed_rpm, temperature_c, self.effects))
+        if self.occasional is not None:
+            occ = self.occasional
+            low, high = occ['band_hz']
+            candidates = [m for m in self._engine_modes(contact_bar, speed_rpm, temperature_c, occ['effects'])
+                          if m.label == occ['label'] and low <= m.frequency_hz <= high]
+            if not candidates:
+                msg = (f"cea_engine.occasional: no {occ['label']!r} mode in {list(occ['band_hz'])} Hz "
+                       f'at {contact_bar} bar, {temperature_c} degC')
+                raise DriverError(msg)
+            kept.append(max(candidates, key=lambda m: m.real_part_per_s))
+        result = (tuple(float(m.frequency_hz) for m in kept), tuple(float(m.real_part_per_s) for m in kept),
+                  tuple(str(m.label) for m in kept), tuple(float(m.disc_participation) for m in kept))
+        if len(_ENGINE_CACHE) > 200000:
+            _ENGINE_CACHE.clear()
+        _ENGINE_CACHE[key] = result
+        return result
+
+    def _interpolated(self, contact_bar: float, speed_rpm: float, temperature_c: float
+                      ) -> tuple[list[float], list[float], tuple[str, ...], list[float]]:
+        """Engine answer at a point: exact without a grid, else linear between grid points of p and T."""
+        if self.pressure_step_bar <= 0.0 and self.temperature_step_c <= 0.0:
+            f, r, labels, d = self._raw(contact_bar, speed_rpm, temperature_c)
+            return list(f), list(r), labels, list(d)
+        low_p, high_p = self._limits.get('pressure_bar', (0.0, math.inf))
+        contact_bar = min(max(contact_bar, low_p), high_p)
+        nodes: list[tuple[float, float, float]] = []   # (weight, p, T)
+        p_axis = [(1.0, contact_bar)]
+        if self.pressure_step_bar > 0.0:
+            k = math.floor(contact_bar / self.pressure_step_bar)
+            p0, p1 = k * self.pressure_step_bar, (k + 1) * self.pressure_step_bar
+            w = (contact_bar - p0) / self.pressure_step_bar
+            p_axis = [(1.0 - w, max(p0, low_p)), (w, p1)]
+        t_axis = [(1.0, temperature_c)]
+        if self.temperature_step_c > 0.0:
+            k = math.floor(temperature_c / self.temperature_step_c)
+            t0 = k * self.temperature_step_c
+            w = (temperature_c - t0) / self.temperature_step_c
+            t_axis = [(1.0 - w, t0), (w, t0 + self.temperature_step_c)]
+        nodes = [(wp * wt, p, t) for wp, p in p_axis for wt, t in t_axis if wp * wt > 1e-12]
+        f_sum: list[float] = []
+        r_sum: list[float] = []
+        d_sum: list[float] = []
+        labels: tuple[str, ...] = ()
+        best = -1.0
+        for weight, p, t in nodes:
+            f, r, lab, d = self._raw(p, self.engine_speed_rpm, t)
+            if not f_sum:
+                f_sum, r_sum, d_sum = [0.0] * len(f), [0.0] * len(f), [0.0] * len(f)
+            for i in range(len(f)):
+                f_sum[i] += weight * f[i]
+                r_sum[i] += weight * r[i]
+                d_sum[i] += weight * d[i]
+            if weight > best:   # labels of the nearest grid point
+                best, labels = weight, lab
+        return f_sum, r_sum, labels, d_sum
+
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
         """The engine's modes (those below the frequency limit at the first call, always the same ones)."""
         # below the model's pressure range the pads barely touch: the plant lets every mode decay there anyway
-        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', pressure_bar - self.pressure_loss_bar),
-                                      speed_rpm=self._clamp('speed_rpm', speed_rpm), mu=self.mu,
-                                      disc_temperature_c=self._clamp('disc_temperature_c', disc_temperature_c),
-                                      pad_set=self.pad_set, slot=self.slot)
-        result = self._solve(conditions, self.effects)
-        modes = result.modes
-        if self._keep is None:
-            self._n_modes = len(modes)
-            self._keep = [i for i, m in enumerate(modes) if 0.0 < m.frequency_hz <= self.frequency_limit_hz]
-        if len(modes) != self._n_modes:
-            msg = f'cea_engine returned {len(modes)} modes at {conditions}, {self._n_modes} before'
-            raise DriverError(msg)
-        margin = max((_window(speed_rpm, *w) for w in self.speed_windows), default=1.0)
+        margin, band_loss = 1.0, 0.0
+        if self.speed_windows:   # the band the speed is in (the largest margin) and its extra pressure loss
+            margin, band_loss = max((_window(speed_rpm, *w[:3]), w[3] if len(w) > 3 else 0.0)
+                                    for w in self.speed_windows)
+        frequencies, real_parts, labels, shares = self._interpolated(
+            pressure_bar - self.pressure_loss_bar - band_loss, speed_rpm, disc_temperature_c)
+        n_base = len(frequencies) - (1 if self.occasional is not None else 0)
         out = []
-        for i in self._keep:
-            mode = modes[i]
-            growth = self.growth_scale * mode.real_part_per_s - self.growth_offset_per_s
+        for i, (freq, real, label, share) in enumerate(zip(frequencies, real_parts, labels, shares, strict=True)):
+            growth = self.growth_scale * real - self.growth_offset_per_s
             if growth > 0.0:   # friction-driven: scaled inside the speed bands, damped outside
                 growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s
-            shift = next((v for k, v in self.frequency_shift_hz.items() if str(mode.label).startswith(k)), 0.0)
-            out.append(TruthMode(float(mode.frequency_hz) + shift, float(growth), str(mode.label),
-                                 float(mode.disc_participation)))
+            shift = next((v for k, v in self.frequency_shift_hz.items() if label.startswith(k)), 0.0)
+            occurrence = 1.0 if i < n_base else float(self.occasional['occurrence_probability'])  # type: ignore[index]
+            out.append(TruthMode(freq + shift, float(growth), label, share, occurrence))
         return tuple(out)
 
 

@@ -10,7 +10,7 @@ from brake_bench_drivers.calibration import microphone
 from brake_bench_drivers.plant import PlantConfig, SimulatedBench, run_application
 from brake_bench_drivers.plant.truth import load_truth
 
-TRUTH = load_truth(model='instability_map')
+TRUTH = load_truth()   # the default truth (config/sim/truth.yaml)
 
 
 def _bench(seed: int = 0, fs: float = 20000.0) -> SimulatedBench:
