@@ -198,6 +198,14 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
                  for r, j in zip(campaign.runs, shown.oof_index, strict=True)]
     comparison = compare(campaign, base_preds, oof_preds, base_stats, shown.oof_stats, weights, tol,
                          config.selection.confidence)
+    f1_shrink = comparison.shrink['one_minus_f1'].value
+    if model is not None and math.isfinite(f1_shrink) and f1_shrink < -config.selection.max_f1_loss:
+        # a correction that makes the reported 1 - F1 grow on held-out runs is a degenerate fit (e.g. an
+        # effect silencing the whole brake scores on the silent runs), not an explanation
+        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
+                            f'best candidate {model.name} would raise the held-out 1 - F1 by {-f1_shrink:.0%} '
+                            f'(> {config.selection.max_f1_loss:.0%}): none of the candidates')
+        model = None
     corrected_loc = corrected_preds = None
     if model is not None:
         corrected_preds = predictions(campaign, solver, model.grid.effects_at(model.full_index))

@@ -25,8 +25,8 @@ from cea_predictor.gap.model import Prediction
 from cea_predictor.gap.tables import Campaign
 
 STATS = ('tp', 'fp', 'fn', 'sum_err_hz', 'sum_abs_err_hz', 'sum_norm_err', 'run_pred', 'run_heard', 'run_both',
-         'fp_displaced')
-TP, FP, FN, SUM_ERR, SUM_ABS, SUM_NORM, RUN_PRED, RUN_HEARD, RUN_BOTH, FP_DISPLACED = range(len(STATS))
+         'fp_displaced', 'tn_run')
+TP, FP, FN, SUM_ERR, SUM_ABS, SUM_NORM, RUN_PRED, RUN_HEARD, RUN_BOTH, FP_DISPLACED, TN_RUN = range(len(STATS))
 DISPLACED_FACTOR = 3.0
 """A false alarm with a missed tone within this many tolerances in the same run is a displaced mode."""
 
@@ -101,6 +101,7 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
         out[i, RUN_PRED] = float(pred.n > 0)
         out[i, RUN_HEARD] = float(meas.size > 0)
         out[i, RUN_BOTH] = float(pred.n > 0) * float(meas.size > 0)
+        out[i, TN_RUN] = float(pred.n == 0 and meas.size == 0)
         if tp < pred.n and tp < meas.size:
             left_p = np.setdiff1d(np.arange(pred.n), pi)
             left_m = np.setdiff1d(np.arange(meas.size), mi)
@@ -121,15 +122,17 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
 def score_of_sums(sums: np.ndarray) -> np.ndarray:
     """Gap score 1 - F1' x (1 - e), vectorised over the leading axes of summed STATS.
 
-    F1' counts displaced false alarms as forgiven; e is the mean |error| / tolerance of the matched pairs
-    (in [0, 1]). 0 = no gap (everything heard was predicted at its frequency, nothing else predicted),
-    1 = nothing agrees. A model that predicts everything unstable gains little: its F1 stays small
-    however close its few right guesses are.
+    F1' = 2A / (2A + FP' + FN) with A = hits + silent runs predicted silent (silence is evidence: a run
+    correctly predicted quiet is one agreement) and FP' the false alarms less the displaced ones; e is
+    the normalised |error| summed over the hits, per agreement (in [0, 1]). 0 = no gap, 1 = nothing
+    agrees. A model that predicts everything unstable gains little: its F1' stays small however close
+    its few right guesses are.
     """
-    tp, fp, fn = sums[..., TP], sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN]
-    denom = 2 * tp + fp + fn
-    f1 = np.where(denom > 0, 2 * tp / np.where(denom > 0, denom, 1), 1.0)
-    norm = np.where(tp > 0, sums[..., SUM_NORM] / np.where(tp > 0, tp, 1), 0.0)
+    agree = sums[..., TP] + sums[..., TN_RUN]
+    fp, fn = sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN]
+    denom = 2 * agree + fp + fn
+    f1 = np.where(denom > 0, 2 * agree / np.where(denom > 0, denom, 1), 1.0)
+    norm = np.where(agree > 0, sums[..., SUM_NORM] / np.where(agree > 0, agree, 1), 0.0)
     return 1.0 - f1 * (1.0 - np.clip(norm, 0.0, 1.0))
 
 

@@ -47,7 +47,8 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'candidates': [x.name for x in d.ranked],
             'min_share': c.selection.min_share, 'penalty_per_parameter': c.selection.penalty_per_parameter,
             'min_increment': c.selection.min_increment, 'tie_probability': c.selection.tie_probability,
-            'confidence': c.selection.confidence,
+            'confidence': c.selection.confidence, 'max_f1_loss': c.selection.max_f1_loss,
+            'min_disc_participation': c.min_disc_participation,
         },
         'campaign': {
             'n_runs': d.n_runs, 'n_squeal_runs': d.n_squeal_runs, 'n_events': len(camp.events),

@@ -31,6 +31,7 @@ class SelectionConfig:
     min_increment: float = 0.05           # a second effect must add at least this share, penalty included
     tie_probability: float = 0.10         # bootstrap P(best - other <= 0) above which both are named
     confidence: float = 0.90              # two-sided bootstrap interval level
+    max_f1_loss: float = 0.05             # an identified model may not raise held-out 1 - F1 by more than this
 
 
 @dataclass

@@ -90,3 +90,13 @@ def test_displaced_mode_is_a_false_alarm_and_a_miss_but_the_score_forgives_the_f
     assert shifted.score == pytest.approx(deleted.score) == pytest.approx(1 - 2 / 3)
     assert far.displaced == 0
     assert far.score == pytest.approx(0.5)
+
+
+def test_silence_predicted_where_the_bench_is_silent_counts_as_agreement():
+    """Ten silent runs and one with a spurious tone: predicting silence beats predicting a squeal everywhere."""
+    camp = _campaign([[] for _ in range(10)] + [[(5000.0, 66.0)]])
+    quiet, _, _ = evaluate(camp, [_pred() for _ in range(11)], 0.05)
+    loud, _, _ = evaluate(camp, [_pred((3514, 20, 'disc')) for _ in range(11)], 0.05)
+    assert quiet.f1 == 0.0 and loud.f1 == 0.0          # the reported F1 has no true negatives
+    assert quiet.score == pytest.approx(1 - 20 / 21)   # 10 silent agreements against 1 miss
+    assert loud.score == 1.0
