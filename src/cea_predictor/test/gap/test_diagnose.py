@@ -90,3 +90,31 @@ def test_candidate_list_can_be_restricted_and_unknown_names_are_refused(toy, toy
     assert [c.name for c in d.ranked] == ['material_damping']
     with pytest.raises(GapError, match='no_such_effect'):
         diagnose(campaign, solve, effects, DiagnosisConfig(candidates=('no_such_effect',)))
+
+
+def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
+    """An effect silencing a brake that squeals in 30 % of its runs is refused: held-out 1 - F1 would grow."""
+    import numpy as np
+
+    from cea_predictor.gap.model import EffectInfo, Prediction
+    from cea_predictor.gap.tables import Event, Run, build_campaign
+
+    def solve(point, effects):
+        if effects.get('quiet', 0.0) > 0.0:
+            return Prediction(np.zeros(0), np.zeros(0), ())
+        return Prediction(np.array([3000.0]), np.array([10.0]), ('disc',))
+
+    effects = {'quiet': EffectInfo('quiet', 'quietness', '-', 0.0, 1.0, 0.0)}
+    rng = np.random.default_rng(0)
+    runs, events = [], []
+    for k in range(60):
+        p, v = 2.0 + 0.5 * (k % 6), 30.0 + 10.0 * (k // 6)
+        runs.append(Run('b', 'r', k, 10.0 * k, 10.0 * k + 5, p, v, 35.0))
+        if rng.random() < 0.3:
+            events.append(Event('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1,
+                                'r', k))
+    d = diagnose(build_campaign(runs, events, 0.05), solve, effects, CONFIG)
+    assert d.ranked[0].penalised_share >= CONFIG.selection.min_share   # it would pass on the score alone
+    assert d.comparison.after.f1 < d.comparison.before.f1
+    assert d.decision.identified == ()
+    assert 'raise the held-out 1 - F1' in d.decision.reason
