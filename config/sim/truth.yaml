@@ -6,20 +6,33 @@
 # radiates, so a mode's sound at the microphone scales with its disc participation.
 #
 # model: cea_engine      = cea_predictor.engine.solve(conditions, effects) with the effects below switched on
-#        instability_map = the configured windows below (stand-in and fallback; no CEA needed)
-#        auto            = cea_engine when cea_predictor.engine imports, else instability_map
 #
-# The sim-to-real gap this truth makes, against the baseline CEA (thesis chapter 6: 3514 Hz unstable at 3-4 bar,
-# seven unstable modes, six of them clip modes):
-#   * dominant squeal near 3400 Hz (not 3514 Hz) in 3.3-4.3 bar (not 3-4 bar), strongest at 40-60 rpm,
-#     heard up to 90 rpm, silent at 100-240 rpm, back at 3-4 bar around 338 rpm (the thesis's Fig. 5.4 run): the pad material is softer and more compressible than the FE pad set A
-#     (pad_compressibility: contact stiffness rises with pressure, which shifts the window up by ~0.3 bar and
-#     the frequency down), and warm pads are softer (pad_modulus_temperature: -0.4 Hz/degC);
-#   * the 2400 Hz events are rare (2 of 30 in the thesis, 3.8-4.0 bar): a pad-scatter-dependent mode that goes
-#     unstable only with some pads (occurrence 0.35 per application);
-#   * the clip modes the CEA calls unstable are damped by material damping the CEA neglects
-#     (material_damping) and radiate little (disc participation <= 0.1): silent at the microphone;
-#   * the 6800 Hz tone is the limit cycle's 2nd harmonic (plant acoustics), not a separate mode.
+# The sim-to-real gap this truth makes (model: cea_engine), against the baseline CEA (all effects off; thesis
+# chapter 5-6: disc mode 3514 Hz unstable at 3-4 bar, seven unstable modes, six of them clip modes; the engine's
+# baseline: 3528 Hz, 7 unstable at 4 bar / 45 rpm / mu 0.4). Measured on the plant (10 seeds, 4 s hold):
+#   * candidate effects (in the gap diagnosis's list), switched on in the truth:
+#       material_damping 0.0008 (disc damping ratio; pads 10x, caliper/carrier/clips 3x): damps five of the six
+#         clip modes the baseline calls unstable (3786, 4325, 4358, 4363, 4639 Hz) and narrows the disc mode's
+#         window to about 3.0-4.3 bar of contact pressure; the 881 Hz clip mode stays unstable but has no disc
+#         participation (< 0.01) and lies below the SAE J2521 band (1.25-16 kHz): silent at the microphone;
+#       pad_scatter +200 Hz (the fitted pads' first bending 200 Hz above the 3720 Hz of the EMA pad): moves the
+#         disc mode by < 5 Hz, keeps it unstable with the damping;
+#       occasional pads (35 % of applications): another batch, more compressible (pad_compressibility 0.08 1/bar)
+#         with pad_scatter +100 Hz: their disc 4ND mode (~2760 Hz in the engine) goes unstable at 3.7-4.2 bar
+#         line pressure: the rarer events (thesis: 2 of 30, at 3.8-4.0 bar);
+#   * bench terms, outside every CEA effect and the diagnosis's candidate list (the gap it must report as
+#     unexplained): frequency_shift_hz disc 5ND -120 Hz (3528 -> ~3400 Hz) and disc 4ND -355 Hz (~2760 ->
+#     ~2405 Hz; a far larger relative offset, 13 % vs 3.4 %, that no effect of the engine gives);
+#     pressure_loss_bar 0.2 (seal/guide-pin friction: line pressure above contact pressure); speed bands
+#     36-100 rpm (peak 55) and 250-420 rpm (peak 338, with the window 0.4 bar lower there, Fig. 5.4):
+#     the engine has no speed dependence, the bench squealed only at some speeds; growth_scale 4 and
+#     growth_offset 7 1/s (what the reduced model's real parts grow into on the bench);
+#   * result: squeal 3397-3410 Hz at 3.3-4.4 bar, 40-90 rpm (10/10 applications at 3.3-4.4 bar / 50 rpm, 91-96 dB;
+#     0/10 at 3.0 bar, 5/10 weak at 4.6 bar from the ramp's pass through the window; 0/10 at 30, 100, 150,
+#     240 rpm), at 3.5 bar / 338 rpm, 2404-2437 Hz in about 20 % of applications at 3.7-4.2 bar; the 6800 Hz
+#     tone is the limit cycle's 2nd harmonic (plant acoustics), not a mode.
+# model: instability_map = the configured windows at the end (stand-in and fallback; no CEA needed)
+#        auto            = cea_engine when cea_predictor.engine imports, else instability_map
 model: cea_engine
 
 # Truth with the CEA engine (model: cea_engine, the default): cea_predictor.engine.solve(conditions, effects) with
@@ -51,9 +64,10 @@ cea_engine:
     label: disc 4ND
     band_hz: [2500, 2900]
     occurrence_probability: 0.35
-    effects:
+    effects:                      # that batch: the truth's damping, more compressible, bending 100 Hz above 3720
       material_damping: 0.0008
-      pad_compressibility: 0.1      # pad_stiffening_per_bar [1/bar]: a more compressible friction material
+      pad_compressibility: 0.08     # pad_stiffening_per_bar [1/bar]
+      pad_scatter: 100.0            # pad_frequency_offset_hz [Hz]
 
 # The configured stand-in: growth = growth_max_per_s * min(margin(p), margin(v), margin(T)), where a margin is
 # 1 at the window's peak, 0 at its edges (low, high) and negative outside (down to -1). Frequencies drift
