@@ -149,7 +149,8 @@ class CeaTruth:
 
     The engine is solved on a grid of contact pressure (`pressure_step_bar`) and disc temperature
     (`temperature_step_c`) at `engine_speed_rpm` (the truth effects do not depend on speed; the speed bands
-    do) and interpolated linearly between grid points; the grid answers are cached for the process.
+    do) and interpolated linearly between grid points; the grid answers are cached for the process. Each mode's
+    disc participation is that of the reference point (4 bar contact, 35 degC): the plant reads it once.
     """
 
     name = 'cea_engine'
@@ -207,6 +208,7 @@ class CeaTruth:
         self.doublet_tolerance_hz = doublet_tolerance_hz
         self.occasional = self._parse_occasional(occasional)
         self._slots: list[tuple[str, int, Any]] | None = None
+        self._reference_shares: list[float] | None = None
 
     @staticmethod
     def _parse_occasional(section: Mapping[str, Any] | None) -> dict[str, Any] | None:
@@ -355,15 +357,18 @@ class CeaTruth:
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
         """The engine's modes (those below the frequency limit at the first call, always the same ones)."""
         # below the model's pressure range the pads barely touch: the plant lets every mode decay there anyway
+        if self._reference_shares is None:   # the plant reads disc shares once: those of the reference point
+            self._reference_shares = self._interpolated(4.0, self.engine_speed_rpm, 35.0)[3]
         margin, band_loss = 1.0, 0.0
         if self.speed_windows:   # the band the speed is in (the largest margin) and its extra pressure loss
             margin, band_loss = max((_window(speed_rpm, *w[:3]), w[3] if len(w) > 3 else 0.0)
                                     for w in self.speed_windows)
-        frequencies, real_parts, labels, shares = self._interpolated(
+        frequencies, real_parts, labels, _ = self._interpolated(
             pressure_bar - self.pressure_loss_bar - band_loss, speed_rpm, disc_temperature_c)
         n_base = len(frequencies) - (1 if self.occasional is not None else 0)
         out = []
-        for i, (freq, real, label, share) in enumerate(zip(frequencies, real_parts, labels, shares, strict=True)):
+        for i, (freq, real, label, share) in enumerate(zip(frequencies, real_parts, labels, self._reference_shares,
+                                                           strict=True)):
             growth = self.growth_scale * real - self.growth_offset_per_s
             if growth > 0.0:   # friction-driven: scaled inside the speed bands, damped outside
                 growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s

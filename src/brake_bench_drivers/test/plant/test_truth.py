@@ -167,7 +167,8 @@ def test_cea_truth_slots_keep_their_labels_across_pressure() -> None:
     assert len(disc) == 2
     assert high[disc[0]].growth_per_s > 0.0 > high[disc[1]].growth_per_s   # unstable member in the first slot
     assert high[disc[0]].disc_participation > 0.9
-    assert low[disc[0]].disc_participation > 0.5   # the plant takes disc shares from its first (0 bar) answer
+    # the plant reads disc shares once (its first, 0 bar answer): the truth gives those of its reference point
+    assert [m.disc_participation for m in low] == [m.disc_participation for m in high]
 
 
 def test_cea_truth_speed_band_pressure_loss() -> None:
