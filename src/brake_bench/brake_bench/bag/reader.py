@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,13 +38,13 @@ def bag_paths(path: Path) -> list[Path]:
 
 def topics_in(path: Path) -> dict[str, str]:
     """Topic -> message type of a recording."""
-    with AnyReader(bag_paths(path), default_typestore=bench_typestore()) as reader:
+    with open_recording(path) as reader:
         return {c.topic: c.msgtype for c in reader.connections}
 
 
-def read_messages(path: Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
-    """Messages of a recording in time order, optionally only those of some topics."""
-    wanted = set(topics) if topics is not None else None
+@contextmanager
+def open_recording(path: Path) -> Iterator[AnyReader]:
+    """An opened rosbags AnyReader over every bag of a recording, with our types; errors name the path."""
     try:
         reader = AnyReader(bag_paths(path), default_typestore=bench_typestore())
         reader.open()
@@ -53,8 +54,15 @@ def read_messages(path: Path, topics: Iterable[str] | None = None) -> Iterator[B
         msg = f'{path}: cannot open recording: {exc}'
         raise BenchError(msg) from exc
     try:
+        yield reader
+    finally:
+        reader.close()
+
+
+def read_messages(path: Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
+    """Messages of a recording in time order, optionally only those of some topics."""
+    wanted = set(topics) if topics is not None else None
+    with open_recording(path) as reader:
         conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
         for conn, timestamp, raw in reader.messages(connections=conns):
             yield BagMessage(conn.topic, conn.msgtype, timestamp, reader.deserialize(raw, conn.msgtype))
-    finally:
-        reader.close()

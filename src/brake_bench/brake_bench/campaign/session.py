@@ -142,20 +142,12 @@ class BenchSession:
 
     def call(self, service: str, srv_type: Any, request: Any, timeout_s: float = 10.0) -> Any:
         """Call a service (async, waited on here); raises BenchError when it is absent or silent."""
-        client = self.node.create_client(srv_type, service)
+        from brake_bench_ros import ServiceCallError, call_service
+
         try:
-            if not client.wait_for_service(timeout_sec=timeout_s):
-                msg = f'service {service} not available within {timeout_s:g} s'
-                raise BenchError(msg)
-            future = client.call_async(request)
-            done = threading.Event()
-            future.add_done_callback(lambda _f: done.set())
-            if not done.wait(timeout_s):
-                msg = f'service {service} did not answer within {timeout_s:g} s'
-                raise BenchError(msg)
-            return future.result()
-        finally:
-            self.node.destroy_client(client)
+            return call_service(self.node, service, srv_type, request, timeout_s)
+        except ServiceCallError as exc:
+            raise BenchError(str(exc)) from exc
 
     def start(self, matrix: str, run_id: str, ready_timeout_s: float = 30.0) -> str:
         """Start a matrix, retrying while the controller says the bench is not ready yet; returns the run id."""

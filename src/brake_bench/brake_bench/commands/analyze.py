@@ -133,24 +133,15 @@ class ChunkMerger:
 def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) -> Any:
     """Analyse one bench recording: every SignalChunk through the detector in recorded order, split by step."""
     import numpy as np
-    from rosbags.highlevel import AnyReader
 
-    from brake_bench.bag import bag_paths, bench_typestore
+    from brake_bench.bag import open_recording
     from brake_bench.errors import BenchError
     from brake_bench.recording.runlog import RunLog, read_index
     from squeal_detector.detector import Chunk
     from squeal_detector.offline.analysis import RecordingAnalyzer, Step
     from squeal_detector.operating_point import OperatingPoint
 
-    try:
-        reader = AnyReader(bag_paths(path), default_typestore=bench_typestore())
-        reader.open()
-    except BenchError:
-        raise
-    except Exception as exc:
-        msg = f'{path}: cannot open recording: {exc}'
-        raise BenchError(msg) from exc
-    try:
+    with open_recording(path) as reader:
         topics = {c.topic: c.msgtype for c in reader.connections}
         if SIGNAL_CHUNK not in topics.values():
             msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
@@ -181,8 +172,6 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
                               speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
             if progress is not None and i % 200 == 0 and end_ns > start_ns:
                 progress((timestamp_ns - start_ns) / (end_ns - start_ns))
-    finally:
-        reader.close()
     merger.flush()
     spans = runlog.steps
     if not spans and path.is_dir():

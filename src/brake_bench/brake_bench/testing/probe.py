@@ -12,6 +12,8 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 
+from brake_bench_ros import call_service
+
 RELIABLE = QoSProfile(depth=1000)
 
 
@@ -108,21 +110,8 @@ class RosProbe:
         self._publishers[topic].publish(msg)
 
     def call(self, service: str, srv_type: Any, request: Any, timeout: float = 10.0) -> Any:
-        """Call a service and return its response; raises TimeoutError."""
-        client = self.node.create_client(srv_type, service)
-        try:
-            if not client.wait_for_service(timeout_sec=timeout):
-                msg = f'service {service} not available within {timeout} s'
-                raise TimeoutError(msg)
-            future = client.call_async(request)
-            done = threading.Event()
-            future.add_done_callback(lambda _f: done.set())
-            if not done.wait(timeout):
-                msg = f'service {service} did not answer within {timeout} s'
-                raise TimeoutError(msg)
-            return future.result()
-        finally:
-            self.node.destroy_client(client)
+        """Call a service and return its response; raises ServiceCallError (a TimeoutError)."""
+        return call_service(self.node, service, srv_type, request, timeout)
 
 
 def init_once(domain_id: int) -> None:
