@@ -18,7 +18,7 @@ MODULE = 'brake_bench_drivers.nodes.bench_drivers'
 
 def _params(tmp_path: Path, sim: dict[str, Any] | None = None, daq: dict[str, Any] | None = None) -> Path:
     return write_params_file(tmp_path / 'bench_drivers.yaml', {
-        'bench_drivers': {'seed': 1, 'real_time_factor': 3.0, 'publish_clock': True, 'truth_model': 'instability_map',
+        'bench_drivers': {'seed': 1, 'real_time_factor': 3.0, 'publish_clock': True,   # the default truth (engine)
                           **(sim or {})},
         'can_driver': {'backend': 'sim', 'publish_rate_hz': 20.0, 'pressure_max_bar': 10.0},
         'daq_driver': {'backend': 'sim', 'sample_rate_hz': 20000.0, 'chunk_duration_s': 0.05, **(daq or {})},
