@@ -55,7 +55,7 @@ def bench_plant(rate: float) -> None:
     from brake_bench_drivers.plant import PlantConfig, SimulatedBench, run_application
     from brake_bench_drivers.plant.truth import load_truth
 
-    truth = load_truth(model='instability_map')
+    truth = load_truth()   # the default truth (config/sim/truth.yaml): the CEA engine with effects
     bench = SimulatedBench(PlantConfig().with_sample_rate(rate), seed=0, truth=truth)
     t0 = time.perf_counter()
     r = run_application(bench, 3.9, 50.0, hold_s=10.0, render=True)
@@ -93,7 +93,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
     work = Path(tempfile.mkdtemp(prefix='bench_drivers_'))
     params = write_params_file(work / 'params.yaml', {
         'bench_drivers': {'seed': 0, 'real_time_factor': rtf, 'publish_clock': True,
-                          'truth_model': 'instability_map', 'clock_period_s': clock_period_s},
+                          'clock_period_s': clock_period_s},
         'can_driver': {'backend': 'sim'},
         'daq_driver': {'backend': 'sim', 'sample_rate_hz': rate, 'chunk_duration_s': 0.05},
     })
