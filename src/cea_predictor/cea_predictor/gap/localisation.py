@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from cea_predictor.gap.jsonsafe import json_safe
 from cea_predictor.gap.metrics import FN, FP, STATS, TP, Pair, Unmatched, metrics_of_sums
 from cea_predictor.gap.tables import Campaign
 
@@ -79,20 +80,10 @@ class Localisation:
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json (NaN becomes None)."""
-        return _clean({'bins': {k: [asdict(b) for b in v] for k, v in self.bins.items()},
+        return json_safe({'bins': {k: [asdict(b) for b in v] for k, v in self.bins.items()},
                        'frequency_bands': [asdict(b) for b in self.bands],
                        'trends': [asdict(t) for t in self.trends],
                        'modes': [asdict(m) for m in self.modes], 'findings': self.findings})
-
-
-def _clean(obj: object) -> object:
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
 
 
 def _edges(values: np.ndarray, variable: str) -> np.ndarray:

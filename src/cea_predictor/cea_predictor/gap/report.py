@@ -15,22 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from cea_predictor.gap.diagnose import Diagnosis, DiagnosisConfig
+from cea_predictor.gap.jsonsafe import json_safe
 from cea_predictor.gap.metrics import GapMetrics, run_stats, score_of_sums
 
 SCHEMA = 'brake_bench.gap/1'
-
-
-def _clean(obj: object) -> object:
-    if isinstance(obj, float | np.floating):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
 
 
 def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
@@ -72,7 +60,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
                    for s in d.splits],
         'timing': {'elapsed_s': d.elapsed_s, 'n_solves': d.n_solves},
     }
-    return _clean(out)  # type: ignore[return-value]
+    return json_safe(out)  # type: ignore[return-value]
 
 
 def _range(x: np.ndarray) -> list[float]:

@@ -20,6 +20,7 @@ import numpy as np
 from cea_predictor.gap.campaign import BenchModel, Step, simulate_campaign
 from cea_predictor.gap.diagnose import Diagnosis, DiagnosisConfig, diagnose
 from cea_predictor.gap.fit import predictions
+from cea_predictor.gap.jsonsafe import json_safe
 from cea_predictor.gap.metrics import run_stats
 from cea_predictor.gap.model import CachedSolver, EffectInfo, SolveFn
 from cea_predictor.gap.selection import shares
@@ -63,17 +64,7 @@ class TrialResult:
         """Plain dict (NaN as None)."""
         d = asdict(self)
         d['identified'] = list(self.identified)
-        return _clean(d)  # type: ignore[return-value]
-
-
-def _clean(obj: object) -> object:
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
+        return json_safe(d)  # type: ignore[return-value]
 
 
 def draw_strength(info: EffectInfo, rng: np.random.Generator, min_fraction: float = 0.2) -> float:
@@ -156,7 +147,7 @@ class Validation:
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for validation.json."""
-        return {'summary': _clean(self.summary), 'labels': self.labels,
+        return {'summary': json_safe(self.summary), 'labels': self.labels,
                 'confusion': self.confusion.astype(int).tolist(), 'trials': [t.to_dict() for t in self.trials]}
 
 
