@@ -28,39 +28,41 @@ def _up(config: Path, tmp_path: Path, *extra: str) -> subprocess.Popen[str]:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
 
 
-TWO_NODES = """
+# Node names of this session's own (pid), so that nodes left over by another session cannot satisfy a wait.
+A, B = f'idle_a_{os.getpid()}', f'idle_b_{os.getpid()}'
+TWO_NODES = f"""
 brake_bench_up:
   ros__parameters:
-    nodes: ["idle_a=idle_node", "idle_b=idle_node"]
+    nodes: ["{A}=idle_node", "{B}=idle_node"]
     startup_timeout_s: 30.0
     shutdown_timeout_s: 5.0
-idle_b:
+{B}:
   ros__parameters:
-    die_after_s: {die}
+    die_after_s: {{die}}
 """
 
 
 def test_graph_comes_up_and_sigterm_stops_every_node(tmp_path: Path, ros: RosProbe) -> None:
     proc = _up(_config(tmp_path, TWO_NODES.format(die=0.0)), tmp_path)
     try:
-        ros.wait_for_node('idle_a', timeout=30)
-        ros.wait_for_node('idle_b', timeout=30)
+        ros.wait_for_node(A, timeout=30)
+        ros.wait_for_node(B, timeout=30)
     finally:
         proc.send_signal(signal.SIGTERM)
         out, err = proc.communicate(timeout=30)
     assert proc.returncode == 0, err
     assert 'SIGTERM received' in out
-    assert 'idle_a: 0' in out
-    assert 'idle_b: 0' in out
-    assert (tmp_path / 'logs' / 'idle_a.log').exists()
+    assert f'{A}: 0' in out
+    assert f'{B}: 0' in out
+    assert (tmp_path / 'logs' / f'{A}.log').exists()
 
 
 def test_a_node_that_dies_stops_the_graph_and_is_named(tmp_path: Path) -> None:
     proc = _up(_config(tmp_path, TWO_NODES.format(die=1.5)), tmp_path)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 1
-    assert "node 'idle_b' (idle_node) exited with code 3" in err
-    assert 'idle_a: 0' in out
+    assert f"node '{B}' (idle_node) exited with code 3" in err
+    assert f'{A}: 0' in out
 
 
 @pytest.mark.parametrize(('text', 'expected'), [

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+from sensor_msgs.msg import FluidPressure
 
 from brake_bench.bag import read_messages, topics_in
 from brake_bench.bringup import Graph, NodeProcess, NodeSpec, load_bringup, node_command
@@ -192,6 +193,7 @@ def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:  
 def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """A rogue 9 bar command (a stuck valve) overrides the hold: over-pressure FAULT, pressure released."""
     overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}   # the controller does not re-command
+    pressure = ros.subscribe('/bench/pressure', FluidPressure)
     with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, out):
         run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_over')
         _wait_state(session, run_id, 'HOLDING')
@@ -203,7 +205,9 @@ def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None: 
         assert re.search(r'over-pressure: ([0-9.]+) bar > limit 8 bar', fault.message), fault.message
         measured = float(re.search(r'over-pressure: ([0-9.]+) bar', fault.message).group(1))
         assert measured > 8.0
-        time.sleep(2.0)
+        # Released: wait (bench time passes at its own pace on a loaded machine) until the gauge reads < 0.5 bar.
+        pressure.wait_for(lambda ms: bool(ms) and ms[-1].fluid_pressure < 0.5e5, timeout=30.0)
+        time.sleep(0.5)   # let the recorder take the last readings before the graph stops
     recording = out / 'recording'
     pressures = [(m.timestamp_ns * 1e-9, m.msg.fluid_pressure / 1e5)
                  for m in read_messages(recording, ['/bench/pressure'])]

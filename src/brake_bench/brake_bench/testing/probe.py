@@ -8,6 +8,7 @@ from collections.abc import Callable
 from typing import Any
 
 import rclpy
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
@@ -22,7 +23,20 @@ class Collector:
 
     def __init__(self) -> None:
         self.messages: list[Any] = []
+        self.matched_publishers = 0
         self._cond = threading.Condition()
+
+    def _on_matched(self, status: Any) -> None:
+        with self._cond:
+            self.matched_publishers = status.current_count
+            self._cond.notify_all()
+
+    def wait_matched(self, publishers: int = 1, timeout: float = 20.0) -> None:
+        """Wait until this subscription is matched with that many publishers (DDS discovery done both ways)."""
+        with self._cond:
+            if not self._cond.wait_for(lambda: self.matched_publishers >= publishers, timeout=timeout):
+                msg = f'subscription matched {self.matched_publishers} of {publishers} publishers within {timeout} s'
+                raise TimeoutError(msg)
 
     def _on_message(self, msg: Any) -> None:
         with self._cond:
@@ -96,18 +110,29 @@ class RosProbe:
         """Collect every message of a topic from now on."""
         collector = Collector()
         profile = qos_profile_sensor_data if sensor_data else (qos or RELIABLE)
-        self.node.create_subscription(msg_type, topic, collector._on_message, profile)
+        self.node.create_subscription(msg_type, topic, collector._on_message, profile,
+                                      event_callbacks=SubscriptionEventCallbacks(matched=collector._on_matched))
         return collector
 
     def collect(self, topic: str, msg_type: Any, n: int, timeout: float = 10.0) -> list[Any]:
         """Subscribe and return the first n messages."""
         return self.subscribe(topic, msg_type).wait_for(n, timeout)[:n]
 
+    def _publisher(self, topic: str, msg_type: Any, qos: QoSProfile | None) -> Any:
+        if topic not in self._publishers:
+            self._publishers[topic] = self.node.create_publisher(msg_type, topic, qos or RELIABLE)
+        return self._publishers[topic]
+
     def publish(self, topic: str, msg: Any, qos: QoSProfile | None = None) -> None:
         """Publish a message (the publisher is created once per topic)."""
-        if topic not in self._publishers:
-            self._publishers[topic] = self.node.create_publisher(type(msg), topic, qos or RELIABLE)
-        self._publishers[topic].publish(msg)
+        self._publisher(topic, type(msg), qos).publish(msg)
+
+    def wait_publisher_matched(self, topic: str, msg_type: Any, qos: QoSProfile | None = None,
+                               subscribers: int = 1, timeout: float = 20.0) -> None:
+        """Create our publisher on the topic and wait until that many subscriptions are matched with it."""
+        pub = self._publisher(topic, msg_type, qos)
+        self._poll(lambda: pub.get_subscription_count() >= subscribers, timeout,
+                   f'{subscribers} matched subscription(s) on {topic}')
 
     def call(self, service: str, srv_type: Any, request: Any, timeout: float = 10.0) -> Any:
         """Call a service and return its response; raises ServiceCallError (a TimeoutError)."""

@@ -141,6 +141,7 @@ class SquealDetectorNode(Node):
         self.idle_end_s = float(self.declare_parameter('idle_end_s', 2.0).value)
         audio_topic = str(self.declare_parameter('audio_topic', Topics.AUDIO).value)
         vibration_topic = str(self.declare_parameter('vibration_topic', Topics.VIBRATION).value)
+        _warm_up(self.settings)
         self.detector = Detector(self.settings)
         self._last_sent: dict[int, float] = {}
         self.counts = {'chunks': 0, 'frames': 0, 'nan_frames': 0, 'clipped_frames': 0, 'gap_frames': 0,
@@ -241,6 +242,17 @@ class SquealDetectorNode(Node):
     def close(self) -> None:
         """End the live events (published as ENDED) before the node goes away."""
         self._publish_updates(self.detector.finish())
+
+
+def _warm_up(settings: DetectorSettings) -> None:
+    """Run the STFT path once on silence before subscribing, so the first real chunk does not stall the node.
+
+    The first call imports and plans scipy's FFT machinery (about a second on a cold machine); chunks that arrive
+    meanwhile would overflow the subscription's queue.
+    """
+    fs = 20000.0
+    silence = np.zeros(int(fs * settings.window_length_s * 3), dtype=np.float32)
+    Detector(settings).feed(Chunk('audio', 'Pa', fs, 0, 0.0, silence))
 
 
 def main(args: list[str] | None = None) -> int:

@@ -61,7 +61,7 @@ def _chunk_msg(c: Chunk):
 def test_node_reports_the_offline_events(ros, nodes) -> None:
     """Chunks published over DDS: the node's ENDED events equal the offline detection of the same chunks."""
     from brake_bench_msgs.msg import OperatingPoint as OperatingPointMsg
-    from brake_bench_msgs.msg import SpectrumPeaks, SquealEvent
+    from brake_bench_msgs.msg import SignalChunk, SpectrumPeaks, SquealEvent
     from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics
     from squeal_detector.nodes.detector import from_time, to_time
 
@@ -74,8 +74,12 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
     ros.wait_for_subscriber(Topics.OPERATING_POINT, timeout=30.0)
     events = ros.subscribe(Topics.EVENTS, SquealEvent, QOS_EVENTS)
     peaks = ros.subscribe(Topics.PEAKS, SpectrumPeaks, QOS_EVENTS)
-    ros.wait_for_topic(Topics.EVENTS)
-    time.sleep(0.5)  # let the probe's subscriptions match the node's publishers
+    # Discovery done both ways before the first chunk: no chunk, peak or event can be lost to it.
+    events.wait_matched(1, timeout=30.0)
+    peaks.wait_matched(1, timeout=30.0)
+    ros.wait_publisher_matched(Topics.AUDIO, SignalChunk, QOS_SIGNAL, timeout=30.0)
+    ros.wait_publisher_matched(Topics.VIBRATION, SignalChunk, QOS_SIGNAL, timeout=30.0)
+    ros.wait_publisher_matched(Topics.OPERATING_POINT, OperatingPointMsg, QOS_EVENTS, timeout=30.0)
     op_iter = iter(ops)
     next_op = next(op_iter, None)
     for c in chunks:
