@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 from collections.abc import Iterator
 from pathlib import Path
@@ -16,6 +17,7 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_STATIC_PEERS', None)
 
 REPO_ROOT = Path(__file__).resolve().parent
+_PROBES = itertools.count()
 
 
 @pytest.fixture(scope='session')
@@ -25,17 +27,23 @@ def repo_root() -> Path:
 
 
 @pytest.fixture(scope='session')
-def ros() -> Iterator[RosProbe]:
-    """An rclpy probe node on this session's domain, spinning in the background."""
+def ros_context() -> Iterator[None]:
+    """Initialise rclpy once for the session, on this session's domain."""
     import rclpy
 
     from brake_bench.testing.probe import init_once
 
     init_once(int(os.environ['ROS_DOMAIN_ID']))
-    probe = RosProbe()
+    yield
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def ros(ros_context: None) -> Iterator[RosProbe]:
+    """A probe node of this test's own, spinning in the background; destroyed after the test with all it made."""
+    probe = RosProbe(f'test_probe_{os.getpid()}_{next(_PROBES)}')
     yield probe
     probe.close()
-    rclpy.try_shutdown()
 
 
 @pytest.fixture

@@ -13,14 +13,18 @@ import threading
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 
-def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None,
-             threads: int = 1) -> int:
-    """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0."""
+def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None) -> int:
+    """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
+
+    One executor thread: callbacks stay short and heavy work has threads of its own (plant, DAQ reader, CAN
+    receiver). rclpy's multi-threaded executor busy-loops on ready entities whose callback group is busy and
+    takes the GIL from exactly those threads.
+    """
     stop = threading.Event()
 
     def on_signal(_signum: int, _frame: object) -> None:
@@ -32,7 +36,7 @@ def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] |
                signal_handler_options=SignalHandlerOptions.NO)
     made = factory()
     nodes = [made] if isinstance(made, Node) else list(made)
-    executor = SingleThreadedExecutor() if threads == 1 else MultiThreadedExecutor(num_threads=threads)
+    executor = SingleThreadedExecutor()
     for node in nodes:
         executor.add_node(node)
     try:

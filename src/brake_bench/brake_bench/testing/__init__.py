@@ -1,6 +1,6 @@
 """Test support shared by every package's tests: DDS isolation, nodes as real processes, a probe node.
 
-Fixtures (repo-root conftest.py): `ros` (RosProbe, session), `nodes` (NodeLauncher: nodes.start(module, name,
+Fixtures (repo-root conftest.py): `ros` (RosProbe, one per test), `nodes` (NodeLauncher: nodes.start(module, name,
 params={...}) runs `python -m module --ros-args -r __node:=name --params-file ...`), `repo_root`.
 Nodes themselves should end their module with `sys.exit(run_node(MyNode))` from brake_bench_ros, which gives a
 clean exit 0 and a call of the node's close() on SIGINT/SIGTERM, and take topic names and QoS from

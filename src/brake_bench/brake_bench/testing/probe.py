@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -9,7 +10,7 @@ from typing import Any
 
 import rclpy
 from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 
@@ -59,18 +60,35 @@ class Collector:
 
 
 class RosProbe:
-    """A test-side node spun in a background thread."""
+    """A test-side node spun in a background thread; one per test, so nothing it subscribed outlives the test."""
 
     def __init__(self, name: str = 'test_probe') -> None:
         self.node = Node(name)
-        self._executor = MultiThreadedExecutor(num_threads=2)
+        self.errors: list[BaseException] = []
+        # One thread: a multi-threaded executor busy-loops on entities its mutually exclusive group holds back,
+        # taking the GIL from the test thread (a 4 ms sleep then lasts 60 ms and publishing falls behind).
+        self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
         self._publishers: dict[str, Any] = {}
-        self._thread = threading.Thread(target=self._executor.spin, name='probe-spin', daemon=True)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, name=f'{name}-spin', daemon=True)
         self._thread.start()
 
+    def _spin(self) -> None:
+        # A callback's exception surfaces in this thread; it must not stop the spinning every later wait depends on.
+        while not self._stop.is_set() and self.node.context.ok():
+            try:
+                self._executor.spin_once(timeout_sec=0.1)
+            except ExternalShutdownException:
+                return
+            except Exception as exc:
+                self.errors.append(exc)
+                print(f'probe {self.node.get_name()}: callback raised {exc!r}', file=sys.stderr)
+
     def close(self) -> None:
-        """Stop spinning and destroy the node."""
+        """Stop spinning and destroy the node with every subscription, publisher and client it made."""
+        self._stop.set()
+        self._thread.join(timeout=5.0)
         self._executor.shutdown(timeout_sec=2.0)
         self.node.destroy_node()
 

@@ -253,7 +253,7 @@ def _make() -> list[Node]:
 
 def main(args: list[str] | None = None) -> int:
     """Run the simulated bench with both drivers in this process."""
-    return run_node(_make, args, threads=3)
+    return run_node(_make, args)
 
 
 if __name__ == '__main__':

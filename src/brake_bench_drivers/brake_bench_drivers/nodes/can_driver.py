@@ -290,7 +290,7 @@ def _make() -> CanDriver:
 
 def main(args: list[str] | None = None) -> int:
     """Run the CAN driver alone (hardware bench or CAN log replay)."""
-    return run_node(_make, args, threads=2)
+    return run_node(_make, args)
 
 
 if __name__ == '__main__':

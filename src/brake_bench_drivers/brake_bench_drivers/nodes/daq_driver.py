@@ -224,7 +224,7 @@ def _make() -> DaqDriver:
 
 def main(args: list[str] | None = None) -> int:
     """Run the DAQ driver alone (hardware bench or file replay)."""
-    return run_node(_make, args, threads=2)
+    return run_node(_make, args)
 
 
 if __name__ == '__main__':

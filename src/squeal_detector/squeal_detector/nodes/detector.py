@@ -177,8 +177,15 @@ class SquealDetectorNode(Node):
             self._publish_updates(self.detector.finish())
 
     def _on_chunk(self, msg: SignalChunk) -> None:
-        self._last_chunk = time.monotonic()
+        try:
+            self._feed(msg)
+        finally:
+            # Stamped when done: a chunk that took long to process must not look like a stopped DAQ.
+            self._last_chunk = time.monotonic()
+
+    def _feed(self, msg: SignalChunk) -> None:
         started = time.thread_time()
+        wall = time.monotonic()
         try:
             result = self.detector.feed(chunk_from_msg(msg))
         except DetectorError as exc:
@@ -201,6 +208,8 @@ class SquealDetectorNode(Node):
                     self.peaks_pub.publish(peaks_msg)
         self._publish_updates(result.updates)
         self._cpu_s += time.thread_time() - started
+        if (took := time.monotonic() - wall) > 0.5:
+            self.get_logger().warning(f'chunk {msg.channel} #{msg.first_sample_index} took {took:.2f} s')
 
     def _publish_updates(self, updates: list[EventUpdate]) -> None:
         for u in updates:
