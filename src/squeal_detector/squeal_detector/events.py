@@ -114,7 +114,6 @@ class Track:
     clipped: bool = False
     confirmed: bool = False
     peak_index: int = 0
-    peak_op: OperatingPoint = UNKNOWN
     order_counts: dict[int, int] = field(default_factory=dict)
     start_time: float | None = None
     """Refined start, fixed once the first window of the tone is complete."""
@@ -132,7 +131,7 @@ class Track:
         return self.times[-1]
 
     def add(self, time_s: float, freq: float, gate: float, db: float, dba: float, prom: float,
-            order: int, fundamental: float, clipped: bool, op_at: Callable[[float], OperatingPoint]) -> None:
+            order: int, fundamental: float, clipped: bool) -> None:
         """Append one frame's peak."""
         self.times.append(time_s)
         self.freqs.append(freq)
@@ -146,10 +145,8 @@ class Track:
         self.clipped |= clipped
         if len(self.gates) == 1 or gate > self.gates[self.peak_index]:
             self.peak_index = len(self.gates) - 1
-            self.peak_op = op_at(time_s)
 
-    def prepend(self, frames: list[tuple[float, Row]], clipped: list[bool],
-                op_at: Callable[[float], OperatingPoint]) -> None:
+    def prepend(self, frames: list[tuple[float, Row]], clipped: list[bool]) -> None:
         """Put earlier frames (time, peak row) of the same tone before the first one."""
         if not frames:
             return
@@ -166,7 +163,6 @@ class Track:
             self.order_counts[r[5]] = self.order_counts.get(r[5], 0) + 1
         self.clipped |= any(clipped)
         self.peak_index = max(range(len(self.gates)), key=self.gates.__getitem__)
-        self.peak_op = op_at(self.times[self.peak_index])
 
 
 class EventTracker:
@@ -259,10 +255,10 @@ class EventTracker:
                     best, best_d = k, d
             if best >= 0:
                 matched.add(best)
-                self.tracks[best].add(t, *row, clipped, self._op_at)
+                self.tracks[best].add(t, *row, clipped)
             elif row[1] >= self.on_level and row[4] >= min_prom:
                 tr = Track(self.channel, t)
-                tr.add(t, *row, clipped, self._op_at)
+                tr.add(t, *row, clipped)
                 self._look_back(tr)
                 born.append(tr)
         self._recent.append((t, clipped, rows))
@@ -302,7 +298,7 @@ class EventTracker:
             clipped.append(clip)
             f, t_next = match[0], tp
         earlier.reverse()
-        tr.prepend(earlier, clipped, self._op_at)
+        tr.prepend(earlier, clipped)
 
     def _end_stale(self, t: float) -> list[EventUpdate]:
         updates: list[EventUpdate] = []
@@ -369,4 +365,6 @@ class EventTracker:
             frequency_hz=tr.freqs[p], frequency_min_hz=min(tr.freqs), frequency_max_hz=max(tr.freqs),
             peak_spl_dba=dba, peak_spl_db=max(tr.dbs), prominence_db=tr.proms[p],
             harmonic_order=order, fundamental_hz=fundamental, confirmed=tr.confirmed,
-            operating_point=tr.peak_op, peak_time_s=tr.times[p], clipped=tr.clipped)
+            # Looked up now, not when the peak was seen: live, the operating point of that moment may arrive
+            # on its own topic after the audio does; by the event's end it is there, as it is offline.
+            operating_point=self._op_at(tr.times[p]), peak_time_s=tr.times[p], clipped=tr.clipped)
