@@ -3,6 +3,8 @@
 rclpy's own signal handlers shut the context down and raise KeyboardInterrupt wherever the process happens
 to be (even in an import or a finally clause), so a node interrupted early dies by the signal. Here the signals
 only set a flag; the spin loop sees it, the node's `close()` (if it has one) runs, e.g. to close a bag.
+A node that refuses its configuration (an error of the package's type while it is built) exits 2 with one line
+on stderr, the same way for every node, instead of a traceback.
 """
 
 from __future__ import annotations
@@ -18,8 +20,12 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 
-def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None) -> int:
+def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None, *,
+             name: str = '', config_errors: tuple[type[Exception], ...] = ()) -> int:
     """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
+
+    An exception of a type in `config_errors` raised by `factory` is bad configuration: its message (which names
+    the field and the value) is printed as `name: message` on stderr and 2 is returned, with rclpy shut down.
 
     One executor thread: callbacks stay short and heavy work has threads of its own (plant, DAQ reader, CAN
     receiver). rclpy's multi-threaded executor busy-loops on ready entities whose callback group is busy and
@@ -34,7 +40,12 @@ def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] |
         signal.signal(sig, on_signal)
     rclpy.init(args=list(args) if args is not None else sys.argv,
                signal_handler_options=SignalHandlerOptions.NO)
-    made = factory()
+    try:
+        made = factory()
+    except config_errors as exc:
+        print(f'{name or "node"}: {exc}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
     nodes = [made] if isinstance(made, Node) else list(made)
     executor = SingleThreadedExecutor()
     for node in nodes:

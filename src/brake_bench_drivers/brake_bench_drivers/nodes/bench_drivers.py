@@ -242,18 +242,14 @@ class BenchSimulation(Node):
 
 
 def _make() -> list[Node]:
-    try:
-        sim = BenchSimulation(node_ros_args(sys.argv))
-    except DriverError as exc:
-        print(f'bench_drivers: {exc}', file=sys.stderr)
-        raise SystemExit(2) from exc
+    sim = BenchSimulation(node_ros_args(sys.argv))
     sim.start()
     return [sim, sim.can, sim.daq]
 
 
 def main(args: list[str] | None = None) -> int:
     """Run the simulated bench with both drivers in this process."""
-    return run_node(_make, args)
+    return run_node(_make, args, name='bench_drivers', config_errors=(DriverError,))
 
 
 if __name__ == '__main__':

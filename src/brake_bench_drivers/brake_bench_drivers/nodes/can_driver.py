@@ -280,17 +280,9 @@ class CanDriver(Node):
             self.bus.shutdown()
 
 
-def _make() -> CanDriver:
-    try:
-        return CanDriver()
-    except DriverError as exc:
-        print(f'can_driver: {exc}', file=sys.stderr)
-        raise SystemExit(2) from exc
-
-
 def main(args: list[str] | None = None) -> int:
     """Run the CAN driver alone (hardware bench or CAN log replay)."""
-    return run_node(_make, args)
+    return run_node(CanDriver, args, name='can_driver', config_errors=(DriverError,))
 
 
 if __name__ == '__main__':

@@ -214,17 +214,9 @@ class DaqDriver(Node):
             self.backend.close()
 
 
-def _make() -> DaqDriver:
-    try:
-        return DaqDriver()
-    except DriverError as exc:
-        print(f'daq_driver: {exc}', file=sys.stderr)
-        raise SystemExit(2) from exc
-
-
 def main(args: list[str] | None = None) -> int:
     """Run the DAQ driver alone (hardware bench or file replay)."""
-    return run_node(_make, args)
+    return run_node(DaqDriver, args, name='daq_driver', config_errors=(DriverError,))
 
 
 if __name__ == '__main__':

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import can
@@ -16,6 +19,21 @@ pytestmark = pytest.mark.dds
 
 def _level(status) -> int:
     return status.level[0] if isinstance(status.level, bytes) else int(status.level)
+
+
+@pytest.mark.parametrize(('module', 'ros_args', 'expected'), [
+    ('daq_driver', ['-p', 'sample_rate_hz:=100.0'], 'daq_driver: sample_rate_hz = 100 is outside [1000, 51200] Hz'),
+    ('can_driver', ['-p', 'publish_rate_hz:=-1.0'], 'can_driver: parameter publish_rate_hz = -1.0 must be a positive'),
+    ('bench_drivers', ['-p', 'clock_period_s:=0.0'],
+     'bench_drivers: parameter clock_period_s = 0.0 must be a positive'),
+])
+def test_bad_parameter_exits_2_naming_it(module: str, ros_args: list[str], expected: str) -> None:
+    """Each driver entry point refuses a bad parameter with exit code 2 and one line naming it, no traceback."""
+    proc = subprocess.run([sys.executable, '-m', f'brake_bench_drivers.nodes.{module}', '--ros-args', *ros_args],
+                          capture_output=True, text=True, timeout=120, env=dict(os.environ), check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert expected in proc.stderr
+    assert 'Traceback' not in proc.stderr
 
 
 def test_daq_driver_replays_a_file_calibrated(ros, nodes, tmp_path: Path) -> None:
