@@ -126,6 +126,14 @@ def load_bringup(path: Path, only: Sequence[str] = (), exclude: Sequence[str] = 
     )
 
 
+def node_ros_args(name: str, params_file: Path | None) -> list[str]:
+    """`--ros-args -r __node:=NAME`, with `--params-file FILE` when that file exists (a node run in this process)."""
+    ros = ['--ros-args', '-r', f'__node:={name}']
+    if params_file and Path(params_file).is_file():
+        ros += ['--params-file', str(params_file)]
+    return ros
+
+
 def node_command(spec: NodeSpec, params_file: Path, extra_ros_args: Sequence[str] = ()) -> list[str]:
     """The command line that runs one node as its own process."""
     return [

@@ -25,17 +25,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def player_ros_args(args: argparse.Namespace) -> list[str]:
     """The --ros-args of the player node for these options."""
-    ros = ['--ros-args', '-r', '__node:=bench_player']
-    if args.config and Path(args.config).is_file():
-        ros += ['--params-file', str(args.config)]
+    from brake_bench.bringup import node_ros_args
+    from brake_bench.cli import comma_list
+
+    ros = node_ros_args('bench_player', args.config)
     ros += ['-p', f'bag:={Path(args.bag).expanduser().resolve()}', '-p', f'rate:={float(args.rate)}']
-    topics = [t.strip() for t in args.topics.split(',') if t.strip()]
+    topics = comma_list(args.topics)
     if topics:
         ros += ['-p', f'topics:=[{",".join(topics)}]']
     if args.no_clock:
         ros += ['-p', 'publish_clock:=false']
     if args.wait_for is not None:
-        waits = [t.strip() for t in args.wait_for.split(',') if t.strip()] or ['']
+        waits = comma_list(args.wait_for) or ['']
         ros += ['-p', 'wait_for_subscribers:=[' + ','.join(f'"{w}"' for w in waits) + ']']
     return ros
 
@@ -45,19 +46,16 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from brake_bench.bag import bag_paths
-    from brake_bench.errors import BenchError
+    from brake_bench.cli import exit_code
 
     if not args.rate > 0:
         print(f'brake-bench play: --rate must be > 0 (1.0 = real time), got {args.rate}', file=sys.stderr)
         return 2
-    try:
+
+    def play() -> None:
         bag_paths(Path(args.bag).expanduser())        # refuse a path that is no recording before any ROS set-up
         from brake_bench.nodes.player import main
 
         main(['brake-bench-play', *player_ros_args(args)])
-    except BenchError as exc:
-        print(f'brake-bench play: {exc}', file=sys.stderr)
-        return 2
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    return 0
+
+    return exit_code('play', play)

@@ -25,14 +25,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def recorder_ros_args(args: argparse.Namespace) -> list[str]:
     """The --ros-args of the recorder node for these options."""
-    ros = ['--ros-args', '-r', '__node:=bench_recorder']
-    if args.config and Path(args.config).is_file():
-        ros += ['--params-file', str(args.config)]
+    from brake_bench.bringup import node_ros_args
+    from brake_bench.cli import comma_list
+
+    ros = node_ros_args('bench_recorder', args.config)
     if args.out is not None:
         ros += ['-p', f'output:={Path(args.out).expanduser().resolve()}']
     if args.split_s is not None:
         ros += ['-p', f'split_s:={float(args.split_s)}']
-    topics = [t.strip() for t in args.topics.split(',') if t.strip()]
+    topics = comma_list(args.topics)
     if topics:
         ros += ['-p', f'topics:=[{",".join(topics)}]', '-p', 'topic_prefixes:=[""]']
     if args.sim_time:
@@ -44,17 +45,10 @@ def run(args: argparse.Namespace) -> int:
     """Run the recorder node in this process; Ctrl-C or SIGTERM closes the recording complete."""
     import sys
 
-    from brake_bench.errors import BenchError
+    from brake_bench.cli import exit_code
     from brake_bench.nodes.recorder import main
 
     if args.split_s is not None and not args.split_s > 0:
         print(f'brake-bench record: --split-s must be > 0 s, got {args.split_s}', file=sys.stderr)
         return 2
-    try:
-        main(['brake-bench-record', *recorder_ros_args(args)])
-    except BenchError as exc:
-        print(f'brake-bench record: {exc}', file=sys.stderr)
-        return 2
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    return 0
+    return exit_code('record', lambda: main(['brake-bench-record', *recorder_ros_args(args)]))

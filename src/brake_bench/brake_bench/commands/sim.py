@@ -7,8 +7,6 @@ Each action is a module with HELP, add_arguments(parser) and run(args) -> int, r
 from __future__ import annotations
 
 import argparse
-import importlib
-import importlib.util
 import json
 import sys
 
@@ -46,19 +44,16 @@ def run_effects(args: argparse.Namespace) -> int:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Register the actions as sub-subcommands."""
+    from brake_bench.cli import add_command_modules
+
     sub = parser.add_subparsers(dest='sim_action', metavar='ACTION', required=True)
     for name, module_name in ACTIONS.items():
         if module_name == __name__:
             cmd = sub.add_parser(name, help=EFFECTS_HELP, description=EFFECTS_HELP)
             add_effects_arguments(cmd)
             cmd.set_defaults(_sim_run=run_effects)
-            continue
-        if importlib.util.find_spec(module_name) is None:
-            continue
-        module = importlib.import_module(module_name)
-        cmd = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_arguments(cmd)
-        cmd.set_defaults(_sim_run=module.run)
+        else:
+            add_command_modules(sub, {name: module_name}, '_sim_run')
 
 
 def run(args: argparse.Namespace) -> int:
