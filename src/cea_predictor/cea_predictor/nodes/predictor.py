@@ -12,6 +12,7 @@ import math
 import sys
 from pathlib import Path
 
+from brake_bench_ros.messages import copy_fields
 from brake_bench_ros.runner import run_node
 from brake_bench_ros.topics import QOS_EVENTS, Topics
 from rclpy.node import Node
@@ -43,13 +44,8 @@ def to_msg(pred: Prediction, stamp: object | None = None) -> CeaPrediction:
     msg = CeaPrediction()
     if stamp is not None:
         msg.header.stamp = stamp
-    msg.pressure_bar = pred.pressure_bar
-    msg.speed_rpm = pred.speed_rpm
-    msg.disc_temperature_c = pred.disc_temperature_c
-    msg.mu = pred.mu
-    msg.table_id = pred.table_id
-    msg.grid_distance = pred.grid_distance
-    msg.outside_grid = pred.outside_grid
+    copy_fields(msg, pred, ('pressure_bar', 'speed_rpm', 'disc_temperature_c', 'mu', 'table_id', 'grid_distance',
+                            'outside_grid'))
     msg.unstable_modes = [UnstableMode(frequency_hz=m.frequency_hz, real_part_per_s=m.real_part_per_s,
                                        damping_ratio=m.damping_ratio, label=m.label,
                                        disc_participation=m.disc_participation) for m in pred.unstable]

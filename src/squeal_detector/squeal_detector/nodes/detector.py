@@ -27,7 +27,7 @@ from rclpy.node import Node
 from brake_bench_msgs.msg import OperatingPoint as OperatingPointMsg
 from brake_bench_msgs.msg import SignalChunk, SpectrumPeaks
 from brake_bench_msgs.msg import SquealEvent as SquealEventMsg
-from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, run_node
+from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, copy_fields, run_node
 from squeal_detector.detector import Chunk, Detector, FrameResult
 from squeal_detector.errors import DetectorError
 from squeal_detector.events import EventState, EventUpdate, SquealEvent
@@ -93,26 +93,15 @@ def event_message(update: EventUpdate) -> SquealEventMsg:
     msg = SquealEventMsg()
     msg.header.stamp = to_time(update.time_s)
     msg.header.frame_id = e.channel
-    msg.event_id = e.event_id
-    msg.channel = e.channel
     msg.state = int(update.state)
     msg.start = to_time(e.start_s)
     msg.end = to_time(e.end_s)
-    msg.duration_s = e.duration_s
-    msg.frequency_hz = e.frequency_hz
-    msg.frequency_min_hz = e.frequency_min_hz
-    msg.frequency_max_hz = e.frequency_max_hz
-    msg.peak_spl_dba = e.peak_spl_dba
-    msg.peak_spl_db = e.peak_spl_db
-    msg.prominence_db = e.prominence_db
-    msg.harmonic_order = e.harmonic_order
-    msg.fundamental_hz = e.fundamental_hz
-    msg.confirmed = e.confirmed
+    copy_fields(msg, e, ('event_id', 'channel', 'duration_s', 'frequency_hz', 'frequency_min_hz', 'frequency_max_hz',
+                         'peak_spl_dba', 'peak_spl_db', 'prominence_db', 'harmonic_order', 'fundamental_hz',
+                         'confirmed'))
     op = e.operating_point
     msg.operating_point.header.stamp = to_time(e.peak_time_s)
-    msg.operating_point.pressure_bar = op.pressure_bar
-    msg.operating_point.speed_rpm = op.speed_rpm
-    msg.operating_point.disc_temperature_c = op.disc_temperature_c
+    copy_fields(msg.operating_point, op, ('pressure_bar', 'speed_rpm', 'disc_temperature_c'))
     msg.operating_point.stale = op.stale or not op.known
     return msg
 
