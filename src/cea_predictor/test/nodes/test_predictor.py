@@ -76,3 +76,18 @@ def test_predicts_at_the_operating_point_and_answers_queries(ros, nodes, table_f
                        (_request(4.0, 45.0, 35.0, 3.0), 'mu')):
         refused = ros.call(Topics.CEA_QUERY, QueryCea, req)
         assert not refused.accepted and field in refused.reason
+
+
+def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
+    """A table_path that does not exist ends the node at start-up with exit code 2 and one line naming it."""
+    import os
+    import subprocess
+    import sys
+
+    missing = tmp_path / 'nope.npz'
+    proc = subprocess.run([sys.executable, '-m', 'cea_predictor.nodes.predictor', '--ros-args', '-p',
+                           f'table_path:={missing}'], capture_output=True, text=True, timeout=120,
+                          env=dict(os.environ), check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert f'cea_predictor: table_path {missing} does not exist' in proc.stderr
+    assert 'Traceback' not in proc.stderr

@@ -120,11 +120,7 @@ class SquealDetectorNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('squeal_detector', **kwargs)
-        try:
-            self.settings = declare_settings(self)
-        except DetectorError as exc:
-            self.get_logger().fatal(f'bad detector parameters: {exc}')
-            raise
+        self.settings = declare_settings(self)
         self.ongoing_period_s = float(self.declare_parameter('ongoing_period_s', 0.5).value)
         self.publish_peaks = bool(self.declare_parameter('publish_peaks', True).value)
         self.idle_end_s = float(self.declare_parameter('idle_end_s', 2.0).value)
@@ -255,7 +251,7 @@ def _warm_up(settings: DetectorSettings) -> None:
 
 def main(args: list[str] | None = None) -> int:
     """Run the squeal detector until SIGINT/SIGTERM."""
-    return run_node(SquealDetectorNode, args)
+    return run_node(SquealDetectorNode, args, name='squeal_detector', config_errors=(DetectorError,))
 
 
 if __name__ == '__main__':

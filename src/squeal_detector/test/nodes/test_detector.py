@@ -177,3 +177,16 @@ def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_ba
         return False
 
     diagnostics.wait_for(restarted_and_refused, 10.0)
+
+
+def test_bad_parameter_exits_2_naming_it() -> None:
+    """A refused setting ends the node at start-up with exit code 2 and one line naming field and value."""
+    import os
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-p', 'overlap:=1.5'],
+                          capture_output=True, text=True, timeout=120, env=dict(os.environ), check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert 'squeal_detector: overlap must be in [0, 1), got 1.5' in proc.stderr
+    assert 'Traceback' not in proc.stderr
