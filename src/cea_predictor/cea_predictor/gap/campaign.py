@@ -4,9 +4,10 @@ Truth = the model with the injected effects at their strengths, asked at each br
 true operating point (setpoint plus actuator scatter; disc temperature from a heating/cooling model).
 Each unstable truth mode is heard with a probability rising with its growth rate, at a level tied to
 the growth rate, its frequency blurred by drift and STFT resolution; strong tones bring a harmonic;
-now and then a spurious tone is detected. Pad production scatter (when the model has a `pad_scatter`
-effect) is drawn anew for each pad set, about the injected pad offset (0 when pad_scatter is not
-injected). Sensors report the operating point with their noise.
+now and then a spurious tone is detected; tones outside the detector band (SAE J2521) are not reported.
+Pad production scatter (when the model has a `pad_scatter` effect) is drawn anew for each pad set, about
+the injected pad offset (0 when pad_scatter is not injected). Sensors report the operating point with
+their noise.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 
 from cea_predictor.gap.errors import GapError
 from cea_predictor.gap.matching import DEFAULT_TOLERANCE_REL
-from cea_predictor.gap.model import EffectInfo, OperatingPoint, SolveFn
+from cea_predictor.gap.model import J2521_BAND_HZ, EffectInfo, OperatingPoint, SolveFn
 from cea_predictor.gap.tables import Campaign, Event, Run, build_campaign
 
 PAD_SCATTER = 'pad_scatter'
@@ -64,6 +65,7 @@ class BenchModel:
     level_range_dba: tuple[float, float] = (62.0, 115.0)
     harmonic_above_dba: float = 88.0       # tones louder than this show their 2nd harmonic
     harmonic_max_hz: float = 10000.0       # analysis band
+    squeal_band_hz: tuple[float, float] = J2521_BAND_HZ   # the detector reports no squeal outside (SAE J2521)
     spurious_per_run: float = 0.02         # rate of a detected tone nothing physical made
     runs_per_pad_set: int = 25             # a new pad set (new production scatter draw) after so many runs
     pad_scatter_sd_fraction: float = 0.25  # pad scatter draw: sd as a fraction of the effect's half range
@@ -201,11 +203,16 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
             t_meas = t_mean + rng.normal(0, bench.temperature_sensor_sd_c)
             step_events = _events(pred.frequency_hz, pred.real_part_per_s, pred.disc_participation, bench, rng)
             if rng.random() < bench.spurious_per_run:
-                step_events.append((float(rng.uniform(1000, 9000)), float(rng.uniform(65, 75)), 1))
-            for f, lv, order in step_events:
+                f_spur = float(rng.uniform(1000, 9000))
+                step_events.append((f_spur, float(rng.uniform(65, 75)), 1, f_spur))
+            lo, hi = bench.squeal_band_hz
+            for f, lv, order, fundamental in step_events:
                 t0 = start + float(rng.uniform(0, 0.5 * bench.hold_s))
-                events.append(Event(source, 'audio', t0, min(end, t0 + float(rng.uniform(0.5, 0.5 * bench.hold_s))),
-                                    f, lv, order, run_id, k, lv + 3.0, lv - 55.0, p_meas, v_meas, t_meas))
+                t1 = min(end, t0 + float(rng.uniform(0.5, 0.5 * bench.hold_s)))
+                if not lo <= fundamental <= hi:
+                    continue        # the detector reports no squeal outside its band (draws kept: same seeds)
+                events.append(Event(source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0,
+                                    p_meas, v_meas, t_meas))
             runs.append(Run(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2),
                             round(t_meas, 2), mu))
             t_disc += rise
@@ -213,7 +220,9 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
             t_disc = bench.room_c + (t_disc - bench.room_c) * math.exp(-bench.pause_s
                                                                        / bench.cooling_time_constant_s)
             k += 1
-    return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
+    campaign = build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
+    campaign.band_hz = bench.squeal_band_hz
+    return campaign
 
 
 def detection_probability(real_part_per_s: np.ndarray, bench: BenchModel) -> np.ndarray:
@@ -229,8 +238,9 @@ def tone_level_dba(real_part_per_s: np.ndarray, bench: BenchModel) -> np.ndarray
 
 
 def _events(freq: np.ndarray, sigma: np.ndarray, disc: np.ndarray | None, bench: BenchModel,
-            rng: np.random.Generator) -> list[tuple[float, float, int]]:
-    out: list[tuple[float, float, int]] = []
+            rng: np.random.Generator) -> list[tuple[float, float, int, float]]:
+    """Heard tones (frequency, level, harmonic order, frequency of its fundamental)."""
+    out: list[tuple[float, float, int, float]] = []
     if freq.size == 0:
         return out
     sigma = bench.growth_scale * np.asarray(sigma, dtype=float) - bench.growth_offset_per_s
@@ -245,7 +255,7 @@ def _events(freq: np.ndarray, sigma: np.ndarray, disc: np.ndarray | None, bench:
         if not h:
             continue
         f_heard = float(f + d)
-        out.append((f_heard, float(lv), 1))
+        out.append((f_heard, float(lv), 1, f_heard))
         if lv > bench.harmonic_above_dba and 2 * f_heard < bench.harmonic_max_hz:
-            out.append((2 * f_heard, float(lv - 12.0), 2))
+            out.append((2 * f_heard, float(lv - 12.0), 2, f_heard))
     return out

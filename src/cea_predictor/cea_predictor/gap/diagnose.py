@@ -7,6 +7,7 @@ which effect, if any, made the measured data.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Mapping, Sequence
@@ -20,6 +21,8 @@ from cea_predictor.gap.holdout import Split, bootstrap_weights, cell_groups, mak
 from cea_predictor.gap.localisation import Localisation, localise
 from cea_predictor.gap.matching import DEFAULT_TOLERANCE_REL
 from cea_predictor.gap.metrics import (
+    FP,
+    FP_DISPLACED,
     SUM_ABS,
     TP,
     GapMetrics,
@@ -28,7 +31,7 @@ from cea_predictor.gap.metrics import (
     run_stats,
     score_of_sums,
 )
-from cea_predictor.gap.model import CachedSolver, EffectInfo, Prediction, SolveFn
+from cea_predictor.gap.model import J2521_BAND_HZ, CachedSolver, EffectInfo, InBand, Prediction, SolveFn
 from cea_predictor.gap.selection import (
     CandidateResult,
     Decision,
@@ -61,6 +64,7 @@ class DiagnosisConfig:
     seed: int = 0
     candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
     min_disc_participation: float = 0.0            # > 0: only modes moving the disc this much radiate (predicted)
+    band_hz: tuple[float, float] | None = None     # detector band [Hz]; None: the data's, else SAE J2521
     selection: SelectionConfig = field(default_factory=SelectionConfig)
 
     def __post_init__(self) -> None:
@@ -76,6 +80,11 @@ class DiagnosisConfig:
         if self.bootstrap < 20:
             msg = f'bootstrap = {self.bootstrap} must be at least 20 resamples'
             raise GapError(msg)
+        if self.band_hz is not None:
+            lo, hi = self.band_hz
+            if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+                msg = f'band_hz = {self.band_hz!r} must be (low, high) in Hz with 0 <= low < high'
+                raise GapError(msg)
 
 
 @dataclass
@@ -132,6 +141,9 @@ class Diagnosis:
     elapsed_s: float
     n_solves: int
     excluded_runs: list[dict[str, object]] = field(default_factory=list)   # runs the model cannot be asked at
+    band_hz: tuple[float, float] = J2521_BAND_HZ       # the detector band the predictions were seen through
+    band_source: str = 'SAE J2521 default'             # where the band came from: config, measured data, default
+    out_of_band: list[dict[str, object]] = field(default_factory=list)     # baseline unstable modes outside it
 
 
 def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
@@ -140,11 +152,13 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     """Diagnose the gap between a model (baseline = no effects) and a measured campaign."""
     t0 = time.perf_counter()
     config = config or DiagnosisConfig()
-    solver = solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation)
+    band, band_source = detector_band(campaign, config)
+    solver = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
     names = _candidates(effects, config.candidates)
     tol = config.tolerance_rel
     campaign, excluded = _askable(campaign, solver)
     n_runs = len(campaign.runs)
+    banding = {'band_hz': band, 'band_source': band_source, 'out_of_band': out_of_band_modes(campaign, solver)}
 
     base_preds = predictions(campaign, solver, {})
     base_metrics, base_pairs, base_unmatched = evaluate(campaign, base_preds, tol)
@@ -159,7 +173,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
             localisation=loc, ranked=[], decision=Decision((), (), '', 0.0, 1.0, reason), model=None,
             second_effect_tried=[], comparison=None, corrected_localisation=None, separating_points=[],
             splits=[], baseline_predictions=base_preds, corrected_predictions=None, campaign=campaign,
-            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded)
+            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded, **banding)
 
     splits = make_splits(campaign, config.folds, config.seed)
     groups = cell_groups(campaign)
@@ -186,8 +200,11 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     tried: list[CandidateResult] = []
     if model is not None and config.forward_selection and len(names) > 1:
         others = [c.name for c in ranked if c.name != model.name][:config.forward_candidates]
-        model, tried = _forward(campaign, solver, effects, others, model, base_stats, splits, weights, config,
-                                progress)
+        model, tried, refused = _forward(campaign, solver, effects, others, model, base_stats, splits, weights,
+                                         config, progress)
+        if refused:
+            decision = dataclasses.replace(decision, reason=decision.reason + '; second effect refused: '
+                                           + '; '.join(refused) + ' (extrapolation)')
         if len(model.effects) > 1:
             decision = Decision(model.effects, decision.indistinguishable, decision.best,
                                 model.penalised_share, max(0.0, 1.0 - max(model.penalised_share, 0.0)),
@@ -206,6 +223,15 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
                             f'best candidate {model.name} would raise the held-out 1 - F1 by {-f1_shrink:.0%} '
                             f'(> {config.selection.max_f1_loss:.0%}): none of the candidates')
         model = None
+    deleted = deleted_heard_share(base_stats, shown.oof_stats)
+    if model is not None and deleted > config.selection.max_deleted_heard:
+        # the share is earned by deleting a mode the bench hears shifted (in the runs where detection missed
+        # it), not by moving it onto its tone: that is not the mode's cause either
+        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
+                            f'best candidate {model.name} removes false alarms mostly by deleting modes the bench '
+                            f'hears shifted ({deleted:.0%} of the removed false alarms were displaced tones, '
+                            f'> {config.selection.max_deleted_heard:.0%}): none of the candidates')
+        model = None
     corrected_loc = corrected_preds = None
     if model is not None:
         corrected_preds = predictions(campaign, solver, model.grid.effects_at(model.full_index))
@@ -222,10 +248,51 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
         comparison=comparison, corrected_localisation=corrected_loc, separating_points=separating,
         splits=splits, baseline_predictions=base_preds, corrected_predictions=corrected_preds,
         campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded,
+        **banding,
     )
 
 
-def _askable(campaign: Campaign, solver: CachedSolver) -> tuple[Campaign, list[dict[str, object]]]:
+def detector_band(campaign: Campaign, config: DiagnosisConfig) -> tuple[tuple[float, float], str]:
+    """The band inside which a predicted unstable mode counts as predicted squeal, and where it came from.
+
+    The configured band first; else the band the measured data record (the detector's settings in
+    `brake-bench analyze`'s summary.json); else SAE J2521's 1.25-16 kHz, the squeal detector's default.
+    """
+    if config.band_hz is not None:
+        return (float(config.band_hz[0]), float(config.band_hz[1])), 'config'
+    if campaign.band_hz is not None:
+        return (float(campaign.band_hz[0]), float(campaign.band_hz[1])), 'measured data'
+    return J2521_BAND_HZ, 'SAE J2521 default'
+
+
+def out_of_band_modes(campaign: Campaign, solver: InBand) -> list[dict[str, object]]:
+    """The baseline's unstable modes outside the detector band, per mode: never heard, so not false alarms.
+
+    Modes are grouped by label and by frequency (a new group where the sorted frequencies jump by > 10 %).
+    """
+    found: dict[str, list[float]] = {}
+    for r in campaign.runs:
+        out = solver.outside(r.point, {})
+        for f, label in zip(out.frequency_hz, out.labels, strict=True):
+            found.setdefault(label, []).append(float(f))
+    low = solver.band_hz[0]
+    modes = []
+    for label, fs in found.items():
+        fs.sort()
+        groups = [[fs[0]]]
+        for f in fs[1:]:
+            if f > 1.1 * groups[-1][-1]:
+                groups.append([])
+            groups[-1].append(f)
+        for g in groups:
+            centre = float(np.median(g))
+            modes.append({'label': label, 'frequency_hz': centre, 'n_runs': len(g),
+                          'side': 'below' if centre < low else 'above'})
+    modes.sort(key=lambda m: -int(m['n_runs']))  # type: ignore[call-overload]
+    return modes
+
+
+def _askable(campaign: Campaign, solver: InBand) -> tuple[Campaign, list[dict[str, object]]]:
     """Leave out the runs the model refuses (e.g. a released brake at 0 bar), naming each and why."""
     from cea_predictor.errors import CeaError
 
@@ -259,9 +326,10 @@ def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None)
     return names
 
 
-def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, EffectInfo], names: Sequence[str],
+def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInfo], names: Sequence[str],
              first: CandidateResult, base_stats: np.ndarray, splits: Sequence[Split], weights: np.ndarray,
-             config: DiagnosisConfig, progress: Progress | None) -> tuple[CandidateResult, list[CandidateResult]]:
+             config: DiagnosisConfig, progress: Progress | None,
+             ) -> tuple[CandidateResult, list[CandidateResult], list[str]]:
     """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
 
     The increment is measured against the first effect at the same full-data value, so the first
@@ -274,6 +342,7 @@ def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, Eff
     ref_share = float(shares(base_stats.sum(axis=0), ref_stats.sum(axis=0)))
     a = (1.0 - sel.confidence) / 2.0
     tried = []
+    refused: list[str] = []
     best, best_gain = first, sel.min_increment
     for name in names:
         if name in fixed:
@@ -287,8 +356,40 @@ def _forward(campaign: Campaign, solver: CachedSolver, effects: Mapping[str, Eff
         gain_samples = cand.share_samples - ref_samples
         gain = cand.share - ref_share - sel.penalty_per_parameter
         if gain >= best_gain and float(np.quantile(gain_samples, a)) > 0:
+            losses = extrapolation_losses(first, cand, sel.max_extrapolation_loss)
+            if losses:
+                refused.append(f'{name} would add {gain:.0%} but loses '
+                               + ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items()))
+                continue
             best, best_gain = cand, gain
-    return best, tried
+    return best, tried, refused
+
+
+def deleted_heard_share(base_stats: np.ndarray, model_stats: np.ndarray) -> float:
+    """Share of the false alarms a correction removes that were displaced modes deleted rather than moved.
+
+    A displaced false alarm has a missed tone within 3 tolerances in its run: the bench hears that mode,
+    shifted. A correction that turns it into a hit moves it (each hit gained accounts for one); one that
+    just makes it stable deletes it. Computed on held-out (out-of-fold) counts; 0 when nothing is removed.
+    """
+    b, m = base_stats.sum(axis=0), model_stats.sum(axis=0)
+    removed = b[FP] - m[FP]
+    if removed <= 0:
+        return 0.0
+    deleted = max(0.0, (b[FP_DISPLACED] - m[FP_DISPLACED]) - max(0.0, m[TP] - b[TP]))
+    return float(min(deleted, removed) / removed)
+
+
+def extrapolation_losses(first: CandidateResult, pair: CandidateResult, max_loss: float) -> dict[str, float]:
+    """The extrapolation splits on which adding the second effect loses more than `max_loss` of the gap.
+
+    A second effect that fits structure inside the measured range (a proxy for something no candidate
+    models) but is wrongly shaped fails where the campaign extrapolates: trained on the low 70 % of a
+    variable, tested on the high 30 %. The pair holds its first effect at the all-runs value, which
+    favours the pair; losing there anyway is strong evidence against the second effect.
+    """
+    return {k: first.split_shares[k] - v for k, v in pair.split_shares.items()
+            if k in first.split_shares and first.split_shares[k] - v > max_loss}
 
 
 def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: Sequence[Prediction],
@@ -332,7 +433,7 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
     return Comparison(before, after, intervals, shrinks)
 
 
-def separating_points(solver: CachedSolver, group: Sequence[CandidateResult], tolerance_rel: float,
+def separating_points(solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float,
                       top: int = 3) -> list[dict[str, object]]:
     """Operating points where the fitted models of an indistinguishable group disagree most.
 

@@ -104,16 +104,23 @@ def _bin(variable: str, low: float, high: float, stats: np.ndarray, pairs_err: n
 
 
 def trends(campaign: Campaign, pairs: Sequence[Pair], tolerance_rel: float) -> list[Trend]:
-    """Error trends per matched mode (label, clustered frequency) with at least 6 pairs, and over all modes."""
-    out = _trend(campaign, pairs, 'all modes')
+    """Error trends per matched mode (label, clustered frequency) with at least 6 pairs, and over all modes.
+
+    When a single mode holds every pair, its trend is the only one, under its own name.
+    """
+    groups = []
     for label in sorted({p.label for p in pairs}):
         items = [p for p in pairs if p.label == label]
         cl = _cluster(np.array([p.predicted_hz for p in items]), tolerance_rel)
         for c in np.unique(cl):
             grp = [p for p, k in zip(items, cl, strict=True) if k == c]
-            if len(grp) >= 6 and len(grp) < len(pairs):
-                name = f'{label} near {np.median([p.predicted_hz for p in grp]):.0f} Hz'
-                out.extend(_trend(campaign, grp, name))
+            groups.append((f'{label} near {np.median([p.predicted_hz for p in grp]):.0f} Hz', grp))
+    if len(groups) == 1:
+        return _trend(campaign, pairs, groups[0][0])       # one matched mode: all modes are that mode
+    out = _trend(campaign, pairs, 'all modes')
+    for name, grp in groups:
+        if len(grp) >= 6:
+            out.extend(_trend(campaign, grp, name))
     return out
 
 

@@ -122,14 +122,17 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
 def score_of_sums(sums: np.ndarray) -> np.ndarray:
     """Gap score 1 - F1' x (1 - e), vectorised over the leading axes of summed STATS.
 
-    F1' = 2A / (2A + FP' + FN) with A = hits + silent runs predicted silent (silence is evidence: a run
-    correctly predicted quiet is one agreement) and FP' the false alarms less the displaced ones; e is
-    the normalised |error| summed over the hits, per agreement (in [0, 1]). 0 = no gap, 1 = nothing
-    agrees. A model that predicts everything unstable gains little: its F1' stays small however close
-    its few right guesses are.
+    F1' = 2A / (2A + FP' + FN') with A = hits + silent runs predicted silent (silence is evidence: a run
+    correctly predicted quiet is one agreement), FP' the false alarms less the displaced ones, and FN' the
+    misses plus one per squealing run predicted silent (the run-level counterpart of the silence credit:
+    silencing a squealing brake loses as much per run as a correctly silent run earns, so a model cannot buy
+    agreement by silencing the brake); e is the normalised |error| summed over the hits, per agreement (in
+    [0, 1]). 0 = no gap, 1 = nothing agrees. A model that predicts everything unstable gains little: its F1'
+    stays small however close its few right guesses are.
     """
     agree = sums[..., TP] + sums[..., TN_RUN]
-    fp, fn = sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN]
+    silenced = sums[..., RUN_HEARD] - sums[..., RUN_BOTH]
+    fp, fn = sums[..., FP] - sums[..., FP_DISPLACED], sums[..., FN] + silenced
     denom = 2 * agree + fp + fn
     f1 = np.where(denom > 0, 2 * agree / np.where(denom > 0, denom, 1), 1.0)
     norm = np.where(agree > 0, sums[..., SUM_NORM] / np.where(agree > 0, agree, 1), 0.0)

@@ -118,6 +118,66 @@ class CachedSolver:
         return len(self._cache)
 
 
+J2521_BAND_HZ = (1250.0, 16000.0)
+"""SAE J2521's squeal band [Hz]: the detector reports no squeal outside it (squeal_detector's default)."""
+
+
+def split_band(pred: Prediction, band_hz: tuple[float, float]) -> tuple[Prediction, Prediction]:
+    """The unstable modes inside the detector's band (what it can report) and those outside it."""
+    inside = (pred.frequency_hz >= band_hz[0]) & (pred.frequency_hz <= band_hz[1])
+    return _keep(pred, inside), _keep(pred, ~inside)
+
+
+def _keep(pred: Prediction, keep: np.ndarray) -> Prediction:
+    if keep.all():
+        return pred
+    return Prediction(pred.frequency_hz[keep], pred.real_part_per_s[keep],
+                      tuple(lb for lb, k in zip(pred.labels, keep, strict=True) if k),
+                      None if pred.disc_participation is None else pred.disc_participation[keep])
+
+
+@dataclass
+class InBand:
+    """A cached solver seen through the detector's band: only modes it could report are predicted squeal.
+
+    A mode below SAE J2521's 1.25 kHz (the engine's 881 Hz clip mode) can never be heard by the squeal
+    detector, so counting it as a false alarm charges the model for what the bench cannot measure; those
+    modes are kept apart (`outside`) and reported separately.
+    """
+
+    solver: CachedSolver
+    band_hz: tuple[float, float] = J2521_BAND_HZ
+    _cache: dict[tuple, tuple[Prediction, Prediction]] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        lo, hi = (float(x) for x in self.band_hz)
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+            msg = f'band_hz = {self.band_hz!r} must be (low, high) in Hz with 0 <= low < high'
+            raise GapError(msg)
+        self.band_hz = (lo, hi)
+
+    @property
+    def calls(self) -> int:
+        """Solves of the wrapped solver."""
+        return self.solver.calls
+
+    def _split(self, point: OperatingPoint, effects: Mapping[str, float] | None) -> tuple[Prediction, Prediction]:
+        key = (self.solver.rounded(point), tuple(sorted((effects or {}).items())))
+        hit = self._cache.get(key)
+        if hit is None:
+            hit = split_band(self.solver(point, effects), self.band_hz)
+            self._cache[key] = hit
+        return hit
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """The unstable modes inside the band."""
+        return self._split(point, effects)[0]
+
+    def outside(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """The unstable modes outside the band (never heard by the detector, reported apart)."""
+        return self._split(point, effects)[1]
+
+
 def _round(value: float, step: float) -> float:
     if not math.isfinite(value):
         msg = f'operating point value {value!r} is not finite'

@@ -36,7 +36,10 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'min_share': c.selection.min_share, 'penalty_per_parameter': c.selection.penalty_per_parameter,
             'min_increment': c.selection.min_increment, 'tie_probability': c.selection.tie_probability,
             'confidence': c.selection.confidence, 'max_f1_loss': c.selection.max_f1_loss,
+            'max_extrapolation_loss': c.selection.max_extrapolation_loss,
+            'max_deleted_heard': c.selection.max_deleted_heard,
             'min_disc_participation': c.min_disc_participation,
+            'band_hz': list(d.band_hz), 'band_source': d.band_source,
         },
         'campaign': {
             'n_runs': d.n_runs, 'n_squeal_runs': d.n_squeal_runs, 'n_events': len(camp.events),
@@ -47,6 +50,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'excluded_runs': d.excluded_runs,
         },
         'baseline': d.baseline.to_dict(),
+        'out_of_band': d.out_of_band,
         'localisation': d.localisation.to_dict(),
         'candidates': [x.to_dict() for x in d.ranked],
         'decision': d.decision.to_dict(),
@@ -107,6 +111,12 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
     if d.excluded_runs:
         lines += [f'{len(d.excluded_runs)} run(s) left out, the model cannot be asked there: '
                   + '; '.join(f'{x["run_id"]}/{x["step_index"]}: {x["reason"]}' for x in d.excluded_runs[:5]), '']
+    lo, hi = d.band_hz
+    lines += [f'Predicted squeal: the unstable modes inside the detector band {lo:.0f}-{hi:.0f} Hz '
+              f'({d.band_source}).'
+              + ''.join(f' {m["label"]} near {m["frequency_hz"]:.0f} Hz, unstable in {m["n_runs"]} runs, lies '
+                        f'{m["side"]} the band: never heard, not counted as a false alarm.' for m in d.out_of_band),
+              '']
     lines += [f'{h}# Gap of the baseline CEA (all runs)', '', '| metric | value |', '|---|---|']
     lines += [f'| {k} | {v} |' for k, v in _metrics_rows(d.baseline)]
     lines += ['', f'{h}# Where it lies', '']

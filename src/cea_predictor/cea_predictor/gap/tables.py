@@ -97,6 +97,7 @@ class Campaign:
     tones: list[list[Tone]] = field(default_factory=list)
     n_harmonics: list[int] = field(default_factory=list)
     unassigned_events: int = 0
+    band_hz: tuple[float, float] | None = None     # the detector's squeal band, when the data record it
 
     def __len__(self) -> int:
         return len(self.runs)
@@ -118,6 +119,7 @@ class Campaign:
             events=[e for e in self.events if (e.source, e.run_id, e.step_index) in keys],
             tones=[self.tones[i] for i in idx],
             n_harmonics=[self.n_harmonics[i] for i in idx],
+            band_hz=self.band_hz,
         )
 
 
@@ -253,6 +255,7 @@ def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
     """Read one or more analysis directories (each with events.csv and runs.csv) or events.csv files."""
     runs: list[Run] = []
     events: list[Event] = []
+    bands: list[tuple[float, float]] = []
     for raw in paths:
         p = Path(raw)
         if p.is_dir():
@@ -271,12 +274,55 @@ def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
         runs.extend(read_runs_csv(ru))
         if ev.is_file():
             events.extend(read_events_csv(ev))
+        band = read_band(ru.parent / 'summary.json')
+        if band is not None:
+            bands.append(band)
     keys = [r.key for r in runs]
     if len(set(keys)) != len(keys):
         dup = next(k for k in keys if keys.count(k) > 1)
         msg = f'run {dup!r} appears twice in the measured runs'
         raise GapError(msg)
-    return build_campaign(runs, events, tolerance_rel)
+    campaign = build_campaign(runs, events, tolerance_rel)
+    if bands:
+        # a mode outside any input's band could not be heard in that input: the band common to all
+        campaign.band_hz = (max(b[0] for b in bands), min(b[1] for b in bands))
+    return campaign
+
+
+def read_band(summary_json: Path) -> tuple[float, float] | None:
+    """The squeal band [Hz] the detector used, from `brake-bench analyze`'s summary.json (None if not recorded).
+
+    The settings' squeal_f_min_hz / squeal_f_max_hz, the upper end clipped to the Nyquist frequency of the
+    recordings' sound channels, as the detector clips it.
+    """
+    import json
+
+    path = Path(summary_json)
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        msg = f'cannot read {str(path)!r}: {exc}'
+        raise GapError(msg) from exc
+    settings = data.get('settings') if isinstance(data, dict) else None
+    if not isinstance(settings, dict) or 'squeal_f_min_hz' not in settings or 'squeal_f_max_hz' not in settings:
+        return None
+    try:
+        lo, hi = float(settings['squeal_f_min_hz']), float(settings['squeal_f_max_hz'])
+    except (TypeError, ValueError):
+        msg = (f'{str(path)!r}: settings squeal_f_min_hz = {settings["squeal_f_min_hz"]!r}, squeal_f_max_hz = '
+               f'{settings["squeal_f_max_hz"]!r} are not numbers')
+        raise GapError(msg) from None
+    for rec in data.get('recordings') or []:
+        for ch in (rec.get('channels') or {}).values():
+            rate = ch.get('sample_rate_hz') if isinstance(ch, dict) else None
+            if ch.get('kind') == 'sound' and isinstance(rate, int | float) and rate > 0:
+                hi = min(hi, 0.5 * float(rate))
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+        msg = f'{str(path)!r}: squeal band {lo}-{hi} Hz (squeal_f_min_hz, squeal_f_max_hz) is not a band'
+        raise GapError(msg)
+    return lo, hi
 
 
 def _read_csv(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:

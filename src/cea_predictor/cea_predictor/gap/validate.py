@@ -22,7 +22,7 @@ from cea_predictor.gap.diagnose import Diagnosis, DiagnosisConfig, diagnose
 from cea_predictor.gap.fit import predictions
 from cea_predictor.gap.jsonsafe import json_safe
 from cea_predictor.gap.metrics import run_stats
-from cea_predictor.gap.model import CachedSolver, EffectInfo, SolveFn
+from cea_predictor.gap.model import CachedSolver, EffectInfo, InBand, SolveFn
 from cea_predictor.gap.selection import shares
 from cea_predictor.gap.tables import Campaign
 
@@ -115,7 +115,8 @@ def run_trial(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: M
     if spec.kind == 'candidate':
         tol = config.tolerance_rel
         base = run_stats(campaign, d.baseline_predictions, tol).sum(axis=0)
-        true_model = run_stats(campaign, predictions(campaign, solver, truth), tol).sum(axis=0)
+        true_preds = predictions(campaign, InBand(solver, d.band_hz), truth)      # seen through the same band
+        true_model = run_stats(campaign, true_preds, tol).sum(axis=0)
         oracle = float(shares(base, true_model))
         identifiable = oracle >= identifiable_share
     recovered = err = err_rel = math.nan

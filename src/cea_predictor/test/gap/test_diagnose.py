@@ -118,3 +118,64 @@ def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
     assert d.comparison.after.f1 < d.comparison.before.f1
     assert d.decision.identified == ()
     assert 'raise the held-out 1 - F1' in d.decision.reason
+
+
+def test_modes_below_the_detector_band_are_reported_apart_not_as_false_alarms(toy, toy_steps):
+    """The toy's 881 Hz clip mode is named out of band in every run; a configured wider band counts it again."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {}, solve, effects, seed=2)
+    d = diagnose(campaign, solve, effects, DiagnosisConfig(bootstrap=50, candidates=('material_damping',)))
+    assert d.band_hz == (1250.0, 16000.0)
+    (clip,) = d.out_of_band
+    assert clip['label'] == 'clip' and abs(clip['frequency_hz'] - 881) < 50 and clip['n_runs'] == 72
+    assert clip['side'] == 'below'
+    wide = diagnose(campaign, solve, effects,
+                    DiagnosisConfig(bootstrap=50, candidates=('material_damping',), band_hz=(500.0, 16000.0)))
+    assert wide.band_source == 'config' and wide.out_of_band == []
+    assert wide.baseline.false_alarms == d.baseline.false_alarms + 72
+    with pytest.raises(Exception, match='band_hz'):
+        DiagnosisConfig(band_hz=(3000.0, 2000.0))
+
+
+def test_a_flat_valley_is_refined_at_its_edge_where_the_score_changes():
+    """Tied minima (an effect that silences everything from 0.0025 on) get refined between 0 and 0.0025."""
+    import numpy as np
+
+    from cea_predictor.gap.fit import refine_points
+
+    values = np.linspace(0.0, 0.01, 5)
+    flat = refine_points(values, np.array([0.93, 0.67, 0.67, 0.67, 0.67]), 4)
+    assert flat.tolist() == pytest.approx([0.0025 * f for f in (1 / 6, 1 / 3, 2 / 3, 5 / 6)])
+    strict = refine_points(values, np.array([0.93, 0.6, 0.5, 0.7, 0.8]), 4)
+    assert strict.tolist() == pytest.approx([0.005 + 0.0025 * f for f in (-2 / 3, -1 / 3, 1 / 3, 2 / 3)])
+
+
+def test_a_second_effect_that_fails_where_the_campaign_extrapolates_is_refused():
+    """The pair's extrapolation-split shares are compared with the first effect's alone: a loss > 5 % refuses it."""
+    from types import SimpleNamespace
+
+    from cea_predictor.gap.diagnose import extrapolation_losses
+
+    first = SimpleNamespace(split_shares={'extrapolate T': 0.47, 'extrapolate p': 0.47, 'extrapolate v': 0.37})
+    proxy = SimpleNamespace(split_shares={'extrapolate T': 0.18, 'extrapolate p': 0.18, 'extrapolate v': 0.49})
+    fine = SimpleNamespace(split_shares={'extrapolate T': 0.45, 'extrapolate p': 0.50, 'extrapolate v': 0.40})
+    assert set(extrapolation_losses(first, proxy, 0.05)) == {'extrapolate T', 'extrapolate p'}
+    assert extrapolation_losses(first, fine, 0.05) == {}
+
+
+def test_deleting_modes_heard_shifted_is_told_from_moving_them_onto_their_tones():
+    """Removed false alarms that were displaced (a missed tone nearby) count as deleted unless hits replace them."""
+    import numpy as np
+
+    from cea_predictor.gap.diagnose import deleted_heard_share
+    from cea_predictor.gap.metrics import FP, FP_DISPLACED, STATS, TP
+
+    def stats(tp, fp, displaced):
+        row = np.zeros((1, len(STATS)))
+        row[0, [TP, FP, FP_DISPLACED]] = tp, fp, displaced
+        return row
+
+    base = stats(48, 72, 45)
+    assert deleted_heard_share(base, stats(48, 0, 0)) == pytest.approx(45 / 72)     # deleted: no hit gained
+    assert deleted_heard_share(base, stats(93, 0, 0)) == 0.0                       # moved onto 45 tones
+    assert deleted_heard_share(base, stats(48, 72, 45)) == 0.0                     # nothing removed

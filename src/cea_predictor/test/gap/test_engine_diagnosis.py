@@ -50,17 +50,12 @@ def diagnosed(effect: str | None) -> tuple[dict[str, float], Diagnosis]:
 
 
 # Measured on this engine, numbers in docs/gap.md "Identification on the real engine (tests)".
-PMT_REASON = ('pad_modulus_temperature = -0.005 1/K (20-100 degC) sits at the threshold on this engine: it moves the '
-              'disc 5ND mode by tens of Hz, inside the 5 % tolerance; the truth itself explains 9.8 % of the gap '
-              '(oracle share; 10.6-11.9 % on seeds 2 and 7), held-out penalised share 9.5 % < 10 % (seed 2: 11 %)')
 SCATTER_REASON = ('pad_scatter: the fit follows the campaign\'s own pad-set draws (+176 and +300 Hz about the '
                   'injected +150 Hz, sd 75 Hz), not the injected centre: fitted +300 Hz, 25 % of the range off')
 FVS_REASON = ('friction_velocity_slope: any negative slope destabilises the same modes; the weakest slope on the '
               'grid (-0.042 s/m) scores better than the truth (-0.25 s/m, oracle share 46 % vs 53 %): 42 % of the '
               'range off')
 DAMPING_REASON = 'material_damping at mid strength silences the brake: no matched pairs, no frequency error to shrink'
-SCATTER_ERROR_REASON = ('pad_scatter: the identified fit changes which modes are unstable (1 - F1 shrinks 21 %) '
-                        'but the matched pairs\' error stays at the 8 Hz tone drift (6.6 -> 6.7 Hz, shrink -0.1 %)')
 GYRO_REASON = ('disc_gyroscopic = 0.5 is attributed to pad_scatter at +250 Hz (penalised held-out share 10.2 %, '
                'just over the 10 % threshold; seeds 2, 3 and the 90-run validation matrix: 7.3, 6.1, 6.0 %, none): '
                'on 48 runs the pad offset can mimic the gyroscopic coupling')
@@ -86,7 +81,7 @@ def test_the_matrix_holds_out_whole_cells_and_extrapolates_in_temperature():
     assert t[temp.test].min() > 80.0
 
 
-@pytest.mark.parametrize('effect', _cases({'pad_modulus_temperature': PMT_REASON}))
+@pytest.mark.parametrize('effect', CANDIDATES)
 def test_a_candidate_injected_alone_is_identified_and_the_held_out_gap_shrinks(effect):
     """The injected effect, and only it, is named; the held-out gap score and 1 - F1 shrink."""
     _, d = diagnosed(effect)
@@ -107,9 +102,7 @@ def test_a_candidate_injected_alone_is_identified_and_the_held_out_gap_shrinks(e
         assert after.f1 > before.f1
 
 
-@pytest.mark.parametrize('effect', _cases({'pad_modulus_temperature': PMT_REASON,
-                                            'material_damping': DAMPING_REASON,
-                                            'pad_scatter': SCATTER_ERROR_REASON}))
+@pytest.mark.parametrize('effect', _cases({'material_damping': DAMPING_REASON}))
 def test_the_held_out_frequency_error_of_matched_pairs_shrinks(effect):
     """Mean |measured - predicted| of the matched pairs, out of fold, is smaller after the correction."""
     _, d = diagnosed(effect)
@@ -118,8 +111,7 @@ def test_the_held_out_frequency_error_of_matched_pairs_shrinks(effect):
     assert d.comparison.after.mean_abs_error_hz < d.comparison.before.mean_abs_error_hz
 
 
-@pytest.mark.parametrize('effect', _cases({'pad_modulus_temperature': PMT_REASON, 'pad_scatter': SCATTER_REASON,
-                                            'friction_velocity_slope': FVS_REASON}))
+@pytest.mark.parametrize('effect', _cases({'pad_scatter': SCATTER_REASON, 'friction_velocity_slope': FVS_REASON}))
 def test_the_fitted_parameter_of_the_identified_effect_lies_near_the_injected_value(effect):
     """The corrected model's parameter (all runs) is within 1/6 of the effect's range of the injected value."""
     truth, d = diagnosed(effect)

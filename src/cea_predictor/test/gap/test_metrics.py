@@ -98,5 +98,42 @@ def test_silence_predicted_where_the_bench_is_silent_counts_as_agreement():
     quiet, _, _ = evaluate(camp, [_pred() for _ in range(11)], 0.05)
     loud, _, _ = evaluate(camp, [_pred((3514, 20, 'disc')) for _ in range(11)], 0.05)
     assert quiet.f1 == 0.0 and loud.f1 == 0.0          # the reported F1 has no true negatives
-    assert quiet.score == pytest.approx(1 - 20 / 21)   # 10 silent agreements against 1 miss
+    # 10 silent agreements against 1 miss and 1 squealing run predicted silent (the silence credit's counterpart)
+    assert quiet.score == pytest.approx(1 - 20 / 22)
     assert loud.score == 1.0
+
+
+def test_silencing_a_squealing_brake_cannot_beat_keeping_its_modes_on_the_tones():
+    """8 runs squeal at 3400 Hz, 4 are silent: a model keeping the 3514 Hz mode (114 Hz off) beats silence.
+
+    Without the charge for squealing runs predicted silent, silence would score 0.5 and the kept mode 0.56.
+    """
+    camp = _campaign([[(3400.0, 95.0)] for _ in range(8)] + [[] for _ in range(4)])
+    kept = [_pred((3514, 20, 'disc 5ND')) for _ in range(10)] + [_pred(), _pred()]
+    silent = [_pred() for _ in range(12)]
+    m, _, _ = evaluate(camp, kept, 0.05)
+    s, _, _ = evaluate(camp, silent, 0.05)
+    e = 8 * 114.0 / (0.05 * 3514) / 10
+    assert m.score == pytest.approx(1 - 20 / 22 * (1 - e))
+    assert s.score == pytest.approx(1 - 8 / 24)
+    assert m.score < s.score
+
+
+def test_modes_outside_the_detector_band_are_not_false_alarms_and_are_kept_apart():
+    """The 881 Hz clip mode lies below SAE J2521's 1.25 kHz: seen through the band it is neither hit nor false alarm."""
+    from cea_predictor.gap.model import CachedSolver, InBand, OperatingPoint
+
+    def solve(point, effects):
+        return _pred((881, 5, 'clip'), (3514, 20, 'disc 5ND'), (4358, 2, 'clip'))
+
+    camp = _campaign([[(3400.0, 95.0)]])
+    banded = InBand(CachedSolver(solve))
+    assert banded.band_hz == (1250.0, 16000.0)
+    pred = banded(OperatingPoint(4.0, 45.0), {})
+    m, _, _ = evaluate(camp, [pred], 0.05)
+    assert (m.true_hits, m.false_alarms, m.misses) == (1, 1, 0)
+    assert banded.outside(OperatingPoint(4.0, 45.0), {}).frequency_hz.tolist() == [881.0]
+    wide = InBand(CachedSolver(solve), (500.0, 16000.0))
+    assert evaluate(camp, [wide(OperatingPoint(4.0, 45.0), {})], 0.05)[0].false_alarms == 2
+    with pytest.raises(Exception, match='band_hz'):
+        InBand(CachedSolver(solve), (2000.0, 1000.0))

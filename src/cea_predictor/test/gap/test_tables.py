@@ -55,3 +55,30 @@ def test_events_without_run_columns_are_assigned_by_time(tmp_path):
         'source,channel,start_s,end_s,frequency_hz,peak_spl_dba\nb,audio,22,24,3400,90\n')
     camp = read_campaign([tmp_path], 0.05)
     assert [len(t) for t in camp.tones] == [0, 1]
+
+
+def test_the_detector_band_is_read_from_the_analysis_summary(tmp_path):
+    """summary.json's squeal_f_min_hz/squeal_f_max_hz, clipped to the microphone's Nyquist, is the campaign's band."""
+    import json
+
+    (tmp_path / 'runs.csv').write_text(
+        'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\nb,r,0,0,10,4,45,35\n')
+    assert read_campaign([tmp_path], 0.05).band_hz is None          # not recorded: the diagnosis uses J2521
+    summary = {'settings': {'squeal_f_min_hz': 1250.0, 'squeal_f_max_hz': 16000.0},
+               'recordings': [{'channels': {'mic': {'kind': 'sound', 'sample_rate_hz': 20000.0},
+                                            'acc': {'kind': 'vibration', 'sample_rate_hz': 12000.0}}}]}
+    (tmp_path / 'summary.json').write_text(json.dumps(summary))
+    assert read_campaign([tmp_path], 0.05).band_hz == (1250.0, 10000.0)
+    summary['settings']['squeal_f_min_hz'] = 'low'
+    (tmp_path / 'summary.json').write_text(json.dumps(summary))
+    with pytest.raises(GapError, match=r"squeal_f_min_hz = 'low'"):
+        read_campaign([tmp_path], 0.05)
+
+
+def test_the_simulated_bench_reports_no_tone_outside_the_detector_band(toy, toy_steps):
+    """The toy's 881 Hz clip mode is unstable everywhere, but the simulated detector (J2521 band) never hears it."""
+    solve, effects = toy
+    camp = simulate_campaign(toy_steps, {}, solve, effects, seed=1)
+    assert camp.band_hz == (1250.0, 16000.0)
+    freqs = [t.frequency_hz for tones in camp.tones for t in tones]
+    assert freqs and min(freqs) >= 1250.0
