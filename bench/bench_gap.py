@@ -31,7 +31,7 @@ def main(argv: list[str]) -> int:
     t = time.perf_counter()
     n = 50
     for i in range(n):
-        solve(OperatingPoint(3.0 + 0.02 * i, 45.0, 35.0), {})
+        solve(OperatingPoint(pressure_bar=3.0 + 0.02 * i, speed_rpm=45.0, disc_temperature_c=35.0), {})
     solve_ms = (time.perf_counter() - t) / n * 1e3
 
     steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=args.repeats)

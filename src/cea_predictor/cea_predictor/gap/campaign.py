@@ -196,7 +196,7 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
             eff = dict(truth)
             if scatter:
                 eff[PAD_SCATTER] = pad_value
-            pred = solve(OperatingPoint(p_true, v_true, t_mean, mu), eff)
+            pred = solve(OperatingPoint(pressure_bar=p_true, speed_rpm=v_true, disc_temperature_c=t_mean, mu=mu), eff)
             start, end = clock, clock + bench.hold_s
             p_meas = p_true + rng.normal(0, 0.01)
             v_meas = v_true + rng.normal(0, 0.1)

@@ -448,7 +448,7 @@ def separating_points(solver: InBand, group: Sequence[CandidateResult], toleranc
     for p in SEPARATING_PRESSURES_BAR:
         for s in SEPARATING_SPEEDS_RPM:
             for t in SEPARATING_TEMPERATURES_C:
-                point = OperatingPoint(p, s, t)
+                point = OperatingPoint(pressure_bar=p, speed_rpm=s, disc_temperature_c=t)
                 preds = [(n, solver(point, eff)) for n, eff in models]
                 worst, what = 0.0, ''
                 for i in range(len(preds)):

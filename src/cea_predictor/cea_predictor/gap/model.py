@@ -12,19 +12,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cea_predictor.conditions import OperatingConditions
 from cea_predictor.gap.errors import GapError
 
-
-@dataclass(frozen=True)
-class OperatingPoint:
-    """One operating point of a brake application, in bench units."""
-
-    pressure_bar: float
-    speed_rpm: float
-    disc_temperature_c: float = 35.0
-    mu: float = 0.4
-    pad_set: str = 'A'
-    slot: str = 'none'
+OperatingPoint = OperatingConditions
+"""One operating point of a brake application, in bench units: the CEA's own `OperatingConditions` (pressure,
+speed, mu, disc temperature, pad set, slot; validated against the model's range, a CeaError outside it)."""
 
 
 @dataclass(frozen=True)
@@ -190,18 +183,9 @@ class EngineSolve:
 
     def __call__(self, point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
         """Solve at the point with the effects; the unstable modes as a Prediction."""
-        from cea_predictor.conditions import OperatingConditions
         from cea_predictor.engine import solve
 
-        conditions = OperatingConditions(
-            pressure_bar=point.pressure_bar,
-            speed_rpm=point.speed_rpm,
-            mu=point.mu,
-            disc_temperature_c=point.disc_temperature_c,
-            pad_set=point.pad_set,
-            slot=point.slot,
-        )
-        result = solve(conditions, dict(effects) if effects else None)
+        result = solve(point, dict(effects) if effects else None)
         modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
         return Prediction(
             frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),

@@ -1,15 +1,16 @@
 """Measured campaigns: brake applications (runs) and their squeal tones, read from `brake-bench analyze` tables.
 
-`events.csv` and `runs.csv` have the columns fixed between the detector and the diagnosis; the
-campaign simulator writes the same tables so that a simulated campaign and a bench campaign enter the
-diagnosis by one path.
+`events.csv` and `runs.csv` have one schema, the detector's (`squeal_detector.offline.tables`: EVENT_COLUMNS,
+RUN_COLUMNS; a run's fixed fields are those of `squeal_detector.offline.runs.RunRow`); the campaign simulator
+writes the same tables, so that a simulated campaign and a bench campaign enter the diagnosis by one path.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,18 +18,17 @@ import numpy as np
 
 from cea_predictor.gap.errors import GapError
 from cea_predictor.gap.model import OperatingPoint
+from squeal_detector.offline.runs import RunRow
+from squeal_detector.offline.tables import EVENT_COLUMNS, RUN_COLUMNS
 
-EVENT_COLUMNS = (
-    'source', 'channel', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba', 'peak_spl_db', 'prominence_db',
-    'harmonic_order', 'pressure_bar', 'speed_rpm', 'disc_temperature_c', 'run_id', 'step_index',
-)
-RUN_COLUMNS = (
-    'source', 'run_id', 'step_index', 'start_s', 'end_s', 'pressure_bar', 'speed_rpm', 'disc_temperature_c',
-    'squeal', 'n_events', 'max_spl_dba',
-)
+MODEL_RUN_COLUMNS = ('mu', 'pad_set', 'slot')
+"""runs.csv columns beyond the detector's that say how to ask the model (written by the simulator)."""
 _EVENT_REQUIRED = ('source', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba')
-_RUN_REQUIRED = ('source', 'run_id', 'step_index', 'start_s', 'end_s', 'pressure_bar', 'speed_rpm',
-                 'disc_temperature_c')
+_RUN_FIXED = RUN_COLUMNS[:RUN_COLUMNS.index('disc_temperature_c') + 1]
+"""A run's identity, span and operating point: the leading columns of runs.csv, all required."""
+if tuple(f.name for f in dataclasses.fields(RunRow)[:len(_RUN_FIXED)]) != _RUN_FIXED:
+    msg = f'squeal_detector RunRow no longer starts with the runs.csv columns {_RUN_FIXED}'
+    raise ImportError(msg)
 
 
 @dataclass(frozen=True)
@@ -51,32 +51,29 @@ class Event:
     disc_temperature_c: float = math.nan
 
 
-@dataclass(frozen=True)
-class Run:
-    """One brake application (a row of runs.csv), silent or not."""
+def _run_key(self: Run) -> tuple[str, str, int]:
+    """Identity of the brake application: (source, run_id, step_index)."""
+    return (self.source, self.run_id, self.step_index)
 
-    source: str
-    run_id: str
-    step_index: int
-    start_s: float
-    end_s: float
-    pressure_bar: float
-    speed_rpm: float
-    disc_temperature_c: float
-    mu: float = 0.4
-    pad_set: str = 'A'
-    slot: str = 'none'
 
-    @property
-    def key(self) -> tuple[str, str, int]:
-        """Identity of the brake application: (source, run_id, step_index)."""
-        return (self.source, self.run_id, self.step_index)
+def _run_point(self: Run) -> OperatingPoint:
+    """The operating point at which the model is asked."""
+    return OperatingPoint(pressure_bar=self.pressure_bar, speed_rpm=self.speed_rpm,
+                          disc_temperature_c=self.disc_temperature_c, mu=self.mu, pad_set=self.pad_set,
+                          slot=self.slot)
 
-    @property
-    def point(self) -> OperatingPoint:
-        """The operating point at which the model is asked."""
-        return OperatingPoint(self.pressure_bar, self.speed_rpm, self.disc_temperature_c, self.mu,
-                              self.pad_set, self.slot)
+
+Run = dataclasses.make_dataclass(
+    'Run',
+    [(f.name, f.type) for f in dataclasses.fields(RunRow)[:len(_RUN_FIXED)]]
+    + [('mu', 'float', field(default=0.4)), ('pad_set', 'str', field(default='A')),
+       ('slot', 'str', field(default='none'))],
+    frozen=True,
+    namespace={'__doc__': 'One brake application (a row of runs.csv), silent or not: the fixed fields of '
+                          "squeal_detector's RunRow, then how to ask the model (mu, pad_set, slot).",
+               'key': property(_run_key), 'point': property(_run_point)},
+)
+Run.__module__ = __name__      # picklable as cea_predictor.gap.tables.Run (trials run in worker processes)
 
 
 @dataclass(frozen=True)
@@ -180,75 +177,73 @@ def _run_by_time(runs: Sequence[Run], e: Event) -> int | None:
     return None
 
 
+_REQUIRED = None
+"""Default of a field that must be present."""
+_EVENT_TEXT = {'source': _REQUIRED, 'channel': '', 'run_id': ''}
+_EVENT_NUMBERS = {'start_s': _REQUIRED, 'end_s': _REQUIRED, 'frequency_hz': _REQUIRED, 'peak_spl_dba': _REQUIRED,
+                  'harmonic_order': 1.0, 'step_index': -1.0, 'peak_spl_db': math.nan, 'prominence_db': math.nan,
+                  'pressure_bar': math.nan, 'speed_rpm': math.nan, 'disc_temperature_c': math.nan}
+_RUN_TEXT = {'source': _REQUIRED, 'run_id': _REQUIRED, 'pad_set': 'A', 'slot': 'none'}
+_RUN_NUMBERS = {'step_index': _REQUIRED, 'start_s': _REQUIRED, 'end_s': _REQUIRED, 'pressure_bar': _REQUIRED,
+                'speed_rpm': _REQUIRED, 'disc_temperature_c': _REQUIRED, 'mu': 0.4}
+_INTEGERS = ('harmonic_order', 'step_index')
+
+
 def read_events_csv(path: Path) -> list[Event]:
     """Read an events.csv written by `brake-bench analyze` (or `sim campaign`)."""
-    rows = _read_csv(path, _EVENT_REQUIRED)
-    events = []
-    for line, row in rows:
-        events.append(Event(
-            source=row['source'],
-            channel=row.get('channel', ''),
-            start_s=_num(row, 'start_s', path, line),
-            end_s=_num(row, 'end_s', path, line),
-            frequency_hz=_num(row, 'frequency_hz', path, line, positive=True),
-            peak_spl_dba=_num(row, 'peak_spl_dba', path, line),
-            harmonic_order=int(_num(row, 'harmonic_order', path, line, default=1.0)),
-            run_id=row.get('run_id', '') or '',
-            step_index=int(_num(row, 'step_index', path, line, default=-1.0)),
-            peak_spl_db=_num(row, 'peak_spl_db', path, line, default=math.nan),
-            prominence_db=_num(row, 'prominence_db', path, line, default=math.nan),
-            pressure_bar=_num(row, 'pressure_bar', path, line, default=math.nan),
-            speed_rpm=_num(row, 'speed_rpm', path, line, default=math.nan),
-            disc_temperature_c=_num(row, 'disc_temperature_c', path, line, default=math.nan),
-        ))
-    return events
+    return [Event(**_fields(row, path, line, _EVENT_TEXT, _EVENT_NUMBERS, positive=('frequency_hz',)))
+            for line, row in _read_csv(path, _EVENT_REQUIRED)]
 
 
 def read_runs_csv(path: Path) -> list[Run]:
     """Read a runs.csv (one row per brake application, silent ones included)."""
-    rows = _read_csv(path, _RUN_REQUIRED)
-    runs = []
-    for line, row in rows:
-        runs.append(Run(
-            source=row['source'],
-            run_id=row['run_id'],
-            step_index=int(_num(row, 'step_index', path, line)),
-            start_s=_num(row, 'start_s', path, line),
-            end_s=_num(row, 'end_s', path, line),
-            pressure_bar=_num(row, 'pressure_bar', path, line),
-            speed_rpm=_num(row, 'speed_rpm', path, line),
-            disc_temperature_c=_num(row, 'disc_temperature_c', path, line),
-            mu=_num(row, 'mu', path, line, default=0.4),
-            pad_set=row.get('pad_set') or 'A',
-            slot=row.get('slot') or 'none',
-        ))
-    return runs
+    return [Run(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS))
+            for line, row in _read_csv(path, _RUN_FIXED)]
+
+
+def _fields(row: dict[str, str], path: Path, line: int, texts: Mapping[str, str | None],
+            numbers: Mapping[str, float | None], positive: Sequence[str] = ()) -> dict[str, object]:
+    """One CSV row as dataclass keyword arguments: text fields (empty -> default) and checked numbers."""
+    out: dict[str, object] = {name: (row[name] if default is None else row.get(name) or default)
+                              for name, default in texts.items()}
+    for name, default in numbers.items():
+        value = _num(row, name, path, line, default=default, positive=name in positive)
+        out[name] = int(value) if name in _INTEGERS else value
+    return out
+
+
+def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> None:
+    """Write rows (column -> cell) under the header `columns`; a column a row lacks stays empty."""
+    with path.open('w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=list(columns), restval='', extrasaction='raise')
+        w.writeheader()
+        w.writerows(rows)
 
 
 def write_events_csv(path: Path, events: Sequence[Event]) -> None:
-    """Write events in the events.csv columns of `brake-bench analyze`."""
-    with path.open('w', newline='') as f:
-        w = csv.writer(f)
-        w.writerow(EVENT_COLUMNS)
-        for e in events:
-            w.writerow([e.source, e.channel, f'{e.start_s:.3f}', f'{e.end_s:.3f}', f'{e.frequency_hz:.1f}',
-                        f'{e.peak_spl_dba:.1f}', f'{e.peak_spl_db:.1f}', f'{e.prominence_db:.1f}',
-                        e.harmonic_order, f'{e.pressure_bar:.3f}', f'{e.speed_rpm:.2f}',
-                        f'{e.disc_temperature_c:.2f}', e.run_id, e.step_index])
+    """Write events in the events.csv schema of `brake-bench analyze` (the detector-only columns left empty)."""
+    _write_csv(path, EVENT_COLUMNS, ({
+        'source': e.source, 'channel': e.channel, 'start_s': f'{e.start_s:.3f}', 'end_s': f'{e.end_s:.3f}',
+        'frequency_hz': f'{e.frequency_hz:.1f}', 'peak_spl_dba': f'{e.peak_spl_dba:.1f}',
+        'peak_spl_db': f'{e.peak_spl_db:.1f}', 'prominence_db': f'{e.prominence_db:.1f}',
+        'harmonic_order': e.harmonic_order, 'pressure_bar': f'{e.pressure_bar:.3f}', 'speed_rpm': f'{e.speed_rpm:.2f}',
+        'disc_temperature_c': f'{e.disc_temperature_c:.2f}', 'run_id': e.run_id, 'step_index': e.step_index,
+    } for e in events))
 
 
 def write_runs_csv(path: Path, campaign: Campaign) -> None:
-    """Write the runs of a campaign in the runs.csv columns of `brake-bench analyze` (plus mu, pad_set, slot)."""
-    with path.open('w', newline='') as f:
-        w = csv.writer(f)
-        w.writerow((*RUN_COLUMNS, 'mu', 'pad_set', 'slot'))
-        for r, tones in zip(campaign.runs, campaign.tones, strict=True):
-            levels = [t.level_dba for t in tones]
-            n_events = sum(t.n_events for t in tones)
-            w.writerow([r.source, r.run_id, r.step_index, f'{r.start_s:.3f}', f'{r.end_s:.3f}',
-                        f'{r.pressure_bar:.3f}', f'{r.speed_rpm:.2f}', f'{r.disc_temperature_c:.2f}',
-                        int(bool(tones)), n_events, f'{max(levels):.1f}' if levels else '',
-                        f'{r.mu:.3f}', r.pad_set, r.slot])
+    """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot."""
+    def cells(r: Run, tones: list[Tone]) -> dict[str, object]:
+        levels = [t.level_dba for t in tones]
+        return {'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index, 'start_s': f'{r.start_s:.3f}',
+                'end_s': f'{r.end_s:.3f}', 'pressure_bar': f'{r.pressure_bar:.3f}', 'speed_rpm': f'{r.speed_rpm:.2f}',
+                'disc_temperature_c': f'{r.disc_temperature_c:.2f}', 'squeal': int(bool(tones)),
+                'n_events': sum(t.n_events for t in tones), 'max_spl_dba': f'{max(levels):.1f}' if levels else '',
+                'squeal_frequencies_hz': ';'.join(f'{t.frequency_hz:.1f}' for t in tones),
+                'mu': f'{r.mu:.3f}', 'pad_set': r.pad_set, 'slot': r.slot}
+
+    _write_csv(path, (*RUN_COLUMNS, *MODEL_RUN_COLUMNS),
+               (cells(r, tones) for r, tones in zip(campaign.runs, campaign.tones, strict=True)))
 
 
 def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
