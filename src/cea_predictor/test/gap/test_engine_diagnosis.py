@@ -51,14 +51,17 @@ def diagnosed(effect: str | None) -> tuple[dict[str, float], Diagnosis]:
 
 # Measured on this engine, numbers in docs/gap.md "Identification on the real engine (tests)".
 SCATTER_REASON = ('pad_scatter: the fit follows the campaign\'s own pad-set draws (+176 and +300 Hz about the '
-                  'injected +150 Hz, sd 75 Hz), not the injected centre: fitted +300 Hz, 25 % of the range off')
+                  'injected +150 Hz, sd 75 Hz), not the injected centre: fitted +300 Hz [200, 300], 25 % of the '
+                  'range off (the truth itself explains 7.3 % of the gap, the fit 13.6 % penalised)')
 FVS_REASON = ('friction_velocity_slope: any negative slope destabilises the same modes; the weakest slope on the '
-              'grid (-0.042 s/m) scores better than the truth (-0.25 s/m, oracle share 46 % vs 53 %): 42 % of the '
-              'range off')
+              'grid (-0.042 s/m) scores better than the truth (-0.25 s/m): held-out penalised share 54.4 % vs the '
+              'truth\'s oracle share 48.5 %: 42 % of the range off')
 DAMPING_REASON = 'material_damping at mid strength silences the brake: no matched pairs, no frequency error to shrink'
-GYRO_REASON = ('disc_gyroscopic = 0.5 is attributed to pad_scatter at +250 Hz (penalised held-out share 10.2 %, '
-               'just over the 10 % threshold; seeds 2, 3 and the 90-run validation matrix: 7.3, 6.1, 6.0 %, none): '
-               'on 48 runs the pad offset can mimic the gyroscopic coupling')
+GYRO_REASON = ('disc_gyroscopic = 0.5 is attributed to pad_scatter at +275 Hz [250, 300] (penalised held-out share '
+               '12.0 %, interval 7.5-18.8 %; extrapolation splits 15-22 %), though the campaign\'s pad-set draws are '
+               '+26 and -118 Hz and the matched pairs\' held-out |error| rises 7.0 -> 11.5 Hz: on 48 runs a large '
+               'pad offset changes which modes are unstable as the gyroscopic coupling does')
+
 
 def _cases(xfails: dict[str, str]) -> list:
     return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=xfails[n])) if n in xfails else n
