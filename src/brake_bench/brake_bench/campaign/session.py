@@ -16,6 +16,7 @@ from typing import Any
 
 import yaml
 
+from brake_bench.controller.squeals import is_microphone_squeal
 from brake_bench.errors import BenchError
 
 FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
@@ -114,7 +115,8 @@ class BenchSession:
         self.node = node
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
-        self.onsets: list[Any] = []
+        self.squeals: dict[int, Any] = {}
+        """Latest update of each microphone event that is (so far) a squeal in its own right, by event id."""
         self._subs = [
             node.create_subscription(BenchStatus, Topics.STATUS, self._on_status, QOS_STATE),
             node.create_subscription(SquealEvent, Topics.EVENTS, self._on_event, QOS_EVENTS),
@@ -132,9 +134,11 @@ class BenchSession:
             self._cond.notify_all()
 
     def _on_event(self, msg: Any) -> None:
-        if msg.state == msg.STATE_ONSET:
-            with self._cond:
-                self.onsets.append(msg)
+        with self._cond:
+            if is_microphone_squeal(msg):
+                self.squeals[msg.event_id] = msg
+            else:   # a tone relabelled as a harmonic, or the accelerometer's
+                self.squeals.pop(msg.event_id, None)
 
     def nodes_up(self, names: set[str]) -> set[str]:
         """Which of the names are nodes on the graph (for Graph.wait_ready)."""
@@ -184,7 +188,7 @@ class BenchSession:
                 self._cond.wait(timeout=0.2)
                 new = self.statuses[seen:]
                 seen = len(self.statuses)
-                onsets = len(self.onsets)
+                squeals = len(self.squeals)
             for status in new:
                 if status.run_id != run_id:
                     continue
@@ -196,7 +200,7 @@ class BenchSession:
                            if 0.05 < status.progress < 1.0 else '')
                     log(f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
                         f'{status.speed_setpoint_rpm:5.1f} rpm  {status.pressure_setpoint_bar:4.2f} bar  '
-                        f'{status.state_name:<15} squeal onsets so far: {onsets:3d}  '
+                        f'{status.state_name:<15} squeals so far: {squeals:3d}  '
                         f'(wall {elapsed:5.1f} s{eta})  {status.message}')
                     last_key, last_line = key, now
                 if status.state_name in FINAL_STATES:

@@ -29,6 +29,7 @@ from sensor_msgs.msg import FluidPressure, Temperature
 from brake_bench.controller.interlocks import InterlockLimits, Interlocks
 from brake_bench.controller.matrix import TestMatrix, load_matrix
 from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
+from brake_bench.controller.squeals import is_microphone_squeal
 from brake_bench.errors import BenchError
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
@@ -141,7 +142,7 @@ class BenchController(Node):
 
     def _on_squeal(self, msg: SquealEvent) -> None:
         seq = self.sequencer
-        if seq is None or not seq.active or msg.state != SquealEvent.STATE_ONSET:
+        if seq is None or not seq.active or msg.state != SquealEvent.STATE_ONSET or not is_microphone_squeal(msg):
             return
         key = (seq.run_id, seq.step_index)
         if key != self._squeal_step:

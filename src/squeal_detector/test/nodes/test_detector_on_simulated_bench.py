@@ -45,6 +45,7 @@ def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: 
         final = session.run_matrix('demo', 'detector_e2e', timeout_s=300.0)
         assert final.state_name == 'DONE', final.message
         time.sleep(1.5)  # the detector's last ENDED updates reach the recorder
+        live_squeal_count = len(session.squeals)   # what the progress line showed as "squeals so far"
     except BaseException:
         for proc in graph.processes:
             print(f'----- {proc.spec.name} (exit {proc.returncode}) -----\n{proc.log_text()[-3000:]}')
@@ -63,6 +64,7 @@ def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: 
     with (analysis / 'runs.csv').open() as f:
         runs = list(csv.DictReader(f))
     assert [r['step_index'] for r in runs] == ['0', '1', '2', '3']  # four brake applications, silent ones too
+    assert live_squeal_count == sum(r['channel'] == 'audio' and r['harmonic_order'] == '1' for r in offline)
     t0 = float(json.loads((analysis / 'summary.json').read_text())['recordings'][0]['t0_s'])
     live_rows = sorted((round(_stamp(m.start) - t0, 3), round(m.frequency_hz, 1), m.harmonic_order) for m in live)
     off_rows = sorted((float(r['start_s']), float(r['frequency_hz']), int(r['harmonic_order'])) for r in offline)
