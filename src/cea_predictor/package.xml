@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>brake_bench_msgs</exec_depend>
   <exec_depend>brake_bench_ros</exec_depend>
+  <exec_depend>squeal_detector</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -55,7 +55,22 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument('--min-disc-participation', type=float, default=0.0,
                    help='only unstable modes with at least this disc share count as predicted squeal '
                    '(the disc radiates; default: %(default)s = every unstable mode)')
+    p.add_argument('--band-hz', type=_band, default=None, metavar='LOW:HIGH',
+                   help='detector band [Hz]: only unstable modes inside it count as predicted squeal (default: the '
+                   "data's band from summary.json, else SAE J2521 1250:16000)")
     p.add_argument('--quiet', action='store_true', help='no progress on stderr')
+
+
+def _band(text: str) -> tuple[float, float]:
+    """'1250:16000' -> (1250.0, 16000.0); checked for order and sign by DiagnosisConfig."""
+    low, sep, high = text.partition(':')
+    try:
+        if not sep:
+            raise ValueError
+        return float(low), float(high)
+    except ValueError:
+        msg = f'--band-hz must be LOW:HIGH in Hz (for example 1250:16000), got {text!r}'
+        raise argparse.ArgumentTypeError(msg) from None
 
 
 def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
@@ -65,7 +80,7 @@ def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
 
     cands = tuple(x.strip() for x in args.candidates.split(',') if x.strip()) or None
     c = DiagnosisConfig(forward_selection=not args.no_forward, candidates=cands, seed=seed,
-                        min_disc_participation=args.min_disc_participation)
+                        min_disc_participation=args.min_disc_participation, band_hz=args.band_hz)
     if args.tolerance is not None:
         c = replace(c, tolerance_rel=args.tolerance)
     if args.grid_size is not None:

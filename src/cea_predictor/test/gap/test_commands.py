@@ -55,7 +55,8 @@ def test_gap_diagnose_writes_gap_json_and_report(tmp_path):
 
 
 @pytest.mark.parametrize(('flag', 'value', 'field'), [('--tolerance', '0.9', 'tolerance_rel'),
-                                                     ('--grid-size', '1', 'grid_size')])
+                                                     ('--grid-size', '1', 'grid_size'),
+                                                     ('--band-hz', '16000:1250', 'band_hz')])
 def test_gap_diagnose_refuses_bad_settings_naming_them(tmp_path, capsys, flag, value, field):
     """Bad settings exit 2 with the setting's name and value."""
     assert _sim(tmp_path) == 0
@@ -63,3 +64,22 @@ def test_gap_diagnose_refuses_bad_settings_naming_them(tmp_path, capsys, flag, v
                flag, value, '--quiet'])
     assert rc == 2
     assert field in capsys.readouterr().err
+
+
+def test_gap_diagnose_takes_the_detector_band_from_the_command_line(tmp_path):
+    """--band-hz overrides the data's band; gap.json says which band was used and where it came from."""
+    assert _sim(tmp_path, '--repeats', '1') == 0
+    rc = main(['gap', 'diagnose', '--measured', str(tmp_path / 'camp'), '--out', str(tmp_path / 'gap'),
+               '--candidates', 'material_damping', '--grid-size', '3', '--bootstrap', '20', '--no-forward',
+               '--band-hz', '2000:9000', '--quiet'])
+    assert rc == 0
+    config = json.loads((tmp_path / 'gap' / 'gap.json').read_text())['config']
+    assert (config['band_hz'], config['band_source']) == ([2000.0, 9000.0], 'config')
+
+
+def test_gap_diagnose_refuses_a_band_that_is_not_low_high(tmp_path, capsys):
+    """'--band-hz 1250' is refused by the parser, naming the option and the value."""
+    with pytest.raises(SystemExit) as exc:
+        main(['gap', 'diagnose', '--measured', str(tmp_path), '--out', str(tmp_path / 'gap'), '--band-hz', '1250'])
+    assert exc.value.code == 2
+    assert "--band-hz must be LOW:HIGH in Hz (for example 1250:16000), got '1250'" in capsys.readouterr().err
