@@ -60,12 +60,13 @@ class ModeGap:
     kind: str                 # 'predicted' (a model mode) or 'unpredicted' (tones nothing predicts)
     label: str
     frequency_hz: float
-    n_predicted: int          # runs where the model calls it unstable
+    n_predicted: int          # unstable predictions (a run may hold several modes of one label near it)
     n_hits: int
     n_false_alarms: int
     n_misses: int
     mean_error_hz: float
     pressure_range_bar: tuple[float, float]
+    n_runs: int               # runs in which it is predicted unstable (predicted) or heard (unpredicted)
 
 
 @dataclass
@@ -181,7 +182,7 @@ def modes(campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatch
             out.append(ModeGap('predicted', label, float(np.median([x[1] for x in grp])), len(grp),
                                int(errs.size), len(grp) - int(errs.size), 0,
                                float(errs.mean()) if errs.size else math.nan,
-                               (float(pressure[runs].min()), float(pressure[runs].max()))))
+                               (float(pressure[runs].min()), float(pressure[runs].max())), len(set(runs.tolist()))))
     missed = [u for u in unmatched if u.kind == 'miss']
     if missed:
         cl = _cluster(np.array([u.frequency_hz for u in missed]), tolerance_rel)
@@ -189,7 +190,8 @@ def modes(campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatch
             grp = [u for u, k in zip(missed, cl, strict=True) if k == c]
             runs = np.array([u.run for u in grp])
             out.append(ModeGap('unpredicted', '', float(np.median([u.frequency_hz for u in grp])), 0, 0, 0,
-                               len(grp), math.nan, (float(pressure[runs].min()), float(pressure[runs].max()))))
+                               len(grp), math.nan, (float(pressure[runs].min()), float(pressure[runs].max())),
+                               len(set(runs.tolist()))))
     out.sort(key=lambda m: -(m.n_false_alarms + m.n_misses))
     return out
 
@@ -250,11 +252,12 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
                    f'(|error| {np.mean(np.abs(pair_err)):.0f} Hz over {pair_err.size} pairs)')
     for m in loc.modes:
         if m.kind == 'predicted' and m.n_predicted >= 3 and m.n_false_alarms / m.n_predicted >= 0.5:
-            out.append(f'{m.label or "mode"} near {m.frequency_hz:.0f} Hz: predicted unstable in {m.n_predicted} '
-                       f'runs, heard in {m.n_hits} (false alarm {m.n_false_alarms / m.n_predicted:.0%})')
+            several = f' ({m.n_predicted} modes)' if m.n_predicted > m.n_runs else ''
+            out.append(f'{m.label or "mode"} near {m.frequency_hz:.0f} Hz: predicted unstable in {m.n_runs} '
+                       f'runs{several}, heard {m.n_hits} times (false alarm {m.n_false_alarms / m.n_predicted:.0%})')
         elif m.kind == 'unpredicted' and m.n_misses >= 2:
             lo, hi = m.pressure_range_bar
-            out.append(f'tones near {m.frequency_hz:.0f} Hz heard in {m.n_misses} runs ({lo:.1f}-{hi:.1f} bar) '
+            out.append(f'tones near {m.frequency_hz:.0f} Hz heard in {m.n_runs} runs ({lo:.1f}-{hi:.1f} bar) '
                        'with no unstable mode predicted (misses)')
     for t in loc.trends:
         if t.significant:
