@@ -13,6 +13,8 @@ if [ -f "$_bb_root/install/setup.bash" ]; then
 fi
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export BRAKE_BENCH_ROOT="$_bb_root"
+# `brake-bench` on the PATH (colcon puts the console script under install/brake_bench/lib/, as `ros2 run` expects).
+case ":$PATH:" in *":$_bb_root/scripts:"*) ;; *) export PATH="$_bb_root/scripts:$PATH" ;; esac
 # The CEA's small dense matrices run ~10x slower with threaded BLAS on this 2-core machine full of processes.
 export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 case "$_bb_flags" in *u*) set -u ;; esac
