@@ -25,7 +25,8 @@ from squeal_detector.stft import FrameBlock, StftPlan, StreamingStft
 _HISTORY_S = 5.0
 """How long each channel's peaks are kept at least for the microphone/accelerometer confirmation [s]."""
 _RELEASE_TIMEOUT_S = 2.0
-"""An ENDED update waits at most this long (data time) for the other kind of channel to catch up [s]."""
+"""An ENDED update waits at most this long (data time) for the other kind of channel to catch up and for the
+operating point of its peak to be known [s]."""
 
 
 @dataclass(frozen=True)
@@ -190,8 +191,8 @@ class Detector:
             window = det.plan.window_s if det.plan is not None else 0.0
             others = self._others(channel)
             own = self._latest.get(channel, e.end_s)
-            ready = final or all(self._latest.get(o, -math.inf) >= e.end_s + window for o in others) or (
-                own >= e.end_s + _RELEASE_TIMEOUT_S)
+            ready = final or (all(self._latest.get(o, -math.inf) >= e.end_s + window for o in others)
+                              and self._operating_point_known(e.peak_time_s)) or own >= e.end_s + _RELEASE_TIMEOUT_S
             if not ready:
                 keep.append((channel, u))
                 continue
@@ -202,10 +203,19 @@ class Detector:
                     if _agree(track, track.first_time, t_o, f_o, window, self.settings.confirm_tolerance):
                         track.confirmed = True
                         break
-            confirmed = track is not None and track.confirmed and not e.confirmed
-            out.append(dataclasses.replace(u, event=dataclasses.replace(e, confirmed=True)) if confirmed else u)
+            confirmed = (track is not None and track.confirmed) or e.confirmed
+            op = self.operating_points.at(e.peak_time_s)
+            out.append(dataclasses.replace(u, event=dataclasses.replace(e, confirmed=confirmed, operating_point=op)))
         self._held = keep
         return out
+
+    def _operating_point_known(self, time_s: float) -> bool:
+        """Whether the operating point at time_s is final: one stamped later has arrived (or none ever will).
+
+        Live, the operating point comes on its own topic and may lag the audio; an ENDED event waits for it,
+        so that live and offline analysis give an event the same operating point.
+        """
+        return len(self.operating_points) == 0 or self.operating_points.latest_time_s > time_s
 
     def _confirm(self, result: FrameResult) -> None:
         """Mark tones on which a microphone and an accelerometer channel agree, both ways."""

@@ -57,5 +57,10 @@ class OperatingPointHistory:
         i = bisect.bisect_right(self._times, time_s) - 1
         return self._points[i]
 
+    @property
+    def latest_time_s(self) -> float:
+        """Stamp of the latest operating point [s]; -inf when there is none."""
+        return self._times[-1] if self._times else -math.inf
+
     def __len__(self) -> int:
         return len(self._times)

@@ -53,6 +53,35 @@ def test_event_carries_operating_point_at_its_peak() -> None:
     assert e.operating_point.speed_rpm == 45.0
 
 
+def test_ended_event_waits_for_the_operating_point_of_its_peak() -> None:
+    """Operating points arriving 1 s behind the audio (their own topic, live): ENDED waits, same point as offline."""
+    x = synthesize(3.0, FS, [Tone(3400.0, 75.0, 0.5, 2.5), Tone(3400.0, 85.0, 2.2, 2.4)], noise_spl_db=40.0)
+    ops = [(t, OperatingPoint(3.0 + t, 45.0, 35.0)) for t in np.arange(0.0, 3.0, 0.05)]
+    (reference,) = detect(_chunks('audio', 'Pa', x), operating_points=ops).events
+    det = Detector()
+    pending = list(ops)
+    ended = []
+    for c in _chunks('audio', 'Pa', x):
+        while pending and pending[0][0] <= c.stamp_s - 1.0:
+            det.add_operating_point(*pending.pop(0))
+        ended += [u.event for u in det.feed(c).updates if u.state is EventState.ENDED]
+    assert ended == []                       # the tone ended at 2.5 s; the point of its peak (2.2-2.4 s) is not in
+    for t, op in pending:
+        det.add_operating_point(t, op)
+    ended += [u.event for u in det.finish() if u.state is EventState.ENDED]
+    (e,) = ended
+    assert e.operating_point == reference.operating_point
+    assert e.operating_point.pressure_bar == pytest.approx(3.0 + e.peak_time_s, abs=0.051)
+
+
+def test_ended_event_without_operating_points_is_not_held() -> None:
+    """A file with no operating point at all (a WAV): ENDED comes as soon as the tone is over."""
+    x = synthesize(3.0, FS, [Tone(3400.0, 80.0, 0.5, 2.0)], noise_spl_db=40.0)
+    det = Detector()
+    ended = [u for c in _chunks('audio', 'Pa', x) for u in det.feed(c).updates if u.state is EventState.ENDED]
+    assert len(ended) == 1
+
+
 def test_updates_onset_ongoing_ended_share_one_id() -> None:
     """One tone: ONSET once, ONGOING updates, ENDED once, all with the same event id."""
     x = synthesize(3.0, FS, [Tone(3400.0, 80.0, 0.5, 2.0)], noise_spl_db=40.0)
