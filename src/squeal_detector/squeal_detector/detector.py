@@ -215,7 +215,7 @@ class Detector:
         Live, the operating point comes on its own topic and may lag the audio; an ENDED event waits for it,
         so that live and offline analysis give an event the same operating point.
         """
-        return len(self.operating_points) == 0 or self.operating_points.latest_time_s > time_s
+        return len(self.operating_points) == 0 or self.operating_points.known_at(time_s)
 
     def _confirm(self, result: FrameResult) -> None:
         """Mark tones on which a microphone and an accelerometer channel agree, both ways."""

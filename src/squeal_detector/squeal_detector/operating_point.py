@@ -25,6 +25,10 @@ class OperatingPoint:
 
 
 UNKNOWN = OperatingPoint()
+STAMP_TOLERANCE_S = 1e-6
+"""Stamps this close count as equal. Frame times (from chunk stamps rounded to ns) and operating-point stamps fall on
+common instants (a 30 ms hop and a 50 ms point period meet every 150 ms); without it, one nanosecond of rounding
+decides which point a peak on such an instant takes, differently live and offline."""
 
 
 class OperatingPointHistory:
@@ -49,18 +53,18 @@ class OperatingPointHistory:
             self._points.popleft()
 
     def at(self, time_s: float) -> OperatingPoint:
-        """The latest operating point stamped at or before time_s; UNKNOWN if there is none."""
-        if not self._times or time_s < self._times[0]:
+        """The latest operating point stamped at or before time_s (within STAMP_TOLERANCE_S); UNKNOWN if none."""
+        t = time_s + STAMP_TOLERANCE_S
+        if not self._times or t < self._times[0]:
             return UNKNOWN
-        if time_s >= self._times[-1]:
+        if t >= self._times[-1]:
             return self._points[-1]
-        i = bisect.bisect_right(self._times, time_s) - 1
+        i = bisect.bisect_right(self._times, t) - 1
         return self._points[i]
 
-    @property
-    def latest_time_s(self) -> float:
-        """Stamp of the latest operating point [s]; -inf when there is none."""
-        return self._times[-1] if self._times else -math.inf
+    def known_at(self, time_s: float) -> bool:
+        """Whether at(time_s) is final: a point stamped after it has arrived (points come in stamp order)."""
+        return bool(self._times) and self._times[-1] > time_s + STAMP_TOLERANCE_S
 
     def __len__(self) -> int:
         return len(self._times)
