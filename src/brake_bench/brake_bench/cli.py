@@ -12,6 +12,9 @@ from collections.abc import Callable, Mapping, Sequence
 # and imports heavy dependencies inside run() so that `--help` stays fast.
 COMMANDS: dict[str, str] = {
     'up': 'brake_bench.commands.up',
+    'run': 'brake_bench.commands.run',
+    'stop': 'brake_bench.commands.stop',
+    'status': 'brake_bench.commands.status',
     'demo': 'brake_bench.commands.demo',
     'analyze': 'brake_bench.commands.analyze',
     'record': 'brake_bench.commands.record',
