@@ -24,6 +24,7 @@ from brake_bench.bag import read_messages, topics_in
 from brake_bench.bringup import Graph, NodeProcess, NodeSpec, load_bringup, node_command
 from brake_bench.campaign.session import BenchSession, prepare_params
 from brake_bench.recording.runlog import read_index
+from brake_bench.testing.bench import installed_nodes, simulated_bench
 from brake_bench_msgs.msg import SquealEvent
 from brake_bench_msgs.srv import SetSetpoints
 
@@ -42,27 +43,9 @@ def bench_graph(tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM,
                 overrides: dict[str, dict[str, Any]] | None = None) -> Iterator[tuple[Graph, BenchSession, Path]]:
     """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end."""
     out = tmp_path / 'bench'
-    params, _skipped = prepare_params(REPO / 'config' / 'bench.yaml', out, rate=RATE, seed=0, overrides=overrides)
-    config = load_bringup(params, only=[n for n in nodes if n in _installed(params)])
-    graph = Graph(config, out / 'logs', extra_ros_args=['-p', 'use_sim_time:=true'])
-    session = BenchSession(ros.node)
-    try:
-        graph.start()
-        missing = graph.wait_ready(session.nodes_up, 60.0)
-        assert not missing, f'nodes not up: {missing}; logs in {out / "logs"}'
+    with simulated_bench(ros, out, nodes, rate=RATE, overrides=overrides, config=REPO / 'config' / 'bench.yaml') as (
+            graph, session):
         yield graph, session, out
-    except BaseException:
-        for proc in graph.processes:
-            print(f'----- {proc.spec.name} (exit {proc.returncode}) -----\n{proc.log_text()[-4000:]}')
-        raise
-    finally:
-        session.close()
-        graph.stop()
-
-
-def _installed(params: Path) -> set[str]:
-    data = yaml.safe_load(params.read_text())
-    return {str(e).partition('=')[0].strip() for e in data['brake_bench_up']['ros__parameters']['nodes']}
 
 
 def _process(graph: Graph, name: str) -> NodeProcess:
@@ -137,7 +120,7 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     assert index['complete'] is True
     assert all(split['first_ns'] > 0 for split in index['splits'])   # every message stamped with bench time
     topics = topics_in(recording)
-    running = _installed(out / 'params.yaml')
+    running = installed_nodes(out / 'params.yaml')
     expected = [*BENCH_TOPICS,
                 *(['/bench/squeal/peaks', '/bench/squeal/events'] if 'squeal_detector' in running else []),
                 *(['/bench/cea/prediction'] if 'cea_predictor' in running else [])]
@@ -249,7 +232,7 @@ def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path
         final = session.run_matrix('demo', 'e2e_play', timeout_s=240.0)
         assert final.state_name == 'DONE', final.message
         time.sleep(1.0)
-    if 'squeal_detector' not in _installed(out / 'params.yaml'):
+    if 'squeal_detector' not in installed_nodes(out / 'params.yaml'):
         pytest.skip('squeal_detector node not installed')
     recording = out / 'recording'
     live = _ended_events([m.msg for m in read_messages(recording, ['/bench/squeal/events'])])

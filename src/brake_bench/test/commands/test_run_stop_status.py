@@ -6,14 +6,11 @@ import os
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
 
-from brake_bench.bringup import Graph, load_bringup
-from brake_bench.campaign.session import BenchSession, prepare_params
+from brake_bench.testing.bench import simulated_bench
 
 pytestmark = pytest.mark.dds
 
@@ -26,29 +23,9 @@ def _cli(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]
                           check=False)
 
 
-@contextmanager
-def _bench(ros, repo_root: Path, tmp_path: Path, rate: float) -> Iterator[BenchSession]:
-    """Simulated drivers and the controller as processes, sim time at `rate`; node logs shown on failure."""
-    params, _ = prepare_params(repo_root / 'config' / 'bench.yaml', tmp_path / 'bench', rate=rate, seed=0)
-    graph = Graph(load_bringup(params, only=list(NODES)), tmp_path / 'logs',
-                  extra_ros_args=['-p', 'use_sim_time:=true'])
-    session = BenchSession(ros.node)
-    try:
-        graph.start()
-        assert not graph.wait_ready(session.nodes_up, 60.0)
-        yield session
-    except BaseException:
-        for proc in graph.processes:
-            print(f'----- {proc.spec.name} (exit {proc.returncode}) -----\n{proc.log_text()[-3000:]}')
-        raise
-    finally:
-        session.close()
-        graph.stop()
-
-
 def test_run_follows_a_matrix_to_done_and_status_reports_it(ros, repo_root: Path, tmp_path: Path) -> None:
     """A refused matrix exits 2 naming it; the demo matrix runs to DONE (exit 0); status then says DONE."""
-    with _bench(ros, repo_root, tmp_path, rate=4.0):
+    with simulated_bench(ros, tmp_path / 'bench', NODES, rate=4.0, config=repo_root / 'config' / 'bench.yaml'):
         refused = _cli('run', 'no_such_matrix', '--wait-s', '20')
         assert refused.returncode == 2, refused.stderr
         assert "refused to start matrix 'no_such_matrix'" in refused.stderr
@@ -63,7 +40,8 @@ def test_run_follows_a_matrix_to_done_and_status_reports_it(ros, repo_root: Path
 
 def test_stop_ends_a_run_in_progress(ros, repo_root: Path, tmp_path: Path) -> None:
     """`brake-bench stop` while `run` follows a matrix: the run ends STOPPED with the reason, run exits 1."""
-    with _bench(ros, repo_root, tmp_path, rate=1.0) as session:
+    with simulated_bench(ros, tmp_path / 'bench', NODES, rate=1.0,
+                         config=repo_root / 'config' / 'bench.yaml') as (_graph, session):
         follower = subprocess.Popen([*CLI, 'run', 'demo', '--run-id', 'to_stop'], stdout=subprocess.PIPE,
                                     stderr=subprocess.PIPE, text=True, env=dict(os.environ))
         deadline = time.monotonic() + 60.0

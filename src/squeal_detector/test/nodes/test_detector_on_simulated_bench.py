@@ -12,12 +12,10 @@ import time
 from pathlib import Path
 
 import pytest
-import yaml
 
 from brake_bench.bag import read_messages
-from brake_bench.bringup import Graph, load_bringup
-from brake_bench.campaign.session import BenchSession, prepare_params
 from brake_bench.cli import main as cli_main
+from brake_bench.testing.bench import simulated_bench
 
 pytestmark = pytest.mark.dds
 
@@ -32,27 +30,11 @@ def _stamp(t: object) -> float:
 def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: Path) -> None:
     """Demo matrix on the simulated bench: every live ENDED squeal event is in events.csv, same numbers."""
     out = tmp_path / 'bench'
-    params, _ = prepare_params(REPO / 'config' / 'bench.yaml', out, rate=2.0, seed=0)
-    installed = {str(e).partition('=')[0] for e in
-                 yaml.safe_load(params.read_text())['brake_bench_up']['ros__parameters']['nodes']}
-    if not set(NODES) <= installed:
-        pytest.skip(f'not installed: {set(NODES) - installed}')
-    graph = Graph(load_bringup(params, only=list(NODES)), out / 'logs', extra_ros_args=['-p', 'use_sim_time:=true'])
-    session = BenchSession(ros.node)
-    try:
-        graph.start()
-        assert not graph.wait_ready(session.nodes_up, 60.0)
+    with simulated_bench(ros, out, NODES, rate=2.0, config=REPO / 'config' / 'bench.yaml') as (_graph, session):
         final = session.run_matrix('demo', 'detector_e2e', timeout_s=300.0)
         assert final.state_name == 'DONE', final.message
         time.sleep(1.5)  # the detector's last ENDED updates reach the recorder
         live_squeal_count = len(session.squeals)   # what the progress line showed as "squeals so far"
-    except BaseException:
-        for proc in graph.processes:
-            print(f'----- {proc.spec.name} (exit {proc.returncode}) -----\n{proc.log_text()[-3000:]}')
-        raise
-    finally:
-        session.close()
-        graph.stop()
     recording = out / 'recording'
     live = [m.msg for m in read_messages(recording, ['/bench/squeal/events'])]
     live = [m for m in live if m.state == m.STATE_ENDED and m.channel == 'audio']
