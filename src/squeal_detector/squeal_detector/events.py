@@ -366,5 +366,5 @@ class EventTracker:
             peak_spl_dba=dba, peak_spl_db=max(tr.dbs), prominence_db=tr.proms[p],
             harmonic_order=order, fundamental_hz=fundamental, confirmed=tr.confirmed,
             # Looked up now, not when the peak was seen: live, the operating point of that moment may arrive
-            # on its own topic after the audio does; by the event's end it is there, as it is offline.
+            # on its own topic after the audio does (Detector holds ENDED until it is known, then looks again).
             operating_point=self._op_at(tr.times[p]), peak_time_s=tr.times[p], clipped=tr.clipped)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 HELP = 'Start a test matrix on the running bench and follow it to its end (Ctrl-C stops the run safely).'
 
@@ -32,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     stop = threading.Event()
     previous = {s: signal.signal(s, lambda _n, _f: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
-    run_id = args.run_id or f'{_matrix_name(args.matrix)}_{time.strftime("%Y%m%d_%H%M%S")}'
+    run_id = args.run_id or f'{Path(args.matrix).stem}_{time.strftime("%Y%m%d_%H%M%S")}'
     session = BenchSession()
     try:
         try:
@@ -54,9 +55,3 @@ def run(args: argparse.Namespace) -> int:
         return 130
     print(f'run {run_id}: {final.state_name}: {final.message}')
     return 0 if final.state_name == 'DONE' else 1
-
-
-def _matrix_name(matrix: str) -> str:
-    from pathlib import Path
-
-    return Path(matrix).stem

@@ -31,7 +31,15 @@ from cea_predictor.gap.metrics import (
     run_stats,
     score_of_sums,
 )
-from cea_predictor.gap.model import J2521_BAND_HZ, CachedSolver, EffectInfo, InBand, Prediction, SolveFn
+from cea_predictor.gap.model import (
+    J2521_BAND_HZ,
+    CachedSolver,
+    EffectInfo,
+    InBand,
+    Prediction,
+    SolveFn,
+    checked_band,
+)
 from cea_predictor.gap.selection import (
     CandidateResult,
     Decision,
@@ -81,10 +89,7 @@ class DiagnosisConfig:
             msg = f'bootstrap = {self.bootstrap} must be at least 20 resamples'
             raise GapError(msg)
         if self.band_hz is not None:
-            lo, hi = self.band_hz
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
-                msg = f'band_hz = {self.band_hz!r} must be (low, high) in Hz with 0 <= low < high'
-                raise GapError(msg)
+            checked_band(self.band_hz)
 
 
 @dataclass

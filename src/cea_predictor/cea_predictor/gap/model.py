@@ -115,6 +115,15 @@ J2521_BAND_HZ = (1250.0, 16000.0)
 """SAE J2521's squeal band [Hz]: the detector reports no squeal outside it (squeal_detector's default)."""
 
 
+def checked_band(band_hz: tuple[float, float]) -> tuple[float, float]:
+    """(low, high) as floats; a GapError naming band_hz unless 0 <= low < high, both finite."""
+    lo, hi = (float(x) for x in band_hz)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+        msg = f'band_hz = {band_hz!r} must be (low, high) in Hz with 0 <= low < high'
+        raise GapError(msg)
+    return lo, hi
+
+
 def split_band(pred: Prediction, band_hz: tuple[float, float]) -> tuple[Prediction, Prediction]:
     """The unstable modes inside the detector's band (what it can report) and those outside it."""
     inside = (pred.frequency_hz >= band_hz[0]) & (pred.frequency_hz <= band_hz[1])
@@ -143,11 +152,7 @@ class InBand:
     _cache: dict[tuple, tuple[Prediction, Prediction]] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        lo, hi = (float(x) for x in self.band_hz)
-        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
-            msg = f'band_hz = {self.band_hz!r} must be (low, high) in Hz with 0 <= low < high'
-            raise GapError(msg)
-        self.band_hz = (lo, hi)
+        self.band_hz = checked_band(self.band_hz)
 
     @property
     def calls(self) -> int:
