@@ -237,6 +237,17 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
                             f'hears shifted ({deleted:.0%} of the removed false alarms were displaced tones, '
                             f'> {config.selection.max_deleted_heard:.0%}): none of the candidates')
         model = None
+    gained = gained_hit_error(base_stats, shown.oof_stats, weights, config.selection.confidence)
+    if model is not None and gained is not None and gained[3] > config.selection.max_gained_error_ratio:
+        # the cause of a gap moves modes onto the tones the bench hears, as close as the baseline's own hits
+        # (the bench's drift and scatter); hits gained far looser are modes made unstable near a tone
+        n_gained, ratio, err, low = gained
+        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
+                            f'best candidate {model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off '
+                            f'on average, {ratio:.1f} times the baseline hits\' error (interval from {low:.1f}, > '
+                            f'{config.selection.max_gained_error_ratio:g}): modes made unstable near the tones, '
+                            f'not moved onto them: none of the candidates')
+        model = None
     corrected_loc = corrected_preds = None
     if model is not None:
         corrected_preds = predictions(campaign, solver, model.grid.effects_at(model.full_index))
@@ -383,6 +394,33 @@ def deleted_heard_share(base_stats: np.ndarray, model_stats: np.ndarray) -> floa
         return 0.0
     deleted = max(0.0, (b[FP_DISPLACED] - m[FP_DISPLACED]) - max(0.0, m[TP] - b[TP]))
     return float(min(deleted, removed) / removed)
+
+
+def gained_hit_error(base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray | None = None,
+                     confidence: float = 0.90, min_gain: float = 0.05) -> tuple[float, float, float, float] | None:
+    """Hits a correction gains out of fold, their mean |error| [Hz], its ratio to the baseline's, and its low end.
+
+    The gained hits' error is the marginal one, (sum |error| after - before) / (hits after - before), so a
+    correction that also brings the kept pairs closer is credited for it. None when the correction gains
+    fewer than `min_gain` of the baseline's hits (or 3): too few to judge. The low end is that of the ratio's
+    bootstrap interval over `weights` (without weights, the ratio itself).
+    """
+    def ratio(b: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        n = m[..., TP] - b[..., TP]
+        ok = (b[..., TP] > 0) & (n >= np.maximum(3.0, min_gain * b[..., TP])) & (b[..., SUM_ABS] > 0)
+        err = np.where(ok, np.maximum(0.0, m[..., SUM_ABS] - b[..., SUM_ABS]) / np.where(ok, n, 1.0), np.nan)
+        base_err = np.where(ok, b[..., SUM_ABS] / np.where(ok, b[..., TP], 1.0), np.nan)
+        return n, err, err / base_err
+
+    n, err, r = ratio(base_stats.sum(axis=0), model_stats.sum(axis=0))
+    if not np.isfinite(r):
+        return None
+    low = float(r)
+    if weights is not None:
+        samples = ratio(weights @ base_stats, weights @ model_stats)[2]
+        # a resample with too few gained hits to judge counts as no evidence against the correction
+        low = float(np.quantile(np.nan_to_num(samples, nan=0.0), (1.0 - confidence) / 2.0))
+    return float(n), float(r), float(err), low
 
 
 def extrapolation_losses(first: CandidateResult, pair: CandidateResult, max_loss: float) -> dict[str, float]:

@@ -8,6 +8,7 @@ on its high end, which is where a wrongly shaped effect fails.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,19 +65,36 @@ def grouped_kfold(groups: np.ndarray, k: int, rng: np.random.Generator) -> list[
     return out
 
 
-def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float = 0.3) -> Split | None:
-    """Train on the runs below the (1 - test_fraction) quantile of `variable`, test on those above.
+CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM,
+               'disc_temperature_c': CELL_TEMPERATURE_C}
+UNITS = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
 
-    None when the variable does not vary enough to extrapolate in (fewer than 2 distinct cells per side).
+
+def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float = 0.3) -> Split | None:
+    """Train on the low levels of `variable`, test on the high ones, cut between two cell levels.
+
+    The cut falls at the boundary of the variable's cell levels whose test share of runs is nearest to
+    `test_fraction`, so that no level sits on both sides: with two speeds the split trains on the slow
+    runs and tests on the fast ones, rather than cutting the fast level's scatter in two. None when the
+    variable has a single level or a side would hold fewer than 3 runs.
     """
     values = campaign.column(variable)
-    cut = float(np.quantile(values, 1.0 - test_fraction))
-    test = np.flatnonzero(values > cut)
-    train = np.flatnonzero(values <= cut)
-    if test.size < 3 or train.size < 3:
+    levels = np.round(values / CELL_WIDTHS[variable])
+    uniq = np.unique(levels)
+    best: tuple[float, np.ndarray, np.ndarray] | None = None
+    for lo, hi in itertools.pairwise(uniq):
+        test = np.flatnonzero(levels >= hi)
+        train = np.flatnonzero(levels <= lo)
+        if test.size < 3 or train.size < 3:
+            continue
+        miss = abs(test.size / values.size - test_fraction)
+        if best is None or miss < best[0]:
+            best = (miss, train, test)
+    if best is None:
         return None
-    unit = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}[variable]
-    return Split(f'extrapolate {variable} > {cut:.3g} {unit}', 'extrapolation', train, test)
+    _, train, test = best
+    cut = 0.5 * (float(values[train].max()) + float(values[test].min()))
+    return Split(f'extrapolate {variable} > {cut:.3g} {UNITS[variable]}', 'extrapolation', train, test)
 
 
 def make_splits(campaign: Campaign, k: int = 5, seed: int = 0) -> list[Split]:

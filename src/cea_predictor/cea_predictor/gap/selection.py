@@ -35,6 +35,8 @@ class SelectionConfig:
     max_extrapolation_loss: float = 0.05  # a second effect may not lose more than this share on any extrapolation
     max_deleted_heard: float = 0.5        # an identified model may not remove false alarms mostly by deleting
                                           # modes heard shifted (displaced) instead of moving them onto tones
+    max_gained_error_ratio: float = 2.0   # the hits a model gains may sit at most this many times farther from
+                                          # their tones than the baseline's hits (mean |error|)
 
 
 @dataclass

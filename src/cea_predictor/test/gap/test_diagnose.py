@@ -179,3 +179,31 @@ def test_deleting_modes_heard_shifted_is_told_from_moving_them_onto_their_tones(
     assert deleted_heard_share(base, stats(48, 0, 0)) == pytest.approx(45 / 72)     # deleted: no hit gained
     assert deleted_heard_share(base, stats(93, 0, 0)) == 0.0                       # moved onto 45 tones
     assert deleted_heard_share(base, stats(48, 72, 45)) == 0.0                     # nothing removed
+
+
+def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
+    """The marginal |error| of the hits a correction gains, and its ratio to the baseline hits' mean error."""
+    import numpy as np
+
+    from cea_predictor.gap.diagnose import gained_hit_error
+    from cea_predictor.gap.metrics import STATS, SUM_ABS, TP
+
+    def stats(tp, sum_abs):
+        row = np.zeros((1, len(STATS)))
+        row[0, [TP, SUM_ABS]] = tp, sum_abs
+        return row
+
+    base = stats(116, 116 * 7.0)
+    n, ratio, err, low = gained_hit_error(base, stats(146, 116 * 7.0 + 30 * 28.0))    # the gyroscopic case
+    assert (n, err) == (30.0, pytest.approx(28.0)) and ratio == pytest.approx(4.0) == low
+    # kept pairs brought 1 Hz closer are credited: the gained hits cost (30 * 7 - 116) / 30 Hz each
+    _, ratio, err, _ = gained_hit_error(base, stats(146, 116 * 6.0 + 30 * 7.0))
+    assert err == pytest.approx((30 * 7.0 - 116) / 30) and ratio < 1.0
+    assert gained_hit_error(base, stats(118, 116 * 7.0 + 2 * 50.0)) is None      # 2 hits: too few to judge
+    assert gained_hit_error(base, stats(90, 90 * 7.0)) is None                    # hits lost, none gained
+    # the bootstrap's lower end: 6 gained hits, one cell holding all of their error, prove little
+    cells = np.vstack([stats(20, 140.0), stats(20, 140.0), stats(20, 140.0)])
+    model = np.vstack([stats(20, 140.0), stats(20, 140.0), stats(26, 140.0 + 6 * 21.0)])
+    weights = np.array([[1.0, 1.0, 1.0], [2.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 1.0, 2.0]] * 10)
+    _, ratio, _, low = gained_hit_error(cells, model, weights)
+    assert ratio == pytest.approx(3.0) and low == 0.0

@@ -57,10 +57,6 @@ FVS_REASON = ('friction_velocity_slope: any negative slope destabilises the same
               'grid (-0.042 s/m) scores better than the truth (-0.25 s/m): held-out penalised share 54.4 % vs the '
               'truth\'s oracle share 48.5 %: 42 % of the range off')
 DAMPING_REASON = 'material_damping at mid strength silences the brake: no matched pairs, no frequency error to shrink'
-GYRO_REASON = ('disc_gyroscopic = 0.5 is attributed to pad_scatter at +275 Hz [250, 300] (penalised held-out share '
-               '12.0 %, interval 7.5-18.8 %; extrapolation splits 15-22 %), though the campaign\'s pad-set draws are '
-               '+26 and -118 Hz and the matched pairs\' held-out |error| rises 7.0 -> 11.5 Hz: on 48 runs a large '
-               'pad offset changes which modes are unstable as the gyroscopic coupling does')
 
 
 def _cases(xfails: dict[str, str]) -> list:
@@ -142,8 +138,7 @@ def test_no_effect_injected_gives_none_of_the_candidates():
     assert d.ranked[0].penalised_share < CONFIG.selection.min_share
 
 
-@pytest.mark.parametrize('effect', [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=GYRO_REASON))
-                                    if n == 'disc_gyroscopic' else n for n in NON_CANDIDATES])
+@pytest.mark.parametrize('effect', NON_CANDIDATES)
 def test_a_non_candidate_effect_is_not_attributed_to_a_candidate(effect):
     """clip_preload / disc_gyroscopic (outside the candidate list) change the gap, yet no candidate is named."""
     _, d = diagnosed(effect)

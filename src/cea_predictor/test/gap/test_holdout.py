@@ -35,3 +35,15 @@ def test_bootstrap_resamples_whole_cells():
     w = bootstrap_weights(groups, 200, np.random.default_rng(0))
     assert np.all(w[:, 0] == w[:, 1]) and np.all(w[:, 2] == w[:, 4])
     assert abs(w.sum(axis=1).mean() - 6.0) < 0.5
+
+
+def test_extrapolation_cuts_between_cell_levels_not_inside_one(toy):
+    """With two speeds, the speed split trains on every slow run and tests on every fast one."""
+    solve, effects = toy
+    steps = grid_steps([3.0, 4.0], [30.0, 120.0], [30.0, 90.0], repeats=3)
+    camp = simulate_campaign(steps, {}, solve, effects, seed=0)
+    (s,) = [s for s in make_splits(camp) if 'speed_rpm' in s.name]
+    v = camp.column('speed_rpm')
+    assert np.all(v[s.train] < 75.0) and np.all(v[s.test] > 75.0)
+    assert s.train.size + s.test.size == len(camp)
+    assert 'speed_rpm > 7' in s.name        # the cut lies between the levels
