@@ -38,7 +38,7 @@ def main() -> int:
     timed(lambda: solve(next(fresh)), 50)   # warm-up
     one = timed(lambda: solve(next(fresh)), 300)
     cached = timed(lambda: solve(base), 2000)
-    damped = timed(lambda: solve(next(fresh), {'material_damping': 0.002, 'disc_gyroscopic': 1.0}), 50)
+    damped = timed(lambda: solve(next(fresh), {'material_damping': 0.001, 'disc_gyroscopic': 1.0}), 50)
     points = [OperatingConditions(1.0 + 0.009 * i, 45.0, 0.4) for i in range(1000)]
     many = timed(lambda: solve_many(points), 3)
     axes = {'pressure_bar': [1.0 + 0.25 * i for i in range(25)], 'speed_rpm': [0.0, 100.0],

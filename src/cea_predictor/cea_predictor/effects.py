@@ -43,9 +43,11 @@ EFFECTS: dict[str, EffectSpec] = {spec.name: spec for spec in (
     EffectSpec('friction_velocity_slope', 'friction_velocity_slope', 's/m', -0.5, 0.0, 0.0,
                'Friction coefficient falling with sliding speed, d(mu)/dv < 0: negative damping N0 * dmu/dv on the '
                'pad/disc tangential slip.', True),
-    EffectSpec('material_damping', 'disc_damping_ratio', '-', 0.0, 0.01, 0.0,
+    EffectSpec('material_damping', 'disc_damping_ratio', '-', 0.0, 0.001, 0.0,
                'Material damping per component as modal damping ratios: disc = value, pad 10x, caliper, carrier '
-               'and clips 3x (pads damp most: thesis EMA, section 3.3).', True),
+               'and clips 3x (pads damp most: thesis EMA, section 3.3). Range to 0.001: from 0.00125 this engine '
+               'predicts every mode stable at 2-30 bar, 30-120 rpm, 20-100 degC, so larger values cannot be told '
+               'apart.', True),
     EffectSpec('mu_temperature', 'mu_temperature_coefficient', '1/K', -0.003, 0.003, 0.0,
                'Friction coefficient vs disc temperature: mu(T) = mu + c * (T - 35 degC), never below 0.', True),
     EffectSpec('pad_scatter', 'pad_frequency_offset_hz', 'Hz', -300.0, 300.0, 0.0,

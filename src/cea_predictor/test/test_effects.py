@@ -75,7 +75,7 @@ def test_pad_compressibility_stiffens_contact_with_pressure() -> None:
 def test_material_damping_stabilises() -> None:
     """Damping lowers every real part; enough of it leaves fewer unstable modes."""
     base = solve(BASE)
-    damped = solve(BASE, {'material_damping': 0.005})
+    damped = solve(BASE, {'material_damping': 0.001})
     assert len(damped.unstable) < len(base.unstable)
     assert max(m.real_part_per_s for m in damped.modes) < max(m.real_part_per_s for m in base.modes)
 

@@ -114,13 +114,23 @@ class Comparison:
     after: GapMetrics
     intervals: dict[str, tuple[Interval, Interval]]      # metric -> (before, after)
     shrink: dict[str, Interval]                          # 'frequency_error', 'one_minus_f1', 'score'
+    kept_pairs: tuple[int, float, float] = (0, math.nan, math.nan)   # tones matched before and after:
+                                                         # how many, mean |error| before, after [Hz]
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
         return {'before': self.before.to_dict(), 'after': self.after.to_dict(),
                 'intervals': {k: {'before': b.to_dict(), 'after': a.to_dict()}
                               for k, (b, a) in self.intervals.items()},
-                'shrink': {k: v.to_dict() for k, v in self.shrink.items()}}
+                'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
+                'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': _finite(self.kept_pairs[1]),
+                               'mean_abs_error_after_hz': _finite(self.kept_pairs[2])}}
+
+    @property
+    def kept_pairs_shrink(self) -> float:
+        """Shrink of the mean |error| over the tones matched both before and after (NaN without any)."""
+        n, before, after = self.kept_pairs
+        return 1.0 - after / before if n and before > 0 else math.nan
 
 
 @dataclass
@@ -149,6 +159,10 @@ class Diagnosis:
     band_hz: tuple[float, float] = J2521_BAND_HZ       # the detector band the predictions were seen through
     band_source: str = 'SAE J2521 default'             # where the band came from: config, measured data, default
     out_of_band: list[dict[str, object]] = field(default_factory=list)     # baseline unstable modes outside it
+
+
+def _finite(v: float) -> float | None:
+    return v if math.isfinite(v) else None
 
 
 def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
@@ -220,33 +234,10 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
                  for r, j in zip(campaign.runs, shown.oof_index, strict=True)]
     comparison = compare(campaign, base_preds, oof_preds, base_stats, shown.oof_stats, weights, tol,
                          config.selection.confidence)
-    f1_shrink = comparison.shrink['one_minus_f1'].value
-    if model is not None and math.isfinite(f1_shrink) and f1_shrink < -config.selection.max_f1_loss:
-        # a correction that makes the reported 1 - F1 grow on held-out runs is a degenerate fit (e.g. an
-        # effect silencing the whole brake scores on the silent runs), not an explanation
+    refusal = None if model is None else final_guards(model, comparison, base_stats, weights, config.selection)
+    if refusal is not None:
         decision = Decision((), (), decision.best, decision.explained_share, 1.0,
-                            f'best candidate {model.name} would raise the held-out 1 - F1 by {-f1_shrink:.0%} '
-                            f'(> {config.selection.max_f1_loss:.0%}): none of the candidates')
-        model = None
-    deleted = deleted_heard_share(base_stats, shown.oof_stats)
-    if model is not None and deleted > config.selection.max_deleted_heard:
-        # the share is earned by deleting a mode the bench hears shifted (in the runs where detection missed
-        # it), not by moving it onto its tone: that is not the mode's cause either
-        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
-                            f'best candidate {model.name} removes false alarms mostly by deleting modes the bench '
-                            f'hears shifted ({deleted:.0%} of the removed false alarms were displaced tones, '
-                            f'> {config.selection.max_deleted_heard:.0%}): none of the candidates')
-        model = None
-    gained = gained_hit_error(base_stats, shown.oof_stats, weights, config.selection.confidence)
-    if model is not None and gained is not None and gained[3] > config.selection.max_gained_error_ratio:
-        # the cause of a gap moves modes onto the tones the bench hears, as close as the baseline's own hits
-        # (the bench's drift and scatter); hits gained far looser are modes made unstable near a tone
-        n_gained, ratio, err, low = gained
-        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
-                            f'best candidate {model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off '
-                            f'on average, {ratio:.1f} times the baseline hits\' error (interval from {low:.1f}, > '
-                            f'{config.selection.max_gained_error_ratio:g}): modes made unstable near the tones, '
-                            f'not moved onto them: none of the candidates')
+                            f'best candidate {refusal}: none of the candidates')
         model = None
     corrected_loc = corrected_preds = None
     if model is not None:
@@ -381,6 +372,43 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
     return best, tried, refused
 
 
+def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.ndarray, weights: np.ndarray,
+                 sel: SelectionConfig) -> str | None:
+    """Why an identified model is refused (the first guard it fails, in words), or None: it stands.
+
+    Each guard refuses a fit that earns its share without being a cause of the gap; docs/gap.md, "Final
+    guards", gives the cases that made each necessary.
+    """
+    f1_shrink = comparison.shrink['one_minus_f1'].value
+    if math.isfinite(f1_shrink) and f1_shrink < -sel.max_f1_loss:
+        # a correction that makes the reported 1 - F1 grow on held-out runs is a degenerate fit (e.g. an
+        # effect silencing the whole brake scores on the silent runs), not an explanation
+        return f'{model.name} would raise the held-out 1 - F1 by {-f1_shrink:.0%} (> {sel.max_f1_loss:.0%})'
+    kept_shrink = comparison.kept_pairs_shrink
+    if (math.isfinite(f1_shrink) and comparison.before.f1 >= sel.min_baseline_f1 and f1_shrink < sel.min_agreement_gain
+            and not (math.isfinite(kept_shrink) and kept_shrink >= sel.min_agreement_gain)):
+        # where model and bench already agree on heard modes, a cause makes them agree on more of them (F1)
+        # or moves the ones they share closer to their tones; trading hits for false alarms does neither
+        return (f'{model.name} shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones '
+                f'matched before and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (baseline F1 '
+                f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears')
+    deleted = deleted_heard_share(base_stats, model.oof_stats)
+    if deleted > sel.max_deleted_heard:
+        # the share is earned by deleting a mode the bench hears shifted (in the runs where detection missed
+        # it), not by moving it onto its tone: that is not the mode's cause either
+        return (f'{model.name} removes false alarms mostly by deleting modes the bench hears shifted ({deleted:.0%} '
+                f'of the removed false alarms were displaced tones, > {sel.max_deleted_heard:.0%})')
+    gained = gained_hit_error(base_stats, model.oof_stats, weights, sel.confidence)
+    if gained is not None and gained[3] > sel.max_gained_error_ratio:
+        # the cause of a gap moves modes onto the tones the bench hears, as close as the baseline's own hits
+        # (the bench's drift and scatter); hits gained far looser are modes made unstable near a tone
+        n_gained, ratio, err, low = gained
+        return (f'{model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off on average, {ratio:.1f} '
+                f'times the baseline hits\' error (interval from {low:.1f}, > {sel.max_gained_error_ratio:g}): modes '
+                f'made unstable near the tones, not moved onto them')
+    return None
+
+
 def deleted_heard_share(base_stats: np.ndarray, model_stats: np.ndarray) -> float:
     """Share of the false alarms a correction removes that were displaced modes deleted rather than moved.
 
@@ -402,12 +430,15 @@ def gained_hit_error(base_stats: np.ndarray, model_stats: np.ndarray, weights: n
 
     The gained hits' error is the marginal one, (sum |error| after - before) / (hits after - before), so a
     correction that also brings the kept pairs closer is credited for it. None when the correction gains
-    fewer than `min_gain` of the baseline's hits (or 3): too few to judge. The low end is that of the ratio's
-    bootstrap interval over `weights` (without weights, the ratio itself).
+    fewer than `min_gain` of the baseline's hits (or 3): too few to judge; and None when it gains more hits
+    than the baseline had: then the baseline's hits are no measure of the bench's scatter, the pairing of
+    many modes with many tones sets the error (a falling friction curve: the truth itself pairs 3x looser).
+    The low end is that of the ratio's bootstrap interval over `weights` (without weights, the ratio itself).
     """
     def ratio(b: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = m[..., TP] - b[..., TP]
-        ok = (b[..., TP] > 0) & (n >= np.maximum(3.0, min_gain * b[..., TP])) & (b[..., SUM_ABS] > 0)
+        judged = (n >= np.maximum(3.0, min_gain * b[..., TP])) & (n <= b[..., TP])
+        ok = judged & (b[..., TP] > 0) & (b[..., SUM_ABS] > 0)
         err = np.where(ok, np.maximum(0.0, m[..., SUM_ABS] - b[..., SUM_ABS]) / np.where(ok, n, 1.0), np.nan)
         base_err = np.where(ok, b[..., SUM_ABS] / np.where(ok, b[..., TP], 1.0), np.nan)
         return n, err, err / base_err
@@ -439,8 +470,13 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
             base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray, tolerance_rel: float,
             confidence: float) -> Comparison:
     """Before/after metrics with bootstrap intervals, and the shrink of frequency error, 1 - F1 and score."""
-    before, _, _ = evaluate(campaign, base_preds, tolerance_rel)
-    after, _, _ = evaluate(campaign, model_preds, tolerance_rel)
+    before, base_pairs, _ = evaluate(campaign, base_preds, tolerance_rel)
+    after, model_pairs, _ = evaluate(campaign, model_preds, tolerance_rel)
+    b_err = {(p.run, p.measured_hz): abs(p.measured_hz - p.predicted_hz) for p in base_pairs}
+    m_err = {(p.run, p.measured_hz): abs(p.measured_hz - p.predicted_hz) for p in model_pairs}
+    kept = sorted(set(b_err) & set(m_err))
+    kept_pairs = (len(kept), float(np.mean([b_err[k] for k in kept])) if kept else math.nan,
+                  float(np.mean([m_err[k] for k in kept])) if kept else math.nan)
     bs, ms = weights @ base_stats, weights @ model_stats
     a = (1.0 - confidence) / 2.0
 
@@ -473,7 +509,7 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
         'score': iv(float(shrink(score_of_sums(full_b), score_of_sums(full_m))),
                     shrink(score_of_sums(bs), score_of_sums(ms))),
     }
-    return Comparison(before, after, intervals, shrinks)
+    return Comparison(before, after, intervals, shrinks, kept_pairs)
 
 
 def separating_points(solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float,

@@ -36,6 +36,8 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'min_share': c.selection.min_share, 'penalty_per_parameter': c.selection.penalty_per_parameter,
             'min_increment': c.selection.min_increment, 'tie_probability': c.selection.tie_probability,
             'confidence': c.selection.confidence, 'max_f1_loss': c.selection.max_f1_loss,
+            'min_agreement_gain': c.selection.min_agreement_gain, 'min_baseline_f1': c.selection.min_baseline_f1,
+            'max_gained_error_ratio': c.selection.max_gained_error_ratio,
             'max_extrapolation_loss': c.selection.max_extrapolation_loss,
             'max_deleted_heard': c.selection.max_deleted_heard,
             'min_disc_participation': c.min_disc_participation,

@@ -201,6 +201,8 @@ def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
     assert err == pytest.approx((30 * 7.0 - 116) / 30) and ratio < 1.0
     assert gained_hit_error(base, stats(118, 116 * 7.0 + 2 * 50.0)) is None      # 2 hits: too few to judge
     assert gained_hit_error(base, stats(90, 90 * 7.0)) is None                    # hits lost, none gained
+    # more hits gained than the baseline had (a falling friction curve, validation trial 34: 256 -> 1602 hits)
+    assert gained_hit_error(base, stats(116 + 117, 116 * 7.0 + 117 * 28.0)) is None
     # the bootstrap's lower end: 6 gained hits, one cell holding all of their error, prove little
     cells = np.vstack([stats(20, 140.0), stats(20, 140.0), stats(20, 140.0)])
     model = np.vstack([stats(20, 140.0), stats(20, 140.0), stats(26, 140.0 + 6 * 21.0)])

@@ -56,7 +56,10 @@ SCATTER_REASON = ('pad_scatter: the fit follows the campaign\'s own pad-set draw
 FVS_REASON = ('friction_velocity_slope: any negative slope destabilises the same modes; the weakest slope on the '
               'grid (-0.042 s/m) scores better than the truth (-0.25 s/m): held-out penalised share 54.4 % vs the '
               'truth\'s oracle share 48.5 %: 42 % of the range off')
-DAMPING_REASON = 'material_damping at mid strength silences the brake: no matched pairs, no frequency error to shrink'
+DAMPING_REASON = ('material_damping moves no frequency, it decides which modes are unstable: the fit (0.00058, truth '
+                  '0.0005) turns 14 of the 43 held-out hits the baseline had at 5.0 Hz into misses (modes the '
+                  'campaign\'s pad-set draws keep unstable) and the 29 left sit 11.2 Hz off: frequency error -124 %, '
+                  'while 1 - F1 shrinks 55 %')
 
 
 def _cases(xfails: dict[str, str]) -> list:
@@ -88,17 +91,8 @@ def test_a_candidate_injected_alone_is_identified_and_the_held_out_gap_shrinks(e
     shrink = d.comparison.shrink
     assert shrink['score'].value >= CONFIG.selection.min_share
     assert shrink['score'].low > 0.0
-    before, after = d.comparison.before, d.comparison.after
-    if effect == 'material_damping':
-        # mid-strength damping silences the brake: nothing the baseline predicts is heard (the few tones are
-        # the bench's spurious ones), F1 is 0 before and after, the gap is the false alarms the fit removes
-        assert before.true_hits == 0 and after.true_hits == 0
-        assert d.n_squeal_runs <= 3
-        assert after.false_alarms == 0 < before.false_alarms
-        assert shrink['one_minus_f1'].value == 0.0
-    else:
-        assert shrink['one_minus_f1'].value > 0.0
-        assert after.f1 > before.f1
+    assert shrink['one_minus_f1'].value > 0.0
+    assert d.comparison.after.f1 > d.comparison.before.f1
 
 
 @pytest.mark.parametrize('effect', _cases({'material_damping': DAMPING_REASON}))
