@@ -32,8 +32,9 @@ class SelectionConfig:
     tie_probability: float = 0.10         # bootstrap P(best - other <= 0) above which both are named
     confidence: float = 0.90              # two-sided bootstrap interval level
     max_f1_loss: float = 0.05             # an identified model may not raise held-out 1 - F1 by more than this
-    min_agreement_gain: float = 0.05      # ... and must shrink it or the frequency error by at least this where
-    min_baseline_f1: float = 0.1          # the baseline hears what it predicts this well; below, a silent brake's
+    min_agreement_gain: float = 0.05      # ... and must shrink it, or the |error| of the tones matched before and
+                                          # after, by at least this
+    min_baseline_f1: float = 0.1          # ... where the baseline's F1 is at least this (below: a silent brake's gap)
     max_extrapolation_loss: float = 0.05  # a second effect may not lose more than this share on any extrapolation
     max_deleted_heard: float = 0.5        # an identified model may not remove false alarms mostly by deleting
                                           # modes heard shifted (displaced) instead of moving them onto tones
