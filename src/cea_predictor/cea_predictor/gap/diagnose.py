@@ -223,7 +223,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
                                          config, progress)
         if refused:
             decision = dataclasses.replace(decision, reason=decision.reason + '; second effect refused: '
-                                           + '; '.join(refused) + ' (extrapolation)')
+                                           + '; '.join(refused))
         if len(model.effects) > 1:
             decision = Decision(model.effects, decision.indistinguishable, decision.best,
                                 model.penalised_share, max(0.0, 1.0 - max(model.penalised_share, 0.0)),
@@ -366,7 +366,16 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
             losses = extrapolation_losses(first, cand, sel.max_extrapolation_loss)
             if losses:
                 refused.append(f'{name} would add {gain:.0%} but loses '
-                               + ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items()))
+                               + ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items()) + ' (extrapolation)')
+                continue
+            # against the first effect alone, the pair must make the model agree more with what is heard
+            pair_preds = [solver(r.point, cand.grid.effects_at(int(j)))
+                          for r, j in zip(campaign.runs, cand.oof_index, strict=True)]
+            versus_first = compare(campaign, predictions(campaign, solver, fixed), pair_preds, ref_stats,
+                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence)
+            disagreement = agreement_refusal(versus_first, sel)
+            if disagreement is not None:
+                refused.append(f'{name} would add {gain:.0%} but {disagreement} (against {first.name} alone)')
                 continue
             best, best_gain = cand, gain
     return best, tried, refused
@@ -384,14 +393,9 @@ def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.
         # a correction that makes the reported 1 - F1 grow on held-out runs is a degenerate fit (e.g. an
         # effect silencing the whole brake scores on the silent runs), not an explanation
         return f'{model.name} would raise the held-out 1 - F1 by {-f1_shrink:.0%} (> {sel.max_f1_loss:.0%})'
-    kept_shrink = comparison.kept_pairs_shrink
-    if (math.isfinite(f1_shrink) and comparison.before.f1 >= sel.min_baseline_f1 and f1_shrink < sel.min_agreement_gain
-            and not (math.isfinite(kept_shrink) and kept_shrink >= sel.min_agreement_gain)):
-        # where model and bench already agree on heard modes, a cause makes them agree on more of them (F1)
-        # or moves the ones they share closer to their tones; trading hits for false alarms does neither
-        return (f'{model.name} shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones '
-                f'matched before and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (baseline F1 '
-                f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears')
+    disagreement = agreement_refusal(comparison, sel)
+    if disagreement is not None:
+        return f'{model.name} {disagreement}'
     deleted = deleted_heard_share(base_stats, model.oof_stats)
     if deleted > sel.max_deleted_heard:
         # the share is earned by deleting a mode the bench hears shifted (in the runs where detection missed
@@ -406,6 +410,23 @@ def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.
         return (f'{model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off on average, {ratio:.1f} '
                 f'times the baseline hits\' error (interval from {low:.1f}, > {sel.max_gained_error_ratio:g}): modes '
                 f'made unstable near the tones, not moved onto them')
+    return None
+
+
+def agreement_refusal(comparison: Comparison, sel: SelectionConfig) -> str | None:
+    """Why a correction does not make the model agree more with what the bench hears, or None.
+
+    Where the reference (`comparison.before`) already hears what it predicts (F1 >= min_baseline_f1), a
+    cause makes them agree on more modes (1 - F1 shrinks) or moves the modes they share closer to their
+    tones (the kept tones' |error| shrinks); trading hits for false alarms does neither.
+    """
+    f1_shrink = comparison.shrink['one_minus_f1'].value
+    kept_shrink = comparison.kept_pairs_shrink
+    if (math.isfinite(f1_shrink) and comparison.before.f1 >= sel.min_baseline_f1 and f1_shrink < sel.min_agreement_gain
+            and not (math.isfinite(kept_shrink) and kept_shrink >= sel.min_agreement_gain)):
+        return (f'shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones matched before '
+                f'and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (F1 before '
+                f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears')
     return None
 
 

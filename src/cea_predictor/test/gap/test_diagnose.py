@@ -209,3 +209,22 @@ def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
     weights = np.array([[1.0, 1.0, 1.0], [2.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 1.0, 2.0]] * 10)
     _, ratio, _, low = gained_hit_error(cells, model, weights)
     assert ratio == pytest.approx(3.0) and low == 0.0
+
+
+def test_a_correction_must_raise_f1_or_bring_the_kept_tones_closer():
+    """The agreement check, as applied to the identified model and to a second effect against the first alone."""
+    from types import SimpleNamespace
+
+    from cea_predictor.gap.diagnose import Comparison, Interval, agreement_refusal
+    from cea_predictor.gap.selection import SelectionConfig
+
+    def comparison(f1_before, f1_shrink, kept):
+        return Comparison(SimpleNamespace(f1=f1_before), None, {}, {'one_minus_f1': Interval(f1_shrink, 0.0, 0.0)},
+                          kept)
+
+    sel = SelectionConfig()
+    # the 200-run benchmark: material_damping on top of pad_modulus_temperature, F1 0.794 -> 0.801
+    assert 'shrinks neither' in agreement_refusal(comparison(0.794, 0.034, (502, 7.11, 7.43)), sel)
+    assert agreement_refusal(comparison(0.794, 0.142, (502, 7.11, 7.43)), sel) is None    # F1 rises
+    assert agreement_refusal(comparison(0.794, 0.0, (529, 8.02, 7.11)), sel) is None      # a pure shift
+    assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None           # a silent brake's gap
