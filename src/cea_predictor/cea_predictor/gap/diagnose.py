@@ -123,8 +123,8 @@ class Comparison:
                 'intervals': {k: {'before': b.to_dict(), 'after': a.to_dict()}
                               for k, (b, a) in self.intervals.items()},
                 'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
-                'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': _finite(self.kept_pairs[1]),
-                               'mean_abs_error_after_hz': _finite(self.kept_pairs[2])}}
+                'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': self.kept_pairs[1],
+                               'mean_abs_error_after_hz': self.kept_pairs[2]}}   # NaN: null, by report.to_json
 
     @property
     def kept_pairs_shrink(self) -> float:
@@ -159,10 +159,6 @@ class Diagnosis:
     band_hz: tuple[float, float] = J2521_BAND_HZ       # the detector band the predictions were seen through
     band_source: str = 'SAE J2521 default'             # where the band came from: config, measured data, default
     out_of_band: list[dict[str, object]] = field(default_factory=list)     # baseline unstable modes outside it
-
-
-def _finite(v: float) -> float | None:
-    return v if math.isfinite(v) else None
 
 
 def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
@@ -348,6 +344,7 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
     ref_samples = shares(weights @ base_stats, weights @ ref_stats)
     ref_share = float(shares(base_stats.sum(axis=0), ref_stats.sum(axis=0)))
     a = (1.0 - sel.confidence) / 2.0
+    ref_preds = predictions(campaign, solver, fixed)     # the first effect alone (all solved in its grid)
     tried = []
     refused: list[str] = []
     best, best_gain = first, sel.min_increment
@@ -371,7 +368,7 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
             # against the first effect alone, the pair must make the model agree more with what is heard
             pair_preds = [solver(r.point, cand.grid.effects_at(int(j)))
                           for r, j in zip(campaign.runs, cand.oof_index, strict=True)]
-            versus_first = compare(campaign, predictions(campaign, solver, fixed), pair_preds, ref_stats,
+            versus_first = compare(campaign, ref_preds, pair_preds, ref_stats,
                                    cand.oof_stats, weights, config.tolerance_rel, sel.confidence)
             disagreement = agreement_refusal(versus_first, sel)
             if disagreement is not None:

@@ -31,13 +31,19 @@ class Split:
     test: np.ndarray
 
 
+CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM,
+               'disc_temperature_c': CELL_TEMPERATURE_C}
+UNITS = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
+
+
+def cell_levels(campaign: Campaign, variable: str) -> np.ndarray:
+    """Each run's cell level along one operating variable (its value in cell widths, rounded)."""
+    return np.round(campaign.column(variable) / CELL_WIDTHS[variable])
+
+
 def cell_groups(campaign: Campaign) -> np.ndarray:
     """Group label of each run: its operating cell."""
-    cells = np.stack([
-        np.round(campaign.column('pressure_bar') / CELL_PRESSURE_BAR),
-        np.round(campaign.column('speed_rpm') / CELL_SPEED_RPM),
-        np.round(campaign.column('disc_temperature_c') / CELL_TEMPERATURE_C),
-    ], axis=1)
+    cells = np.stack([cell_levels(campaign, v) for v in CELL_WIDTHS], axis=1)
     _, labels = np.unique(cells, axis=0, return_inverse=True)
     return labels.ravel()
 
@@ -65,11 +71,6 @@ def grouped_kfold(groups: np.ndarray, k: int, rng: np.random.Generator) -> list[
     return out
 
 
-CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM,
-               'disc_temperature_c': CELL_TEMPERATURE_C}
-UNITS = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
-
-
 def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float = 0.3) -> Split | None:
     """Train on the low levels of `variable`, test on the high ones, cut between two cell levels.
 
@@ -79,7 +80,7 @@ def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float 
     variable has a single level or a side would hold fewer than 3 runs.
     """
     values = campaign.column(variable)
-    levels = np.round(values / CELL_WIDTHS[variable])
+    levels = cell_levels(campaign, variable)
     uniq = np.unique(levels)
     best: tuple[float, np.ndarray, np.ndarray] | None = None
     for lo, hi in itertools.pairwise(uniq):

@@ -6,6 +6,7 @@ with the built-in engine and appends the result as a Markdown section.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import json
 import math
@@ -33,13 +34,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'tolerance_rel': c.tolerance_rel, 'grid_size': c.grid_size, 'folds': c.folds, 'bootstrap': c.bootstrap,
             'forward_selection': c.forward_selection, 'seed': c.seed,
             'candidates': [x.name for x in d.ranked],
-            'min_share': c.selection.min_share, 'penalty_per_parameter': c.selection.penalty_per_parameter,
-            'min_increment': c.selection.min_increment, 'tie_probability': c.selection.tie_probability,
-            'confidence': c.selection.confidence, 'max_f1_loss': c.selection.max_f1_loss,
-            'min_agreement_gain': c.selection.min_agreement_gain, 'min_baseline_f1': c.selection.min_baseline_f1,
-            'max_gained_error_ratio': c.selection.max_gained_error_ratio,
-            'max_extrapolation_loss': c.selection.max_extrapolation_loss,
-            'max_deleted_heard': c.selection.max_deleted_heard,
+            **dataclasses.asdict(c.selection),
             'min_disc_participation': c.min_disc_participation,
             'band_hz': list(d.band_hz), 'band_source': d.band_source,
         },
