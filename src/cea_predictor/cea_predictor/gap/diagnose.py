@@ -40,6 +40,7 @@ from cea_predictor.gap.model import (
     SolveFn,
     checked_band,
 )
+from cea_predictor.gap.repeatability import tone_repeatability_hz
 from cea_predictor.gap.selection import (
     CandidateResult,
     Decision,
@@ -116,6 +117,8 @@ class Comparison:
     shrink: dict[str, Interval]                          # 'frequency_error', 'one_minus_f1', 'score'
     kept_pairs: tuple[int, float, float] = (0, math.nan, math.nan)   # tones matched before and after:
                                                          # how many, mean |error| before, after [Hz]
+    deleted_shifted_hits: int = 0                        # hits farther than shifted_above_hz from their tones
+    shifted_above_hz: float = math.nan                   # before that are misses after (their modes deleted)
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
@@ -124,7 +127,8 @@ class Comparison:
                               for k, (b, a) in self.intervals.items()},
                 'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
                 'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': self.kept_pairs[1],
-                               'mean_abs_error_after_hz': self.kept_pairs[2]}}   # NaN: null, by report.to_json
+                               'mean_abs_error_after_hz': self.kept_pairs[2]},   # NaN: null, by report.to_json
+                'deleted_shifted_hits': {'n': self.deleted_shifted_hits, 'shifted_above_hz': self.shifted_above_hz}}
 
     @property
     def kept_pairs_shrink(self) -> float:
@@ -159,6 +163,7 @@ class Diagnosis:
     band_hz: tuple[float, float] = J2521_BAND_HZ       # the detector band the predictions were seen through
     band_source: str = 'SAE J2521 default'             # where the band came from: config, measured data, default
     out_of_band: list[dict[str, object]] = field(default_factory=list)     # baseline unstable modes outside it
+    tone_repeatability_hz: float = math.nan            # the bench's tone drift between repeats (NaN: no repeats)
 
 
 def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
@@ -178,6 +183,9 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     base_preds = predictions(campaign, solver, {})
     base_metrics, base_pairs, base_unmatched = evaluate(campaign, base_preds, tol)
     base_stats = run_stats(campaign, base_preds, tol)
+    repeatability = tone_repeatability_hz(campaign, tol)
+    banding['tone_repeatability_hz'] = repeatability
+    shifted_hz = config.selection.shifted_repeatabilities * repeatability
     loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
     n_cells = int(np.unique(cell_groups(campaign)).size)
     if n_runs < MIN_RUNS or n_cells < MIN_CELLS:
@@ -216,7 +224,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     if model is not None and config.forward_selection and len(names) > 1:
         others = [c.name for c in ranked if c.name != model.name][:config.forward_candidates]
         model, tried, refused = _forward(campaign, solver, effects, others, model, base_stats, splits, weights,
-                                         config, progress)
+                                         config, progress, shifted_hz)
         if refused:
             decision = dataclasses.replace(decision, reason=decision.reason + '; second effect refused: '
                                            + '; '.join(refused))
@@ -229,7 +237,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     oof_preds = [solver(r.point, shown.grid.effects_at(int(j)))
                  for r, j in zip(campaign.runs, shown.oof_index, strict=True)]
     comparison = compare(campaign, base_preds, oof_preds, base_stats, shown.oof_stats, weights, tol,
-                         config.selection.confidence)
+                         config.selection.confidence, shifted_hz)
     refusal = None if model is None else final_guards(model, comparison, base_stats, weights, config.selection)
     if refusal is not None:
         decision = Decision((), (), decision.best, decision.explained_share, 1.0,
@@ -331,7 +339,7 @@ def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None)
 
 def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInfo], names: Sequence[str],
              first: CandidateResult, base_stats: np.ndarray, splits: Sequence[Split], weights: np.ndarray,
-             config: DiagnosisConfig, progress: Progress | None,
+             config: DiagnosisConfig, progress: Progress | None, shifted_hz: float = math.nan,
              ) -> tuple[CandidateResult, list[CandidateResult], list[str]]:
     """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
 
@@ -369,7 +377,7 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
             pair_preds = [solver(r.point, cand.grid.effects_at(int(j)))
                           for r, j in zip(campaign.runs, cand.oof_index, strict=True)]
             versus_first = compare(campaign, ref_preds, pair_preds, ref_stats,
-                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence)
+                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence, shifted_hz)
             disagreement = agreement_refusal(versus_first, sel)
             if disagreement is not None:
                 refused.append(f'{name} would add {gain:.0%} but {disagreement} (against {first.name} alone)')
@@ -399,6 +407,9 @@ def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.
         # it), not by moving it onto its tone: that is not the mode's cause either
         return (f'{model.name} removes false alarms mostly by deleting modes the bench hears shifted ({deleted:.0%} '
                 f'of the removed false alarms were displaced tones, > {sel.max_deleted_heard:.0%})')
+    shifted = deleted_shifted_refusal(comparison, sel)
+    if shifted is not None:
+        return f'{model.name} {shifted}'
     gained = gained_hit_error(base_stats, model.oof_stats, weights, sel.confidence)
     if gained is not None and gained[3] > sel.max_gained_error_ratio:
         # the cause of a gap moves modes onto the tones the bench hears, as close as the baseline's own hits
@@ -424,6 +435,23 @@ def agreement_refusal(comparison: Comparison, sel: SelectionConfig) -> str | Non
         return (f'shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones matched before '
                 f'and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (F1 before '
                 f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears')
+    return None
+
+
+def deleted_shifted_refusal(comparison: Comparison, sel: SelectionConfig) -> str | None:
+    """Why a correction deletes the hits the bench hears shifted instead of moving them, or None.
+
+    The hit-side counterpart of `deleted_heard_share`: a baseline hit farther from its tone than
+    `shifted_repeatabilities` of the bench's tone repeatability is a mode heard shifted. A cause of the shift
+    moves it onto its tone; a correction that turns it into a miss has made a heard mode stable. Judged when
+    at least 3 such hits, and more than `max_deleted_shifted_hits` of the baseline's hits, are deleted.
+    """
+    n, hits = comparison.deleted_shifted_hits, comparison.before.true_hits
+    if n >= 3 and n > sel.max_deleted_shifted_hits * hits:
+        return (f'turns {n} of the baseline\'s {hits} held-out hits into misses that the bench hears shifted (more '
+                f'than {comparison.shifted_above_hz:.0f} Hz, {sel.shifted_repeatabilities:g} tone repeatabilities, '
+                f'from their tones; > {sel.max_deleted_shifted_hits:.0%} of the hits): it deletes those modes '
+                f'instead of moving them onto their tones')
     return None
 
 
@@ -486,8 +514,12 @@ def extrapolation_losses(first: CandidateResult, pair: CandidateResult, max_loss
 
 def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: Sequence[Prediction],
             base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray, tolerance_rel: float,
-            confidence: float) -> Comparison:
-    """Before/after metrics with bootstrap intervals, and the shrink of frequency error, 1 - F1 and score."""
+            confidence: float, shifted_hz: float = math.nan) -> Comparison:
+    """Before/after metrics with bootstrap intervals, and the shrink of frequency error, 1 - F1 and score.
+
+    Also the tones matched both before and after (their mean |error| each time), and the hits before that sat
+    more than `shifted_hz` from their tones and are misses after (NaN: not counted).
+    """
     before, base_pairs, _ = evaluate(campaign, base_preds, tolerance_rel)
     after, model_pairs, _ = evaluate(campaign, model_preds, tolerance_rel)
     b_err = {(p.run, p.measured_hz): abs(p.measured_hz - p.predicted_hz) for p in base_pairs}
@@ -495,6 +527,7 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
     kept = sorted(set(b_err) & set(m_err))
     kept_pairs = (len(kept), float(np.mean([b_err[k] for k in kept])) if kept else math.nan,
                   float(np.mean([m_err[k] for k in kept])) if kept else math.nan)
+    deleted_shifted = sum(1 for k, e in b_err.items() if k not in m_err and e > shifted_hz)   # NaN: none
     bs, ms = weights @ base_stats, weights @ model_stats
     a = (1.0 - confidence) / 2.0
 
@@ -527,7 +560,7 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
         'score': iv(float(shrink(score_of_sums(full_b), score_of_sums(full_m))),
                     shrink(score_of_sums(bs), score_of_sums(ms))),
     }
-    return Comparison(before, after, intervals, shrinks, kept_pairs)
+    return Comparison(before, after, intervals, shrinks, kept_pairs, deleted_shifted, shifted_hz)
 
 
 def separating_points(solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float,

@@ -45,6 +45,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'speed_range_rpm': _range(camp.column('speed_rpm')),
             'disc_temperature_range_c': _range(camp.column('disc_temperature_c')),
             'excluded_runs': d.excluded_runs,
+            'tone_repeatability_hz': d.tone_repeatability_hz,
         },
         'baseline': d.baseline.to_dict(),
         'out_of_band': d.out_of_band,
@@ -104,6 +105,8 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
                      f'{p["predictions"]}' for p in d.separating_points)
     lines += ['', f'Campaign: {d.n_runs} brake applications, {d.n_squeal_runs} with squeal. '
               f'Tolerance {d.config.tolerance_rel:.0%} of the predicted frequency. '
+              f'Tone repeatability between repeats {_fmt(d.tone_repeatability_hz, ".1f", " Hz")} (median distance '
+              f'to the same cell\'s nearest tone in another run). '
               f'Diagnosis time {d.elapsed_s:.1f} s ({d.n_solves} CEA solves).', '']
     if d.excluded_runs:
         lines += [f'{len(d.excluded_runs)} run(s) left out, the model cannot be asked there: '

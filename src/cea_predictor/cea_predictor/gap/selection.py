@@ -40,6 +40,10 @@ class SelectionConfig:
                                           # modes heard shifted (displaced) instead of moving them onto tones
     max_gained_error_ratio: float = 2.0   # the hits a model gains may sit at most this many times farther from
                                           # their tones than the baseline's hits (mean |error|)
+    shifted_repeatabilities: float = 3.0  # a hit farther from its tone than this many tone repeatabilities (the
+                                          # bench's own scatter, measured on repeats) is a mode heard shifted
+    max_deleted_shifted_hits: float = 0.10   # an identified model may not turn more than this share of the
+                                          # baseline's hits that are heard shifted into misses (deleting them)
 
 
 @dataclass

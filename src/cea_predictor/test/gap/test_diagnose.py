@@ -228,3 +228,21 @@ def test_a_correction_must_raise_f1_or_bring_the_kept_tones_closer():
     assert agreement_refusal(comparison(0.794, 0.142, (502, 7.11, 7.43)), sel) is None    # F1 rises
     assert agreement_refusal(comparison(0.794, 0.0, (529, 8.02, 7.11)), sel) is None      # a pure shift
     assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None           # a silent brake's gap
+
+
+def test_a_correction_that_deletes_hits_heard_shifted_is_refused():
+    """Hits far beyond the bench's tone repeatability that become misses: modes deleted, not moved."""
+    from types import SimpleNamespace
+
+    from cea_predictor.gap.diagnose import Comparison, deleted_shifted_refusal
+    from cea_predictor.gap.selection import SelectionConfig
+
+    def comparison(hits, deleted):
+        return Comparison(SimpleNamespace(true_hits=hits), None, {}, {}, deleted_shifted_hits=deleted,
+                          shifted_above_hz=20.4)
+
+    sel = SelectionConfig()
+    # validation seed 2, trial 23: stiffer clips (+0.18) shift the heard clip modes ~90 Hz; damping deleted 52
+    assert 'deletes those modes' in deleted_shifted_refusal(comparison(120, 52), sel)
+    assert deleted_shifted_refusal(comparison(120, 12), sel) is None     # 10 %: not more than the share
+    assert deleted_shifted_refusal(comparison(20, 2), sel) is None       # fewer than 3 hits: too few to judge
