@@ -17,6 +17,7 @@ folds, thresholds and forward selection are the defaults. Seeds fixed; one cache
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 
 import pytest
 
@@ -141,3 +142,22 @@ def test_a_non_candidate_effect_is_not_attributed_to_a_candidate(effect):
     assert d.model is None
     # a real control: the effect opens a gap the baseline's own noise does not
     assert d.baseline.score > diagnosed(None)[1].baseline.score
+
+
+def test_stiffer_clips_are_not_blamed_on_a_damping_that_deletes_the_shifted_clip_modes():
+    """Validation seed 2, trial 23 (clip_preload +0.18): damping's best fit deletes the clip modes heard 80-110 Hz off.
+
+    Before the deleted-shifted-hits guard, material damping was named at 25 % of the held-out gap; now the
+    best candidate is still damping and it is refused, by that guard (docs/gap.md, "Final guards").
+    """
+    from cea_predictor.gap.campaign import load_matrix
+    from cea_predictor.gap.validate import draw_trials, run_trial
+
+    spec = draw_trials(60, EFFECTS, 2)[23]
+    assert (spec.effect, round(spec.value, 3)) == ('clip_preload', 0.184)
+    steps = load_matrix(Path(__file__).resolve().parents[4] / 'config' / 'gap' / 'validation_matrix.yaml')
+    result, d = run_trial(spec, steps, SOLVE, EFFECTS, CONFIG, solver=SOLVER)
+    assert result.top1 == 'none' and not result.false_attribution
+    assert d.decision.best == 'material_damping'
+    assert 'hears shifted' in d.decision.reason
+    assert d.comparison.deleted_shifted_hits > 0.1 * d.comparison.before.true_hits
