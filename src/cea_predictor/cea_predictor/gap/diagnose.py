@@ -26,6 +26,7 @@ from cea_predictor.gap.metrics import (
     SUM_ABS,
     TP,
     GapMetrics,
+    Pair,
     evaluate,
     metrics_of_sums,
     run_stats,
@@ -117,8 +118,10 @@ class Comparison:
     shrink: dict[str, Interval]                          # 'frequency_error', 'one_minus_f1', 'score'
     kept_pairs: tuple[int, float, float] = (0, math.nan, math.nan)   # tones matched before and after:
                                                          # how many, mean |error| before, after [Hz]
-    deleted_shifted_hits: int = 0                        # hits farther than shifted_above_hz from their tones
-    shifted_above_hz: float = math.nan                   # before that are misses after (their modes deleted)
+    deleted_shifted: tuple[str, int, int] = ('', 0, 0)   # the mode family most deleted while heard shifted:
+                                                         # label, its hits farther than shifted_above_hz from
+                                                         # their tones before that are misses after, its hits
+    shifted_above_hz: float = math.nan
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
@@ -128,7 +131,8 @@ class Comparison:
                 'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
                 'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': self.kept_pairs[1],
                                'mean_abs_error_after_hz': self.kept_pairs[2]},   # NaN: null, by report.to_json
-                'deleted_shifted_hits': {'n': self.deleted_shifted_hits, 'shifted_above_hz': self.shifted_above_hz}}
+                'deleted_shifted': {'label': self.deleted_shifted[0], 'n': self.deleted_shifted[1],
+                                    'family_hits': self.deleted_shifted[2], 'shifted_above_hz': self.shifted_above_hz}}
 
     @property
     def kept_pairs_shrink(self) -> float:
@@ -441,17 +445,17 @@ def agreement_refusal(comparison: Comparison, sel: SelectionConfig) -> str | Non
 def deleted_shifted_refusal(comparison: Comparison, sel: SelectionConfig) -> str | None:
     """Why a correction deletes the hits the bench hears shifted instead of moving them, or None.
 
-    The hit-side counterpart of `deleted_heard_share`: a baseline hit farther from its tone than
-    `shifted_repeatabilities` of the bench's tone repeatability is a mode heard shifted. A cause of the shift
-    moves it onto its tone; a correction that turns it into a miss has made a heard mode stable. Judged when
-    at least 3 such hits, and more than `max_deleted_shifted_hits` of the baseline's hits, are deleted.
+    The hit-side counterpart of `deleted_heard_share`, per mode family (the model's mode label): a baseline
+    hit farther from its tone than `shifted_repeatabilities` of the bench's tone repeatability is the mode
+    heard shifted. A cause of the shift moves the family onto its tones; a correction that turns most of the
+    family's hits into misses (more than `max_deleted_heard`, at least 3) has made a heard mode stable.
     """
-    n, hits = comparison.deleted_shifted_hits, comparison.before.true_hits
-    if n >= 3 and n > sel.max_deleted_shifted_hits * hits:
-        return (f'turns {n} of the baseline\'s {hits} held-out hits into misses that the bench hears shifted (more '
-                f'than {comparison.shifted_above_hz:.0f} Hz, {sel.shifted_repeatabilities:g} tone repeatabilities, '
-                f'from their tones; > {sel.max_deleted_shifted_hits:.0%} of the hits): it deletes those modes '
-                f'instead of moving them onto their tones')
+    label, n, hits = comparison.deleted_shifted
+    if n >= 3 and n > sel.max_deleted_heard * hits:
+        return (f'turns {n} of the {hits} held-out hits of the {label} modes into misses, hits the bench hears '
+                f'shifted (more than {comparison.shifted_above_hz:.0f} Hz, {sel.shifted_repeatabilities:g} tone '
+                f'repeatabilities, from their tones; > {sel.max_deleted_heard:.0%}): it deletes the mode instead '
+                f'of moving it onto its tones')
     return None
 
 
@@ -527,7 +531,7 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
     kept = sorted(set(b_err) & set(m_err))
     kept_pairs = (len(kept), float(np.mean([b_err[k] for k in kept])) if kept else math.nan,
                   float(np.mean([m_err[k] for k in kept])) if kept else math.nan)
-    deleted_shifted = sum(1 for k, e in b_err.items() if k not in m_err and e > shifted_hz)   # NaN: none
+    deleted_shifted = _most_deleted_family(base_pairs, set(m_err), shifted_hz)
     bs, ms = weights @ base_stats, weights @ model_stats
     a = (1.0 - confidence) / 2.0
 
@@ -561,6 +565,24 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
                     shrink(score_of_sums(bs), score_of_sums(ms))),
     }
     return Comparison(before, after, intervals, shrinks, kept_pairs, deleted_shifted, shifted_hz)
+
+
+def _most_deleted_family(base_pairs: Sequence[Pair], kept: set[tuple[int, float]],
+                         shifted_hz: float) -> tuple[str, int, int]:
+    """(label, deleted shifted hits, hits) of the mode family whose hits a correction deletes most, heard shifted.
+
+    Shifted: farther than `shifted_hz` from their tones (NaN: none counted). ('', 0, 0) when none is deleted.
+    """
+    hits: dict[str, int] = {}
+    deleted: dict[str, int] = {}
+    for p in base_pairs:
+        hits[p.label] = hits.get(p.label, 0) + 1
+        if (p.run, p.measured_hz) not in kept and abs(p.measured_hz - p.predicted_hz) > shifted_hz:
+            deleted[p.label] = deleted.get(p.label, 0) + 1
+    if not deleted:
+        return ('', 0, 0)
+    label = max(deleted, key=lambda k: (deleted[k] / hits[k], deleted[k]))
+    return (label, deleted[label], hits[label])
 
 
 def separating_points(solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float,

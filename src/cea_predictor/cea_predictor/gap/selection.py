@@ -37,13 +37,12 @@ class SelectionConfig:
     min_baseline_f1: float = 0.1          # ... where the baseline's F1 is at least this (below: a silent brake's gap)
     max_extrapolation_loss: float = 0.05  # a second effect may not lose more than this share on any extrapolation
     max_deleted_heard: float = 0.5        # an identified model may not remove false alarms mostly by deleting
-                                          # modes heard shifted (displaced) instead of moving them onto tones
+                                          # modes heard shifted (displaced) instead of moving them onto tones,
+                                          # nor delete most of the hits of a mode family heard shifted
     max_gained_error_ratio: float = 2.0   # the hits a model gains may sit at most this many times farther from
                                           # their tones than the baseline's hits (mean |error|)
     shifted_repeatabilities: float = 3.0  # a hit farther from its tone than this many tone repeatabilities (the
                                           # bench's own scatter, measured on repeats) is a mode heard shifted
-    max_deleted_shifted_hits: float = 0.10   # an identified model may not turn more than this share of the
-                                          # baseline's hits that are heard shifted into misses (deleting them)
 
 
 @dataclass

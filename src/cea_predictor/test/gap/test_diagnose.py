@@ -230,19 +230,31 @@ def test_a_correction_must_raise_f1_or_bring_the_kept_tones_closer():
     assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None           # a silent brake's gap
 
 
-def test_a_correction_that_deletes_hits_heard_shifted_is_refused():
-    """Hits far beyond the bench's tone repeatability that become misses: modes deleted, not moved."""
+def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refused():
+    """Hits far beyond the bench's tone repeatability that become misses: the family's mode deleted, not moved."""
     from types import SimpleNamespace
 
-    from cea_predictor.gap.diagnose import Comparison, deleted_shifted_refusal
+    from cea_predictor.gap.diagnose import Comparison, _most_deleted_family, deleted_shifted_refusal
+    from cea_predictor.gap.metrics import Pair
     from cea_predictor.gap.selection import SelectionConfig
 
-    def comparison(hits, deleted):
-        return Comparison(SimpleNamespace(true_hits=hits), None, {}, {}, deleted_shifted_hits=deleted,
+    def comparison(label, deleted, hits):
+        return Comparison(SimpleNamespace(), None, {}, {}, deleted_shifted=(label, deleted, hits),
                           shifted_above_hz=20.4)
 
     sel = SelectionConfig()
-    # validation seed 2, trial 23: stiffer clips (+0.18) shift the heard clip modes ~90 Hz; damping deleted 52
-    assert 'deletes those modes' in deleted_shifted_refusal(comparison(120, 52), sel)
-    assert deleted_shifted_refusal(comparison(120, 12), sel) is None     # 10 %: not more than the share
-    assert deleted_shifted_refusal(comparison(20, 2), sel) is None       # fewer than 3 hits: too few to judge
+    # validation seed 2, trial 23: stiffer clips (+0.18) shift the heard clip modes ~90 Hz; damping deleted 52 of 67
+    assert 'deletes the mode' in deleted_shifted_refusal(comparison('clip', 52, 67), sel)
+    # the thesis-like case's true damping: 25 of the 77 disc 5ND hits (heard 110-175 Hz low) deleted
+    assert deleted_shifted_refusal(comparison('disc 5ND', 25, 77), sel) is None
+    assert deleted_shifted_refusal(comparison('clip', 2, 3), sel) is None        # fewer than 3: too few to judge
+
+    def pair(run, predicted, measured, label):
+        return Pair(run, predicted, measured, 1.0, 80.0, label)
+
+    base = [pair(0, 4600.0, 4690.0, 'clip'), pair(1, 4600.0, 4695.0, 'clip'), pair(2, 4600.0, 4605.0, 'clip'),
+            pair(0, 3500.0, 3380.0, 'disc 5ND'), pair(1, 3500.0, 3502.0, 'disc 5ND')]
+    kept = {(2, 4605.0), (1, 3502.0)}
+    assert _most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)        # 2/3 of the clip hits, 1/2 of the disc's
+    assert _most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)   # only the disc's 120 Hz is shifted
+    assert _most_deleted_family(base, kept, float('nan')) == ('', 0, 0)    # no repeatability: none counted

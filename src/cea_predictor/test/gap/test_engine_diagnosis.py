@@ -160,4 +160,5 @@ def test_stiffer_clips_are_not_blamed_on_a_damping_that_deletes_the_shifted_clip
     assert result.top1 == 'none' and not result.false_attribution
     assert d.decision.best == 'material_damping'
     assert 'hears shifted' in d.decision.reason
-    assert d.comparison.deleted_shifted_hits > 0.1 * d.comparison.before.true_hits
+    label, deleted, hits = d.comparison.deleted_shifted
+    assert label == 'clip' and deleted > 0.5 * hits
