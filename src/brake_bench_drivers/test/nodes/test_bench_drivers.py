@@ -110,13 +110,20 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
                                      timeout=20.0))[-1]
     assert 'disc 5ND' in _value(truth, 'tones')
     # rates, on simulated time: 20 chunks/s, CAN frames at their DBC cycle times, operating point at 20 Hz
-    msgs = diag.wait_for(lambda m: _status(m, 'daq_driver: audio') is not None and
-                         _status(m, 'can_driver: pressure') is not None, timeout=10.0)
+    can = (('pressure', 100.0), ('speed', 50.0), ('temperature', 10.0))
+
+    def can_ok(m: list[Any]) -> bool:
+        # one report may catch a scheduling stall of the paced plant longer than the 10-cycle staleness limit
+        # (33 ms of wall time at 3x real time for pressure); a broken stream never reports OK
+        return all((st := _status(m, f'can_driver: {n}')) is not None and st.level == b'\x00' for n, _ in can)
+
+    msgs = diag.wait_for(lambda m: _status(m, 'daq_driver: audio') is not None and can_ok(m), timeout=10.0)
     assert float(_value(_status(msgs, 'daq_driver: audio'), 'rate_chunks_per_s')) == pytest.approx(20.0, abs=1.0)
-    for name, rate in (('pressure', 100.0), ('speed', 50.0), ('temperature', 10.0)):
+    for name, rate in can:
         status = _status(msgs, f'can_driver: {name}')
         assert float(_value(status, 'rate_frames_per_s')) == pytest.approx(rate, rel=0.05)
-        assert status.level == b'\x00'
+        # no frame ever lost (rolling counters), malformed or out of range
+        assert [_value(status, f'{k}_total') for k in ('dropped', 'malformed', 'out_of_range')] == ['0', '0', '0']
     window = [o for o in ops.messages if start + 1.0 < _stamp(o) <= start + 4.0]
     assert len(window) / 3.0 == pytest.approx(20.0, abs=2.0)
     assert float(_value(truth, 'pressure_bar')) == pytest.approx(3.9, abs=0.05)
