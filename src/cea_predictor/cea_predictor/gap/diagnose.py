@@ -571,7 +571,8 @@ def _most_deleted_family(base_pairs: Sequence[Pair], kept: set[tuple[int, float]
                          shifted_hz: float) -> tuple[str, int, int]:
     """(label, deleted shifted hits, hits) of the mode family whose hits a correction deletes most, heard shifted.
 
-    Shifted: farther than `shifted_hz` from their tones (NaN: none counted). ('', 0, 0) when none is deleted.
+    Shifted: farther than `shifted_hz` from their tones (NaN: none counted). Families with at least 3 such hits
+    come first (fewer are too few to judge, and must not hide one that can be). ('', 0, 0) when none is deleted.
     """
     hits: dict[str, int] = {}
     deleted: dict[str, int] = {}
@@ -581,7 +582,7 @@ def _most_deleted_family(base_pairs: Sequence[Pair], kept: set[tuple[int, float]
             deleted[p.label] = deleted.get(p.label, 0) + 1
     if not deleted:
         return ('', 0, 0)
-    label = max(deleted, key=lambda k: (deleted[k] / hits[k], deleted[k]))
+    label = max(deleted, key=lambda k: (deleted[k] >= 3, deleted[k] / hits[k], deleted[k]))
     return (label, deleted[label], hits[label])
 
 

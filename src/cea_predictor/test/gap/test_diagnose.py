@@ -258,3 +258,6 @@ def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refuse
     assert _most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)        # 2/3 of the clip hits, 1/2 of the disc's
     assert _most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)   # only the disc's 120 Hz is shifted
     assert _most_deleted_family(base, kept, float('nan')) == ('', 0, 0)    # no repeatability: none counted
+    # a single deleted pad hit (1 of 1) does not hide the clip family's 3 of 4, which can be judged
+    more = [*base, pair(3, 4600.0, 4700.0, 'clip'), pair(0, 5200.0, 5300.0, 'pad')]
+    assert _most_deleted_family(more, kept, 20.0) == ('clip', 3, 4)
