@@ -182,13 +182,12 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     tol = config.tolerance_rel
     campaign, excluded = _askable(campaign, solver)
     n_runs = len(campaign.runs)
-    banding = {'band_hz': band, 'band_source': band_source, 'out_of_band': out_of_band_modes(campaign, solver)}
+    bench_facts = {'band_hz': band, 'band_source': band_source, 'out_of_band': out_of_band_modes(campaign, solver)}
 
     base_preds = predictions(campaign, solver, {})
     base_metrics, base_pairs, base_unmatched = evaluate(campaign, base_preds, tol)
     base_stats = run_stats(campaign, base_preds, tol)
-    repeatability = tone_repeatability_hz(campaign, tol)
-    banding['tone_repeatability_hz'] = repeatability
+    bench_facts['tone_repeatability_hz'] = repeatability = tone_repeatability_hz(campaign, tol)
     shifted_hz = config.selection.shifted_repeatabilities * repeatability
     loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
     n_cells = int(np.unique(cell_groups(campaign)).size)
@@ -200,7 +199,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
             localisation=loc, ranked=[], decision=Decision((), (), '', 0.0, 1.0, reason), model=None,
             second_effect_tried=[], comparison=None, corrected_localisation=None, separating_points=[],
             splits=[], baseline_predictions=base_preds, corrected_predictions=None, campaign=campaign,
-            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded, **banding)
+            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded, **bench_facts)
 
     splits = make_splits(campaign, config.folds, config.seed)
     groups = cell_groups(campaign)
@@ -228,7 +227,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     if model is not None and config.forward_selection and len(names) > 1:
         others = [c.name for c in ranked if c.name != model.name][:config.forward_candidates]
         model, tried, refused = _forward(campaign, solver, effects, others, model, base_stats, splits, weights,
-                                         config, progress, shifted_hz)
+                                         config, progress)
         if refused:
             decision = dataclasses.replace(decision, reason=decision.reason + '; second effect refused: '
                                            + '; '.join(refused))
@@ -263,7 +262,7 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
         comparison=comparison, corrected_localisation=corrected_loc, separating_points=separating,
         splits=splits, baseline_predictions=base_preds, corrected_predictions=corrected_preds,
         campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded,
-        **banding,
+        **bench_facts,
     )
 
 
@@ -343,7 +342,7 @@ def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None)
 
 def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInfo], names: Sequence[str],
              first: CandidateResult, base_stats: np.ndarray, splits: Sequence[Split], weights: np.ndarray,
-             config: DiagnosisConfig, progress: Progress | None, shifted_hz: float = math.nan,
+             config: DiagnosisConfig, progress: Progress | None,
              ) -> tuple[CandidateResult, list[CandidateResult], list[str]]:
     """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
 
@@ -381,7 +380,7 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
             pair_preds = [solver(r.point, cand.grid.effects_at(int(j)))
                           for r, j in zip(campaign.runs, cand.oof_index, strict=True)]
             versus_first = compare(campaign, ref_preds, pair_preds, ref_stats,
-                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence, shifted_hz)
+                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence)
             disagreement = agreement_refusal(versus_first, sel)
             if disagreement is not None:
                 refused.append(f'{name} would add {gain:.0%} but {disagreement} (against {first.name} alone)')
