@@ -9,6 +9,7 @@ setup:
 
 lint: setup
 	@$(RUN) ruff check src test bench conftest.py
+	@$(RUN) ruff format --check src test bench conftest.py
 
 pytest: setup
 	@$(RUN) python -m pytest

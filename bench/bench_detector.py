@@ -57,10 +57,16 @@ def accuracy(trials: int = 200, seed: int = 7) -> dict[str, float]:
         l_err.append(abs(e.peak_spl_db - spl))
         on_err.append(abs(e.start_s - start) / hop)
         off_err.append(abs(e.end_s - end) / hop)
-    return {'trials': trials, 'not_exactly_one_event': missed,
-            'max_freq_error_pct': 100 * max(f_err), 'median_freq_error_pct': 100 * statistics.median(f_err),
-            'max_spl_error_db': max(l_err), 'median_spl_error_db': statistics.median(l_err),
-            'max_onset_error_hops': max(on_err), 'max_offset_error_hops': max(off_err)}
+    return {
+        'trials': trials,
+        'not_exactly_one_event': missed,
+        'max_freq_error_pct': 100 * max(f_err),
+        'median_freq_error_pct': 100 * statistics.median(f_err),
+        'max_spl_error_db': max(l_err),
+        'median_spl_error_db': statistics.median(l_err),
+        'max_onset_error_hops': max(on_err),
+        'max_offset_error_hops': max(off_err),
+    }
 
 
 def peak_accuracy(trials: int = 100, seed: int = 11) -> dict[str, float]:
@@ -86,8 +92,7 @@ def peak_accuracy(trials: int = 100, seed: int = 11) -> dict[str, float]:
         frames += len(top)
         f_err.append(float(np.max(np.abs(table.frequency_hz[top] - f0) / f0)))
         l_err.append(float(np.max(np.abs(table.level_db[top] - spl))))
-    return {'trials': trials, 'frames': frames, 'max_freq_error_pct': 100 * max(f_err),
-            'max_spl_error_db': max(l_err)}
+    return {'trials': trials, 'frames': frames, 'max_freq_error_pct': 100 * max(f_err), 'max_spl_error_db': max(l_err)}
 
 
 def _signal(seconds: float) -> np.ndarray:
@@ -95,8 +100,11 @@ def _signal(seconds: float) -> np.ndarray:
 
     tones = []
     for t in np.arange(2.0, seconds - 5.0, 10.0):
-        tones += [Tone(3400.0, 85.0, t, t + 4.0), Tone(6800.0, 74.0, t, t + 4.0),
-                  Tone(3600.0, 80.0, t + 5.0, t + 8.0, drift_to_hz=3400.0)]
+        tones += [
+            Tone(3400.0, 85.0, t, t + 4.0),
+            Tone(6800.0, 74.0, t, t + 4.0),
+            Tone(3600.0, 80.0, t + 5.0, t + 8.0, drift_to_hz=3400.0),
+        ]
     return synthesize(seconds, FS, tones, noise_spl_db=50.0)
 
 
@@ -141,11 +149,23 @@ def offline(seconds: float, repeats: int) -> dict[str, float]:
             timed(core, t_core, cpu_core)
     b, f, c = min(t_bare), min(t_full), min(t_core)
     cb, cf, cc = min(cpu_bare), min(cpu_full), min(cpu_core)
-    return {'cpu_analysis_x_real_time': seconds / cf, 'cpu_detector_x_real_time': seconds / cc,
-            'cpu_bare_x_real_time': seconds / cb, 'cpu_analysis_over_bare': cf / cb, 'cpu_detector_over_bare': cc / cb,
-            'signal_s': seconds, 'events': events, 'bare_shorttimefft_s': b, 'analysis_s': f, 'detector_s': c,
-            'analysis_x_real_time': seconds / f, 'detector_x_real_time': seconds / c,
-            'bare_x_real_time': seconds / b, 'analysis_over_bare': f / b, 'detector_over_bare': c / b}
+    return {
+        'cpu_analysis_x_real_time': seconds / cf,
+        'cpu_detector_x_real_time': seconds / cc,
+        'cpu_bare_x_real_time': seconds / cb,
+        'cpu_analysis_over_bare': cf / cb,
+        'cpu_detector_over_bare': cc / cb,
+        'signal_s': seconds,
+        'events': events,
+        'bare_shorttimefft_s': b,
+        'analysis_s': f,
+        'detector_s': c,
+        'analysis_x_real_time': seconds / f,
+        'detector_x_real_time': seconds / c,
+        'bare_x_real_time': seconds / b,
+        'analysis_over_bare': f / b,
+        'detector_over_bare': c / b,
+    }
 
 
 def _cpu_s(pid: int) -> float:
@@ -170,14 +190,18 @@ def live(seconds: float, chunk_s: float = 0.05) -> dict[str, float]:
     from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics
     from squeal_detector.nodes.detector import from_time, to_time
 
-    proc = subprocess.Popen([sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-r',
-                             '__node:=squeal_detector'], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-r', '__node:=squeal_detector'],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     rclpy.init()
     node = Node('bench_detector_probe')
     pub = node.create_publisher(SignalChunk, Topics.AUDIO, QOS_SIGNAL)
     received: list[tuple[float, float]] = []  # (arrival wall time, frame centre stamp)
-    node.create_subscription(SpectrumPeaks, Topics.PEAKS,
-                             lambda m: received.append((time.time(), from_time(m.header.stamp))), QOS_EVENTS)
+    node.create_subscription(
+        SpectrumPeaks, Topics.PEAKS, lambda m: received.append((time.time(), from_time(m.header.stamp))), QOS_EVENTS
+    )
     ex = SingleThreadedExecutor()
     ex.add_node(node)
     spin = threading.Thread(target=ex.spin, daemon=True)
@@ -203,7 +227,7 @@ def live(seconds: float, chunk_s: float = 0.05) -> dict[str, float]:
             time.sleep(delay)
         msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=FS, first_sample_index=i, full_scale=0.0)
         msg.header.stamp = to_time(t_start + i / FS)
-        msg.data = array.array('f', x[i % (len(x) - n):i % (len(x) - n) + n].tobytes())
+        msg.data = array.array('f', x[i % (len(x) - n) : i % (len(x) - n) + n].tobytes())
         published[k] = time.time()
         pub.publish(msg)
     time.sleep(1.0)
@@ -222,9 +246,15 @@ def live(seconds: float, chunk_s: float = 0.05) -> dict[str, float]:
     node.destroy_node()
     rclpy.try_shutdown()
     lat_ms = np.asarray(lat) * 1000.0
-    return {'seconds': seconds, 'chunks': total, 'peaks_messages': len(received),
-            'latency_median_ms': float(np.median(lat_ms)), 'latency_p95_ms': float(np.percentile(lat_ms, 95)),
-            'latency_max_ms': float(np.max(lat_ms)), 'node_cpu_share_pct': 100 * (cpu1 - cpu0) / (wall1 - wall0)}
+    return {
+        'seconds': seconds,
+        'chunks': total,
+        'peaks_messages': len(received),
+        'latency_median_ms': float(np.median(lat_ms)),
+        'latency_p95_ms': float(np.percentile(lat_ms, 95)),
+        'latency_max_ms': float(np.max(lat_ms)),
+        'node_cpu_share_pct': 100 * (cpu1 - cpu0) / (wall1 - wall0),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -239,33 +269,43 @@ def main(argv: list[str] | None = None) -> int:
     print('## Squeal detector')
     print(f'load average at start: {os.getloadavg()[0]:.1f} (2-core machine shared with others: best of N is reported)')
     acc = accuracy(args.trials)
-    print(f"accuracy over {acc['trials']} random tones (1.3-9.5 kHz, 72-100 dB, in 40-60 dB noise): "
-          f"frequency error max {acc['max_freq_error_pct']:.4f} % (median {acc['median_freq_error_pct']:.5f} %), "
-          f"SPL error max {acc['max_spl_error_db']:.3f} dB (median {acc['median_spl_error_db']:.3f} dB), "
-          f"onset error max {acc['max_onset_error_hops']:.2f} hop, offset error max "
-          f"{acc['max_offset_error_hops']:.2f} hop; {acc['not_exactly_one_event']} trials without exactly one event")
+    print(
+        f'accuracy over {acc["trials"]} random tones (1.3-9.5 kHz, 72-100 dB, in 40-60 dB noise): '
+        f'frequency error max {acc["max_freq_error_pct"]:.4f} % (median {acc["median_freq_error_pct"]:.5f} %), '
+        f'SPL error max {acc["max_spl_error_db"]:.3f} dB (median {acc["median_spl_error_db"]:.3f} dB), '
+        f'onset error max {acc["max_onset_error_hops"]:.2f} hop, offset error max '
+        f'{acc["max_offset_error_hops"]:.2f} hop; {acc["not_exactly_one_event"]} trials without exactly one event'
+    )
     pk = peak_accuracy()
-    print(f"peaks of {pk['trials']} random tones (1.3-9.5 kHz, 60-100 dB, in 40-60 dB broadband noise, at least 5 dB "
-          f"under the tone), every frame ({pk['frames']}): frequency error max {pk['max_freq_error_pct']:.4f} %, "
-          f"SPL error max {pk['max_spl_error_db']:.3f} dB")
+    print(
+        f'peaks of {pk["trials"]} random tones (1.3-9.5 kHz, 60-100 dB, in 40-60 dB broadband noise, at least 5 dB '
+        f'under the tone), every frame ({pk["frames"]}): frequency error max {pk["max_freq_error_pct"]:.4f} %, '
+        f'SPL error max {pk["max_spl_error_db"]:.3f} dB'
+    )
     off = offline(args.seconds, args.repeats)
-    print(f"offline, one 20 kHz channel, {off['signal_s']:.0f} s float WAV ({off['events']} events), best of "
-          f"{args.repeats}: analysis (file read, STFT, peaks, events, spectrogram) {off['analysis_s'] * 1000:.0f} ms "
-          f"= {off['analysis_x_real_time']:.0f}x real time; detector alone (read + detect) "
-          f"{off['detector_s'] * 1000:.0f} ms = {off['detector_x_real_time']:.0f}x; bare ShortTimeFFT.stft "
-          f"{off['bare_shorttimefft_s'] * 1000:.0f} ms = {off['bare_x_real_time']:.0f}x; "
-          f"analysis / bare STFT = {off['analysis_over_bare']:.2f}, detector / bare STFT = "
-          f"{off['detector_over_bare']:.2f}")
-    print(f"  the same in CPU time of this process (less sensitive to other processes on the machine): analysis "
-          f"{off['cpu_analysis_x_real_time']:.0f}x, detector {off['cpu_detector_x_real_time']:.0f}x, bare STFT "
-          f"{off['cpu_bare_x_real_time']:.0f}x real time; analysis / bare = {off['cpu_analysis_over_bare']:.2f}, "
-          f"detector / bare = {off['cpu_detector_over_bare']:.2f}")
+    print(
+        f'offline, one 20 kHz channel, {off["signal_s"]:.0f} s float WAV ({off["events"]} events), best of '
+        f'{args.repeats}: analysis (file read, STFT, peaks, events, spectrogram) {off["analysis_s"] * 1000:.0f} ms '
+        f'= {off["analysis_x_real_time"]:.0f}x real time; detector alone (read + detect) '
+        f'{off["detector_s"] * 1000:.0f} ms = {off["detector_x_real_time"]:.0f}x; bare ShortTimeFFT.stft '
+        f'{off["bare_shorttimefft_s"] * 1000:.0f} ms = {off["bare_x_real_time"]:.0f}x; '
+        f'analysis / bare STFT = {off["analysis_over_bare"]:.2f}, detector / bare STFT = '
+        f'{off["detector_over_bare"]:.2f}'
+    )
+    print(
+        f'  the same in CPU time of this process (less sensitive to other processes on the machine): analysis '
+        f'{off["cpu_analysis_x_real_time"]:.0f}x, detector {off["cpu_detector_x_real_time"]:.0f}x, bare STFT '
+        f'{off["cpu_bare_x_real_time"]:.0f}x real time; analysis / bare = {off["cpu_analysis_over_bare"]:.2f}, '
+        f'detector / bare = {off["cpu_detector_over_bare"]:.2f}'
+    )
     if not args.no_live:
         lv = live(args.live_seconds)
-        print(f"live node, one 20 kHz channel in 50 ms chunks for {lv['seconds']:.0f} s over DDS: latency chunk -> "
-              f"peaks median {lv['latency_median_ms']:.1f} ms, p95 {lv['latency_p95_ms']:.1f} ms, max "
-              f"{lv['latency_max_ms']:.1f} ms ({lv['peaks_messages']} frames); node CPU "
-              f"{lv['node_cpu_share_pct']:.1f} % of one core")
+        print(
+            f'live node, one 20 kHz channel in 50 ms chunks for {lv["seconds"]:.0f} s over DDS: latency chunk -> '
+            f'peaks median {lv["latency_median_ms"]:.1f} ms, p95 {lv["latency_p95_ms"]:.1f} ms, max '
+            f'{lv["latency_max_ms"]:.1f} ms ({lv["peaks_messages"]} frames); node CPU '
+            f'{lv["node_cpu_share_pct"]:.1f} % of one core'
+        )
     return 0
 
 

@@ -31,8 +31,8 @@ def thread_cpu_s(pid: int) -> dict[str, float]:
             stat = (task / 'stat').read_text()
         except OSError:
             continue
-        name = stat[stat.index('(') + 1:stat.rindex(')')]
-        fields = stat[stat.rindex(')') + 2:].split()
+        name = stat[stat.index('(') + 1 : stat.rindex(')')]
+        fields = stat[stat.rindex(')') + 2 :].split()
         out[name] += (int(fields[11]) + int(fields[12])) / tick
     return dict(out)
 
@@ -55,14 +55,16 @@ def bench_plant(rate: float) -> None:
     from brake_bench_drivers.plant import PlantConfig, SimulatedBench, run_application
     from brake_bench_drivers.plant.truth import load_truth
 
-    truth = load_truth()   # the default truth (config/sim/truth.yaml): the CEA engine with effects
+    truth = load_truth()  # the default truth (config/sim/truth.yaml): the CEA engine with effects
     bench = SimulatedBench(PlantConfig().with_sample_rate(rate), seed=0, truth=truth)
     t0 = time.perf_counter()
     r = run_application(bench, 3.9, 50.0, hold_s=10.0, render=True)
     wall = time.perf_counter() - t0
     sim = r.end_s - 0.0
-    print(f'plant render {rate / 1000:.1f} kHz x 2 ch: {sim:.1f} s simulated in {wall:.2f} s '
-          f'= {sim / wall:.0f}x real time')
+    print(
+        f'plant render {rate / 1000:.1f} kHz x 2 ch: {sim:.1f} s simulated in {wall:.2f} s '
+        f'= {sim / wall:.0f}x real time'
+    )
     bench = SimulatedBench(PlantConfig().with_sample_rate(rate), seed=0, truth=truth)
     t0 = time.perf_counter()
     n = 0
@@ -71,8 +73,10 @@ def bench_plant(rate: float) -> None:
             run_application(bench, p, v, hold_s=5.0)
             n += 1
     wall = time.perf_counter() - t0
-    print(f'plant event level: {n} applications of 5 s hold in {wall:.2f} s = {wall / n * 1000:.0f} ms each '
-          f'({bench.time_s / wall:.0f}x real time)')
+    print(
+        f'plant event level: {n} applications of 5 s hold in {wall:.2f} s = {wall / n * 1000:.0f} ms each '
+        f'({bench.time_s / wall:.0f}x real time)'
+    )
 
 
 def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float = 0.02) -> None:
@@ -91,17 +95,25 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
     from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL
 
     work = Path(tempfile.mkdtemp(prefix='bench_drivers_'))
-    params = write_params_file(work / 'params.yaml', {
-        'bench_drivers': {'seed': 0, 'real_time_factor': rtf, 'publish_clock': True,
-                          'clock_period_s': clock_period_s},
-        'can_driver': {'backend': 'sim'},
-        'daq_driver': {'backend': 'sim', 'sample_rate_hz': rate, 'chunk_duration_s': 0.05},
-    })
+    params = write_params_file(
+        work / 'params.yaml',
+        {
+            'bench_drivers': {
+                'seed': 0,
+                'real_time_factor': rtf,
+                'publish_clock': True,
+                'clock_period_s': clock_period_s,
+            },
+            'can_driver': {'backend': 'sim'},
+            'daq_driver': {'backend': 'sim', 'sample_rate_hz': rate, 'chunk_duration_s': 0.05},
+        },
+    )
     launcher = NodeLauncher(work)
     rclpy.init()
     node = Node('bench_drivers_benchmark')
-    stats: dict[str, dict[str, float]] = {c: {'n': 0, 'gaps': 0, 'lost': 0, 'next': -1, 'first_t': -1.0, 'last_t': 0.0}
-                                          for c in ('audio', 'vibration')}
+    stats: dict[str, dict[str, float]] = {
+        c: {'n': 0, 'gaps': 0, 'lost': 0, 'next': -1, 'first_t': -1.0, 'last_t': 0.0} for c in ('audio', 'vibration')
+    }
     lock = threading.Lock()
 
     def on_chunk(msg: SignalChunk) -> None:
@@ -163,7 +175,7 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
                 break
         wall = time.monotonic() - wall0
         cpu1 = thread_cpu_s(proc.popen.pid)
-        time.sleep(1.5)   # let the last diagnostics arrive
+        time.sleep(1.5)  # let the last diagnostics arrive
     finally:
         launcher.close()
         executor.shutdown(timeout_sec=2.0)
@@ -171,31 +183,45 @@ def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float
         node.destroy_node()
         rclpy.try_shutdown()
     sim_done = stats['audio']['last_t'] - stats['audio']['first_t']
-    print(f'DDS: {sim_done / 60:.2f} min simulated in {wall:.1f} s wall (real-time factor {sim_done / wall:.2f}, '
-          f'requested {rtf:g}); 2 channels at {rate:g} Hz, chunks of 0.05 s ({round(rate * 0.05)} samples)')
+    print(
+        f'DDS: {sim_done / 60:.2f} min simulated in {wall:.1f} s wall (real-time factor {sim_done / wall:.2f}, '
+        f'requested {rtf:g}); 2 channels at {rate:g} Hz, chunks of 0.05 s ({round(rate * 0.05)} samples)'
+    )
     expected = sim_done / 0.05 + 1
     for ch, s in stats.items():
-        print(f'  {ch}: {int(s["n"])} chunks received of {expected:.0f} expected, {int(s["gaps"])} gaps, '
-              f'{s["lost"]:.0f} chunks lost at the subscriber' +
-              (f' (gaps at simulated s {s["where"][:10]})' if s.get('where') else ''))
+        print(
+            f'  {ch}: {int(s["n"])} chunks received of {expected:.0f} expected, {int(s["gaps"])} gaps, '
+            f'{s["lost"]:.0f} chunks lost at the subscriber'
+            + (f' (gaps at simulated s {s["where"][:10]})' if s.get('where') else '')
+        )
         d = diag.get(f'daq_driver: {ch}', {})
-        print(f'  {ch}: DAQ driver counted dropped_total={d.get("dropped_total", "?")}, '
-              f'rate {d.get("rate_chunks_per_s", "?")} chunks/s (sim time), last state: {d.get("_message", "?")}')
+        print(
+            f'  {ch}: DAQ driver counted dropped_total={d.get("dropped_total", "?")}, '
+            f'rate {d.get("rate_chunks_per_s", "?")} chunks/s (sim time), last state: {d.get("_message", "?")}'
+        )
     for q in ('pressure', 'speed', 'temperature'):
         d = diag.get(f'can_driver: {q}', {})
-        print(f'  CAN {q}: {d.get("received_frames", "?")} frames, rate {d.get("rate_frames_per_s", "?")}/s '
-              f'(sim time), dropped_total={d.get("dropped_total", "?")}')
-    print(f'  operating points received: {ops["n"]} ({ops["n"] / max(sim_done, 1e-9):.1f} per simulated s), '
-          f'{ops["stale"]} flagged stale (default staleness limits: 10 frame cycles)')
+        print(
+            f'  CAN {q}: {d.get("received_frames", "?")} frames, rate {d.get("rate_frames_per_s", "?")}/s '
+            f'(sim time), dropped_total={d.get("dropped_total", "?")}'
+        )
+    print(
+        f'  operating points received: {ops["n"]} ({ops["n"] / max(sim_done, 1e-9):.1f} per simulated s), '
+        f'{ops["stale"]} flagged stale (default staleness limits: 10 frame cycles)'
+    )
     plant = diag.get('bench_drivers: plant (ground truth)', {})
-    print(f'  plant -> DAQ driver queue overflows (chunks dropped before the driver): '
-          f'{plant.get("daq_queue_overflows", "?")}')
+    print(
+        f'  plant -> DAQ driver queue overflows (chunks dropped before the driver): '
+        f'{plant.get("daq_queue_overflows", "?")}'
+    )
     groups: dict[str, float] = defaultdict(float)
     for name, t in cpu1.items():
         groups[group(name)] += t - cpu0.get(name, 0.0)
     total = sum(groups.values())
-    print(f'CPU of the bench_drivers process over {wall:.0f} s wall: {total / wall * 100:.0f} % of one core '
-          f'({total / (sim_done / 60):.1f} CPU s per simulated minute)')
+    print(
+        f'CPU of the bench_drivers process over {wall:.0f} s wall: {total / wall * 100:.0f} % of one core '
+        f'({total / (sim_done / 60):.1f} CPU s per simulated minute)'
+    )
     for g, t in sorted(groups.items(), key=lambda kv: -kv[1]):
         print(f'  {g}: {t / wall * 100:.1f} % of one core ({t / sim_done * 100:.1f} % per simulated second)')
 

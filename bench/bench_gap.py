@@ -43,10 +43,12 @@ def main(argv: list[str]) -> int:
     verdict = ' + '.join(d.decision.identified) or 'none'
     print(f'engine solve (one operating point, baseline): {solve_ms:.2f} ms')
     print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
-    print(f'diagnosis, all {len(d.ranked)} candidates, grid {config.grid_size}+{config.refine}, '
-          f'{config.folds} folds, {config.bootstrap} bootstrap, forward selection: {elapsed:.1f} s '
-          f'(goal < 60 s), {d.n_solves} solves ({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. '
-          'matching)')
+    print(
+        f'diagnosis, all {len(d.ranked)} candidates, grid {config.grid_size}+{config.refine}, '
+        f'{config.folds} folds, {config.bootstrap} bootstrap, forward selection: {elapsed:.1f} s '
+        f'(goal < 60 s), {d.n_solves} solves ({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. '
+        'matching)'
+    )
     fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
     print(f'identified: {verdict}; fitted {fitted}')
     return 0

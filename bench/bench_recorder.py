@@ -51,33 +51,52 @@ def core(rate_hz: float, seconds: float = 3.0) -> None:
         while time.perf_counter() - t0 < seconds:
             rec.put('/bench/audio', CHUNK_TYPE, i, payloads[i % 50])
             i += 1
-            if rec.queue_depth > 2000:      # sustained means the writer keeps up: wait for it
+            if rec.queue_depth > 2000:  # sustained means the writer keeps up: wait for it
                 time.sleep(0.001)
         rec.close()
         wall = time.perf_counter() - t0
         mb = rec.stats.bytes_written / 1e6
         need = bench_rate_mb_s(rate_hz)
-        print(f'core writer, {n}-sample chunks ({rate_hz / 1000:g} kHz, {len(payloads[0])} B): '
-              f'{mb / wall:.1f} MB/s sustained ({rec.stats.written / wall:.0f} chunks/s, {len(rec.splits)} splits) '
-              f'vs bench {need:.2f} MB/s (2 channels): {mb / wall / need:.0f}x margin')
+        print(
+            f'core writer, {n}-sample chunks ({rate_hz / 1000:g} kHz, {len(payloads[0])} B): '
+            f'{mb / wall:.1f} MB/s sustained ({rec.stats.written / wall:.0f} chunks/s, {len(rec.splits)} splits) '
+            f'vs bench {need:.2f} MB/s (2 channels): {mb / wall / need:.0f}x margin'
+        )
 
 
-def node(rate_hz: float = 20000.0, seconds: float = 3.0,
-         paces: tuple[float, ...] = (100.0, 400.0, 1000.0, 2000.0, 4000.0)) -> None:
+def node(
+    rate_hz: float = 20000.0, seconds: float = 3.0, paces: tuple[float, ...] = (100.0, 400.0, 1000.0, 2000.0, 4000.0)
+) -> None:
     """Publish chunks over DDS to a bench_recorder process at increasing paces; print what arrived, and MB/s."""
     import rclpy
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
 
     n = int(rate_hz * 0.05)
-    need_chunks = 2 * rate_hz / n        # the bench: two channels of 50 ms chunks
+    need_chunks = 2 * rate_hz / n  # the bench: two channels of 50 ms chunks
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / 'rec'
         env = dict(os.environ, ROS_DOMAIN_ID=str(150 + os.getpid() % 80), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-        proc = subprocess.Popen([sys.executable, '-m', 'brake_bench.nodes.recorder', '--ros-args', '-r',
-                                 '__node:=bench_recorder', '-p', f'output:={out}', '-p', 'split_s:=2.0',
-                                 '-p', f'topics:=[/bench/audio={CHUNK_TYPE}]'],
-                                env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        proc = subprocess.Popen(
+            [
+                sys.executable,
+                '-m',
+                'brake_bench.nodes.recorder',
+                '--ros-args',
+                '-r',
+                '__node:=bench_recorder',
+                '-p',
+                f'output:={out}',
+                '-p',
+                'split_s:=2.0',
+                '-p',
+                f'topics:=[/bench/audio={CHUNK_TYPE}]',
+            ],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
         rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
         sent: dict[int, int] = {}
         walls: dict[int, float] = {}
@@ -114,14 +133,18 @@ def node(rate_hz: float = 20000.0, seconds: float = 3.0,
             phase = got[(got >= (k + 1) * 10**9) & (got < (k + 2) * 10**9)]
             lost = sent[k] - phase.size
             mb_s = phase.size * size / walls[k] / 1e6
-            print(f'recorder node over DDS at {pace:5.0f} chunks/s ({pace / need_chunks:4.0f}x the bench): '
-                  f'sent {sent[k]}, recorded {phase.size}, lost {lost}: {mb_s:5.1f} MB/s')
+            print(
+                f'recorder node over DDS at {pace:5.0f} chunks/s ({pace / need_chunks:4.0f}x the bench): '
+                f'sent {sent[k]}, recorded {phase.size}, lost {lost}: {mb_s:5.1f} MB/s'
+            )
 
 
 def main() -> None:
     """Run both measurements."""
-    print(f'bench data rate: 2 channels x 20 kHz x float32 = {bench_rate_mb_s(20000):.2f} MB/s; '
-          f'at 51.2 kHz {bench_rate_mb_s(51200):.2f} MB/s (plus < 0.05 MB/s of peaks, status, diagnostics)')
+    print(
+        f'bench data rate: 2 channels x 20 kHz x float32 = {bench_rate_mb_s(20000):.2f} MB/s; '
+        f'at 51.2 kHz {bench_rate_mb_s(51200):.2f} MB/s (plus < 0.05 MB/s of peaks, status, diagnostics)'
+    )
     core(20000.0)
     core(51200.0)
     node(20000.0)

@@ -23,8 +23,10 @@ def machine_facts() -> str:
                 cpu = line.split(':', 1)[1].strip()
                 break
     mem_gib = os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30
-    return (f'{cpu}, {os.cpu_count()} cores, {mem_gib:.0f} GiB RAM, Python {platform.python_version()}, '
-            f'{platform.system()} {platform.release()}')
+    return (
+        f'{cpu}, {os.cpu_count()} cores, {mem_gib:.0f} GiB RAM, Python {platform.python_version()}, '
+        f'{platform.system()} {platform.release()}'
+    )
 
 
 def main(argv: list[str]) -> int:

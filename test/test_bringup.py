@@ -23,9 +23,23 @@ def _config(tmp_path: Path, text: str) -> Path:
 
 def _up(config: Path, tmp_path: Path, *extra: str) -> subprocess.Popen[str]:
     env = dict(os.environ, PYTHONPATH=f'{NODES_DIR}{os.pathsep}{os.environ.get("PYTHONPATH", "")}')
-    return subprocess.Popen([sys.executable, '-m', 'brake_bench.cli', 'up', '--config', str(config),
-                             '--log-dir', str(tmp_path / 'logs'), *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            '-m',
+            'brake_bench.cli',
+            'up',
+            '--config',
+            str(config),
+            '--log-dir',
+            str(tmp_path / 'logs'),
+            *extra,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
 
 
 # Node names of this session's own (pid), so that nodes left over by another session cannot satisfy a wait.
@@ -65,16 +79,23 @@ def test_a_node_that_dies_stops_the_graph_and_is_named(tmp_path: Path) -> None:
     assert f'{A}: 0' in out
 
 
-@pytest.mark.parametrize(('text', 'expected'), [
-    ('brake_bench_up: [1, 2', 'not valid YAML'),
-    ('other_node:\n  ros__parameters: {}\n', "key 'brake_bench_up' missing"),
-    ('brake_bench_up:\n  ros__parameters:\n    nodes: []\n', 'key brake_bench_up.ros__parameters.nodes: expected'),
-    ('brake_bench_up:\n  ros__parameters:\n    nodes: ["no_module_here"]\n',
-     'nodes[0]: expected "node_name=python.module"'),
-    ('brake_bench_up:\n  ros__parameters:\n    nodes: ["a=no_such_pkg.mod"]\n', "no_such_pkg.mod"),
-    ('brake_bench_up:\n  ros__parameters:\n    nodes: ["a=idle_node"]\n    startup_timeout_s: -1\n',
-     'startup_timeout_s: expected a positive number of seconds, got -1'),
-])
+@pytest.mark.parametrize(
+    ('text', 'expected'),
+    [
+        ('brake_bench_up: [1, 2', 'not valid YAML'),
+        ('other_node:\n  ros__parameters: {}\n', "key 'brake_bench_up' missing"),
+        ('brake_bench_up:\n  ros__parameters:\n    nodes: []\n', 'key brake_bench_up.ros__parameters.nodes: expected'),
+        (
+            'brake_bench_up:\n  ros__parameters:\n    nodes: ["no_module_here"]\n',
+            'nodes[0]: expected "node_name=python.module"',
+        ),
+        ('brake_bench_up:\n  ros__parameters:\n    nodes: ["a=no_such_pkg.mod"]\n', 'no_such_pkg.mod'),
+        (
+            'brake_bench_up:\n  ros__parameters:\n    nodes: ["a=idle_node"]\n    startup_timeout_s: -1\n',
+            'startup_timeout_s: expected a positive number of seconds, got -1',
+        ),
+    ],
+)
 def test_malformed_config_names_file_and_key_and_starts_nothing(tmp_path: Path, text: str, expected: str) -> None:
     config = _config(tmp_path, text)
     proc = _up(config, tmp_path)
@@ -94,10 +115,12 @@ def test_missing_config_is_named(tmp_path: Path) -> None:
 
 
 def test_help_describes_commands() -> None:
-    out = subprocess.run([sys.executable, '-m', 'brake_bench.cli', '--help'], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        [sys.executable, '-m', 'brake_bench.cli', '--help'], capture_output=True, text=True, check=True
+    ).stdout
     assert 'up' in out
-    out = subprocess.run([sys.executable, '-m', 'brake_bench.cli', 'up', '--help'], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        [sys.executable, '-m', 'brake_bench.cli', 'up', '--help'], capture_output=True, text=True, check=True
+    ).stdout
     assert '--config' in out
     assert 'Ctrl-C' in out

@@ -31,20 +31,31 @@ from brake_bench_msgs.srv import SetSetpoints
 pytestmark = pytest.mark.dds
 
 REPO = Path(__file__).resolve().parents[1]
-RATE = 2.0                     # simulated seconds per wall second (the plant alone manages ~4x here)
+RATE = 2.0  # simulated seconds per wall second (the plant alone manages ~4x here)
 SLIM = ('bench_drivers', 'bench_controller', 'bench_recorder')
 WITH_DETECTOR = (*SLIM, 'squeal_detector')
-BENCH_TOPICS = ('/bench/audio', '/bench/vibration', '/bench/operating_point', '/bench/pressure',
-                '/bench/disc_temperature', '/bench/status', '/diagnostics', '/clock')
+BENCH_TOPICS = (
+    '/bench/audio',
+    '/bench/vibration',
+    '/bench/operating_point',
+    '/bench/pressure',
+    '/bench/disc_temperature',
+    '/bench/status',
+    '/diagnostics',
+    '/clock',
+)
 
 
 @contextmanager
-def bench_graph(tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM,
-                overrides: dict[str, dict[str, Any]] | None = None) -> Iterator[tuple[Graph, BenchSession, Path]]:
+def bench_graph(
+    tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM, overrides: dict[str, dict[str, Any]] | None = None
+) -> Iterator[tuple[Graph, BenchSession, Path]]:
     """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end."""
     out = tmp_path / 'bench'
     with simulated_bench(ros, out, nodes, rate=RATE, overrides=overrides, config=REPO / 'config' / 'bench.yaml') as (
-            graph, session):
+        graph,
+        session,
+    ):
         yield graph, session, out
 
 
@@ -54,11 +65,20 @@ def _process(graph: Graph, name: str) -> NodeProcess:
 
 def _long_hold_matrix(tmp_path: Path, hold_s: float = 300.0) -> str:
     path = tmp_path / 'long_hold.yaml'
-    path.write_text(yaml.safe_dump({
-        'name': 'long_hold',
-        'defaults': {'settle_time_s': 0.5, 'settle_tolerance_rpm': 3.0, 'hold_s': hold_s, 'apply_rate_bar_per_s': 4.0},
-        'steps': [{'speed_rpm': 45, 'pressure_bar': 3.0}],
-    }))
+    path.write_text(
+        yaml.safe_dump(
+            {
+                'name': 'long_hold',
+                'defaults': {
+                    'settle_time_s': 0.5,
+                    'settle_tolerance_rpm': 3.0,
+                    'hold_s': hold_s,
+                    'apply_rate_bar_per_s': 4.0,
+                },
+                'steps': [{'speed_rpm': 45, 'pressure_bar': 3.0}],
+            }
+        )
+    )
     return str(path)
 
 
@@ -101,10 +121,15 @@ def _daq_drops(recording: Path) -> dict[str, str]:
 
 def _ended_events(messages: Sequence[Any]) -> list[tuple[str, float, float, float]]:
     """(channel, start [s], end [s], frequency [Hz]) of every ended squeal event, in order."""
+
     def t(stamp: Any) -> float:
         return stamp.sec + stamp.nanosec * 1e-9
-    return sorted((m.channel, round(t(m.start), 3), round(t(m.end), 3), round(m.frequency_hz, 1))
-                  for m in messages if m.state == m.STATE_ENDED)
+
+    return sorted(
+        (m.channel, round(t(m.start), 3), round(t(m.end), 3), round(m.frequency_hz, 1))
+        for m in messages
+        if m.state == m.STATE_ENDED
+    )
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -118,12 +143,14 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     recording = out / 'recording'
     index = read_index(recording)
     assert index['complete'] is True
-    assert all(split['first_ns'] > 0 for split in index['splits'])   # every message stamped with bench time
+    assert all(split['first_ns'] > 0 for split in index['splits'])  # every message stamped with bench time
     topics = topics_in(recording)
     running = installed_nodes(out / 'params.yaml')
-    expected = [*BENCH_TOPICS,
-                *(['/bench/squeal/peaks', '/bench/squeal/events'] if 'squeal_detector' in running else []),
-                *(['/bench/cea/prediction'] if 'cea_predictor' in running else [])]
+    expected = [
+        *BENCH_TOPICS,
+        *(['/bench/squeal/peaks', '/bench/squeal/events'] if 'squeal_detector' in running else []),
+        *(['/bench/cea/prediction'] if 'cea_predictor' in running else []),
+    ]
     for topic in expected:
         assert topic in topics, f'{topic} not recorded; got {sorted(topics)}'
     gaps = _chunk_gaps(recording)
@@ -150,9 +177,10 @@ def test_killed_driver_stops_the_run_within_a_second(ros, tmp_path: Path) -> Non
         latency = time.monotonic() - killed_at
         print(f'driver killed -> FAULT seen after {latency:.2f} s wall: {fault.message}')
         assert fault.pressure_setpoint_bar == 0.0 and fault.speed_setpoint_rpm == 0.0
-        stopped = re.search(r'sim clock stopped: /clock has not advanced for ([0-9.]+) s \(limit ([0-9.]+) s',
-                            fault.message)
-        if stopped is not None:     # tripped within a second of the watchdog's limit
+        stopped = re.search(
+            r'sim clock stopped: /clock has not advanced for ([0-9.]+) s \(limit ([0-9.]+) s', fault.message
+        )
+        if stopped is not None:  # tripped within a second of the watchdog's limit
             assert float(stopped.group(1)) < float(stopped.group(2)) + 1.0, fault.message
         else:
             assert 'set_setpoints is not available' in fault.message, fault.message
@@ -169,19 +197,20 @@ def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:  
         assert 'temperature' in fault.message, fault.message
         assert fault.pressure_setpoint_bar == 0.0 and fault.speed_setpoint_rpm == 0.0
         own = re.search(r'no message for ([0-9.]+) s \(limit ([0-9.]+) s', fault.message)
-        if own is not None:      # the controller's own staleness limit (wall time): tripped within a second of it
+        if own is not None:  # the controller's own staleness limit (wall time): tripped within a second of it
             assert float(own.group(1)) < float(own.group(2)) + 1.0, fault.message
 
 
 def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """A rogue 9 bar command (a stuck valve) overrides the hold: over-pressure FAULT, pressure released."""
-    overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}   # the controller does not re-command
+    overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}  # the controller does not re-command
     pressure = ros.subscribe('/bench/pressure', FluidPressure)
     with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, out):
         run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_over')
         _wait_state(session, run_id, 'HOLDING')
-        reply = session.call('/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=9.5,
-                                                                                         speed_rpm=45.0))
+        reply = session.call(
+            '/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=9.5, speed_rpm=45.0)
+        )
         assert reply.accepted, reply.reason
         fault = _wait_state(session, run_id, 'FAULT', timeout_s=30.0)
         print(f'over-pressure -> {fault.message}')
@@ -190,19 +219,25 @@ def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None: 
         assert measured > 8.0
         # Released: wait (bench time passes at its own pace on a loaded machine) until the gauge reads < 0.5 bar.
         pressure.wait_for(lambda ms: bool(ms) and ms[-1].fluid_pressure < 0.5e5, timeout=30.0)
-        time.sleep(0.5)   # let the recorder take the last readings before the graph stops
+        time.sleep(0.5)  # let the recorder take the last readings before the graph stops
     recording = out / 'recording'
-    pressures = [(m.timestamp_ns * 1e-9, m.msg.fluid_pressure / 1e5)
-                 for m in read_messages(recording, ['/bench/pressure'])]
+    pressures = [
+        (m.timestamp_ns * 1e-9, m.msg.fluid_pressure / 1e5) for m in read_messages(recording, ['/bench/pressure'])
+    ]
     first_over = next(t for t, p in pressures if p > 8.0)
-    fault_at = next(m.timestamp_ns * 1e-9 for m in read_messages(recording, ['/bench/status'])
-                    if m.msg.run_id == 'e2e_over' and m.msg.state_name == 'FAULT')
+    fault_at = next(
+        m.timestamp_ns * 1e-9
+        for m in read_messages(recording, ['/bench/status'])
+        if m.msg.run_id == 'e2e_over' and m.msg.state_name == 'FAULT'
+    )
     peak = max(p for _, p in pressures)
-    print(f'over-pressure: first > 8 bar at bench t={first_over:.3f} s, FAULT at {fault_at:.3f} s '
-          f'({fault_at - first_over:.3f} s of bench time), peak {peak:.2f} bar')
-    assert fault_at - first_over < 1.0       # stopped within a second of bench time
-    assert peak < 9.5                        # released before the rogue command's 9.5 bar was reached
-    assert pressures[-1][1] < 0.5            # released
+    print(
+        f'over-pressure: first > 8 bar at bench t={first_over:.3f} s, FAULT at {fault_at:.3f} s '
+        f'({fault_at - first_over:.3f} s of bench time), peak {peak:.2f} bar'
+    )
+    assert fault_at - first_over < 1.0  # stopped within a second of bench time
+    assert peak < 9.5  # released before the rogue command's 9.5 bar was reached
+    assert pressures[-1][1] < 0.5  # released
 
 
 def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
@@ -239,9 +274,19 @@ def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path
     assert live, 'the demo matrix squeals at 3.8-4.0 bar; the live run recorded no ended event'
 
     replay = tmp_path / 'replay'
-    params, _ = prepare_params(REPO / 'config' / 'bench.yaml', replay, rate=RATE, seed=0, overrides={
-        'bench_player': {'bag': str(recording), 'rate': 2.0,
-                         'wait_for_subscribers': ['/bench/audio', '/bench/vibration', '/bench/operating_point']}})
+    params, _ = prepare_params(
+        REPO / 'config' / 'bench.yaml',
+        replay,
+        rate=RATE,
+        seed=0,
+        overrides={
+            'bench_player': {
+                'bag': str(recording),
+                'rate': 2.0,
+                'wait_for_subscribers': ['/bench/audio', '/bench/vibration', '/bench/operating_point'],
+            }
+        },
+    )
     events = ros.subscribe('/bench/squeal/events', SquealEvent)
     config = load_bringup(params, only=['squeal_detector'])
     graph = Graph(config, replay / 'logs', extra_ros_args=['-p', 'use_sim_time:=true'])

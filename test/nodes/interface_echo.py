@@ -14,8 +14,15 @@ from brake_bench_msgs import msg as bm
 from brake_bench_msgs import srv as bs
 from brake_bench_ros import run_node
 
-MESSAGE_TYPES = ('SignalChunk', 'OperatingPoint', 'SpectrumPeaks', 'SquealEvent', 'UnstableMode',
-                 'CeaPrediction', 'BenchStatus')
+MESSAGE_TYPES = (
+    'SignalChunk',
+    'OperatingPoint',
+    'SpectrumPeaks',
+    'SquealEvent',
+    'UnstableMode',
+    'CeaPrediction',
+    'BenchStatus',
+)
 
 
 class InterfaceEcho(Node):
@@ -43,10 +50,17 @@ class InterfaceEcho(Node):
         res.accepted, res.reason = True, req.reason
         return res
 
-    def _get_status(self, _req: bs.GetBenchStatus.Request,
-                    res: bs.GetBenchStatus.Response) -> bs.GetBenchStatus.Response:
-        res.status = bm.BenchStatus(state=bm.BenchStatus.STATE_HOLDING, state_name='holding', step_index=3,
-                                    step_count=12, progress=0.25, pressure_setpoint_bar=3.5)
+    def _get_status(
+        self, _req: bs.GetBenchStatus.Request, res: bs.GetBenchStatus.Response
+    ) -> bs.GetBenchStatus.Response:
+        res.status = bm.BenchStatus(
+            state=bm.BenchStatus.STATE_HOLDING,
+            state_name='holding',
+            step_index=3,
+            step_count=12,
+            progress=0.25,
+            pressure_setpoint_bar=3.5,
+        )
         return res
 
     def _set_setpoints(self, req: bs.SetSetpoints.Request, res: bs.SetSetpoints.Response) -> bs.SetSetpoints.Response:
@@ -55,9 +69,14 @@ class InterfaceEcho(Node):
 
     def _query_cea(self, req: bs.QueryCea.Request, res: bs.QueryCea.Response) -> bs.QueryCea.Response:
         res.accepted = True
-        res.prediction = bm.CeaPrediction(pressure_bar=req.pressure_bar, speed_rpm=req.speed_rpm,
-                                          disc_temperature_c=req.disc_temperature_c, mu=req.mu, table_id='echo',
-                                          unstable_modes=[bm.UnstableMode(frequency_hz=3514.0, label='disc 5ND')])
+        res.prediction = bm.CeaPrediction(
+            pressure_bar=req.pressure_bar,
+            speed_rpm=req.speed_rpm,
+            disc_temperature_c=req.disc_temperature_c,
+            mu=req.mu,
+            table_id='echo',
+            unstable_modes=[bm.UnstableMode(frequency_hz=3514.0, label='disc 5ND')],
+        )
         return res
 
 

@@ -137,23 +137,42 @@ def node_ros_args(name: str, params_file: Path | None) -> list[str]:
 def node_command(spec: NodeSpec, params_file: Path, extra_ros_args: Sequence[str] = ()) -> list[str]:
     """The command line that runs one node as its own process."""
     return [
-        sys.executable, '-m', spec.module, '--ros-args', '-r', f'__node:={spec.name}',
-        '--params-file', str(params_file), *extra_ros_args,
+        sys.executable,
+        '-m',
+        spec.module,
+        '--ros-args',
+        '-r',
+        f'__node:={spec.name}',
+        '--params-file',
+        str(params_file),
+        *extra_ros_args,
     ]
 
 
 class NodeProcess:
     """A node running as a child process, its output copied to a log file (and optionally the console)."""
 
-    def __init__(self, spec: NodeSpec, cmd: Sequence[str], log_path: Path, echo: IO[str] | None = None,
-                 env: dict[str, str] | None = None) -> None:
+    def __init__(
+        self,
+        spec: NodeSpec,
+        cmd: Sequence[str],
+        log_path: Path,
+        echo: IO[str] | None = None,
+        env: dict[str, str] | None = None,
+    ) -> None:
         self.spec = spec
         self.log_path = log_path
         log_path.parent.mkdir(parents=True, exist_ok=True)
         self._log = log_path.open('w', buffering=1)
         self.popen = subprocess.Popen(
-            list(cmd), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            text=True, bufsize=1, env=env, start_new_session=True,
+            list(cmd),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            text=True,
+            bufsize=1,
+            env=env,
+            start_new_session=True,
         )
         self._echo = echo
         self._pump = threading.Thread(target=self._copy_output, name=f'log-{spec.name}', daemon=True)
@@ -201,8 +220,14 @@ class NodeProcess:
 class Graph:
     """The running node graph: start all nodes, watch them, shut all down together."""
 
-    def __init__(self, config: BringupConfig, log_dir: Path, echo: IO[str] | None = None,
-                 extra_ros_args: Sequence[str] = (), env: dict[str, str] | None = None) -> None:
+    def __init__(
+        self,
+        config: BringupConfig,
+        log_dir: Path,
+        echo: IO[str] | None = None,
+        extra_ros_args: Sequence[str] = (),
+        env: dict[str, str] | None = None,
+    ) -> None:
         self.config = config
         self.log_dir = log_dir
         self.echo = echo

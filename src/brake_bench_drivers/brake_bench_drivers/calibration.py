@@ -30,8 +30,10 @@ class ChannelCalibration:
 
     def __post_init__(self) -> None:
         """Refuse a non-positive or non-finite sensitivity or range."""
-        for field, value in (('sensitivity_v_per_unit', self.sensitivity_v_per_unit),
-                             ('input_range_v', self.input_range_v)):
+        for field, value in (
+            ('sensitivity_v_per_unit', self.sensitivity_v_per_unit),
+            ('input_range_v', self.input_range_v),
+        ):
             if not (math.isfinite(value) and value > 0.0):
                 msg = f'channel {self.channel!r}: {field} = {value} must be a positive number'
                 raise DriverError(msg)
@@ -50,13 +52,15 @@ class ChannelCalibration:
         return np.asarray(values, dtype=np.float64) * self.sensitivity_v_per_unit
 
 
-def microphone(sensitivity_v_per_pa: float = B_AND_K_4189_V_PER_PA, input_range_v: float = 10.0,
-               channel: str = 'audio') -> ChannelCalibration:
+def microphone(
+    sensitivity_v_per_pa: float = B_AND_K_4189_V_PER_PA, input_range_v: float = 10.0, channel: str = 'audio'
+) -> ChannelCalibration:
     """Calibration of a microphone channel in Pa (default B&K 4189, 50 mV/Pa)."""
     return ChannelCalibration(channel, 'Pa', sensitivity_v_per_pa, input_range_v)
 
 
-def accelerometer(sensitivity_v_per_g: float = B_AND_K_4506_V_PER_G, input_range_v: float = 10.0,
-                  channel: str = 'vibration') -> ChannelCalibration:
+def accelerometer(
+    sensitivity_v_per_g: float = B_AND_K_4506_V_PER_G, input_range_v: float = 10.0, channel: str = 'vibration'
+) -> ChannelCalibration:
     """Calibration of an accelerometer channel in m/s^2 (default B&K 4506, 100 mV/g)."""
     return ChannelCalibration(channel, 'm/s^2', sensitivity_v_per_g / STANDARD_GRAVITY_M_S2, input_range_v)

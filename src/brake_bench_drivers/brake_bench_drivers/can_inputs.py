@@ -32,8 +32,9 @@ class CanInputs:
         self.ranges = {q: codec.signal_range(q) for q in Quantity}
         for q in Quantity:
             cycle = codec.cycle_time_s(q)
-            self.health[q] = StreamHealth(q.value, stale_after_s=stale_cycles * cycle, expected_rate_hz=1.0 / cycle,
-                                          unit='frames')
+            self.health[q] = StreamHealth(
+                q.value, stale_after_s=stale_cycles * cycle, expected_rate_hz=1.0 / cycle, unit='frames'
+            )
         self.bus_health = StreamHealth('bus', stale_after_s=math.inf, unit='frames')
         self.log = FaultLog()
         self._counters: dict[Quantity, int] = {}
@@ -48,14 +49,20 @@ class CanInputs:
         if not self.codec.is_known(arbitration_id):
             detail = f'unknown CAN frame id 0x{arbitration_id:03X} ({len(data)} bytes)'
             self.bus_health.fault('malformed')
-            return [Fault('unknown_frame', f'0x{arbitration_id:03X}', detail,
-                          self.log.record('unknown_frame', f'0x{arbitration_id:03X}', detail))]
+            return [
+                Fault(
+                    'unknown_frame',
+                    f'0x{arbitration_id:03X}',
+                    detail,
+                    self.log.record('unknown_frame', f'0x{arbitration_id:03X}', detail),
+                )
+            ]
         try:
             frame = self.codec.decode(arbitration_id, data)
         except DriverError as exc:
             return [self._fault('malformed', f'0x{arbitration_id:03X}', str(exc), self.bus_health)]
         if frame.is_setpoint:
-            return []   # our own setpoints echoed by another node on the bus
+            return []  # our own setpoints echoed by another node on the bus
         q = frame.quantity
         health = self.health[q]
         faults = []
@@ -69,8 +76,10 @@ class CanInputs:
         self._counters[q] = frame.counter
         span = self.ranges[q]
         if not (math.isfinite(frame.value) and span.minimum <= frame.value <= span.maximum):
-            detail = (f'{q.value} = {frame.value:g} {frame.unit} outside the sensor range '
-                      f'[{span.minimum:g}, {span.maximum:g}] {span.unit}; value not used')
+            detail = (
+                f'{q.value} = {frame.value:g} {frame.unit} outside the sensor range '
+                f'[{span.minimum:g}, {span.maximum:g}] {span.unit}; value not used'
+            )
             faults.append(self._fault('out_of_range', q.value, detail, health))
             return faults
         self.values[q] = frame.value

@@ -120,8 +120,10 @@ class BenchCodec:
         quantity, layout, is_setpoint = entry
         message = self._db.get_message_by_name(layout.message)
         if len(data) != message.length:
-            msg = (f'malformed CAN frame {layout.message} (0x{arbitration_id:03X}): {len(data)} data bytes, '
-                   f'DBC says {message.length}')
+            msg = (
+                f'malformed CAN frame {layout.message} (0x{arbitration_id:03X}): {len(data)} data bytes, '
+                f'DBC says {message.length}'
+            )
             raise DriverError(msg)
         try:
             decoded = message.decode(bytes(data), decode_choices=False, scaling=True)
@@ -129,8 +131,13 @@ class BenchCodec:
             msg = f'malformed CAN frame {layout.message} (0x{arbitration_id:03X}): {exc}'
             raise DriverError(msg) from exc
         signal = message.get_signal_by_name(layout.signal)
-        return Frame(quantity=quantity, value=float(decoded[layout.signal]), unit=str(signal.unit or ''),
-                     counter=int(decoded[layout.counter]), is_setpoint=is_setpoint)
+        return Frame(
+            quantity=quantity,
+            value=float(decoded[layout.signal]),
+            unit=str(signal.unit or ''),
+            counter=int(decoded[layout.counter]),
+            is_setpoint=is_setpoint,
+        )
 
     def encode(self, quantity: Quantity, value: float, counter: int, *, setpoint: bool = False) -> tuple[int, bytes]:
         """Encode a sensor (or setpoint) frame; raise DriverError naming the signal when out of the DBC range."""

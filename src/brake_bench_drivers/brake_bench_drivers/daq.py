@@ -10,17 +10,17 @@ import numpy as np
 from brake_bench_drivers.calibration import ChannelCalibration
 from brake_bench_drivers.errors import DriverError
 
-CLIP_FRACTION = 0.999   # a sample at or beyond this share of the DAQ input range counts as clipped
+CLIP_FRACTION = 0.999  # a sample at or beyond this share of the DAQ input range counts as clipped
 
 
 @dataclass(frozen=True)
 class DaqBlock:
     """Samples of all DAQ channels over one interval, in volts, as a backend delivers them."""
 
-    first_sample_index: int      # running index of row 0 since the stream started
-    start_time_s: float          # time of row 0 (epoch or simulated seconds)
+    first_sample_index: int  # running index of row 0 since the stream started
+    start_time_s: float  # time of row 0 (epoch or simulated seconds)
     sample_rate_hz: float
-    volts: np.ndarray            # (n_samples, n_channels) [V]
+    volts: np.ndarray  # (n_samples, n_channels) [V]
 
 
 @dataclass(frozen=True)
@@ -33,10 +33,10 @@ class ChannelChunk:
     start_time_s: float
     sample_rate_hz: float
     full_scale: float
-    data: np.ndarray             # float32 [unit]
+    data: np.ndarray  # float32 [unit]
     nan_samples: int
     clipped_samples: int
-    out_of_range_samples: int    # beyond the DAQ input range (impossible from a real ADC: bad scaling or file)
+    out_of_range_samples: int  # beyond the DAQ input range (impossible from a real ADC: bad scaling or file)
 
 
 @dataclass(frozen=True)
@@ -65,12 +65,16 @@ class ChunkProcessor:
         """Check and calibrate one block; raise DriverError naming the field when its shape or rate is wrong."""
         volts = np.asarray(block.volts)
         if volts.ndim != 2 or volts.shape[1] != len(self.calibrations):
-            msg = (f'daq block at sample {block.first_sample_index}: shape {volts.shape}, expected '
-                   f'(n, {len(self.calibrations)}) for channels {[c.channel for c in self.calibrations]}')
+            msg = (
+                f'daq block at sample {block.first_sample_index}: shape {volts.shape}, expected '
+                f'(n, {len(self.calibrations)}) for channels {[c.channel for c in self.calibrations]}'
+            )
             raise DriverError(msg)
         if block.sample_rate_hz != self.sample_rate_hz:
-            msg = (f'daq block at sample {block.first_sample_index}: sample_rate_hz = {block.sample_rate_hz}, '
-                   f'expected {self.sample_rate_hz}')
+            msg = (
+                f'daq block at sample {block.first_sample_index}: sample_rate_hz = {block.sample_rate_hz}, '
+                f'expected {self.sample_rate_hz}'
+            )
             raise DriverError(msg)
         dropped = 0
         if self.next_index is not None and block.first_sample_index != self.next_index:
@@ -88,7 +92,18 @@ class ChunkProcessor:
             magnitude = np.abs(np.where(nan, 0.0, v))
             clipped = int(np.count_nonzero(magnitude >= CLIP_FRACTION * cal.input_range_v))
             out_of_range = int(np.count_nonzero(magnitude > 1.01 * cal.input_range_v))
-            chunks.append(ChannelChunk(cal.channel, cal.unit, block.first_sample_index, block.start_time_s,
-                                       block.sample_rate_hz, cal.full_scale, cal.to_units(v),
-                                       int(np.count_nonzero(nan)), clipped, out_of_range))
+            chunks.append(
+                ChannelChunk(
+                    cal.channel,
+                    cal.unit,
+                    block.first_sample_index,
+                    block.start_time_s,
+                    block.sample_rate_hz,
+                    cal.full_scale,
+                    cal.to_units(v),
+                    int(np.count_nonzero(nan)),
+                    clipped,
+                    out_of_range,
+                )
+            )
         return BlockResult(tuple(chunks), max(dropped, 0), dropped_chunks)

@@ -58,8 +58,14 @@ class StreamHealth:
 
     FAULT_KINDS = ('dropped', 'clipped', 'out_of_range', 'nan', 'malformed')
 
-    def __init__(self, name: str, stale_after_s: float, expected_rate_hz: float = 0.0,
-                 rate_window_s: float = 5.0, unit: str = 'items') -> None:
+    def __init__(
+        self,
+        name: str,
+        stale_after_s: float,
+        expected_rate_hz: float = 0.0,
+        rate_window_s: float = 5.0,
+        unit: str = 'items',
+    ) -> None:
         """Track a stream named for the diagnostics; stale when nothing arrived for stale_after_s."""
         self.name = name
         self.stale_after_s = stale_after_s
@@ -125,8 +131,12 @@ class StreamHealth:
         problems = [f'{n} {k.replace("_", " ")}' for k, n in recent.items() if n > 0]
         if problems:
             return Report(self.name, Level.WARN, 'since last report: ' + ', '.join(problems), values)
-        if self.expected_rate_hz > 0.0 and now_s - self.first_time_s > self.rate_window_s \
-                and rate < 0.8 * self.expected_rate_hz:
-            return Report(self.name, Level.WARN,
-                          f'rate {rate:.1f}/s below expected {self.expected_rate_hz:.1f}/s', values)
+        if (
+            self.expected_rate_hz > 0.0
+            and now_s - self.first_time_s > self.rate_window_s
+            and rate < 0.8 * self.expected_rate_hz
+        ):
+            return Report(
+                self.name, Level.WARN, f'rate {rate:.1f}/s below expected {self.expected_rate_hz:.1f}/s', values
+            )
         return Report(self.name, Level.OK, 'ok', values)

@@ -27,8 +27,10 @@ class SetpointLimits:
 
     def __post_init__(self) -> None:
         """Refuse an empty or non-finite span."""
-        for name, low, high in (('pressure', self.pressure_min_bar, self.pressure_max_bar),
-                                ('speed', self.speed_min_rpm, self.speed_max_rpm)):
+        for name, low, high in (
+            ('pressure', self.pressure_min_bar, self.pressure_max_bar),
+            ('speed', self.speed_min_rpm, self.speed_max_rpm),
+        ):
             if not (math.isfinite(low) and math.isfinite(high) and low <= high):
                 msg = f'{name} limits [{low}, {high}] are not a finite span'
                 raise DriverError(msg)

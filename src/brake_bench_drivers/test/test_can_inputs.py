@@ -15,8 +15,8 @@ def test_values_and_staleness(codec: BenchCodec) -> None:
         assert inputs.on_frame(*codec.encode(q, v, 0), timestamp_s=100.0) == []
     assert inputs.values[Quantity.PRESSURE] == pytest.approx(3.9)
     assert not inputs.stale(100.05)
-    assert inputs.stale(100.2)        # pressure: 10 x 10 ms
-    assert inputs.health[Quantity.TEMPERATURE].is_stale(100.5) is False   # 10 x 100 ms
+    assert inputs.stale(100.2)  # pressure: 10 x 10 ms
+    assert inputs.health[Quantity.TEMPERATURE].is_stale(100.5) is False  # 10 x 100 ms
 
 
 def test_counter_jump_counts_lost_frames_once_reported(codec: BenchCodec) -> None:

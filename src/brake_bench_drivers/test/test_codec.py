@@ -8,11 +8,18 @@ from brake_bench_drivers.codec import BenchCodec, Quantity
 from brake_bench_drivers.errors import DriverError
 
 
-@pytest.mark.parametrize(('quantity', 'value', 'resolution'), [
-    (Quantity.PRESSURE, 3.912, 0.001), (Quantity.SPEED, 47.3, 0.1), (Quantity.TEMPERATURE, -12.3, 0.1),
-    (Quantity.TEMPERATURE, 35.6, 0.1)])
-def test_sensor_frames_round_trip_within_resolution(codec: BenchCodec, quantity: Quantity, value: float,
-                                                    resolution: float) -> None:
+@pytest.mark.parametrize(
+    ('quantity', 'value', 'resolution'),
+    [
+        (Quantity.PRESSURE, 3.912, 0.001),
+        (Quantity.SPEED, 47.3, 0.1),
+        (Quantity.TEMPERATURE, -12.3, 0.1),
+        (Quantity.TEMPERATURE, 35.6, 0.1),
+    ],
+)
+def test_sensor_frames_round_trip_within_resolution(
+    codec: BenchCodec, quantity: Quantity, value: float, resolution: float
+) -> None:
     """A sensor value encoded with the DBC decodes to itself within one bit."""
     frame_id, data = codec.encode(quantity, value, counter=7)
     frame = codec.decode(frame_id, data)

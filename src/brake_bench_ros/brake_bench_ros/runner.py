@@ -20,8 +20,13 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 
-def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] | None = None, *,
-             name: str = '', config_errors: tuple[type[Exception], ...] = ()) -> int:
+def run_node(
+    factory: Callable[[], Node | Sequence[Node]],
+    args: Sequence[str] | None = None,
+    *,
+    name: str = '',
+    config_errors: tuple[type[Exception], ...] = (),
+) -> int:
     """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
 
     An exception of a type in `config_errors` raised by `factory` is bad configuration: its message (which names
@@ -38,8 +43,7 @@ def run_node(factory: Callable[[], Node | Sequence[Node]], args: Sequence[str] |
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, on_signal)
-    rclpy.init(args=list(args) if args is not None else sys.argv,
-               signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     try:
         made = factory()
     except config_errors as exc:

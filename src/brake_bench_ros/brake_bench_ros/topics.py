@@ -31,5 +31,9 @@ QOS_SIGNAL = QoSProfile(depth=200, reliability=ReliabilityPolicy.RELIABLE, histo
 # Events, peaks, predictions, operating point: reliable, moderate depth.
 QOS_EVENTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 # Bench status: the last one is kept for late joiners.
-QOS_STATE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+QOS_STATE = QoSProfile(
+    depth=10,
+    reliability=ReliabilityPolicy.RELIABLE,
+    history=HistoryPolicy.KEEP_LAST,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)

@@ -11,7 +11,7 @@ import pytest
 
 pytestmark = pytest.mark.dds
 
-_SCRIPT = textwrap.dedent('''
+_SCRIPT = textwrap.dedent("""
     import sys
 
     from brake_bench_ros import run_node
@@ -26,12 +26,18 @@ _SCRIPT = textwrap.dedent('''
 
 
     sys.exit(run_node(factory, [sys.argv[0]], name='fake_node', config_errors=(BadConfig,)))
-''')
+""")
 
 
 def _run(error: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, '-c', _SCRIPT.format(error=error)], capture_output=True, text=True,
-                          timeout=60, env=dict(os.environ), check=False)
+    return subprocess.run(
+        [sys.executable, '-c', _SCRIPT.format(error=error)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=dict(os.environ),
+        check=False,
+    )
 
 
 def test_config_error_exits_2_with_one_line_naming_the_field() -> None:

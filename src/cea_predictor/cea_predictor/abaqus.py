@@ -62,7 +62,7 @@ def read_dat(path: str | Path) -> list[tuple[int, float, float]]:
             values = [float(t.replace('D', 'E').replace('d', 'e')) for t in tokens]
             rows.append((int(values[0]), values[1], values[2]))
         elif rows:
-            in_block = False   # the first non-numeric line after the rows ends the table
+            in_block = False  # the first non-numeric line after the rows ends the table
     if not seen_block:
         msg = f'{path}: no COMPLEX EIGENVALUE OUTPUT table found'
         raise CeaError(msg)
@@ -111,16 +111,28 @@ def import_manifest(manifest: str | Path) -> CeaTable:
         f = Path(row['file'])
         points[key] = f if f.is_absolute() else manifest.parent / f
     axes = {n: sorted({k[j] for k in points}) for j, (n, _) in enumerate(AXES)}
-    grid = [(p, s, u, t) for p in axes['pressure_bar'] for s in axes['speed_rpm'] for u in axes['mu']
-            for t in axes['disc_temperature_c']]
+    grid = [
+        (p, s, u, t)
+        for p in axes['pressure_bar']
+        for s in axes['speed_rpm']
+        for u in axes['mu']
+        for t in axes['disc_temperature_c']
+    ]
     missing = [g for g in grid if g not in points]
     if missing:
         msg = f'{manifest}: the points do not fill a grid; missing e.g. {missing[0]} ({len(missing)} missing)'
         raise CeaError(msg)
     results = [result_from_dat(points[g], OperatingConditions(*g)) for g in grid]
-    meta = {'source': 'abaqus', 'created_utc': dt.datetime.now(dt.UTC).isoformat(timespec='seconds'),
-            'git_revision': git_revision(), 'manifest': str(manifest),
-            'files': {str(points[g]): list(g) for g in grid}, 'pad_set': 'unknown', 'slot': 'unknown',
-            'effects': {}, 'model': {'path': 'abaqus', 'sha256': '', 'parameters': {}},
-            'default_mu': 0.4 if 0.4 in axes['mu'] else float(np.median(axes['mu']))}
+    meta = {
+        'source': 'abaqus',
+        'created_utc': dt.datetime.now(dt.UTC).isoformat(timespec='seconds'),
+        'git_revision': git_revision(),
+        'manifest': str(manifest),
+        'files': {str(points[g]): list(g) for g in grid},
+        'pad_set': 'unknown',
+        'slot': 'unknown',
+        'effects': {},
+        'model': {'path': 'abaqus', 'sha256': '', 'parameters': {}},
+        'default_mu': 0.4 if 0.4 in axes['mu'] else float(np.median(axes['mu'])),
+    }
     return table_from_results(results, axes, meta)

@@ -24,7 +24,7 @@ from cea_predictor.conditions import OperatingConditions
 from cea_predictor.engine import CeaResult, Mode, solve
 from cea_predictor.model import BrakeModel, default_model_path
 
-WINDOW_HZ = (3300.0, 3800.0)   # where the thesis's disc squeal mode (3514 Hz) is looked for
+WINDOW_HZ = (3300.0, 3800.0)  # where the thesis's disc squeal mode (3514 Hz) is looked for
 
 
 def squeal_mode(result: CeaResult, window: tuple[float, float] = WINDOW_HZ) -> Mode | None:
@@ -138,12 +138,14 @@ def residuals(model: BrakeModel, thesis: dict[str, Any]) -> dict[str, float]:
 
 def objective_factory(base: dict[str, Any], thesis: dict[str, Any]) -> Callable[[np.ndarray], float]:
     """The scalar objective over the searched vector (sum of squared residuals)."""
+
     def f(x: np.ndarray) -> float:
         try:
             model = BrakeModel(to_params(base, x))
             return float(sum(r * r for r in residuals(model, thesis).values()))
         except (ValueError, np.linalg.LinAlgError):
             return 1e9
+
     return f
 
 
@@ -173,8 +175,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     def progress(xk: np.ndarray, convergence: float = 0.0) -> None:
         print(f'  objective {f(xk):.3f}', file=sys.stderr, flush=True)
 
-    out = differential_evolution(f, [(p.low, p.high) for p in PARAMETERS], x0=x0, maxiter=args.maxiter,
-                                 popsize=args.popsize, seed=args.seed, polish=False, callback=progress, tol=1e-6)
+    out = differential_evolution(
+        f,
+        [(p.low, p.high) for p in PARAMETERS],
+        x0=x0,
+        maxiter=args.maxiter,
+        popsize=args.popsize,
+        seed=args.seed,
+        polish=False,
+        callback=progress,
+        tol=1e-6,
+    )
     params = to_params(base, out.x)
     for p in PARAMETERS:
         print(f'{p.path}: {get_path(params, p.path):.6g}')

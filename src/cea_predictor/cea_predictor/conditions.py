@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 from cea_predictor.errors import CeaError
 
-PAD_SETS: tuple[str, ...] = ('A', 'B', 'C', 'D')   # friction-material parameter sets of the thesis's Table 4.1
-SLOTS: tuple[str, ...] = ('none', 'center', 'double')   # pad slot designs of the thesis's section 6.3
+PAD_SETS: tuple[str, ...] = ('A', 'B', 'C', 'D')  # friction-material parameter sets of the thesis's Table 4.1
+SLOTS: tuple[str, ...] = ('none', 'center', 'double')  # pad slot designs of the thesis's section 6.3
 
 # Physical validity of the model's inputs (not the bench limits): beyond these the reduced-order model is meaningless.
 LIMITS: dict[str, tuple[float, float]] = {
@@ -57,5 +57,11 @@ class OperatingConditions:
 
     def as_dict(self) -> dict[str, float | str]:
         """The conditions as a plain dict (for JSON and table metadata)."""
-        return {'pressure_bar': float(self.pressure_bar), 'speed_rpm': float(self.speed_rpm), 'mu': float(self.mu),
-                'disc_temperature_c': float(self.disc_temperature_c), 'pad_set': self.pad_set, 'slot': self.slot}
+        return {
+            'pressure_bar': float(self.pressure_bar),
+            'speed_rpm': float(self.speed_rpm),
+            'mu': float(self.mu),
+            'disc_temperature_c': float(self.disc_temperature_c),
+            'pad_set': self.pad_set,
+            'slot': self.slot,
+        }

@@ -23,18 +23,18 @@ from cea_predictor.model import RPM_TO_RAD_S, TWO_PI, BrakeModel, Scalars
 # A mode is reported unstable when its real part exceeds this growth rate [1/s]: an e-folding time above 10 s is
 # no squeal, and it keeps round-off of the near-degenerate disc doublets (~1e-6 1/s) out of the unstable list.
 UNSTABLE_TOLERANCE_PER_S = 0.1
-DISC_EMA_TEMPERATURE_C = 20.0   # the free-free EMA was measured at room temperature
+DISC_EMA_TEMPERATURE_C = 20.0  # the free-free EMA was measured at room temperature
 
 
 @dataclass(frozen=True)
 class Mode:
     """One complex eigenvalue lambda = real_part_per_s + i 2 pi frequency_hz of the brake model."""
 
-    frequency_hz: float          # imaginary part / 2 pi [Hz]
-    real_part_per_s: float       # real part [1/s]; > 0 grows (unstable)
-    damping_ratio: float         # -real / |lambda| [-]; negative when unstable
-    label: str                   # component with the largest kinetic-energy share, e.g. 'disc 5ND', 'clip'
-    disc_participation: float    # share of the mode's kinetic energy in the disc [0..1]
+    frequency_hz: float  # imaginary part / 2 pi [Hz]
+    real_part_per_s: float  # real part [1/s]; > 0 grows (unstable)
+    damping_ratio: float  # -real / |lambda| [-]; negative when unstable
+    label: str  # component with the largest kinetic-energy share, e.g. 'disc 5ND', 'clip'
+    disc_participation: float  # share of the mode's kinetic energy in the disc [0..1]
 
     @property
     def unstable(self) -> bool:
@@ -78,8 +78,12 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     pset = model.params['pad_sets'][c.pad_set]
     t_rel = c.disc_temperature_c - REFERENCE_TEMPERATURE_C
     f_t = max(1.0 + effects.get('pad_modulus_temperature', 0.0) * t_rel, 0.05)
-    ez = float(pad['modulus_z_pa']) * float(pset['Ez']) * f_t * (1.0 + effects.get('pad_compressibility', 0.0)
-                                                                 * c.pressure_bar)
+    ez = (
+        float(pad['modulus_z_pa'])
+        * float(pset['Ez'])
+        * f_t
+        * (1.0 + effects.get('pad_compressibility', 0.0) * c.pressure_bar)
+    )
     share = float(pad['friction_layer_bending_share'])
     bending = math.sqrt((1.0 - share) + share * float(pset['Ex_Ey']) * f_t)
     torsion = math.sqrt((1.0 - share) + share * float(pset['Gxy']) * f_t)
@@ -87,13 +91,20 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - DISC_EMA_TEMPERATURE_C), 0.1))
     mu = max(c.mu + effects.get('mu_temperature', 0.0) * t_rel, 0.0)
     return Scalars(
-        pressure_bar=c.pressure_bar, mu=mu, omega_rad_s=c.speed_rpm * RPM_TO_RAD_S, disc_freq_factor=disc,
-        pad_bending_factor=bending, pad_torsion_factor=torsion,
+        pressure_bar=c.pressure_bar,
+        mu=mu,
+        omega_rad_s=c.speed_rpm * RPM_TO_RAD_S,
+        disc_freq_factor=disc,
+        pad_bending_factor=bending,
+        pad_torsion_factor=torsion,
         pad_freq_offset=effects.get('pad_scatter', 0.0) / float(pad['modes_hz']['bending']),
-        modulus_z_pa=ez, clip_stiffness_factor=1.0 + effects.get('clip_preload', 0.0),
+        modulus_z_pa=ez,
+        clip_stiffness_factor=1.0 + effects.get('clip_preload', 0.0),
         friction_velocity_slope_s_per_m=effects.get('friction_velocity_slope', 0.0),
-        damping_ratio_disc=effects.get('material_damping', 0.0), slot=c.slot,
-        gyroscopic=effects.get('disc_gyroscopic', 0.0))
+        damping_ratio_disc=effects.get('material_damping', 0.0),
+        slot=c.slot,
+        gyroscopic=effects.get('disc_gyroscopic', 0.0),
+    )
 
 
 class _Labeller:
@@ -129,8 +140,9 @@ def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[
     return tuple(map(Mode, freq.tolist(), real.tolist(), damping.tolist(), labels, disc.tolist()))
 
 
-def matrices(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
-             model: BrakeModel | None = None) -> tuple[np.ndarray, np.ndarray]:
+def matrices(
+    conditions: OperatingConditions, effects: Mapping[str, float] | None = None, model: BrakeModel | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """K and C (mass-normalised, M = I) of the model at the conditions: for inspection and exact checks."""
     model = model or default_model()
     s = scalars(model, conditions, check_effects(effects))
@@ -148,8 +160,12 @@ def _solve_matrices(model: BrakeModel, K: np.ndarray, C: np.ndarray, method: str
     raise CeaError(msg)
 
 
-def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None = None,
-          model: BrakeModel | None = None, method: str = 'auto') -> CeaResult:
+def solve(
+    conditions: OperatingConditions,
+    effects: Mapping[str, float] | None = None,
+    model: BrakeModel | None = None,
+    method: str = 'auto',
+) -> CeaResult:
     """Complex eigenvalue analysis of the brake at one operating point.
 
     Args:
@@ -172,8 +188,9 @@ def solve(conditions: OperatingConditions, effects: Mapping[str, float] | None =
 
 
 @lru_cache(maxsize=8192)
-def _solve_cached(conditions: OperatingConditions, active: tuple[tuple[str, float], ...], model: BrakeModel,
-                  method: str) -> CeaResult:
+def _solve_cached(
+    conditions: OperatingConditions, active: tuple[tuple[str, float], ...], model: BrakeModel, method: str
+) -> CeaResult:
     """solve() behind a cache: results are immutable, repeated points (fits, sweeps) cost a dict lookup."""
     effects = dict(active)
     s = scalars(model, conditions, effects)
@@ -181,8 +198,12 @@ def _solve_cached(conditions: OperatingConditions, active: tuple[tuple[str, floa
     return CeaResult(conditions, _modes(model, values, vectors), MappingProxyType(effects))
 
 
-def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, float] | None = None,
-               model: BrakeModel | None = None, chunk: int = 256) -> list[CeaResult]:
+def solve_many(
+    conditions: Sequence[OperatingConditions],
+    effects: Mapping[str, float] | None = None,
+    model: BrakeModel | None = None,
+    chunk: int = 256,
+) -> list[CeaResult]:
     """Solve many operating points with stacked eigen-decompositions (same results as solve(..., 'auto')).
 
     Not cached (each call solves); for repeated points use solve(), which keeps the last 8192 results.
@@ -192,7 +213,7 @@ def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, 
     out: list[CeaResult] = []
     n = model.ndof
     for start in range(0, len(conditions), chunk):
-        batch = conditions[start:start + chunk]
+        batch = conditions[start : start + chunk]
         sc = [scalars(model, c, active) for c in batch]
         Ks = np.stack([model.stiffness(s) for s in sc])
         Cs = np.stack([model.damping(s) for s in sc])
@@ -213,5 +234,13 @@ def solve_many(conditions: Sequence[OperatingConditions], effects: Mapping[str, 
     return out
 
 
-__all__ = ['EFFECTS', 'UNSTABLE_TOLERANCE_PER_S', 'CeaResult', 'Mode', 'default_model', 'matrices', 'solve',
-           'solve_many']
+__all__ = [
+    'EFFECTS',
+    'UNSTABLE_TOLERANCE_PER_S',
+    'CeaResult',
+    'Mode',
+    'default_model',
+    'matrices',
+    'solve',
+    'solve_many',
+]

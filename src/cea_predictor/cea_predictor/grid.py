@@ -11,7 +11,7 @@ from cea_predictor.model import default_model_path
 # Covers the bench (0-10 bar, 0-400 rpm), the thesis's friction range and disc temperatures of a campaign.
 DEFAULT_AXES: dict[str, list[float]] = {
     'pressure_bar': [float(v) for v in np.round(np.arange(0.5, 10.01, 0.25), 6)],
-    'speed_rpm': [0.0, 400.0],   # the baseline has no speed term (gyroscopic terms are an effect)
+    'speed_rpm': [0.0, 400.0],  # the baseline has no speed term (gyroscopic terms are an effect)
     'mu': [0.2, 0.3, 0.4, 0.5, 0.6],
     'disc_temperature_c': [20.0, 35.0, 60.0, 100.0],
 }

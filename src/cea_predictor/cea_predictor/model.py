@@ -27,7 +27,7 @@ MODEL_FORMAT = 'brake-bench-cea-model'
 MODEL_VERSION = 1
 TWO_PI = 2.0 * math.pi
 RPM_TO_RAD_S = TWO_PI / 60.0
-SIDES = {'outer': 1.0, 'inner': -1.0}   # outer pad on the +z (outboard) disc face, inner pad on the -z face
+SIDES = {'outer': 1.0, 'inner': -1.0}  # outer pad on the +z (outboard) disc face, inner pad on the -z face
 
 
 def default_model_path() -> Path:
@@ -45,10 +45,10 @@ def default_model_path() -> Path:
 class Dof:
     """One generalised coordinate: a mass-normalised component mode (or pad rigid-body motion, or clip cell DOF)."""
 
-    name: str        # e.g. 'disc 5ND cos', 'outer pad bending', 'caliper 3484 Hz'
-    label: str       # dominant-component label reported for modes, e.g. 'disc 5ND', 'pad bending', 'clip'
-    component: str   # 'disc', 'pad', 'caliper', 'carrier', 'clip'
-    frequency_hz: float   # free (uncoupled) frequency at the reference; 0 for rigid-body pad motions
+    name: str  # e.g. 'disc 5ND cos', 'outer pad bending', 'caliper 3484 Hz'
+    label: str  # dominant-component label reported for modes, e.g. 'disc 5ND', 'pad bending', 'clip'
+    component: str  # 'disc', 'pad', 'caliper', 'carrier', 'clip'
+    frequency_hz: float  # free (uncoupled) frequency at the reference; 0 for rigid-body pad motions
 
 
 @dataclass(frozen=True)
@@ -58,23 +58,28 @@ class Scalars:
     pressure_bar: float
     mu: float
     omega_rad_s: float
-    disc_freq_factor: float          # disc frequencies relative to the reference temperature
+    disc_freq_factor: float  # disc frequencies relative to the reference temperature
     pad_bending_factor: float
     pad_torsion_factor: float
-    pad_freq_offset: float           # relative shift of all pad flexible modes (production scatter)
-    modulus_z_pa: float              # friction material Ez actually used
+    pad_freq_offset: float  # relative shift of all pad flexible modes (production scatter)
+    modulus_z_pa: float  # friction material Ez actually used
     clip_stiffness_factor: float
     friction_velocity_slope_s_per_m: float
     damping_ratio_disc: float
     slot: str
-    gyroscopic: float = 0.0          # share of the rotating disc's gyroscopic coupling included (0 = as the thesis)
+    gyroscopic: float = 0.0  # share of the rotating disc's gyroscopic coupling included (0 = as the thesis)
 
 
 class BrakeModel:
     """The assembled reduced-order model of the thesis brake; builds K and C for given operating conditions."""
 
-    def __init__(self, params: Mapping[str, Any], max_frequency_hz: float | None = None,
-                 extra_nodal_diameters: int = 0, contact_points: tuple[int, int] | None = None) -> None:
+    def __init__(
+        self,
+        params: Mapping[str, Any],
+        max_frequency_hz: float | None = None,
+        extra_nodal_diameters: int = 0,
+        contact_points: tuple[int, int] | None = None,
+    ) -> None:
         """Build the geometry-dependent (condition-independent) parts of the model.
 
         Args:
@@ -85,8 +90,10 @@ class BrakeModel:
             contact_points: (along, across) contact points per pad (default: the file's).
         """
         if params.get('format') != MODEL_FORMAT or params.get('version') != MODEL_VERSION:
-            msg = (f'model file format/version is {params.get("format")!r}/{params.get("version")!r}, '
-                   f'expected {MODEL_FORMAT!r}/{MODEL_VERSION}')
+            msg = (
+                f'model file format/version is {params.get("format")!r}/{params.get("version")!r}, '
+                f'expected {MODEL_FORMAT!r}/{MODEL_VERSION}'
+            )
             raise CeaError(msg)
         self.params = params
         self.max_frequency_hz = float(max_frequency_hz or params['max_frequency_hz'])
@@ -147,9 +154,11 @@ class BrakeModel:
         # Pads: rigid normal, pitch, tangential; free-free flexible modes.
         pad_idx: dict[str, dict[str, int]] = {}
         for side in SIDES:
-            idx = {'normal': add(f'{side} pad normal', 'pad normal', 'pad', 0.0),
-                   'pitch': add(f'{side} pad pitch', 'pad pitch', 'pad', 0.0),
-                   'tangential': add(f'{side} pad tangential', 'pad tangential', 'pad', 0.0)}
+            idx = {
+                'normal': add(f'{side} pad normal', 'pad normal', 'pad', 0.0),
+                'pitch': add(f'{side} pad pitch', 'pad pitch', 'pad', 0.0),
+                'tangential': add(f'{side} pad tangential', 'pad tangential', 'pad', 0.0),
+            }
             for key, label in (('bending', 'pad bending'), ('torsion', 'pad torsion'), ('bending2', 'pad 2nd bending')):
                 f = float(pad['modes_hz'][key])
                 if f <= fmax:
@@ -161,8 +170,13 @@ class BrakeModel:
         for cell in clips['cells']:
             if float(cell['frequency_hz']) > fmax:
                 continue
-            cell_idx.append((cell, add(f'clip {cell["name"]} u', 'clip', 'clip', cell['frequency_hz']),
-                             add(f'clip {cell["name"]} v', 'clip', 'clip', cell['frequency_hz'])))
+            cell_idx.append(
+                (
+                    cell,
+                    add(f'clip {cell["name"]} u', 'clip', 'clip', cell['frequency_hz']),
+                    add(f'clip {cell["name"]} v', 'clip', 'clip', cell['frequency_hz']),
+                )
+            )
         self.dofs: tuple[Dof, ...] = tuple(dofs)
         ndof = len(dofs)
         self.ndof = ndof
@@ -192,8 +206,11 @@ class BrakeModel:
         self.pad_length_m, self.pad_width_m = L, W
         self.point_area = np.full(X.size * 2, L * W / X.size)
         self.point_x = np.concatenate([X, X])
-        rows_amp = np.interp(Y, [ys.min(), ys.max()] if n_across > 1 else [0.0, 1.0],
-                             [float(disc['inner_row_amplitude']), 1.0] if n_across > 1 else [1.0, 1.0])
+        rows_amp = np.interp(
+            Y,
+            [ys.min(), ys.max()] if n_across > 1 else [0.0, 1.0],
+            [float(disc['inner_row_amplitude']), 1.0] if n_across > 1 else [1.0, 1.0],
+        )
         N = np.zeros((2 * X.size, ndof))
         T = np.zeros((2 * X.size, ndof))
 
@@ -204,8 +221,10 @@ class BrakeModel:
             """
             sgn = SIDES[side]
             idx = pad_idx[side]
-            w_cols: dict[int, Array] = {idx['normal']: np.full_like(x, 1.0 / math.sqrt(m_p)),
-                                        idx['pitch']: x / math.sqrt(J_p)}
+            w_cols: dict[int, Array] = {
+                idx['normal']: np.full_like(x, 1.0 / math.sqrt(m_p)),
+                idx['pitch']: x / math.sqrt(J_p),
+            }
             slope_cols: dict[int, Array] = {idx['pitch']: np.full_like(x, 1.0 / math.sqrt(J_p))}
             xi = (x + L / 2.0) / L
             for key, mode in (('bending', 1), ('bending2', 2)):
@@ -218,11 +237,11 @@ class BrakeModel:
                 w_cols[idx['torsion']] = sh / math.sqrt(m_p)
                 slope_cols[idx['torsion']] = dsh / math.sqrt(m_p)
             for col, w in w_cols.items():
-                Nb[:, col] += -sgn * w            # compression = side * (w_disc - w_pad)
+                Nb[:, col] += -sgn * w  # compression = side * (w_disc - w_pad)
             Tb[:, idx['tangential']] += 1.0 / math.sqrt(m_p)
             lever = -e if back_plate else e
             for col, slope in slope_cols.items():
-                Tb[:, col] += sgn * lever * slope   # friction surface lies e toward the disc: u = -dz * dw/dx
+                Tb[:, col] += sgn * lever * slope  # friction surface lies e toward the disc: u = -dz * dw/dx
 
         def disc_rows(side: str, x: Array, radial: Array, Nb: Array, Tb: Array) -> None:
             """Fill disc-side amplitudes: compression from disc out-of-plane motion, surface tangential motion."""
@@ -254,10 +273,10 @@ class BrakeModel:
             row_n = np.zeros((1, ndof))
             row_t = np.zeros((1, ndof))
             pad_rows(side, np.array([x]), np.array([0.0]), row_n, row_t, back_plate=True)
-            vec = -SIDES[side] * row_n[0]          # pad back-plate displacement (+z)
-            vec_t = row_t[0].copy()                # pad back-plate tangential displacement
+            vec = -SIDES[side] * row_n[0]  # pad back-plate displacement (+z)
+            vec_t = row_t[0].copy()  # pad back-plate tangential displacement
             for j, i_c in enumerate(cal_idx):
-                vec[i_c] -= amps[j, col]            # relative to the caliper's displacement there
+                vec[i_c] -= amps[j, col]  # relative to the caliper's displacement there
                 vec_t[i_c] -= t_amps[j, col]
             conn.append(vec)
             conn_t.append(vec_t)
@@ -289,14 +308,15 @@ class BrakeModel:
             g06 = float(cell['growth_at_mu06_per_s'])
             e_ref = 2.0 * w0 * g06 / math.sqrt(mu_star * (0.6 - mu_star)) if mu_star < 0.6 else 1e6
             b = mu_star * e_ref
-            self.cells.append({'u': iu, 'v': iv, 'a': w0**2, 'd': w0**2 - e_ref, 'b': b, 'e_ref': e_ref,
-                               'k_ref': e_ref * m_c})
+            self.cells.append(
+                {'u': iu, 'v': iv, 'a': w0**2, 'd': w0**2 - e_ref, 'b': b, 'e_ref': e_ref, 'k_ref': e_ref * m_c}
+            )
             x_ear = np.array([(-1.0 if cell['edge'] == 'leading' else 1.0) * L / 2.0])
             side = cell['pad']
             row_n = np.zeros((1, ndof))
             row_t = np.zeros((1, ndof))
             disc_rows(side, x_ear, np.array([1.0]), row_n, row_t)
-            row_n[0, iv] += 1.0 / math.sqrt(m_c)   # v > 0 presses the ear toward the disc
+            row_n[0, iv] += 1.0 / math.sqrt(m_c)  # v > 0 presses the ear toward the disc
             row_t[0, iu] += 1.0 / math.sqrt(m_c)
             Ne[r], Te[r] = row_n[0], row_t[0]
         self.N_ear, self.T_ear = Ne, Te
@@ -317,8 +337,9 @@ class BrakeModel:
             keep = np.ones(self.point_x.size)
             for xs_ in positions:
                 lo, hi = xs_ - sl['width_m'] / 2.0, xs_ + sl['width_m'] / 2.0
-                overlap = np.clip(np.minimum(self.point_x + strip / 2, hi) - np.maximum(self.point_x - strip / 2, lo),
-                                  0.0, None)
+                overlap = np.clip(
+                    np.minimum(self.point_x + strip / 2, hi) - np.maximum(self.point_x - strip / 2, lo), 0.0, None
+                )
                 keep -= overlap / strip
             self.slot_open[design] = keep
         # Bending-frequency drop from slots: Rayleigh quotient with the friction layer's bending stiffness removed
@@ -334,8 +355,13 @@ class BrakeModel:
                 loss = 0.0
                 for xs_ in positions:
                     xi = (xs_ + L / 2.0) / L
-                    loss += share * (1.0 - (1.0 - depth_ratio) ** 3) * float(
-                        np.interp(xi, grid, curv2)) * (sl['width_m'] / L) / float(np.mean(curv2))
+                    loss += (
+                        share
+                        * (1.0 - (1.0 - depth_ratio) ** 3)
+                        * float(np.interp(xi, grid, curv2))
+                        * (sl['width_m'] / L)
+                        / float(np.mean(curv2))
+                    )
                 factors.append(math.sqrt(max(1.0 - loss, 0.1)))
             self.slot_bending_factor[design] = tuple(factors)
         self.mask_pad_bending1 = np.array([d.label == 'pad bending' for d in dofs])
@@ -348,7 +374,8 @@ class BrakeModel:
         p_ref = self.reference.pressure_bar
         kappa = float(c['stiffness_ref_n_per_m3']) * (s.pressure_bar / p_ref) ** float(c['pressure_exponent'])
         frac = float(c['area_fraction_min']) + (1.0 - float(c['area_fraction_min'])) * (
-            1.0 - math.exp(-s.pressure_bar / float(c['area_pressure_scale_bar'])))
+            1.0 - math.exp(-s.pressure_bar / float(c['area_pressure_scale_bar']))
+        )
         half = self.pad_length_m / 2.0
         edge = float(c['area_edge_width'])
         active = 1.0 / (1.0 + np.exp((np.abs(self.point_x) / half - frac) / edge))
@@ -383,7 +410,8 @@ class BrakeModel:
         K += k_pis * np.outer(self.C_piston, self.C_piston)
         K += k_fin * (self.C_fingers.T @ self.C_fingers)
         k_stick = float(self.params['caliper'].get('tangential_stiffness_ref_n_per_m', 0.0)) * (
-            s.pressure_bar / self.reference.pressure_bar) ** float(self.params['caliper']['pressure_exponent'])
+            s.pressure_bar / self.reference.pressure_bar
+        ) ** float(self.params['caliper']['pressure_exponent'])
         if k_stick:
             K += k_stick * (self.C_tangential.T @ self.C_tangential)
         K += self.k_abutment * (self.C_abutments.T @ self.C_abutments)
@@ -418,7 +446,7 @@ class BrakeModel:
         if s.friction_velocity_slope_s_per_m != 0.0:
             clamp = s.pressure_bar * 1e5 * float(self.params['piston_area_m2'])
             k = self.contact_stiffness(s)
-            share = k / max(k.sum(), 1e-30) * 2.0     # static normal force of each point (both pads carry the clamp)
+            share = k / max(k.sum(), 1e-30) * 2.0  # static normal force of each point (both pads carry the clamp)
             n0 = clamp * share
             T = self.T_contact
             C = C + s.friction_velocity_slope_s_per_m * (T.T @ (n0[:, None] * T))

@@ -38,10 +38,14 @@ from cea_predictor.model import BrakeModel
 
 TABLE_FORMAT = 'brake-bench-cea-table'
 TABLE_VERSION = 1
-AXES: tuple[tuple[str, str], ...] = (('pressure_bar', 'bar'), ('speed_rpm', 'rpm'), ('mu', '-'),
-                                     ('disc_temperature_c', 'degC'))
+AXES: tuple[tuple[str, str], ...] = (
+    ('pressure_bar', 'bar'),
+    ('speed_rpm', 'rpm'),
+    ('mu', '-'),
+    ('disc_temperature_c', 'degC'),
+)
 FIELDS = ('frequency_hz', 'real_part_per_s', 'damping_ratio', 'disc_participation')
-GRID_TOLERANCE = 1e-9   # relative slack at the grid edges (a query on the last grid line is inside)
+GRID_TOLERANCE = 1e-9  # relative slack at the grid edges (a query on the last grid line is inside)
 
 
 @dataclass(frozen=True)
@@ -53,8 +57,8 @@ class Prediction:
     mu: float
     disc_temperature_c: float
     table_id: str
-    grid_distance: float          # Euclidean distance to the nearest grid point, in grid steps per axis
-    outside_grid: bool            # True: the query lies outside the table; modes are empty
+    grid_distance: float  # Euclidean distance to the nearest grid point, in grid steps per axis
+    outside_grid: bool  # True: the query lies outside the table; modes are empty
     modes: tuple[Mode, ...]
 
     @property
@@ -67,10 +71,17 @@ def git_revision(cwd: Path | None = None) -> str:
     """The repository's git revision (with '+dirty' when the work tree differs), or 'unknown'."""
     cwd = cwd or Path(__file__).resolve().parent
     try:
-        rev = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=cwd, capture_output=True, text=True, check=True,
-                             timeout=5).stdout.strip()
-        dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no', '--', '.'], cwd=cwd,
-                               capture_output=True, text=True, check=True, timeout=5).stdout.strip()
+        rev = subprocess.run(
+            ['git', 'rev-parse', 'HEAD'], cwd=cwd, capture_output=True, text=True, check=True, timeout=5
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ['git', 'status', '--porcelain', '--untracked-files=no', '--', '.'],
+            cwd=cwd,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=5,
+        ).stdout.strip()
         return rev + ('+dirty' if dirty else '')
     except (OSError, subprocess.SubprocessError):
         return 'unknown'
@@ -79,8 +90,14 @@ def git_revision(cwd: Path | None = None) -> str:
 class CeaTable:
     """Modes on a grid of operating points, with the metadata that says where they came from."""
 
-    def __init__(self, axes: Mapping[str, Sequence[float]], data: Mapping[str, np.ndarray], labels: Sequence[str],
-                 meta: Mapping[str, Any], table_id: str = '') -> None:
+    def __init__(
+        self,
+        axes: Mapping[str, Sequence[float]],
+        data: Mapping[str, np.ndarray],
+        labels: Sequence[str],
+        meta: Mapping[str, Any],
+        table_id: str = '',
+    ) -> None:
         self.axes = {name: np.asarray(axes[name], dtype=float) for name, _ in AXES}
         for name, values in self.axes.items():
             if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
@@ -100,7 +117,7 @@ class CeaTable:
         self.meta = dict(meta)
         self.table_id = table_id or f'memory#{self.content_hash()[:12]}'
         self._axis_lists = {name: [float(v) for v in values] for name, values in self.axes.items()}
-        self._stacked = np.stack([self.data[f] for f in FIELDS], axis=-1)   # (P, S, U, T, M, fields) for lookups
+        self._stacked = np.stack([self.data[f] for f in FIELDS], axis=-1)  # (P, S, U, T, M, fields) for lookups
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -122,11 +139,21 @@ class CeaTable:
         """Write the table (format above); returns the path."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        meta = {**self.meta, 'format': TABLE_FORMAT, 'version': TABLE_VERSION,
-                'axes': [{'name': n, 'unit': u} for n, u in AXES]}
+        meta = {
+            **self.meta,
+            'format': TABLE_FORMAT,
+            'version': TABLE_VERSION,
+            'axes': [{'name': n, 'unit': u} for n, u in AXES],
+        }
         buf = io.BytesIO()
-        np.savez_compressed(buf, meta=np.array(json.dumps(meta, sort_keys=True)), labels=np.array(self.labels),
-                            label_index=self.label_index, **self.axes, **self.data)
+        np.savez_compressed(
+            buf,
+            meta=np.array(json.dumps(meta, sort_keys=True)),
+            labels=np.array(self.labels),
+            label_index=self.label_index,
+            **self.axes,
+            **self.data,
+        )
         path.write_bytes(buf.getvalue())
         self.table_id = f'{path.name}#{self.content_hash()[:12]}'
         return path
@@ -164,11 +191,19 @@ class CeaTable:
     def _modes_from(self, fields: tuple[np.ndarray, ...], labels: np.ndarray) -> tuple[Mode, ...]:
         freq, real, damp, disc = fields
         ok = np.isfinite(freq) & (labels >= 0)
-        return tuple(Mode(float(f), float(r), float(d), self.labels[int(lab)], float(p))
-                     for f, r, d, p, lab in zip(freq[ok], real[ok], damp[ok], disc[ok], labels[ok], strict=True))
+        return tuple(
+            Mode(float(f), float(r), float(d), self.labels[int(lab)], float(p))
+            for f, r, d, p, lab in zip(freq[ok], real[ok], damp[ok], disc[ok], labels[ok], strict=True)
+        )
 
-    def lookup(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float,
-               mu: float | None = None, unstable_only: bool = False) -> Prediction:
+    def lookup(
+        self,
+        pressure_bar: float,
+        speed_rpm: float,
+        disc_temperature_c: float,
+        mu: float | None = None,
+        unstable_only: bool = False,
+    ) -> Prediction:
         """Interpolate the modes at a query (mu None/NaN = the table's default mu).
 
         With unstable_only the prediction's modes are only the unstable ones (faster: the live node's path).
@@ -179,8 +214,12 @@ class CeaTable:
         default_mu = float(self.meta.get('default_mu', self.axes['mu'][0] if self.axes['mu'].size == 1 else 0.4))
         if mu is None or (isinstance(mu, float) and math.isnan(mu)):
             mu = default_mu
-        query = {'pressure_bar': pressure_bar, 'speed_rpm': speed_rpm, 'mu': mu,
-                 'disc_temperature_c': disc_temperature_c}
+        query = {
+            'pressure_bar': pressure_bar,
+            'speed_rpm': speed_rpm,
+            'mu': mu,
+            'disc_temperature_c': disc_temperature_c,
+        }
         for name, value in query.items():
             if not isinstance(value, int | float) or not math.isfinite(value):
                 msg = f'{name} must be a finite number, got {value!r}'
@@ -201,15 +240,21 @@ class CeaTable:
             i = min(max(bisect.bisect_right(axis, q) - 1, 0), n - 2)
             step = axis[i + 1] - axis[i]
             t = (q - axis[i]) / step
-            near = min(abs(t), abs(t - 1.0))   # distance to the nearer node of the cell, in this cell's steps
+            near = min(abs(t), abs(t - 1.0))  # distance to the nearer node of the cell, in this cell's steps
             if q < axis[0] or q > axis[-1]:
                 near = (axis[0] - q) / (axis[1] - axis[0]) if q < axis[0] else (q - axis[-1]) / (axis[-1] - axis[-2])
             dist2 += near * near
             lows.append(i)
             weights.append(min(max(t, 0.0), 1.0))
-        pred = dict(pressure_bar=float(pressure_bar), speed_rpm=float(speed_rpm), mu=float(mu),
-                    disc_temperature_c=float(disc_temperature_c), table_id=self.table_id,
-                    grid_distance=math.sqrt(dist2), outside_grid=outside)
+        pred = dict(
+            pressure_bar=float(pressure_bar),
+            speed_rpm=float(speed_rpm),
+            mu=float(mu),
+            disc_temperature_c=float(disc_temperature_c),
+            table_id=self.table_id,
+            grid_distance=math.sqrt(dist2),
+            outside_grid=outside,
+        )
         if outside:
             return Prediction(**pred, modes=())
         # Multilinear interpolation over the 2^d corners of the cell (singleton axes contribute one corner).
@@ -218,8 +263,8 @@ class CeaTable:
         w_axis = np.array(weights)
         w = np.prod(np.where(corners == 1, w_axis, 1.0 - w_axis), axis=1)
         idx = tuple((np.asarray(lows)[None, :] + corners).T)
-        values = self._stacked[idx]                       # (corners, modes, fields)
-        valid = np.all(np.isfinite(values[w > 0][:, :, :3]), axis=(0, 2))   # disc share may be NaN (Abaqus)
+        values = self._stacked[idx]  # (corners, modes, fields)
+        valid = np.all(np.isfinite(values[w > 0][:, :, :3]), axis=(0, 2))  # disc share may be NaN (Abaqus)
         acc = np.einsum('c,cmf->fm', w, np.nan_to_num(values))
         acc[3] = np.where(np.all(np.isfinite(values[w > 0][:, :, 3]), axis=0), acc[3], np.nan)
         best = tuple(int(i[np.argmax(w)]) for i in idx)
@@ -229,8 +274,9 @@ class CeaTable:
         return Prediction(**pred, modes=self._modes_from(tuple(acc), labels))
 
 
-def table_from_results(results: Sequence[CeaResult], axes: Mapping[str, Sequence[float]],
-                       meta: Mapping[str, Any]) -> CeaTable:
+def table_from_results(
+    results: Sequence[CeaResult], axes: Mapping[str, Sequence[float]], meta: Mapping[str, Any]
+) -> CeaTable:
     """Pack results laid out in C order over the axes (pressure, speed, mu, temperature) into a table."""
     shape = tuple(len(axes[n]) for n, _ in AXES)
     if len(results) != math.prod(shape):
@@ -249,9 +295,15 @@ def table_from_results(results: Sequence[CeaResult], axes: Mapping[str, Sequence
     return CeaTable(axes, {**data, 'label_index': label_index}, list(labels), meta)
 
 
-def sweep(axes: Mapping[str, Sequence[float]], pad_set: str = 'A', slot: str = 'none',
-          effects: Mapping[str, float] | None = None, model: BrakeModel | None = None,
-          progress: Callable[[int, int], None] | None = None, chunk: int = 64) -> CeaTable:
+def sweep(
+    axes: Mapping[str, Sequence[float]],
+    pad_set: str = 'A',
+    slot: str = 'none',
+    effects: Mapping[str, float] | None = None,
+    model: BrakeModel | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    chunk: int = 64,
+) -> CeaTable:
     """Solve the engine over the Cartesian grid of the axes and return the table (with full metadata).
 
     Args:
@@ -265,11 +317,13 @@ def sweep(axes: Mapping[str, Sequence[float]], pad_set: str = 'A', slot: str = '
     """
     model = model or default_model()
     grid = [np.asarray(axes[n], dtype=float) for n, _ in AXES]
-    points = [OperatingConditions(float(p), float(s), float(u), float(t), pad_set, slot)
-              for p, s, u, t in itertools.product(*grid)]
+    points = [
+        OperatingConditions(float(p), float(s), float(u), float(t), pad_set, slot)
+        for p, s, u, t in itertools.product(*grid)
+    ]
     results: list[CeaResult] = []
     for start in range(0, len(points), chunk):
-        results.extend(solve_many(points[start:start + chunk], effects, model=model))
+        results.extend(solve_many(points[start : start + chunk], effects, model=model))
         if progress is not None:
             progress(len(results), len(points))
     source = getattr(model, 'source', '<dict>')
@@ -277,9 +331,15 @@ def sweep(axes: Mapping[str, Sequence[float]], pad_set: str = 'A', slot: str = '
         sha = hashlib.sha256(Path(source).read_bytes()).hexdigest()
     except OSError:
         sha = ''
-    meta = {'source': 'engine', 'created_utc': dt.datetime.now(dt.UTC).isoformat(timespec='seconds'),
-            'git_revision': git_revision(), 'pad_set': pad_set, 'slot': slot, 'effects': dict(effects or {}),
-            'model': {'path': source, 'sha256': sha, 'parameters': model.params},
-            'unstable_tolerance_per_s': UNSTABLE_TOLERANCE_PER_S,
-            'default_mu': float(model.reference.mu)}
+    meta = {
+        'source': 'engine',
+        'created_utc': dt.datetime.now(dt.UTC).isoformat(timespec='seconds'),
+        'git_revision': git_revision(),
+        'pad_set': pad_set,
+        'slot': slot,
+        'effects': dict(effects or {}),
+        'model': {'path': source, 'sha256': sha, 'parameters': model.params},
+        'unstable_tolerance_per_s': UNSTABLE_TOLERANCE_PER_S,
+        'default_mu': float(model.reference.mu),
+    }
     return table_from_results(results, {n: g for (n, _), g in zip(AXES, grid, strict=True)}, meta)

@@ -48,9 +48,9 @@ def test_manifest_builds_a_table_that_round_trips(tmp_path: Path) -> None:
     at4 = loaded.lookup(4.0, 45.0, 35.0, 0.4)
     assert not at4.outside_grid and at4.grid_distance == 0.0
     assert len(at4.modes) == 8
-    assert all(math.isnan(m.disc_participation) for m in at4.modes)   # unknown stays unknown
+    assert all(math.isnan(m.disc_participation) for m in at4.modes)  # unknown stays unknown
     mid = loaded.lookup(5.0, 45.0, 35.0, 0.4)
-    assert len(mid.modes) == 7   # the 6-bar file has one mode less: that slot is not interpolated
+    assert len(mid.modes) == 7  # the 6-bar file has one mode less: that slot is not interpolated
     assert mid.modes[0].frequency_hz == pytest.approx(0.5 * (881.0 + 890.98), abs=0.05)
     assert loaded.lookup(7.0, 45.0, 35.0, 0.4).outside_grid
 
@@ -68,7 +68,8 @@ def test_manifest_with_hole_in_grid_is_refused(tmp_path: Path) -> None:
     dat = (DATA / 'brake_4bar.dat').read_text()
     for name in ('a.dat', 'b.dat', 'c.dat'):
         (tmp_path / name).write_text(dat)
-    (tmp_path / 'm.csv').write_text('file,pressure_bar,speed_rpm,mu,disc_temperature_c\n'
-                                    'a.dat,4,45,0.4,35\nb.dat,6,45,0.4,35\nc.dat,4,80,0.4,35\n')
+    (tmp_path / 'm.csv').write_text(
+        'file,pressure_bar,speed_rpm,mu,disc_temperature_c\na.dat,4,45,0.4,35\nb.dat,6,45,0.4,35\nc.dat,4,80,0.4,35\n'
+    )
     with pytest.raises(CeaError, match='missing'):
         import_manifest(tmp_path / 'm.csv')

@@ -17,15 +17,18 @@ def test_defaults_are_the_thesis_baseline_pad() -> None:
     assert c.as_dict()['pressure_bar'] == 4.0
 
 
-@pytest.mark.parametrize(('kwargs', 'field'), [
-    ({'pressure_bar': math.nan, 'speed_rpm': 45.0}, 'pressure_bar'),
-    ({'pressure_bar': 4.0, 'speed_rpm': -1.0}, 'speed_rpm'),
-    ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'mu': 2.0}, 'mu'),
-    ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'disc_temperature_c': math.inf}, 'disc_temperature_c'),
-    ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'pad_set': 'E'}, 'pad_set'),
-    ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'slot': 'triple'}, 'slot'),
-    ({'pressure_bar': '4', 'speed_rpm': 45.0}, 'pressure_bar'),
-])
+@pytest.mark.parametrize(
+    ('kwargs', 'field'),
+    [
+        ({'pressure_bar': math.nan, 'speed_rpm': 45.0}, 'pressure_bar'),
+        ({'pressure_bar': 4.0, 'speed_rpm': -1.0}, 'speed_rpm'),
+        ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'mu': 2.0}, 'mu'),
+        ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'disc_temperature_c': math.inf}, 'disc_temperature_c'),
+        ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'pad_set': 'E'}, 'pad_set'),
+        ({'pressure_bar': 4.0, 'speed_rpm': 45.0, 'slot': 'triple'}, 'slot'),
+        ({'pressure_bar': '4', 'speed_rpm': 45.0}, 'pressure_bar'),
+    ],
+)
 def test_bad_input_names_the_field(kwargs: dict, field: str) -> None:
     """Each bad value is refused with the field's name in the message."""
     with pytest.raises(CeaError, match=field):

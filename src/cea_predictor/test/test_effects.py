@@ -10,8 +10,14 @@ from cea_predictor.engine import CeaResult, solve
 from cea_predictor.errors import CeaError
 
 BASE = OperatingConditions(4.0, 45.0, 0.4, disc_temperature_c=80.0)
-REQUIRED = {'pad_compressibility', 'pad_modulus_temperature', 'friction_velocity_slope', 'material_damping',
-            'mu_temperature', 'pad_scatter'}
+REQUIRED = {
+    'pad_compressibility',
+    'pad_modulus_temperature',
+    'friction_velocity_slope',
+    'material_damping',
+    'mu_temperature',
+    'pad_scatter',
+}
 
 
 def freq(result: CeaResult, label: str) -> list[float]:
@@ -37,11 +43,14 @@ def test_default_values_are_the_baseline() -> None:
     assert check_effects(everything_off) == {}
 
 
-@pytest.mark.parametrize(('effects', 'field'), [
-    ({'no_such_effect': 1.0}, 'no_such_effect'),
-    ({'pad_scatter': 1000.0}, 'pad_frequency_offset_hz'),
-    ({'material_damping': float('nan')}, 'disc_damping_ratio'),
-])
+@pytest.mark.parametrize(
+    ('effects', 'field'),
+    [
+        ({'no_such_effect': 1.0}, 'no_such_effect'),
+        ({'pad_scatter': 1000.0}, 'pad_frequency_offset_hz'),
+        ({'material_damping': float('nan')}, 'disc_damping_ratio'),
+    ],
+)
 def test_bad_effects_are_refused(effects: dict, field: str) -> None:
     """Unknown names and out-of-range or NaN values are refused, naming them."""
     with pytest.raises(CeaError, match=field):
@@ -63,12 +72,14 @@ def test_pad_modulus_temperature_softens_the_pad_when_hot() -> None:
 
 def test_pad_compressibility_stiffens_contact_with_pressure() -> None:
     """Extra stiffening per bar raises the modes (no mode falls), more at high pressure than at low."""
+
     def shift(p: float) -> float:
         c = OperatingConditions(p, 45.0, 0.0)
         stiff, base = solve(c, {'pad_compressibility': 0.2}).modes, solve(c).modes
         rises = [a.frequency_hz - b.frequency_hz for a, b in zip(stiff, base, strict=True)]
-        assert min(rises) > -1e-6   # stiffening a conservative system never lowers a frequency
+        assert min(rises) > -1e-6  # stiffening a conservative system never lowers a frequency
         return sum(rises)
+
     assert 0.0 < shift(2.0) < shift(8.0)
 
 

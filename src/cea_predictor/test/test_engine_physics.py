@@ -46,7 +46,7 @@ def test_eigenvalues_converge_as_disc_modes_are_added() -> None:
     values = [_squeal(BrakeModel.load(extra_nodal_diameters=k, max_frequency_hz=40000.0)) for k in (0, 2, 4, 8)]
     steps = [abs(b - a) for a, b in itertools.pairwise(values)]
     assert steps[0] >= steps[1] >= steps[2]
-    assert steps[2] < 0.5   # [Hz and 1/s]
+    assert steps[2] < 0.5  # [Hz and 1/s]
 
 
 def test_eigenvalues_converge_as_contact_points_are_refined() -> None:
@@ -56,23 +56,25 @@ def test_eigenvalues_converge_as_contact_points_are_refined() -> None:
     assert steps[0] > steps[1] > steps[2]
 
 
-@pytest.mark.parametrize(('effects', 'tol_hz', 'tol_per_s'), [
-    ({'disc_gyroscopic': 1.0}, 0.05, 0.1),
-    ({'friction_velocity_slope': -0.05, 'disc_gyroscopic': 0.5}, 0.05, 0.1),
-    ({'material_damping': 0.001}, 0.25, 0.2),   # pads at 1 % damping: the approximation's error grows with C
-])
-def test_modal_solver_matches_exact_with_gyroscopic_and_damping(effects: dict, tol_hz: float,
-                                                                 tol_per_s: float) -> None:
+@pytest.mark.parametrize(
+    ('effects', 'tol_hz', 'tol_per_s'),
+    [
+        ({'disc_gyroscopic': 1.0}, 0.05, 0.1),
+        ({'friction_velocity_slope': -0.05, 'disc_gyroscopic': 0.5}, 0.05, 0.1),
+        ({'material_damping': 0.001}, 0.25, 0.2),  # pads at 1 % damping: the approximation's error grows with C
+    ],
+)
+def test_modal_solver_matches_exact_with_gyroscopic_and_damping(effects: dict, tol_hz: float, tol_per_s: float) -> None:
     """The modal-cluster solver agrees with the state-space solver on the full brake model with C != 0."""
     c = OperatingConditions(4.0, 300.0, 0.5)
     fast = solve(c, effects, method='modal')
     exact = solve(c, effects, method='exact')
-    assert solve(c, effects).modes == exact.modes   # 'auto' takes the exact path when there is damping
+    assert solve(c, effects).modes == exact.modes  # 'auto' takes the exact path when there is damping
     assert len(fast.modes) == len(exact.modes)
-    np.testing.assert_allclose([m.frequency_hz for m in fast.modes], [m.frequency_hz for m in exact.modes],
-                               atol=tol_hz)
-    np.testing.assert_allclose([m.real_part_per_s for m in fast.modes], [m.real_part_per_s for m in exact.modes],
-                               atol=tol_per_s)
+    np.testing.assert_allclose([m.frequency_hz for m in fast.modes], [m.frequency_hz for m in exact.modes], atol=tol_hz)
+    np.testing.assert_allclose(
+        [m.real_part_per_s for m in fast.modes], [m.real_part_per_s for m in exact.modes], atol=tol_per_s
+    )
 
 
 def test_clip_cell_threshold_is_hoffmanns() -> None:
@@ -99,5 +101,6 @@ def test_solve_many_equals_solve() -> None:
     for effects in (None, {'material_damping': 0.001}):
         for a, b in zip(solve_many(cs, effects), [solve(c, effects) for c in cs], strict=True):
             np.testing.assert_allclose([m.frequency_hz for m in a.modes], [m.frequency_hz for m in b.modes])
-            np.testing.assert_allclose([m.real_part_per_s for m in a.modes], [m.real_part_per_s for m in b.modes],
-                                       atol=1e-6)
+            np.testing.assert_allclose(
+                [m.real_part_per_s for m in a.modes], [m.real_part_per_s for m in b.modes], atol=1e-6
+            )

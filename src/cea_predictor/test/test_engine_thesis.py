@@ -88,8 +88,11 @@ def test_sets_b_and_c_suppress_the_disc_mode(pad_set: str) -> None:
     assert squeal_real(at(4.0, pad_set=pad_set)) <= 0.1
 
 
-@pytest.mark.xfail(strict=True, reason='not reproduced (docs/cea.md): in this model a stiffer friction layer moves '
-                   'the instability window to lower pressure, so set D loses the 4-bar instability')
+@pytest.mark.xfail(
+    strict=True,
+    reason='not reproduced (docs/cea.md): in this model a stiffer friction layer moves '
+    'the instability window to lower pressure, so set D loses the 4-bar instability',
+)
 def test_set_d_raises_the_real_part() -> None:
     """Fig. 6.2: set D (Ez +11 %) raises the disc mode's real part over set A."""
     assert squeal_real(at(4.0, pad_set='D')) > squeal_real(at(4.0))

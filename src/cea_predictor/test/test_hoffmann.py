@@ -26,8 +26,9 @@ def test_exact_solver_matches_closed_form(mu: float) -> None:
     expected = np.sqrt(s2)
     expected = np.where(expected.imag < 0, -expected, expected)
     np.testing.assert_allclose(np.sort_complex(values), np.sort_complex(expected), atol=1e-12)
-    np.testing.assert_allclose(np.sort_complex(values),
-                               np.sort_complex(hoffmann.eigenvalues(K11, K12, K22, KC, mu)), atol=1e-12)
+    np.testing.assert_allclose(
+        np.sort_complex(values), np.sort_complex(hoffmann.eigenvalues(K11, K12, K22, KC, mu)), atol=1e-12
+    )
 
 
 def test_flutter_sets_in_at_threshold() -> None:
@@ -63,9 +64,9 @@ def test_modal_solver_matches_exact_with_damping() -> None:
     rng = np.random.default_rng(3)
     n = 12
     K = np.diag(np.linspace(1.0, 4.0, n) ** 2 * 1e6) + 2e3 * rng.standard_normal((n, n))
-    K[0, 1] += 5e4   # a near-degenerate pair coupled non-symmetrically
+    K[0, 1] += 5e4  # a near-degenerate pair coupled non-symmetrically
     C = 0.5 * rng.standard_normal((n, n))
-    C = C - C.T + np.diag(np.full(n, 0.8))   # gyroscopic (skew) plus damping
+    C = C - C.T + np.diag(np.full(n, 0.8))  # gyroscopic (skew) plus damping
     s_exact, _ = qep.solve_exact(np.eye(n), C, K)
     s_modal, _ = qep.solve_modal(K, C)
     np.testing.assert_allclose(np.sort(s_modal.imag), np.sort(s_exact.imag), rtol=1e-5)

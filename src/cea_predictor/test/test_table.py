@@ -38,9 +38,10 @@ def test_interpolates_linearly_between_points(table: CeaTable) -> None:
     lo, hi = table.lookup(3.0, 0.0, 35.0, 0.3), table.lookup(4.0, 0.0, 35.0, 0.3)
     mid = table.lookup(3.5, 0.0, 35.0, 0.3)
     assert mid.grid_distance == pytest.approx(0.5)
-    np.testing.assert_allclose([m.frequency_hz for m in mid.modes],
-                               0.5 * (np.array([m.frequency_hz for m in lo.modes])
-                                      + np.array([m.frequency_hz for m in hi.modes])))
+    np.testing.assert_allclose(
+        [m.frequency_hz for m in mid.modes],
+        0.5 * (np.array([m.frequency_hz for m in lo.modes]) + np.array([m.frequency_hz for m in hi.modes])),
+    )
 
 
 def test_outside_grid_is_flagged_not_extrapolated(table: CeaTable) -> None:
@@ -48,7 +49,7 @@ def test_outside_grid_is_flagged_not_extrapolated(table: CeaTable) -> None:
     pred = table.lookup(6.0, 0.0, 35.0, 0.4)
     assert pred.outside_grid and pred.modes == ()
     assert pred.grid_distance == pytest.approx(1.0)
-    assert table.lookup(4.0, 0.0, 50.0, 0.4).outside_grid   # temperature axis holds only 35 degC
+    assert table.lookup(4.0, 0.0, 50.0, 0.4).outside_grid  # temperature axis holds only 35 degC
 
 
 def test_nan_mu_means_table_default(table: CeaTable) -> None:

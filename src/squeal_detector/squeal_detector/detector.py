@@ -61,8 +61,14 @@ class FrameResult:
 class ChannelDetector:
     """STFT, peaks and event tracking of one channel; restarts cleanly on a new sample rate or unit."""
 
-    def __init__(self, channel: str, settings: DetectorSettings, event_ids: itertools.count[int],
-                 op_history: OperatingPointHistory, ongoing_period_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        channel: str,
+        settings: DetectorSettings,
+        event_ids: itertools.count[int],
+        op_history: OperatingPointHistory,
+        ongoing_period_s: float = 0.0,
+    ) -> None:
         self.channel = channel
         self.ongoing_period_s = ongoing_period_s
         self.settings = settings
@@ -83,8 +89,9 @@ class ChannelDetector:
         self.plan = StftPlan.build(self.settings, sample_rate_hz)
         self.stream = StreamingStft(self.plan)
         self.finder = PeakFinder(self.plan, self.settings, self.reference)
-        self.tracker = EventTracker(self.channel, self.settings, self.plan, self.reference, self._ids,
-                                    self._ops.at, self.ongoing_period_s)
+        self.tracker = EventTracker(
+            self.channel, self.settings, self.plan, self.reference, self._ids, self._ops.at, self.ongoing_period_s
+        )
         self.sample_rate_hz = sample_rate_hz
         self.unit = unit
 
@@ -147,8 +154,7 @@ class Detector:
         """
         det = self.channels.get(chunk.channel)
         if det is None:
-            det = ChannelDetector(chunk.channel, self.settings, self._ids, self.operating_points,
-                                  self.ongoing_period_s)
+            det = ChannelDetector(chunk.channel, self.settings, self._ids, self.operating_points, self.ongoing_period_s)
             self.channels[chunk.channel] = det
         result = det.feed(chunk)
         if len(result.frames):
@@ -163,8 +169,7 @@ class Detector:
     @property
     def open_events(self) -> int:
         """Events started and not yet reported ENDED (live ones and ENDED updates still held)."""
-        live = sum(1 for d in self.channels.values() if d.tracker is not None for tr in d.tracker.tracks
-                   if tr.is_event)
+        live = sum(1 for d in self.channels.values() if d.tracker is not None for tr in d.tracker.tracks if tr.is_event)
         return live + len(self._held)
 
     def finish(self) -> list[EventUpdate]:
@@ -191,8 +196,14 @@ class Detector:
             window = det.plan.window_s if det.plan is not None else 0.0
             others = self._others(channel)
             own = self._latest.get(channel, e.end_s)
-            ready = final or (all(self._latest.get(o, -math.inf) >= e.end_s + window for o in others)
-                              and self._operating_point_known(e.peak_time_s)) or own >= e.end_s + _RELEASE_TIMEOUT_S
+            ready = (
+                final
+                or (
+                    all(self._latest.get(o, -math.inf) >= e.end_s + window for o in others)
+                    and self._operating_point_known(e.peak_time_s)
+                )
+                or own >= e.end_s + _RELEASE_TIMEOUT_S
+            )
             if not ready:
                 keep.append((channel, u))
                 continue
@@ -249,9 +260,15 @@ class Detector:
                     if not tr.confirmed and _agree(tr, since, t_new, f_new, window, tol):
                         tr.confirmed = True
         # Keep each channel's peaks for as long as any live or held track of another channel may need them.
-        horizon = min([float(result.times_s[-1]) - _HISTORY_S]
-                      + [tr.first_time for o in others if self.channels[o].tracker is not None
-                         for tr in [*self.channels[o].tracker.tracks, *self.channels[o].tracker.ended.values()]])
+        horizon = min(
+            [float(result.times_s[-1]) - _HISTORY_S]
+            + [
+                tr.first_time
+                for o in others
+                if self.channels[o].tracker is not None
+                for tr in [*self.channels[o].tracker.tracks, *self.channels[o].tracker.ended.values()]
+            ]
+        )
         t_old, f_old = self._history.get(result.channel, (np.empty(0), np.empty(0)))
         keep = t_old >= horizon - window
         self._history[result.channel] = (np.concatenate((t_old[keep], t_new)), np.concatenate((f_old[keep], f_new)))
@@ -260,11 +277,20 @@ class Detector:
             confirmed_ids = {tr.event_id for tr in det.tracker.tracks if id(tr) in newly} if det.tracker else set()
             result.updates = [
                 dataclasses.replace(u, event=dataclasses.replace(u.event, confirmed=True))
-                if u.event.event_id in confirmed_ids else u for u in result.updates]
+                if u.event.event_id in confirmed_ids
+                else u
+                for u in result.updates
+            ]
 
 
-def _agree(track: Track, since_s: float, t_other: NDArray[np.float64], f_other: NDArray[np.float64],
-           window_s: float, tolerance: float) -> bool:
+def _agree(
+    track: Track,
+    since_s: float,
+    t_other: NDArray[np.float64],
+    f_other: NDArray[np.float64],
+    window_s: float,
+    tolerance: float,
+) -> bool:
     """Whether another channel had a peak within a window and a relative tolerance of the track's recent frames."""
     if len(t_other) == 0:
         return False
@@ -288,8 +314,11 @@ class Detection:
     frames: int
 
 
-def detect(chunks: list[Chunk], settings: DetectorSettings | None = None,
-           operating_points: list[tuple[float, OperatingPoint]] | None = None) -> Detection:
+def detect(
+    chunks: list[Chunk],
+    settings: DetectorSettings | None = None,
+    operating_points: list[tuple[float, OperatingPoint]] | None = None,
+) -> Detection:
     """Run the detector over chunks in the given order and return the final events sorted by start."""
     det = Detector(settings, ongoing_period_s=math.inf)
     for t, op in operating_points or []:
@@ -305,9 +334,16 @@ def detect(chunks: list[Chunk], settings: DetectorSettings | None = None,
     return Detection(events, n_frames)
 
 
-def detect_samples(samples: NDArray[np.floating], sample_rate_hz: float, *, channel: str = 'audio',
-                   unit: str = 'Pa', settings: DetectorSettings | None = None, full_scale: float = 0.0,
-                   start_s: float = 0.0) -> Detection:
+def detect_samples(
+    samples: NDArray[np.floating],
+    sample_rate_hz: float,
+    *,
+    channel: str = 'audio',
+    unit: str = 'Pa',
+    settings: DetectorSettings | None = None,
+    full_scale: float = 0.0,
+    start_s: float = 0.0,
+) -> Detection:
     """Detect the squeal events of one channel's samples (t = start_s at samples[0])."""
     chunk = Chunk(channel, unit, sample_rate_hz, 0, start_s, np.asarray(samples), full_scale)
     return detect([chunk], settings)

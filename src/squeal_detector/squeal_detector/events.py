@@ -130,8 +130,18 @@ class Track:
         """Time of the latest frame the tone was seen in [s]."""
         return self.times[-1]
 
-    def add(self, time_s: float, freq: float, gate: float, db: float, dba: float, prom: float,
-            order: int, fundamental: float, clipped: bool) -> None:
+    def add(
+        self,
+        time_s: float,
+        freq: float,
+        gate: float,
+        db: float,
+        dba: float,
+        prom: float,
+        order: int,
+        fundamental: float,
+        clipped: bool,
+    ) -> None:
         """Append one frame's peak."""
         self.times.append(time_s)
         self.freqs.append(freq)
@@ -168,9 +178,16 @@ class Track:
 class EventTracker:
     """Tracks the tones of one channel into squeal events, frame block by frame block."""
 
-    def __init__(self, channel: str, settings: DetectorSettings, plan: StftPlan, reference: LevelReference,
-                 event_ids: Iterator[int], op_at: Callable[[float], OperatingPoint] | None = None,
-                 ongoing_period_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        channel: str,
+        settings: DetectorSettings,
+        plan: StftPlan,
+        reference: LevelReference,
+        event_ids: Iterator[int],
+        op_at: Callable[[float], OperatingPoint] | None = None,
+        ongoing_period_s: float = 0.0,
+    ) -> None:
         self.channel = channel
         self.settings = settings
         self.reference = reference
@@ -190,7 +207,8 @@ class EventTracker:
         self.tracks: list[Track] = []
         """The live tracks (candidates and events)."""
         self._recent: deque[tuple[float, bool, list[Row]]] = deque(
-            maxlen=math.ceil((self.window_s + self.hop_s) / self.hop_s) + 1)
+            maxlen=math.ceil((self.window_s + self.hop_s) / self.hop_s) + 1
+        )
         self.ended: dict[int, Track] = {}
         """Tracks of ENDED updates not yet collected (event_id -> track), for the cross-channel confirmation."""
 
@@ -198,24 +216,40 @@ class EventTracker:
         """How far a tone may move between frames and stay the same tone [Hz]."""
         return max(self.settings.frequency_tolerance * freq, self.settings.frequency_tolerance_bins * self.delta_f)
 
-    def process(self, times_s: NDArray[np.float64], quality: NDArray[np.uint8], peaks: PeakTable,
-                ) -> list[EventUpdate]:
+    def process(
+        self,
+        times_s: NDArray[np.float64],
+        quality: NDArray[np.uint8],
+        peaks: PeakTable,
+    ) -> list[EventUpdate]:
         """Feed a block of frames (their centre times, quality and peaks); return the event updates."""
         updates: list[EventUpdate] = []
         n = len(times_s)
         if n == 0:
             return updates
         gate = peaks.gate_level()
-        useful = ((peaks.frequency_hz >= self.f_lo) & (peaks.frequency_hz <= self.f_hi)
-                  & (gate >= self.off_level) & (quality[peaks.frame] != QUALITY_NAN))
+        useful = (
+            (peaks.frequency_hz >= self.f_lo)
+            & (peaks.frequency_hz <= self.f_hi)
+            & (gate >= self.off_level)
+            & (quality[peaks.frame] != QUALITY_NAN)
+        )
         idx = np.nonzero(useful)[0]
         idx = idx[np.lexsort((-gate[idx], peaks.frame[idx]))]  # by frame, loudest first
         # Python lists: the per-frame loop below reads scalars, which numpy makes slow.
         frames = peaks.frame[idx].tolist()
-        rows: list[Row] = list(zip(peaks.frequency_hz[idx].tolist(), gate[idx].tolist(),
-                                   peaks.level_db[idx].tolist(), peaks.level_dba[idx].tolist(),
-                                   peaks.prominence_db[idx].tolist(), peaks.harmonic_order[idx].tolist(),
-                                   peaks.fundamental_hz[idx].tolist(), strict=True))
+        rows: list[Row] = list(
+            zip(
+                peaks.frequency_hz[idx].tolist(),
+                gate[idx].tolist(),
+                peaks.level_db[idx].tolist(),
+                peaks.level_dba[idx].tolist(),
+                peaks.prominence_db[idx].tolist(),
+                peaks.harmonic_order[idx].tolist(),
+                peaks.fundamental_hz[idx].tolist(),
+                strict=True,
+            )
+        )
         times = times_s.tolist()
         clipped = (quality == QUALITY_CLIPPED).tolist()
         i = 0
@@ -361,10 +395,22 @@ class EventTracker:
             fundamental = float(np.median(np.asarray(tr.fundamentals)[orders == order]))
         dba = max(tr.dbas) if self.reference.a_weighted else math.nan
         return SquealEvent(
-            event_id=tr.event_id, channel=self.channel, start_s=start, end_s=end,
-            frequency_hz=tr.freqs[p], frequency_min_hz=min(tr.freqs), frequency_max_hz=max(tr.freqs),
-            peak_spl_dba=dba, peak_spl_db=max(tr.dbs), prominence_db=tr.proms[p],
-            harmonic_order=order, fundamental_hz=fundamental, confirmed=tr.confirmed,
+            event_id=tr.event_id,
+            channel=self.channel,
+            start_s=start,
+            end_s=end,
+            frequency_hz=tr.freqs[p],
+            frequency_min_hz=min(tr.freqs),
+            frequency_max_hz=max(tr.freqs),
+            peak_spl_dba=dba,
+            peak_spl_db=max(tr.dbs),
+            prominence_db=tr.proms[p],
+            harmonic_order=order,
+            fundamental_hz=fundamental,
+            confirmed=tr.confirmed,
             # Looked up now, not when the peak was seen: live, the operating point of that moment may arrive
             # on its own topic after the audio does (Detector holds ENDED until it is known, then looks again).
-            operating_point=self._op_at(tr.times[p]), peak_time_s=tr.times[p], clipped=tr.clipped)
+            operating_point=self._op_at(tr.times[p]),
+            peak_time_s=tr.times[p],
+            clipped=tr.clipped,
+        )

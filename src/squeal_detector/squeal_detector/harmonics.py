@@ -8,8 +8,9 @@ from numpy.typing import NDArray
 from squeal_detector.settings import DetectorSettings
 
 
-def label_harmonics(frame: NDArray[np.int64], freq: NDArray[np.float64], settings: DetectorSettings,
-                    delta_f: float) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+def label_harmonics(
+    frame: NDArray[np.int64], freq: NDArray[np.float64], settings: DetectorSettings, delta_f: float
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """Harmonic order and fundamental of each peak: n when a peak of the same frame lies at freq / n.
 
     The lowest such fundamental (largest n <= harmonic_max_order) is taken; peaks without one are order 1.

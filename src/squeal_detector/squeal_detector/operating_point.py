@@ -20,8 +20,9 @@ class OperatingPoint:
     @property
     def known(self) -> bool:
         """Whether any of the three quantities is known."""
-        return not (math.isnan(self.pressure_bar) and math.isnan(self.speed_rpm)
-                    and math.isnan(self.disc_temperature_c))
+        return not (
+            math.isnan(self.pressure_bar) and math.isnan(self.speed_rpm) and math.isnan(self.disc_temperature_c)
+        )
 
 
 UNKNOWN = OperatingPoint()

@@ -70,7 +70,7 @@ class PeakFinder:
         self._in_band_slice = slice(int(in_bins[0]), int(in_bins[-1]) + 1)
         self._peak_ok = self._in_band.copy()
         self._peak_ok[: k + 1] = False
-        self._peak_ok[n - k - 1:] = False
+        self._peak_ok[n - k - 1 :] = False
         if reference.a_weighted:
             gains = a_weighting_db(f)
             self._a_lin = np.where(self._in_band, 10.0 ** (np.nan_to_num(gains, neginf=-400.0) / 10.0), 0.0)
@@ -170,11 +170,13 @@ class PeakFinder:
         fi, freq, levels, prominence = fi[keep], freq[keep], levels[keep], prominence[keep]
         levels_a = levels + a_weighting_db(freq) if self.reference.a_weighted else np.full(len(fi), np.nan)
         order_h, fund = label_harmonics(fi, freq, self.settings, df)
-        return PeakTable(fi.astype(np.int64), freq, levels, levels_a, prominence, order_h, fund,
-                         overall_db, overall_dba)
+        return PeakTable(
+            fi.astype(np.int64), freq, levels, levels_a, prominence, order_h, fund, overall_db, overall_dba
+        )
 
-    def _unmask(self, fi: NDArray[np.int64], freq: NDArray[np.float64],
-                peak_db: NDArray[np.float64]) -> NDArray[np.bool_]:
+    def _unmask(
+        self, fi: NDArray[np.int64], freq: NDArray[np.float64], peak_db: NDArray[np.float64]
+    ) -> NDArray[np.bool_]:
         """Which peaks are tones rather than the leakage (side lobes) of a stronger peak in the same frame."""
         keep = np.ones(len(fi), dtype=bool)
         counts = np.bincount(fi)
@@ -202,5 +204,4 @@ class PeakFinder:
 
 def _empty_table(overall_db: NDArray[np.float64], overall_dba: NDArray[np.float64]) -> PeakTable:
     e = np.empty(0)
-    return PeakTable(np.empty(0, dtype=np.int64), e, e, e, e, np.empty(0, dtype=np.int64), e,
-                     overall_db, overall_dba)
+    return PeakTable(np.empty(0, dtype=np.int64), e, e, e, e, np.empty(0, dtype=np.int64), e, overall_db, overall_dba)

@@ -71,9 +71,19 @@ class DetectorSettings:
         if self.window not in WINDOWS:
             msg = f'window must be one of {WINDOWS}, got {self.window!r}'
             raise DetectorError(msg)
-        positive = ('window_length_s', 'f_max_hz', 'squeal_f_max_hz', 'min_prominence_db', 'event_min_prominence_db',
-                    'background_block_hz', 'frequency_tolerance', 'harmonic_tolerance', 'confirm_tolerance',
-                    'vibration_reference_m_s2', 'frequency_tolerance_bins')
+        positive = (
+            'window_length_s',
+            'f_max_hz',
+            'squeal_f_max_hz',
+            'min_prominence_db',
+            'event_min_prominence_db',
+            'background_block_hz',
+            'frequency_tolerance',
+            'harmonic_tolerance',
+            'confirm_tolerance',
+            'vibration_reference_m_s2',
+            'frequency_tolerance_bins',
+        )
         non_negative = ('f_min_hz', 'squeal_f_min_hz', 'hysteresis_db', 'min_duration_s', 'max_gap_s')
         for name in (*positive, *non_negative, 'onset_level_dba', 'vibration_onset_level_db', 'overlap'):
             value = getattr(self, name)

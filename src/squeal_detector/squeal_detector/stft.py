@@ -57,16 +57,19 @@ class StftPlan:
             raise DetectorError(msg)
         n = round(settings.window_length_s * sample_rate_hz)
         if n < 16:
-            msg = (f'window_length_s={settings.window_length_s} gives {n} samples at {sample_rate_hz} Hz; '
-                   'at least 16 are needed')
+            msg = (
+                f'window_length_s={settings.window_length_s} gives {n} samples at {sample_rate_hz} Hz; '
+                'at least 16 are needed'
+            )
             raise DetectorError(msg)
         hop = max(1, round(n * settings.hop_fraction))
         win = get_window(settings.window, n, fftbins=True)
         # phase_shift=None: only magnitudes are used, so the per-slice roll that aligns phases is skipped.
         # A float32 window keeps the FFTs in single precision (as the samples come: SignalChunk is float32),
         # about 25 % faster; its rounding floor lies some 140 dB under the loudest tone.
-        stft = ShortTimeFFT(win.astype(np.float32), hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd',
-                            phase_shift=None)
+        stft = ShortTimeFFT(
+            win.astype(np.float32), hop, sample_rate_hz, fft_mode='onesided2X', scale_to='psd', phase_shift=None
+        )
         df = stft.delta_f
         nyquist = sample_rate_hz / 2.0
         f_hi = min(settings.f_max_hz, nyquist)
@@ -79,8 +82,18 @@ class StftPlan:
         k0 = max(0, math.floor(settings.f_min_hz / df) - k_half - 1)
         k1 = min(stft.f_pts, math.ceil(f_hi / df) + k_half + 2)
         band = slice(k0, k1)
-        return cls(sample_rate_hz, n, hop, stft, band, np.asarray(stft.f[band], dtype=np.float64),
-                   k_half, leakage, table, edge_db)
+        return cls(
+            sample_rate_hz,
+            n,
+            hop,
+            stft,
+            band,
+            np.asarray(stft.f[band], dtype=np.float64),
+            k_half,
+            leakage,
+            table,
+            edge_db,
+        )
 
     @property
     def delta_f(self) -> float:
@@ -125,9 +138,12 @@ class StftPlan:
             rows = -(-n_frames // per_row)
             row_len = (per_row - 1) * hop + n
             needed = (rows - 1) * per_row * hop + row_len
-            padded = samples if len(samples) >= needed else np.concatenate(
-                (samples, np.zeros(needed - len(samples), dtype=np.float32)))
-            view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[::per_row * hop][:rows]
+            padded = (
+                samples
+                if len(samples) >= needed
+                else np.concatenate((samples, np.zeros(needed - len(samples), dtype=np.float32)))
+            )
+            view = np.lib.stride_tricks.sliding_window_view(padded, row_len)[:: per_row * hop][:rows]
             spec = self.stft.stft(view, p0=0, p1=per_row, k_offset=k_offset)[:, self.band, :]
             sq = spec.real * spec.real + spec.imag * spec.imag  # (rows, bins, frames of the row)
             power = np.ascontiguousarray(sq.transpose(0, 2, 1)).reshape(rows * per_row, n_bins)[:n_frames]

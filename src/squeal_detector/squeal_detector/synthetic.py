@@ -30,9 +30,15 @@ class Tone:
     """RMS value of 0 dB [unit]; 20 uPa for sound."""
 
 
-def synthesize(duration_s: float, sample_rate_hz: float, tones: Sequence[Tone], *,
-               noise_spl_db: float | None = 40.0, noise_reference: float = 20e-6, seed: int = 0,
-               ) -> NDArray[np.float64]:
+def synthesize(
+    duration_s: float,
+    sample_rate_hz: float,
+    tones: Sequence[Tone],
+    *,
+    noise_spl_db: float | None = 40.0,
+    noise_reference: float = 20e-6,
+    seed: int = 0,
+) -> NDArray[np.float64]:
     """Samples of the tones plus white noise of the given overall RMS level (None = no noise)."""
     n = round(duration_s * sample_rate_hz)
     t = np.arange(n) / sample_rate_hz

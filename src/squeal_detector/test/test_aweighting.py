@@ -8,8 +8,18 @@ import pytest
 from squeal_detector.aweighting import a_weighting_db
 
 # IEC 61672-1:2013 Table 3, A-weighting at the exact base-ten frequencies of the nominal ones [dB].
-IEC_TABLE = [(-15, -39.4), (-12, -26.2), (-9, -16.1), (-6, -8.6), (-3, -3.2), (0, 0.0), (3, 1.2), (6, 1.0),
-             (9, -1.1), (12, -6.6)]
+IEC_TABLE = [
+    (-15, -39.4),
+    (-12, -26.2),
+    (-9, -16.1),
+    (-6, -8.6),
+    (-3, -3.2),
+    (0, 0.0),
+    (3, 1.2),
+    (6, 1.0),
+    (9, -1.1),
+    (12, -6.6),
+]
 
 
 @pytest.mark.parametrize(('exponent', 'expected_db'), IEC_TABLE)

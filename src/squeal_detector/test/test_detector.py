@@ -13,9 +13,17 @@ from squeal_detector.synthetic import Tone, synthesize
 FS = 20000.0
 
 
-def _chunks(channel: str, unit: str, x: np.ndarray, fs: float = FS, size: int = 400, t0: float = 0.0,
-            i0: int = 0, full_scale: float = 0.0) -> list[Chunk]:
-    return [Chunk(channel, unit, fs, i0 + i, t0 + i / fs, x[i:i + size], full_scale) for i in range(0, len(x), size)]
+def _chunks(
+    channel: str,
+    unit: str,
+    x: np.ndarray,
+    fs: float = FS,
+    size: int = 400,
+    t0: float = 0.0,
+    i0: int = 0,
+    full_scale: float = 0.0,
+) -> list[Chunk]:
+    return [Chunk(channel, unit, fs, i0 + i, t0 + i / fs, x[i : i + size], full_scale) for i in range(0, len(x), size)]
 
 
 def _interleave(*streams: list[Chunk]) -> list[Chunk]:
@@ -24,8 +32,9 @@ def _interleave(*streams: list[Chunk]) -> list[Chunk]:
 
 def _mic_and_accel(mic_hz: float, accel_hz: float) -> list[Chunk]:
     mic = synthesize(3.0, FS, [Tone(mic_hz, 85.0, 0.5, 2.5)], noise_spl_db=45.0, seed=1)
-    acc = synthesize(3.0, FS, [Tone(accel_hz, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0,
-                     noise_reference=1.0, seed=2)
+    acc = synthesize(
+        3.0, FS, [Tone(accel_hz, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0, noise_reference=1.0, seed=2
+    )
     return _interleave(_chunks('audio', 'Pa', mic), _chunks('vibration', 'm/s^2', acc))
 
 
@@ -65,7 +74,7 @@ def test_ended_event_waits_for_the_operating_point_of_its_peak() -> None:
         while pending and pending[0][0] <= c.stamp_s - 1.0:
             det.add_operating_point(*pending.pop(0))
         ended += [u.event for u in det.feed(c).updates if u.state is EventState.ENDED]
-    assert ended == []                       # the tone ended at 2.5 s; the point of its peak (2.2-2.4 s) is not in
+    assert ended == []  # the tone ended at 2.5 s; the point of its peak (2.2-2.4 s) is not in
     for t, op in pending:
         det.add_operating_point(t, op)
     ended += [u.event for u in det.finish() if u.state is EventState.ENDED]

@@ -121,7 +121,7 @@ def test_events_do_not_depend_on_chunk_size() -> None:
     """Live-sized chunks (20 ms) give the same events as one block."""
     x = synthesize(4.0, FS, [Tone(3400.0, 85.0, 1.0, 3.0), Tone(2450.0, 80.0, 0.7, 2.0)], noise_spl_db=45.0)
     whole = detect_samples(x, FS).events
-    chunks = [Chunk('audio', 'Pa', FS, i, i / FS, x[i:i + 400]) for i in range(0, len(x), 400)]
+    chunks = [Chunk('audio', 'Pa', FS, i, i / FS, x[i : i + 400]) for i in range(0, len(x), 400)]
     parts = detect(chunks).events
     assert len(parts) == len(whole) == 2
     for a, b in zip(whole, parts, strict=True):
@@ -133,10 +133,8 @@ def test_events_do_not_depend_on_chunk_size() -> None:
 
 def test_vibration_events_use_the_vibration_threshold() -> None:
     """An accelerometer tone of 50 dB re 1 m/s^2 is an event (threshold 40 dB); 30 dB is not; no dB(A)."""
-    loud = synthesize(3.0, FS, [Tone(3400.0, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0,
-                      noise_reference=1.0)
-    quiet = synthesize(3.0, FS, [Tone(3400.0, 30.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0,
-                       noise_reference=1.0)
+    loud = synthesize(3.0, FS, [Tone(3400.0, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0, noise_reference=1.0)
+    quiet = synthesize(3.0, FS, [Tone(3400.0, 30.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0, noise_reference=1.0)
     (e,) = detect_samples(loud, FS, channel='vibration', unit='m/s^2').events
     assert e.peak_spl_db == pytest.approx(50.0, abs=0.5)
     assert np.isnan(e.peak_spl_dba)

@@ -29,8 +29,16 @@ def _find(x: np.ndarray, settings: DetectorSettings | None = None) -> tuple[Peak
 
 
 # Tones of known frequency in 1.3-9.5 kHz and known SPL in 60-100 dB, in broadband noise.
-TONES = [(1300.0, 60.0, 45.0), (2417.3, 72.5, 50.0), (3412.7, 85.0, 55.0), (4325.9, 100.0, 60.0),
-         (6804.4, 66.0, 50.0), (9500.0, 93.0, 60.0), (5003.1, 61.0, 50.0), (8123.6, 78.0, 45.0)]
+TONES = [
+    (1300.0, 60.0, 45.0),
+    (2417.3, 72.5, 50.0),
+    (3412.7, 85.0, 55.0),
+    (4325.9, 100.0, 60.0),
+    (6804.4, 66.0, 50.0),
+    (9500.0, 93.0, 60.0),
+    (5003.1, 61.0, 50.0),
+    (8123.6, 78.0, 45.0),
+]
 
 
 @pytest.mark.parametrize(('freq', 'spl', 'noise'), TONES)
@@ -81,7 +89,7 @@ def test_weaker_second_tone_is_kept() -> None:
     table, n = _find(x)
     b = table.frame_slices(n)
     for i in range(n):
-        freqs = np.sort(table.frequency_hz[b[i]:b[i + 1]])
+        freqs = np.sort(table.frequency_hz[b[i] : b[i + 1]])
         assert len(freqs) == 2
         np.testing.assert_allclose(freqs, [3400.0, 3700.0], atol=1.0)
 
@@ -98,8 +106,7 @@ def test_max_peaks_keeps_the_loudest() -> None:
 def test_harmonics_are_labelled_per_frame() -> None:
     """3400 Hz with 6800 and 10200 Hz: orders 1, 2, 3, fundamental 3400 Hz."""
     s = DetectorSettings(f_max_hz=10500.0)
-    x = synthesize(0.5, 24000.0, [Tone(3400.0, 85.0), Tone(6800.0, 75.0), Tone(10200.0, 70.0)],
-                   noise_spl_db=30.0)
+    x = synthesize(0.5, 24000.0, [Tone(3400.0, 85.0), Tone(6800.0, 75.0), Tone(10200.0, 70.0)], noise_spl_db=30.0)
     plan = StftPlan.build(s, 24000.0)
     table = PeakFinder(plan, s, SOUND_REFERENCE).find(plan.power(x))
     by_order = {int(o): f for o, f in zip(table.harmonic_order, table.frequency_hz, strict=True)}

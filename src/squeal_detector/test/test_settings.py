@@ -19,10 +19,18 @@ def test_defaults_follow_thesis_and_j2521() -> None:
     assert (s.squeal_f_min_hz, s.squeal_f_max_hz, s.onset_level_dba) == (1250.0, 16000.0, 70.0)
 
 
-@pytest.mark.parametrize(('field', 'value'), [
-    ('overlap', 1.0), ('window_length_s', 0.0), ('window', 'boxcar'), ('hysteresis_db', -1.0),
-    ('onset_level_dba', math.nan), ('max_peaks', 0), ('f_min_hz', 30000.0),
-])
+@pytest.mark.parametrize(
+    ('field', 'value'),
+    [
+        ('overlap', 1.0),
+        ('window_length_s', 0.0),
+        ('window', 'boxcar'),
+        ('hysteresis_db', -1.0),
+        ('onset_level_dba', math.nan),
+        ('max_peaks', 0),
+        ('f_min_hz', 30000.0),
+    ],
+)
 def test_bad_settings_name_the_field(field: str, value: object) -> None:
     """Every bad value is refused with the field's name in the message."""
     with pytest.raises(DetectorError, match=field):

@@ -59,7 +59,7 @@ def test_frames_do_not_depend_on_chunking(plan: StftPlan) -> None:
     i = 0
     while i < len(x):
         n = int(rng.integers(1, 3000))
-        block = stream.feed(x[i:i + n], i)
+        block = stream.feed(x[i : i + n], i)
         starts.append(block.start_index)
         powers.append(block.power)
         i += n
@@ -82,7 +82,7 @@ def test_gap_restarts_framing_without_inventing_data(plan: StftPlan) -> None:
     assert np.all(b.quality[1:] == QUALITY_OK)
     # The frame after the gap is computed from real samples only.
     s = int(b.start_index[0])
-    ref = plan.power(x[s:s + plan.window_samples])
+    ref = plan.power(x[s : s + plan.window_samples])
     np.testing.assert_allclose(b.power[0], ref[0])
 
 

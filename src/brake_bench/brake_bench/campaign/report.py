@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 REPORT_NAMES = ('report.md', 'campaign_report.md', 'analysis.md')
-DISC_PARTICIPATION_MIN = 0.3      # a mode the disc radiates: the ones that can be heard as squeal [-]
+DISC_PARTICIPATION_MIN = 0.3  # a mode the disc radiates: the ones that can be heard as squeal [-]
 
 
 def find_report(analysis: Path) -> Path:
@@ -63,18 +63,24 @@ def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], m
         p, v, t = _num(r, 'pressure_bar'), _num(r, 'speed_rpm'), _num(r, 'disc_temperature_c')
         if not (math.isfinite(p) and math.isfinite(v)):
             continue
-        conditions = OperatingConditions(pressure_bar=p, speed_rpm=v, mu=mu,
-                                         disc_temperature_c=t if math.isfinite(t) else 35.0)
+        conditions = OperatingConditions(
+            pressure_bar=p, speed_rpm=v, mu=mu, disc_temperature_c=t if math.isfinite(t) else 35.0
+        )
         result = solve(conditions)
         disc = [m for m in result.unstable if m.disc_participation >= DISC_PARTICIPATION_MIN]
         others = [m for m in result.unstable if m.disc_participation < DISC_PARTICIPATION_MIN]
         measured = sorted({round(f) for f in tones.get(_key(r), []) if math.isfinite(f)})
-        rows.append([
-            r.get('step_index', ''), f'{p:.2f}', f'{v:.1f}', f'{t:.1f}' if math.isfinite(t) else '-',
-            ', '.join(f'{f:d}' for f in measured) or 'silent',
-            ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
-            ', '.join(f'{m.frequency_hz:.0f} {m.label}' for m in others) or 'none',
-        ])
+        rows.append(
+            [
+                r.get('step_index', ''),
+                f'{p:.2f}',
+                f'{v:.1f}',
+                f'{t:.1f}' if math.isfinite(t) else '-',
+                ', '.join(f'{f:d}' for f in measured) or 'silent',
+                ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
+                ', '.join(f'{m.frequency_hz:.0f} {m.label}' for m in others) or 'none',
+            ]
+        )
     return rows
 
 
@@ -94,12 +100,16 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
         except Exception as exc:  # the report says why instead of losing the rest of it
             lines.append(f'The CEA prediction failed: {exc}\n')
         else:
-            lines.append('Baseline CEA (thesis model, mu 0.4, no unmodelled effects) at each application\'s '
-                         'measured operating point. Disc modes (disc participation >= '
-                         f'{DISC_PARTICIPATION_MIN:g}) are the ones that radiate; other unstable modes '
-                         '(clip modes) radiate little and are listed apart.\n')
-            lines.append('| step | pressure [bar] | speed [rpm] | disc [degC] | measured squeal [Hz] | '
-                         'CEA unstable disc modes [Hz] (growth) | other unstable modes [Hz] |')
+            lines.append(
+                "Baseline CEA (thesis model, mu 0.4, no unmodelled effects) at each application's "
+                'measured operating point. Disc modes (disc participation >= '
+                f'{DISC_PARTICIPATION_MIN:g}) are the ones that radiate; other unstable modes '
+                '(clip modes) radiate little and are listed apart.\n'
+            )
+            lines.append(
+                '| step | pressure [bar] | speed [rpm] | disc [degC] | measured squeal [Hz] | '
+                'CEA unstable disc modes [Hz] (growth) | other unstable modes [Hz] |'
+            )
             lines.append('|---|---|---|---|---|---|---|')
             lines.extend('| ' + ' | '.join(row) + ' |' for row in rows)
             lines.append('')

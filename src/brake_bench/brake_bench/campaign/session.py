@@ -34,8 +34,9 @@ SIM_DRIVER_OVERRIDES: dict[str, dict[str, Any]] = {
 }
 
 
-def prepare_params(config: Path, out: Path, *, rate: float, seed: int,
-                   overrides: dict[str, dict[str, Any]] | None = None) -> tuple[Path, list[tuple[str, str]]]:
+def prepare_params(
+    config: Path, out: Path, *, rate: float, seed: int, overrides: dict[str, dict[str, Any]] | None = None
+) -> tuple[Path, list[tuple[str, str]]]:
     """Write out/params.yaml: config with the simulated bench at `rate`, the recorder into out/recording.
 
     The drivers' staleness limits are relaxed for simulation on a shared machine (SIM_DRIVER_OVERRIDES).
@@ -86,9 +87,11 @@ def recording_summary(recording: Path) -> str:
     size = sum(s['bytes'] for s in splits)
     steps = index.get('steps', [])
     span = ((splits[-1]['last_ns'] - splits[0]['first_ns']) * 1e-9) if splits else 0.0
-    return (f'recording: {recording}: {len(splits)} bags, {messages} messages, {size / 1e6:.1f} MB, '
-            f'{span:.1f} s of bench time, {len(index.get("topics", {}))} topics, {len(steps)} steps indexed, '
-            f'{"closed complete" if index.get("complete") else "NOT closed (killed?)"}')
+    return (
+        f'recording: {recording}: {len(splits)} bags, {messages} messages, {size / 1e6:.1f} MB, '
+        f'{span:.1f} s of bench time, {len(index.get("topics", {}))} topics, {len(steps)} steps indexed, '
+        f'{"closed complete" if index.get("complete") else "NOT closed (killed?)"}'
+    )
 
 
 class BenchSession:
@@ -137,7 +140,7 @@ class BenchSession:
         with self._cond:
             if is_microphone_squeal(msg):
                 self.squeals[msg.event_id] = msg
-            else:   # a tone relabelled as a harmonic, or the accelerometer's
+            else:  # a tone relabelled as a harmonic, or the accelerometer's
                 self.squeals.pop(msg.event_id, None)
 
     def nodes_up(self, names: set[str]) -> set[str]:
@@ -159,8 +162,12 @@ class BenchSession:
 
         deadline = time.monotonic() + ready_timeout_s
         while True:
-            reply = self.call('/bench/start_run', StartRun, StartRun.Request(matrix=matrix, run_id=run_id),
-                              timeout_s=max(5.0, ready_timeout_s))
+            reply = self.call(
+                '/bench/start_run',
+                StartRun,
+                StartRun.Request(matrix=matrix, run_id=run_id),
+                timeout_s=max(5.0, ready_timeout_s),
+            )
             if reply.accepted:
                 return str(reply.run_id)
             if not reply.reason.startswith('bench not ready') or time.monotonic() > deadline:
@@ -174,9 +181,14 @@ class BenchSession:
 
         self.call('/bench/stop_run', StopRun, StopRun.Request(reason=reason))
 
-    def wait_final(self, run_id: str, timeout_s: float, stop: threading.Event | None = None,
-                   alive: Callable[[], bool] | None = None,
-                   log: Callable[[str], None] | None = None) -> Any:
+    def wait_final(
+        self,
+        run_id: str,
+        timeout_s: float,
+        stop: threading.Event | None = None,
+        alive: Callable[[], bool] | None = None,
+        log: Callable[[str], None] | None = None,
+    ) -> Any:
         """Follow /bench/status of run_id until DONE, STOPPED or FAULT; prints progress lines through log."""
         deadline = time.monotonic() + timeout_s
         seen = 0
@@ -196,12 +208,17 @@ class BenchSession:
                 now = time.monotonic()
                 if log is not None and (key != last_key or now - last_line > 10.0):
                     elapsed = now - wall0
-                    eta = (f', ~{elapsed * (1.0 - status.progress) / status.progress:4.0f} s to go'
-                           if 0.05 < status.progress < 1.0 else '')
-                    log(f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
+                    eta = (
+                        f', ~{elapsed * (1.0 - status.progress) / status.progress:4.0f} s to go'
+                        if 0.05 < status.progress < 1.0
+                        else ''
+                    )
+                    log(
+                        f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
                         f'{status.speed_setpoint_rpm:5.1f} rpm  {status.pressure_setpoint_bar:4.2f} bar  '
                         f'{status.state_name:<15} squeals so far: {squeals:3d}  '
-                        f'(wall {elapsed:5.1f} s{eta})  {status.message}')
+                        f'(wall {elapsed:5.1f} s{eta})  {status.message}'
+                    )
                     last_key, last_line = key, now
                 if status.state_name in FINAL_STATES:
                     return status
@@ -216,8 +233,15 @@ class BenchSession:
                 msg = f'run {run_id} did not finish within {timeout_s:g} s of wall time; stopped'
                 raise BenchError(msg)
 
-    def run_matrix(self, matrix: str, run_id: str, timeout_s: float, stop: threading.Event | None = None,
-                   alive: Callable[[], bool] | None = None, log: Callable[[str], None] | None = None) -> Any:
+    def run_matrix(
+        self,
+        matrix: str,
+        run_id: str,
+        timeout_s: float,
+        stop: threading.Event | None = None,
+        alive: Callable[[], bool] | None = None,
+        log: Callable[[str], None] | None = None,
+    ) -> Any:
         """Start a matrix and follow it to its end; returns the final BenchStatus (None if interrupted)."""
         run_id = self.start(matrix, run_id)
         if log is not None:

@@ -14,8 +14,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-HELP = ('Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
-        'spectrograms, campaign plots and report.md')
+HELP = (
+    'Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
+    'spectrograms, campaign plots and report.md'
+)
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
@@ -26,19 +28,40 @@ _PROGRESS_PERIOD_S = 2.0
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `analyze`."""
-    parser.add_argument('inputs', nargs='+', type=Path, metavar='INPUT',
-                        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files')
+    parser.add_argument(
+        'inputs',
+        nargs='+',
+        type=Path,
+        metavar='INPUT',
+        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
+    )
     parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
-    parser.add_argument('--config', type=Path, default=None,
-                        help='parameter file whose squeal_detector section sets the detector '
-                             '(default: config/bench.yaml of the workspace, if present)')
-    parser.add_argument('--sensitivity-mv-per-pa', type=float, default=None, metavar='MV',
-                        help='WAV/FLAC microphone samples are volts of this sensitivity (B&K 4189: 50)')
-    parser.add_argument('--sensitivity-mv-per-g', type=float, default=None, metavar='MV',
-                        help='WAV/FLAC accelerometer samples are volts of this sensitivity (B&K 4506: 100)')
-    parser.add_argument('--channels', default='audio,vibration',
-                        help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers '
-                             '(default: %(default)s)')
+    parser.add_argument(
+        '--config',
+        type=Path,
+        default=None,
+        help='parameter file whose squeal_detector section sets the detector '
+        '(default: config/bench.yaml of the workspace, if present)',
+    )
+    parser.add_argument(
+        '--sensitivity-mv-per-pa',
+        type=float,
+        default=None,
+        metavar='MV',
+        help='WAV/FLAC microphone samples are volts of this sensitivity (B&K 4189: 50)',
+    )
+    parser.add_argument(
+        '--sensitivity-mv-per-g',
+        type=float,
+        default=None,
+        metavar='MV',
+        help='WAV/FLAC accelerometer samples are volts of this sensitivity (B&K 4506: 100)',
+    )
+    parser.add_argument(
+        '--channels',
+        default='audio,vibration',
+        help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers (default: %(default)s)',
+    )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
 
@@ -73,8 +96,11 @@ class _Progress:
         self.last = now
         elapsed = now - self.started
         eta = elapsed * (1.0 - share) / share if share > 0 else math.nan
-        print(f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)', file=sys.stderr,
-              flush=True)
+        print(
+            f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)',
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def _stamp_s(stamp: Any) -> float:
@@ -101,11 +127,17 @@ class ChunkMerger:
             last = parts[-1]
             first = parts[0]
             n = len(last.data)
-            continues = (chunk.first_sample_index == last.first_sample_index + n
-                         and chunk.sample_rate_hz == first.sample_rate_hz and chunk.unit == first.unit
-                         and chunk.full_scale == first.full_scale
-                         and abs(chunk.stamp_s - (first.stamp_s + (chunk.first_sample_index - first.first_sample_index)
-                                                  / first.sample_rate_hz)) <= 1e-6)
+            continues = (
+                chunk.first_sample_index == last.first_sample_index + n
+                and chunk.sample_rate_hz == first.sample_rate_hz
+                and chunk.unit == first.unit
+                and chunk.full_scale == first.full_scale
+                and abs(
+                    chunk.stamp_s
+                    - (first.stamp_s + (chunk.first_sample_index - first.first_sample_index) / first.sample_rate_hz)
+                )
+                <= 1e-6
+            )
             if not continues:
                 self._flush(chunk.channel)
         self._parts.setdefault(chunk.channel, []).append(chunk)
@@ -157,19 +189,37 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
             msgtype = conn.msgtype
             msg = reader.deserialize(raw, msgtype)
             if msgtype == SIGNAL_CHUNK:
-                merger.add(Chunk(msg.channel, msg.unit, float(msg.sample_rate_hz), int(msg.first_sample_index),
-                                 _stamp_s(msg.header.stamp), np.asarray(msg.data), float(msg.full_scale)))
+                merger.add(
+                    Chunk(
+                        msg.channel,
+                        msg.unit,
+                        float(msg.sample_rate_hz),
+                        int(msg.first_sample_index),
+                        _stamp_s(msg.header.stamp),
+                        np.asarray(msg.data),
+                        float(msg.full_scale),
+                    )
+                )
             elif msgtype == OPERATING_POINT:
-                analyzer.operating_point(_stamp_s(msg.header.stamp), OperatingPoint(
-                    msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
+                analyzer.operating_point(
+                    _stamp_s(msg.header.stamp),
+                    OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)),
+                )
             elif msgtype == FLUID_PRESSURE:
                 analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
             elif msgtype == BENCH_STATUS:
                 stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
-                runlog.update(stamp_ns, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
-                              state=msg.state, state_name=msg.state_name,
-                              pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                              speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
+                runlog.update(
+                    stamp_ns,
+                    run_id=msg.run_id,
+                    matrix=msg.matrix_name,
+                    step_index=msg.step_index,
+                    state=msg.state,
+                    state_name=msg.state_name,
+                    pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                    speed_setpoint_rpm=msg.speed_setpoint_rpm,
+                    message=msg.message,
+                )
             if progress is not None and i % 200 == 0 and end_ns > start_ns:
                 progress((timestamp_ns - start_ns) / (end_ns - start_ns))
     merger.flush()
@@ -181,8 +231,19 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
             spans = [StepSpan(**s) for s in read_index(path).get('steps', [])]
         except Exception:
             spans = []
-    steps = [Step(s.run_id, s.step_index, s.start_ns * 1e-9, s.end_ns * 1e-9, s.pressure_setpoint_bar,
-                  s.speed_setpoint_rpm, s.matrix, s.outcome) for s in spans]
+    steps = [
+        Step(
+            s.run_id,
+            s.step_index,
+            s.start_ns * 1e-9,
+            s.end_ns * 1e-9,
+            s.pressure_setpoint_bar,
+            s.speed_setpoint_rpm,
+            s.matrix,
+            s.outcome,
+        )
+        for s in spans
+    ]
     return analyzer.finish(steps)
 
 
@@ -214,9 +275,14 @@ def run(args: argparse.Namespace) -> int:
                 msg = f'{path}: no such file or folder'
                 raise BenchError(msg)
             if is_audio_file(path):
-                analysis = analyze_audio_file(path, settings, channels=channels,
-                                              sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
-                                              sensitivity_mv_per_g=args.sensitivity_mv_per_g, progress=progress)
+                analysis = analyze_audio_file(
+                    path,
+                    settings,
+                    channels=channels,
+                    sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
+                    sensitivity_mv_per_g=args.sensitivity_mv_per_g,
+                    progress=progress,
+                )
             elif _is_bag(path):
                 analysis = analyze_bag(path, settings, progress)
             else:
@@ -235,8 +301,12 @@ def run(args: argparse.Namespace) -> int:
         if not args.quiet:
             speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
             squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
-            print(f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                  f'{squeals} squeals, {len(analysis.steps)} brake applications', file=sys.stderr, flush=True)
+            print(
+                f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
+                f'{squeals} squeals, {len(analysis.steps)} brake applications',
+                file=sys.stderr,
+                flush=True,
+            )
     if not analyses:
         print('brake-bench analyze: nothing could be analysed', file=sys.stderr)
         return 2

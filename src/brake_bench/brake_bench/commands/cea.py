@@ -51,24 +51,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     q.add_argument('--all', action='store_true', help='list every mode, not only the unstable ones')
     q.add_argument('--json', action='store_true', help='print JSON')
     im = sub.add_parser('import', help='build a table from Abaqus .dat complex eigenvalue output (manifest CSV)')
-    im.add_argument('--manifest', type=Path, required=True, help='CSV: file,pressure_bar,speed_rpm,mu,'
-                    'disc_temperature_c')
+    im.add_argument(
+        '--manifest', type=Path, required=True, help='CSV: file,pressure_bar,speed_rpm,mu,disc_temperature_c'
+    )
     im.add_argument('--out', type=Path, required=True, help='table file to write')
     pl = sub.add_parser('plot', help='the thesis figures 5.8, 5.9, 6.1, 6.2, 6.4 from the engine, as PNG')
     pl.add_argument('--out', type=Path, required=True, help='output directory')
 
 
 def _mode_dict(m) -> dict[str, float | str]:
-    return {'frequency_hz': m.frequency_hz, 'real_part_per_s': m.real_part_per_s, 'damping_ratio': m.damping_ratio,
-            'label': m.label, 'disc_participation': m.disc_participation}
+    return {
+        'frequency_hz': m.frequency_hz,
+        'real_part_per_s': m.real_part_per_s,
+        'damping_ratio': m.damping_ratio,
+        'label': m.label,
+        'disc_participation': m.disc_participation,
+    }
 
 
 def _print_modes(modes, header: str) -> None:
     print(header)
     print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping [-]":>12s}  {"disc share":>10s}  label')
     for m in modes:
-        print(f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
-              f'{m.disc_participation:10.2f}  {m.label}')
+        print(
+            f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
+            f'{m.disc_participation:10.2f}  {m.label}'
+        )
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -76,8 +84,12 @@ def _sweep(args: argparse.Namespace) -> int:
     from cea_predictor.table import sweep
 
     axes = dict(DEFAULT_AXES)
-    for name, text in (('pressure_bar', args.pressure_bar), ('speed_rpm', args.speed_rpm), ('mu', args.mu),
-                       ('disc_temperature_c', args.temperature_c)):
+    for name, text in (
+        ('pressure_bar', args.pressure_bar),
+        ('speed_rpm', args.speed_rpm),
+        ('mu', args.mu),
+        ('disc_temperature_c', args.temperature_c),
+    ):
         if text is not None:
             axes[name] = parse_axis(text)
     total = 1
@@ -88,13 +100,19 @@ def _sweep(args: argparse.Namespace) -> int:
     def progress(done: int, n: int) -> None:
         el = time.perf_counter() - start
         eta = el / done * (n - done) if done else 0.0
-        print(f'\rsweep {done}/{n} points ({100.0 * done / n:5.1f} %), {el:6.1f} s, eta {eta:5.1f} s',
-              end='' if done < n else '\n', file=sys.stderr, flush=True)
+        print(
+            f'\rsweep {done}/{n} points ({100.0 * done / n:5.1f} %), {el:6.1f} s, eta {eta:5.1f} s',
+            end='' if done < n else '\n',
+            file=sys.stderr,
+            flush=True,
+        )
 
     table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
     path = table.save(args.out or default_table_path())
-    print(f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
-          f'in {time.perf_counter() - start:.1f} s')
+    print(
+        f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
+        f'in {time.perf_counter() - start:.1f} s'
+    )
     return 0
 
 
@@ -106,34 +124,57 @@ def _query(args: argparse.Namespace) -> int:
         pred = table.lookup(args.pressure_bar, args.speed_rpm, args.temperature_c, args.mu)
         modes = pred.modes if args.all else pred.unstable
         if args.json:
-            json.dump({'table_id': pred.table_id, 'grid_distance': pred.grid_distance,
-                       'outside_grid': pred.outside_grid, 'pressure_bar': pred.pressure_bar,
-                       'speed_rpm': pred.speed_rpm, 'mu': pred.mu, 'disc_temperature_c': pred.disc_temperature_c,
-                       'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes]},
-                      sys.stdout, indent=2)
+            json.dump(
+                {
+                    'table_id': pred.table_id,
+                    'grid_distance': pred.grid_distance,
+                    'outside_grid': pred.outside_grid,
+                    'pressure_bar': pred.pressure_bar,
+                    'speed_rpm': pred.speed_rpm,
+                    'mu': pred.mu,
+                    'disc_temperature_c': pred.disc_temperature_c,
+                    'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes],
+                },
+                sys.stdout,
+                indent=2,
+            )
             print()
         else:
-            flag = 'OUTSIDE the grid: no modes (never extrapolated)' if pred.outside_grid else \
-                f'{pred.grid_distance:.2f} grid steps from the nearest grid point'
+            flag = (
+                'OUTSIDE the grid: no modes (never extrapolated)'
+                if pred.outside_grid
+                else f'{pred.grid_distance:.2f} grid steps from the nearest grid point'
+            )
             _print_modes(modes, f'{pred.table_id}: {flag}; {len(pred.unstable)} unstable')
         return 0
     from cea_predictor.conditions import OperatingConditions
     from cea_predictor.engine import default_model, solve
 
-    default_model()   # load the model first: solve_ms is the solve alone
+    default_model()  # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)
     t0 = time.perf_counter()
     result = solve(c, args.effects or None)
     ms = (time.perf_counter() - t0) * 1e3
     modes = result.modes if args.all else result.unstable
     if args.json:
-        json.dump({'conditions': c.as_dict(), 'effects': dict(result.effects), 'solve_ms': ms,
-                   'unstable_count': len(result.unstable),
-                   'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes]}, sys.stdout, indent=2)
+        json.dump(
+            {
+                'conditions': c.as_dict(),
+                'effects': dict(result.effects),
+                'solve_ms': ms,
+                'unstable_count': len(result.unstable),
+                'modes' if args.all else 'unstable_modes': [_mode_dict(m) for m in modes],
+            },
+            sys.stdout,
+            indent=2,
+        )
         print()
     else:
-        _print_modes(modes, f'{c.pressure_bar:g} bar, {c.speed_rpm:g} rpm, mu {c.mu:g}, {c.disc_temperature_c:g} '
-                     f'degC, set {c.pad_set}, slot {c.slot}: {len(result.unstable)} unstable ({ms:.1f} ms)')
+        _print_modes(
+            modes,
+            f'{c.pressure_bar:g} bar, {c.speed_rpm:g} rpm, mu {c.mu:g}, {c.disc_temperature_c:g} '
+            f'degC, set {c.pad_set}, slot {c.slot}: {len(result.unstable)} unstable ({ms:.1f} ms)',
+        )
     return 0
 
 

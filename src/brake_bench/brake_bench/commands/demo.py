@@ -12,25 +12,44 @@ import argparse
 import time
 from pathlib import Path
 
-HELP = ('Run the short matrix on the simulated bench faster than real time: whole graph, recording, analysis '
-        'and report, in a few minutes.')
+HELP = (
+    'Run the short matrix on the simulated bench faster than real time: whole graph, recording, analysis '
+    'and report, in a few minutes.'
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `demo`."""
     from brake_bench.bringup import default_config_path
 
-    parser.add_argument('--out', type=Path, default=Path('demo_out') / time.strftime('demo_%Y%m%d_%H%M%S'),
-                        help='output folder to create: recording/, analysis/, logs/, report (default: %(default)s)')
-    parser.add_argument('--matrix', default='demo',
-                        help='test matrix under config/matrices/ or a YAML path (default: %(default)s)')
-    parser.add_argument('--rate', type=float, default=2.0,
-                        help='simulated seconds per wall second (default: %(default)s; 0 = as fast as possible)')
+    parser.add_argument(
+        '--out',
+        type=Path,
+        default=Path('demo_out') / time.strftime('demo_%Y%m%d_%H%M%S'),
+        help='output folder to create: recording/, analysis/, logs/, report (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--matrix', default='demo', help='test matrix under config/matrices/ or a YAML path (default: %(default)s)'
+    )
+    parser.add_argument(
+        '--rate',
+        type=float,
+        default=2.0,
+        help='simulated seconds per wall second (default: %(default)s; 0 = as fast as possible)',
+    )
     parser.add_argument('--seed', type=int, default=0, help="the simulated bench's random seed (default: 0)")
-    parser.add_argument('--config', type=Path, default=default_config_path(),
-                        help='ROS parameter file of the graph (default: %(default)s)')
-    parser.add_argument('--timeout-s', type=float, default=900.0,
-                        help='give up (stop the run) after this much wall time [s] (default: %(default)s)')
+    parser.add_argument(
+        '--config',
+        type=Path,
+        default=default_config_path(),
+        help='ROS parameter file of the graph (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--timeout-s',
+        type=float,
+        default=900.0,
+        help='give up (stop the run) after this much wall time [s] (default: %(default)s)',
+    )
     parser.add_argument('--no-analysis', action='store_true', help='record only; skip analysis and report')
     parser.add_argument('--verbose', action='store_true', help="copy every node's output to the console")
 
@@ -65,10 +84,14 @@ def run(args: argparse.Namespace) -> int:
     stop = threading.Event()
     previous = {s: signal.signal(s, lambda _n, _f: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     names = [n.name for n in config.nodes]
-    print(f'brake-bench demo: starting {len(names)} nodes ({", ".join(names)}), sim time at {args.rate:g}x '
-          f'real time; logs in {out / "logs"}', flush=True)
-    graph = Graph(config, out / 'logs', echo=sys.stdout if args.verbose else None,
-                  extra_ros_args=['-p', 'use_sim_time:=true'])
+    print(
+        f'brake-bench demo: starting {len(names)} nodes ({", ".join(names)}), sim time at {args.rate:g}x '
+        f'real time; logs in {out / "logs"}',
+        flush=True,
+    )
+    graph = Graph(
+        config, out / 'logs', echo=sys.stdout if args.verbose else None, extra_ros_args=['-p', 'use_sim_time:=true']
+    )
     session = BenchSession()
     code = 1
     final = None
@@ -77,13 +100,20 @@ def run(args: argparse.Namespace) -> int:
         missing = graph.wait_ready(session.nodes_up, config.startup_timeout_s + 20.0)
         if missing or graph.dead():
             dead = ', '.join(f'{p.spec.name} (exit {p.returncode}, log {p.log_path})' for p in graph.dead())
-            print(f'brake-bench demo: graph did not come up: missing {", ".join(missing) or "-"}; '
-                  f'dead {dead or "-"}', file=sys.stderr)
+            print(
+                f'brake-bench demo: graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}',
+                file=sys.stderr,
+            )
             return 1
-        final = session.run_matrix(args.matrix, run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
-                                   timeout_s=args.timeout_s, stop=stop, alive=lambda: not graph.dead(),
-                                   log=lambda line: print(line, flush=True))
-        time.sleep(1.0)            # the recorder receives the last messages
+        final = session.run_matrix(
+            args.matrix,
+            run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
+            timeout_s=args.timeout_s,
+            stop=stop,
+            alive=lambda: not graph.dead(),
+            log=lambda line: print(line, flush=True),
+        )
+        time.sleep(1.0)  # the recorder receives the last messages
     except BenchError as exc:
         print(f'brake-bench demo: {exc}', file=sys.stderr)
         return 1
@@ -102,14 +132,19 @@ def run(args: argparse.Namespace) -> int:
     print(recording_summary(recording), flush=True)
     ok = final is not None and final.state_name == 'DONE'
     if not ok:
-        print(f'brake-bench demo: the run ended {final.state_name if final else "without status"}: '
-              f'{final.message if final else ""}', file=sys.stderr)
+        print(
+            f'brake-bench demo: the run ended {final.state_name if final else "without status"}: '
+            f'{final.message if final else ""}',
+            file=sys.stderr,
+        )
     if args.no_analysis:
         return 0 if ok else 1
     report = _analyse(recording, out, args, final)
     wall = time.monotonic() - wall0
-    print(f'\nbrake-bench demo: done in {wall:.0f} s wall ({bench_wall:.0f} s for bring-up and run, '
-          f'{wall - bench_wall:.0f} s for analysis and report)')
+    print(
+        f'\nbrake-bench demo: done in {wall:.0f} s wall ({bench_wall:.0f} s for bring-up and run, '
+        f'{wall - bench_wall:.0f} s for analysis and report)'
+    )
     print(f'  recording : {recording}   (play: brake-bench play {recording})')
     print(f'  analysis  : {out / "analysis"}')
     if report is not None:

@@ -21,43 +21,76 @@ DEFAULT_VALIDATION_MATRIX = Path('config/gap/validation_matrix.yaml')
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Sub-subcommands diagnose and validate."""
     sub = parser.add_subparsers(dest='gap_command', metavar='ACTION', required=True)
-    d = sub.add_parser('diagnose', help='diagnose measured runs: gap.json, report and plots',
-                       description='Match the baseline CEA to measured squeal, localise the gap, fit each candidate '
-                       'effect on training runs and rank them on held-out runs.')
-    d.add_argument('--measured', nargs='+', type=Path, required=True,
-                   help='analysis directories (events.csv + runs.csv from `brake-bench analyze`), events.csv '
-                   'files, or bags (analysed first)')
+    d = sub.add_parser(
+        'diagnose',
+        help='diagnose measured runs: gap.json, report and plots',
+        description='Match the baseline CEA to measured squeal, localise the gap, fit each candidate '
+        'effect on training runs and rank them on held-out runs.',
+    )
+    d.add_argument(
+        '--measured',
+        nargs='+',
+        type=Path,
+        required=True,
+        help='analysis directories (events.csv + runs.csv from `brake-bench analyze`), events.csv '
+        'files, or bags (analysed first)',
+    )
     d.add_argument('--out', type=Path, required=True, help='output directory')
     _common(d)
-    v = sub.add_parser('validate', help='blind validation on simulated campaigns: accuracy, false attributions',
-                       description='Simulate campaigns with a randomly drawn effect (withheld), diagnose, score.')
+    v = sub.add_parser(
+        'validate',
+        help='blind validation on simulated campaigns: accuracy, false attributions',
+        description='Simulate campaigns with a randomly drawn effect (withheld), diagnose, score.',
+    )
     v.add_argument('--trials', type=int, default=60, help='number of trials (default: %(default)s)')
     v.add_argument('--seed', type=int, default=1, help='seed of the trial draw (default: %(default)s)')
     v.add_argument('--out', type=Path, required=True, help='output directory')
-    v.add_argument('--matrix', type=Path, default=DEFAULT_VALIDATION_MATRIX,
-                   help='campaign matrix of every trial (default: %(default)s)')
+    v.add_argument(
+        '--matrix',
+        type=Path,
+        default=DEFAULT_VALIDATION_MATRIX,
+        help='campaign matrix of every trial (default: %(default)s)',
+    )
     v.add_argument('--workers', type=int, default=1, help='trials run in this many processes (default: 1)')
-    v.add_argument('--signal-trials', type=int, default=0,
-                   help='also run this many candidate trials at signal level: the simulated bench plant renders '
-                   'the microphone, the squeal detector finds the events (default: %(default)s)')
+    v.add_argument(
+        '--signal-trials',
+        type=int,
+        default=0,
+        help='also run this many candidate trials at signal level: the simulated bench plant renders '
+        'the microphone, the squeal detector finds the events (default: %(default)s)',
+    )
     _common(v)
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     # defaults live in cea_predictor.gap.diagnose.DiagnosisConfig (not imported here: --help stays fast)
-    p.add_argument('--tolerance', type=float, default=None,
-                   help='matching tolerance, fraction of the predicted frequency (default: 0.05)')
+    p.add_argument(
+        '--tolerance',
+        type=float,
+        default=None,
+        help='matching tolerance, fraction of the predicted frequency (default: 0.05)',
+    )
     p.add_argument('--candidates', default='', help='comma-separated candidate effects (default: all candidates)')
-    p.add_argument('--grid-size', type=int, default=None,
-                   help='parameter values fitted over per candidate (default: 13)')
+    p.add_argument(
+        '--grid-size', type=int, default=None, help='parameter values fitted over per candidate (default: 13)'
+    )
     p.add_argument('--bootstrap', type=int, default=None, help='bootstrap resamples (default: 300)')
     p.add_argument('--no-forward', action='store_true', help='do not try a second effect')
-    p.add_argument('--min-disc-participation', type=float, default=0.0,
-                   help='only unstable modes with at least this disc share count as predicted squeal '
-                   '(the disc radiates; default: %(default)s = every unstable mode)')
-    p.add_argument('--band-hz', type=_band, default=None, metavar='LOW:HIGH',
-                   help='detector band [Hz]: only unstable modes inside it count as predicted squeal (default: the '
-                   "data's band from summary.json, else SAE J2521 1250:16000)")
+    p.add_argument(
+        '--min-disc-participation',
+        type=float,
+        default=0.0,
+        help='only unstable modes with at least this disc share count as predicted squeal '
+        '(the disc radiates; default: %(default)s = every unstable mode)',
+    )
+    p.add_argument(
+        '--band-hz',
+        type=_band,
+        default=None,
+        metavar='LOW:HIGH',
+        help='detector band [Hz]: only unstable modes inside it count as predicted squeal (default: the '
+        "data's band from summary.json, else SAE J2521 1250:16000)",
+    )
     p.add_argument('--quiet', action='store_true', help='no progress on stderr')
 
 
@@ -79,8 +112,13 @@ def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
     from cea_predictor.gap.diagnose import DiagnosisConfig
 
     cands = tuple(x.strip() for x in args.candidates.split(',') if x.strip()) or None
-    c = DiagnosisConfig(forward_selection=not args.no_forward, candidates=cands, seed=seed,
-                        min_disc_participation=args.min_disc_participation, band_hz=args.band_hz)
+    c = DiagnosisConfig(
+        forward_selection=not args.no_forward,
+        candidates=cands,
+        seed=seed,
+        min_disc_participation=args.min_disc_participation,
+        band_hz=args.band_hz,
+    )
     if args.tolerance is not None:
         c = replace(c, tolerance_rel=args.tolerance)
     if args.grid_size is not None:
@@ -140,8 +178,10 @@ def _diagnose(args: argparse.Namespace) -> int:
     print(f'identified: {verdict} ({dec.reason})')
     if d.comparison is not None:
         s = d.comparison.shrink
-        print(f'held-out shrink: frequency error {s["frequency_error"].value:+.0%}, 1-F1 {s["one_minus_f1"].value:+.0%}'
-              f', gap score {s["score"].value:+.0%}')
+        print(
+            f'held-out shrink: frequency error {s["frequency_error"].value:+.0%}, 1-F1 {s["one_minus_f1"].value:+.0%}'
+            f', gap score {s["score"].value:+.0%}'
+        )
     print(f'wrote {files["gap.json"]} and {files["report"]} ({d.elapsed_s:.1f} s, {d.n_solves} solves)')
     return 0
 
@@ -167,13 +207,21 @@ def _validate(args: argparse.Namespace) -> int:
         done[0] += 1
         if not args.quiet:
             mark = 'ok ' if r.correct else 'BAD'
-            print(f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
-                  f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)', file=sys.stderr, flush=True)
+            print(
+                f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
+                f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)',
+                file=sys.stderr,
+                flush=True,
+            )
 
     config = _config(args)
     v = validate(args.trials, args.seed, steps, solve, effects, config, progress=on_trial, workers=args.workers)
-    meta: dict[str, object] = {'matrix': str(args.matrix), 'seed': args.seed, 'level': 'event',
-                               'engine_revision': _revision()}
+    meta: dict[str, object] = {
+        'matrix': str(args.matrix),
+        'seed': args.seed,
+        'level': 'event',
+        'engine_revision': _revision(),
+    }
     files = write_validation(v, args.out, effects, meta)
     s = v.summary
     print(json.dumps(s, indent=2))
@@ -186,8 +234,14 @@ def _validate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _signal_trials(args: argparse.Namespace, v: Validation, steps: list[Step], solve: SolveFn,
-                   effects: dict[str, EffectInfo], config: DiagnosisConfig) -> Validation:
+def _signal_trials(
+    args: argparse.Namespace,
+    v: Validation,
+    steps: list[Step],
+    solve: SolveFn,
+    effects: dict[str, EffectInfo],
+    config: DiagnosisConfig,
+) -> Validation:
     """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
     from dataclasses import replace
 
@@ -199,12 +253,20 @@ def _signal_trials(args: argparse.Namespace, v: Validation, steps: list[Step], s
     results = []
     for i, spec in enumerate(specs, 1):
         _say(args, f'  signal-level trial {i}/{len(specs)}: rendering {len(plant_steps)} steps and detecting')
-        campaign = plant_campaign(plant_steps, seed=spec.seed, truth=cea_truth({spec.effect: spec.value}),
-                                  level='signal', source=f'signal{spec.index}')
+        campaign = plant_campaign(
+            plant_steps,
+            seed=spec.seed,
+            truth=cea_truth({spec.effect: spec.value}),
+            level='signal',
+            source=f'signal{spec.index}',
+        )
         r, _ = run_trial(spec, plant_steps, solve, effects, config, campaign=campaign)
         results.append(r)
-        _say(args, f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
-                   f'{r.elapsed_s:.1f} s)')
+        _say(
+            args,
+            f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
+            f'{r.elapsed_s:.1f} s)',
+        )
     return summarise(results, effects)
 
 
@@ -213,10 +275,16 @@ def _revision() -> str:
     import subprocess
 
     try:
-        rev = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
-                             check=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor',
-                                'config/cea'], capture_output=True, text=True, check=True, timeout=10).stdout
+        rev = subprocess.run(
+            ['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True, timeout=10
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea'],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=10,
+        ).stdout
     except (OSError, subprocess.SubprocessError):
         return 'unknown'
     return rev + ('+dirty' if dirty.strip() else '')

@@ -16,11 +16,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--rate', type=float, default=1.0, help='playback speed, 1.0 = real time (default: 1.0)')
     parser.add_argument('--topics', default='', help='comma-separated topics to play (default: all but outputs)')
     parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
-    parser.add_argument('--wait-for', default=None,
-                        help='comma-separated topics that must have a subscriber before playing '
-                             '(default: from the config)')
-    parser.add_argument('--config', type=Path, default=default_config_path(),
-                        help='ROS parameter file with a bench_player section (default: %(default)s)')
+    parser.add_argument(
+        '--wait-for',
+        default=None,
+        help='comma-separated topics that must have a subscriber before playing (default: from the config)',
+    )
+    parser.add_argument(
+        '--config',
+        type=Path,
+        default=default_config_path(),
+        help='ROS parameter file with a bench_player section (default: %(default)s)',
+    )
 
 
 def player_ros_args(args: argparse.Namespace) -> list[str]:
@@ -53,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
 
     def play() -> None:
-        bag_paths(Path(args.bag).expanduser())        # refuse a path that is no recording before any ROS set-up
+        bag_paths(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
         from brake_bench.nodes.player import main
 
         main(['brake-bench-play', *player_ros_args(args)])

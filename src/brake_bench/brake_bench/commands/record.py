@@ -12,14 +12,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `record`."""
     from brake_bench.bringup import default_config_path
 
-    parser.add_argument('--out', type=Path, default=None,
-                        help='recording folder to create (default: recordings/bench_<date>_<time>)')
-    parser.add_argument('--config', type=Path, default=default_config_path(),
-                        help='ROS parameter file with a bench_recorder section (default: %(default)s)')
-    parser.add_argument('--split-s', type=float, default=None,
-                        help='start a new bag every this many seconds: the most a hard kill can lose [s]')
-    parser.add_argument('--topics', default='',
-                        help='comma-separated topics to record instead of the configured ones (types discovered)')
+    parser.add_argument(
+        '--out', type=Path, default=None, help='recording folder to create (default: recordings/bench_<date>_<time>)'
+    )
+    parser.add_argument(
+        '--config',
+        type=Path,
+        default=default_config_path(),
+        help='ROS parameter file with a bench_recorder section (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--split-s',
+        type=float,
+        default=None,
+        help='start a new bag every this many seconds: the most a hard kill can lose [s]',
+    )
+    parser.add_argument(
+        '--topics',
+        default='',
+        help='comma-separated topics to record instead of the configured ones (types discovered)',
+    )
     parser.add_argument('--sim-time', action='store_true', help='stamp messages with /clock time (use_sim_time)')
 
 

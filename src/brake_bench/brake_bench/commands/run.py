@@ -14,10 +14,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `run`."""
     parser.add_argument('matrix', help='test matrix under config/matrices/ (name) or a YAML path')
     parser.add_argument('--run-id', default='', help='id of the run (default: <matrix>_<date>_<time>)')
-    parser.add_argument('--timeout-s', type=float, default=24 * 3600.0,
-                        help='stop the run after this much wall time [s] (default: %(default)g)')
-    parser.add_argument('--wait-s', type=float, default=30.0,
-                        help='how long to wait for the controller to answer [s] (default: %(default)g)')
+    parser.add_argument(
+        '--timeout-s',
+        type=float,
+        default=24 * 3600.0,
+        help='stop the run after this much wall time [s] (default: %(default)g)',
+    )
+    parser.add_argument(
+        '--wait-s',
+        type=float,
+        default=30.0,
+        help='how long to wait for the controller to answer [s] (default: %(default)g)',
+    )
 
 
 def run(args: argparse.Namespace) -> int:

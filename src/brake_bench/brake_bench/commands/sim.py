@@ -13,7 +13,7 @@ import sys
 HELP = 'Simulated bench: list the CEA effect models (effects), simulate a campaign (campaign)'
 
 ACTIONS: dict[str, str] = {
-    'effects': 'brake_bench.commands.sim',           # this module: EFFECTS_HELP / add_effects_arguments / run_effects
+    'effects': 'brake_bench.commands.sim',  # this module: EFFECTS_HELP / add_effects_arguments / run_effects
     'campaign': 'brake_bench.commands.sim_campaign',
 }
 
@@ -37,8 +37,10 @@ def run_effects(args: argparse.Namespace) -> int:
     print(f'{"effect":26s} {"parameter":38s} {"unit":6s} {"range":>18s} {"default":>8s}  candidate')
     for s in specs:
         rng = f'[{s["low"]:g}, {s["high"]:g}]'
-        print(f'{s["name"]:26s} {s["parameter"]:38s} {s["unit"]:6s} {rng:>18s} {s["default"]:>8g}  '
-              f'{"yes" if s["candidate"] else "no (control)"}')
+        print(
+            f'{s["name"]:26s} {s["parameter"]:38s} {s["unit"]:6s} {rng:>18s} {s["default"]:>8g}  '
+            f'{"yes" if s["candidate"] else "no (control)"}'
+        )
     return 0
 
 

@@ -23,22 +23,41 @@ HELP = 'Simulate a campaign at event level: truth = CEA + effects, noise, pad sc
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `sim campaign`."""
-    parser.add_argument('--matrix', type=Path, required=True,
-                        help='test matrix YAML (config/matrices/*.yaml or config/gap/validation_matrix.yaml)')
-    parser.add_argument('--effects', default='',
-                        help='truth effects NAME=VALUE,... in their physical units (see `brake-bench sim effects`); '
-                        'default: none (truth = baseline CEA)')
-    parser.add_argument('--truth', type=Path, default=None,
-                        help="the simulated bench's truth file (config/sim/truth.yaml): its cea_engine effects, "
-                        'growth law and radiation by disc participation (overrides --effects)')
+    parser.add_argument(
+        '--matrix',
+        type=Path,
+        required=True,
+        help='test matrix YAML (config/matrices/*.yaml or config/gap/validation_matrix.yaml)',
+    )
+    parser.add_argument(
+        '--effects',
+        default='',
+        help='truth effects NAME=VALUE,... in their physical units (see `brake-bench sim effects`); '
+        'default: none (truth = baseline CEA)',
+    )
+    parser.add_argument(
+        '--truth',
+        type=Path,
+        default=None,
+        help="the simulated bench's truth file (config/sim/truth.yaml): its cea_engine effects, "
+        'growth law and radiation by disc participation (overrides --effects)',
+    )
     parser.add_argument('--seed', type=int, default=0, help='random seed (default: %(default)s)')
     parser.add_argument('--repeats', type=int, default=None, help='repeat every step this many times')
     parser.add_argument('--out', type=Path, required=True, help='output directory (events.csv, runs.csv)')
-    parser.add_argument('--level', choices=('event', 'plant', 'signal'), default='event',
-                        help='event: gap simulator over the CEA engine; plant: the simulated bench plant; '
-                        'signal: plant audio in volts through the squeal detector (default: %(default)s)')
-    parser.add_argument('--hold-s', type=float, default=5.0,
-                        help='pressure hold per application at plant/signal level (default: %(default)s)')
+    parser.add_argument(
+        '--level',
+        choices=('event', 'plant', 'signal'),
+        default='event',
+        help='event: gap simulator over the CEA engine; plant: the simulated bench plant; '
+        'signal: plant audio in volts through the squeal detector (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--hold-s',
+        type=float,
+        default=5.0,
+        help='pressure hold per application at plant/signal level (default: %(default)s)',
+    )
 
 
 def parse_effects(text: str) -> dict[str, float]:
@@ -61,8 +80,15 @@ def parse_effects(text: str) -> dict[str, float]:
     return out
 
 
-def plant_campaign(steps: Sequence[Step], *, seed: int = 0, truth: object | None = None, level: str = 'plant',
-                   hold_s: float = 5.0, source: str = 'plant') -> Campaign:
+def plant_campaign(
+    steps: Sequence[Step],
+    *,
+    seed: int = 0,
+    truth: object | None = None,
+    level: str = 'plant',
+    hold_s: float = 5.0,
+    source: str = 'plant',
+) -> Campaign:
     """A campaign on the simulated bench plant: ground-truth tones (plant) or detector events (signal).
 
     Steps run in order on one plant (its disc heats and cools as on the bench); a step's
@@ -92,14 +118,45 @@ def plant_campaign(steps: Sequence[Step], *, seed: int = 0, truth: object | None
             if level == 'plant':
                 for tone in r.tones:
                     dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
-                    events.append(Event(source, 'audio', tone.onset_s, tone.end_s, tone.frequency_hz, dba, 1,
-                                        run_id, k, tone.peak_spl_db, float('nan'), p_meas, v_meas, t_meas))
+                    events.append(
+                        Event(
+                            source,
+                            'audio',
+                            tone.onset_s,
+                            tone.end_s,
+                            tone.frequency_hz,
+                            dba,
+                            1,
+                            run_id,
+                            k,
+                            tone.peak_spl_db,
+                            float('nan'),
+                            p_meas,
+                            v_meas,
+                            t_meas,
+                        )
+                    )
             else:
                 pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
                 for e in detect_samples(pa, r.sample_rate_hz, channel='audio', unit='Pa', start_s=r.start_s).events:
-                    events.append(Event(source, e.channel, e.start_s, e.end_s, e.frequency_hz, e.peak_spl_dba,
-                                        e.harmonic_order, run_id, k, e.peak_spl_db, e.prominence_db, p_meas, v_meas,
-                                        t_meas))
+                    events.append(
+                        Event(
+                            source,
+                            e.channel,
+                            e.start_s,
+                            e.end_s,
+                            e.frequency_hz,
+                            e.peak_spl_dba,
+                            e.harmonic_order,
+                            run_id,
+                            k,
+                            e.peak_spl_db,
+                            e.prominence_db,
+                            p_meas,
+                            v_meas,
+                            t_meas,
+                        )
+                    )
             k += 1
     return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
 
@@ -112,10 +169,13 @@ def cea_truth(effects: Mapping[str, float], truth_path: Path | None = None) -> o
 
     data = yaml.safe_load(Path(truth_path or default_truth_path()).read_text()) or {}
     section = data.get('cea_engine') or {}
-    return CeaTruth(dict(effects), mu=float(section.get('mu', 0.4)),
-                    growth_scale=float(section.get('growth_scale', 1.0)),
-                    growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
-                    frequency_limit_hz=float(section.get('frequency_limit_hz', 10000.0)))
+    return CeaTruth(
+        dict(effects),
+        mu=float(section.get('mu', 0.4)),
+        growth_scale=float(section.get('growth_scale', 1.0)),
+        growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
+        frequency_limit_hz=float(section.get('frequency_limit_hz', 10000.0)),
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -165,11 +225,21 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     write_events_csv(out / 'events.csv', campaign.events)
     write_runs_csv(out / 'runs.csv', campaign)
-    meta = {'matrix': str(args.matrix), 'seed': args.seed, 'level': args.level, 'truth_effects': truth, 'mu': mu,
-            'truth_file': None if args.truth is None else str(args.truth),
-            'n_runs': len(campaign), 'n_squeal_runs': int(campaign.squeal().sum()), 'n_events': len(campaign.events),
-            'note': 'the truth is for scoring only; the diagnosis never reads this file'}
+    meta = {
+        'matrix': str(args.matrix),
+        'seed': args.seed,
+        'level': args.level,
+        'truth_effects': truth,
+        'mu': mu,
+        'truth_file': None if args.truth is None else str(args.truth),
+        'n_runs': len(campaign),
+        'n_squeal_runs': int(campaign.squeal().sum()),
+        'n_events': len(campaign.events),
+        'note': 'the truth is for scoring only; the diagnosis never reads this file',
+    }
     (out / 'campaign.json').write_text(json.dumps(meta, indent=2) + '\n')
-    print(f'{len(campaign)} brake applications, {meta["n_squeal_runs"]} with squeal, {len(campaign.events)} events '
-          f'-> {out}/events.csv, runs.csv')
+    print(
+        f'{len(campaign)} brake applications, {meta["n_squeal_runs"]} with squeal, {len(campaign.events)} events '
+        f'-> {out}/events.csv, runs.csv'
+    )
     return 0

@@ -28,6 +28,8 @@ def run(_args: argparse.Namespace) -> int:
     finally:
         session.close()
     step = f'step {s.step_index + 1}/{s.step_count}' if s.step_count else 'no step'
-    print(f'{s.state_name}  run {s.run_id or "-"}  matrix {s.matrix_name or "-"}  {step}  '
-          f'{100 * s.progress:.1f} %  {s.speed_setpoint_rpm:.1f} rpm  {s.pressure_setpoint_bar:.2f} bar  {s.message}')
+    print(
+        f'{s.state_name}  run {s.run_id or "-"}  matrix {s.matrix_name or "-"}  {step}  '
+        f'{100 * s.progress:.1f} %  {s.speed_setpoint_rpm:.1f} rpm  {s.pressure_setpoint_bar:.2f} bar  {s.message}'
+    )
     return 0

@@ -16,14 +16,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `up`."""
     from brake_bench.bringup import default_config_path
 
-    parser.add_argument('--config', type=Path, default=default_config_path(),
-                        help='ROS parameter file with a brake_bench_up section (default: %(default)s)')
+    parser.add_argument(
+        '--config',
+        type=Path,
+        default=default_config_path(),
+        help='ROS parameter file with a brake_bench_up section (default: %(default)s)',
+    )
     parser.add_argument('--only', default='', help='comma-separated node names to start (default: all)')
     parser.add_argument('--exclude', default='', help='comma-separated node names not to start')
-    parser.add_argument('--log-dir', type=Path, default=Path('log/up'),
-                        help='one log file per node is written here (default: %(default)s)')
-    parser.add_argument('--sim-time', action='store_true',
-                        help='run every node with use_sim_time:=true (the simulated bench publishes /clock)')
+    parser.add_argument(
+        '--log-dir',
+        type=Path,
+        default=Path('log/up'),
+        help='one log file per node is written here (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--sim-time',
+        action='store_true',
+        help='run every node with use_sim_time:=true (the simulated bench publishes /clock)',
+    )
     parser.add_argument('--quiet', action='store_true', help="do not copy the nodes' output to the console")
 
 
@@ -58,15 +69,21 @@ def run(args: argparse.Namespace) -> int:
     try:
         missing = graph.wait_ready(is_up, config.startup_timeout_s)
         if missing and not graph.dead():
-            print(f'brake-bench up: node(s) {", ".join(missing)} did not appear on the ROS graph within '
-                  f'{config.startup_timeout_s} s (see {args.log_dir}/)', file=sys.stderr)
+            print(
+                f'brake-bench up: node(s) {", ".join(missing)} did not appear on the ROS graph within '
+                f'{config.startup_timeout_s} s (see {args.log_dir}/)',
+                file=sys.stderr,
+            )
             return 1
         if not graph.dead():
             print('brake-bench up: all nodes running; Ctrl-C or SIGTERM stops them', flush=True)
         died = graph.supervise(stop)
         if died is not None:
-            print(f'brake-bench up: node {died.spec.name!r} ({died.spec.module}) exited with code '
-                  f'{died.returncode}; stopping the others (log: {died.log_path})', file=sys.stderr)
+            print(
+                f'brake-bench up: node {died.spec.name!r} ({died.spec.module}) exited with code '
+                f'{died.returncode}; stopping the others (log: {died.log_path})',
+                file=sys.stderr,
+            )
             return 1
         print(f'brake-bench up: {signal.Signals(received[0]).name} received, stopping all nodes', flush=True)
         return 0

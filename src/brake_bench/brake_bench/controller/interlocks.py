@@ -16,16 +16,22 @@ DIAG_STALE = 3
 class InterlockLimits:
     """Limits the controller enforces; a run that would exceed them is refused at start."""
 
-    stale_pressure_s: float = 0.5        # fault when no pressure message for this long [s]
-    stale_speed_s: float = 0.5           # fault when no speed message for this long [s]
-    stale_temperature_s: float = 2.0     # fault when no temperature message for this long [s]
-    max_pressure_bar: float = 8.0        # over-pressure limit [bar]
-    max_speed_rpm: float = 400.0         # over-speed limit [rpm]
-    max_temperature_c: float = 150.0     # over-temperature limit [degC]
+    stale_pressure_s: float = 0.5  # fault when no pressure message for this long [s]
+    stale_speed_s: float = 0.5  # fault when no speed message for this long [s]
+    stale_temperature_s: float = 2.0  # fault when no temperature message for this long [s]
+    max_pressure_bar: float = 8.0  # over-pressure limit [bar]
+    max_speed_rpm: float = 400.0  # over-speed limit [rpm]
+    max_temperature_c: float = 150.0  # over-temperature limit [degC]
 
     def __post_init__(self) -> None:
-        for name in ('stale_pressure_s', 'stale_speed_s', 'stale_temperature_s', 'max_pressure_bar',
-                     'max_speed_rpm', 'max_temperature_c'):
+        for name in (
+            'stale_pressure_s',
+            'stale_speed_s',
+            'stale_temperature_s',
+            'max_pressure_bar',
+            'max_speed_rpm',
+            'max_temperature_c',
+        ):
             value = getattr(self, name)
             if not math.isfinite(value) or value <= 0.0:
                 msg = f'interlock limit {name} must be a finite number > 0, got {value!r}'
@@ -41,11 +47,11 @@ class Interlocks:
 
     def __init__(self, limits: InterlockLimits) -> None:
         self.limits = limits
-        self._pressure: tuple[float, float] | None = None      # (arrival time, value)
+        self._pressure: tuple[float, float] | None = None  # (arrival time, value)
         self._speed: tuple[float, float] | None = None
         self._temperature: tuple[float, float] | None = None
-        self._driver_errors: dict[str, str] = {}               # diagnostic name -> message while at ERROR/STALE
-        self._driver_stale: str = ''                           # driver's own stale flag, with its reason
+        self._driver_errors: dict[str, str] = {}  # diagnostic name -> message while at ERROR/STALE
+        self._driver_stale: str = ''  # driver's own stale flag, with its reason
 
     def note_pressure(self, now_s: float, pressure_bar: float) -> None:
         """Record a brake-line pressure measurement [bar] that arrived at now_s."""
@@ -101,8 +107,14 @@ class Interlocks:
             if not math.isfinite(sample[1]):
                 return f'invalid {what}: measurement is {sample[1]!r}'
         if self._driver_stale:
-            ages = {what: now_s - sample[0] for what, sample in (
-                ('pressure', self._pressure), ('speed', self._speed), ('disc temperature', self._temperature))}
+            ages = {
+                what: now_s - sample[0]
+                for what, sample in (
+                    ('pressure', self._pressure),
+                    ('speed', self._speed),
+                    ('disc temperature', self._temperature),
+                )
+            }
             oldest = max(ages, key=lambda k: ages[k])
             return f'stale sensor: {self._driver_stale} (oldest input: {oldest}, {ages[oldest]:.2f} s old)'
         if self.pressure_bar > lim.max_pressure_bar:

@@ -34,18 +34,18 @@ _TIMING_KEYS = (
 class StepTiming:
     """How one brake application is run: settling, application, hold, release and cool-down limits."""
 
-    settle_tolerance_rpm: float = 2.0      # speed counts as settled within this band of the setpoint [rpm]
-    settle_time_s: float = 1.0             # ... continuously for this long [s]
-    settle_timeout_s: float = 30.0         # fault when the speed has not settled by then [s]
-    apply_rate_bar_per_s: float = 2.0      # pressure setpoint ramp rate on application [bar/s]
-    pressure_tolerance_bar: float = 0.3    # pressure counts as reached within this band [bar]
-    apply_timeout_s: float = 10.0          # fault when the pressure is not reached this long after the ramp [s]
-    hold_s: float = 10.0                   # hold time at constant pressure: the squeal observation window [s]
-    release_rate_bar_per_s: float = 5.0    # pressure setpoint ramp rate on release [bar/s]
-    released_below_bar: float = 0.3        # pressure counts as released below this [bar]
-    release_timeout_s: float = 10.0        # fault when the pressure is not released by then [s]
-    cool_below_c: float = 40.0             # wait after the step until the disc is below this [degC]
-    cool_timeout_s: float = 600.0          # fault when the disc has not cooled by then [s]
+    settle_tolerance_rpm: float = 2.0  # speed counts as settled within this band of the setpoint [rpm]
+    settle_time_s: float = 1.0  # ... continuously for this long [s]
+    settle_timeout_s: float = 30.0  # fault when the speed has not settled by then [s]
+    apply_rate_bar_per_s: float = 2.0  # pressure setpoint ramp rate on application [bar/s]
+    pressure_tolerance_bar: float = 0.3  # pressure counts as reached within this band [bar]
+    apply_timeout_s: float = 10.0  # fault when the pressure is not reached this long after the ramp [s]
+    hold_s: float = 10.0  # hold time at constant pressure: the squeal observation window [s]
+    release_rate_bar_per_s: float = 5.0  # pressure setpoint ramp rate on release [bar/s]
+    released_below_bar: float = 0.3  # pressure counts as released below this [bar]
+    release_timeout_s: float = 10.0  # fault when the pressure is not released by then [s]
+    cool_below_c: float = 40.0  # wait after the step until the disc is below this [degC]
+    cool_timeout_s: float = 600.0  # fault when the disc has not cooled by then [s]
 
 
 @dataclass(frozen=True)
@@ -86,7 +86,7 @@ class Step:
 
     index: int
     speed_rpm: float
-    pressure_bar: float                    # constant hold pressure [bar]; for a ramp its maximum
+    pressure_bar: float  # constant hold pressure [bar]; for a ramp its maximum
     timing: StepTiming = field(default_factory=StepTiming)
     ramp: PressureRamp | None = None
     label: str = ''
@@ -113,7 +113,7 @@ class TestMatrix:
     name: str
     description: str
     steps: tuple[Step, ...]
-    source: str = ''                      # file the matrix came from
+    source: str = ''  # file the matrix came from
 
     @property
     def max_pressure_bar(self) -> float:
@@ -159,8 +159,14 @@ def _timing(base: StepTiming, values: Mapping[str, Any], where: str) -> StepTimi
                 raise BenchError(msg)
             changes[key] = v
     timing = replace(base, **changes)
-    for key in ('apply_rate_bar_per_s', 'release_rate_bar_per_s', 'settle_timeout_s', 'apply_timeout_s',
-                'release_timeout_s', 'cool_timeout_s'):
+    for key in (
+        'apply_rate_bar_per_s',
+        'release_rate_bar_per_s',
+        'settle_timeout_s',
+        'apply_timeout_s',
+        'release_timeout_s',
+        'cool_timeout_s',
+    ):
         if getattr(timing, key) <= 0.0:
             msg = f'{where}.{key} must be > 0, got {getattr(timing, key):g}'
             raise BenchError(msg)

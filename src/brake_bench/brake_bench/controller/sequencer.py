@@ -33,8 +33,9 @@ _PHASE_TEXT = {
     Phase.RELEASING: 'releasing pressure',
 }
 
-ACTIVE_PHASES = frozenset({Phase.SETTLING_SPEED, Phase.APPLYING, Phase.HOLDING, Phase.RAMPING,
-                           Phase.RELEASING, Phase.COOLING})
+ACTIVE_PHASES = frozenset(
+    {Phase.SETTLING_SPEED, Phase.APPLYING, Phase.HOLDING, Phase.RAMPING, Phase.RELEASING, Phase.COOLING}
+)
 
 
 @dataclass(frozen=True)
@@ -66,8 +67,8 @@ class StepRecord:
     pressure_bar: float
     start_s: float
     end_s: float
-    disc_temperature_after_c: float      # read after release (Fig. 5.1) [degC]
-    cooled_s: float                      # time spent cooling down before the next step [s]
+    disc_temperature_after_c: float  # read after release (Fig. 5.1) [degC]
+    cooled_s: float  # time spent cooling down before the next step [s]
 
 
 class Sequencer:
@@ -166,8 +167,11 @@ class Sequencer:
             else:
                 self._settled_since_s = math.nan
                 if elapsed > t.settle_timeout_s:
-                    return self.fault(now_s, f'speed did not settle at {step.speed_rpm:g} rpm '
-                                             f'within {t.settle_timeout_s:g} s (measured {m.speed_rpm:.1f} rpm)')
+                    return self.fault(
+                        now_s,
+                        f'speed did not settle at {step.speed_rpm:g} rpm '
+                        f'within {t.settle_timeout_s:g} s (measured {m.speed_rpm:.1f} rpm)',
+                    )
             self._setpoints = Setpoints(0.0, step.speed_rpm)
 
         if self.phase == Phase.APPLYING:
@@ -178,8 +182,11 @@ class Sequencer:
             if command >= step.pressure_bar and abs(m.pressure_bar - step.pressure_bar) <= t.pressure_tolerance_bar:
                 self._enter(now_s, Phase.HOLDING)
             elif elapsed > ramp_s + t.apply_timeout_s:
-                return self.fault(now_s, f'pressure did not reach {step.pressure_bar:g} bar within '
-                                         f'{t.apply_timeout_s:g} s of the ramp (measured {m.pressure_bar:.2f} bar)')
+                return self.fault(
+                    now_s,
+                    f'pressure did not reach {step.pressure_bar:g} bar within '
+                    f'{t.apply_timeout_s:g} s of the ramp (measured {m.pressure_bar:.2f} bar)',
+                )
 
         if self.phase == Phase.HOLDING:
             self._setpoints = Setpoints(step.pressure_bar, step.speed_rpm)
@@ -203,21 +210,29 @@ class Sequencer:
                 if math.isfinite(m.disc_temperature_c) and m.disc_temperature_c > t.cool_below_c:
                     self._enter(now_s, Phase.COOLING)
                     self._cool_start_s = now_s
-                    self.message = (f'{step.describe()}: cooling from {m.disc_temperature_c:.1f} degC '
-                                    f'to below {t.cool_below_c:g} degC')
+                    self.message = (
+                        f'{step.describe()}: cooling from {m.disc_temperature_c:.1f} degC '
+                        f'to below {t.cool_below_c:g} degC'
+                    )
                 else:
                     self._finish_step(now_s, cooled_s=0.0)
             elif elapsed > self._release_from_bar / t.release_rate_bar_per_s + t.release_timeout_s:
-                return self.fault(now_s, f'pressure not released below {t.released_below_bar:g} bar within '
-                                         f'{t.release_timeout_s:g} s (measured {m.pressure_bar:.2f} bar)')
+                return self.fault(
+                    now_s,
+                    f'pressure not released below {t.released_below_bar:g} bar within '
+                    f'{t.release_timeout_s:g} s (measured {m.pressure_bar:.2f} bar)',
+                )
 
         if self.phase == Phase.COOLING:
             self._setpoints = Setpoints(0.0, step.speed_rpm)
             if math.isfinite(m.disc_temperature_c) and m.disc_temperature_c <= t.cool_below_c:
                 self._finish_step(now_s, cooled_s=now_s - self._cool_start_s)
             elif now_s - self._phase_start_s > t.cool_timeout_s:
-                return self.fault(now_s, f'disc did not cool below {t.cool_below_c:g} degC within '
-                                         f'{t.cool_timeout_s:g} s (measured {m.disc_temperature_c:.1f} degC)')
+                return self.fault(
+                    now_s,
+                    f'disc did not cool below {t.cool_below_c:g} degC within '
+                    f'{t.cool_timeout_s:g} s (measured {m.disc_temperature_c:.1f} degC)',
+                )
         return self._setpoints
 
     # ----------------------------------------------------------------- transitions
@@ -239,11 +254,17 @@ class Sequencer:
 
     def _finish_step(self, now_s: float, cooled_s: float) -> None:
         step = self.step
-        self.records.append(StepRecord(
-            step_index=step.index, speed_rpm=step.speed_rpm, pressure_bar=step.pressure_bar,
-            start_s=self._step_start_s, end_s=now_s, disc_temperature_after_c=self._temperature_after_c,
-            cooled_s=cooled_s,
-        ))
+        self.records.append(
+            StepRecord(
+                step_index=step.index,
+                speed_rpm=step.speed_rpm,
+                pressure_bar=step.pressure_bar,
+                start_s=self._step_start_s,
+                end_s=now_s,
+                disc_temperature_after_c=self._temperature_after_c,
+                cooled_s=cooled_s,
+            )
+        )
         if self.step_index + 1 >= len(self.matrix.steps):
             self._end(now_s, Phase.DONE, f'matrix {self.matrix.name!r} done: {len(self.matrix.steps)} steps')
             return

@@ -52,9 +52,12 @@ class BenchController(Node):
         p = self._declare_parameters()
         self.matrices_dir = Path(p['matrices_dir'] or _default_matrices_dir())
         self.limits = InterlockLimits(
-            stale_pressure_s=p['stale_pressure_s'], stale_speed_s=p['stale_speed_s'],
-            stale_temperature_s=p['stale_temperature_s'], max_pressure_bar=p['max_pressure_bar'],
-            max_speed_rpm=p['max_speed_rpm'], max_temperature_c=p['max_temperature_c'],
+            stale_pressure_s=p['stale_pressure_s'],
+            stale_speed_s=p['stale_speed_s'],
+            stale_temperature_s=p['stale_temperature_s'],
+            max_pressure_bar=p['max_pressure_bar'],
+            max_speed_rpm=p['max_speed_rpm'],
+            max_temperature_c=p['max_temperature_c'],
         )
         self.watch_diagnostics = tuple(p['watch_diagnostics'])
         self.ignore_diagnostics = tuple(p['ignore_diagnostics'])
@@ -100,10 +103,17 @@ class BenchController(Node):
 
     def _declare_parameters(self) -> dict[str, Any]:
         floats = {
-            'update_rate_hz': 20.0, 'status_rate_hz': 4.0,
-            'stale_pressure_s': 0.5, 'stale_speed_s': 0.5, 'stale_temperature_s': 2.0,
-            'max_pressure_bar': 8.0, 'max_speed_rpm': 400.0, 'max_temperature_c': 150.0,
-            'setpoint_timeout_s': 1.0, 'setpoint_refresh_s': 0.5, 'clock_stale_s': 0.75,
+            'update_rate_hz': 20.0,
+            'status_rate_hz': 4.0,
+            'stale_pressure_s': 0.5,
+            'stale_speed_s': 0.5,
+            'stale_temperature_s': 2.0,
+            'max_pressure_bar': 8.0,
+            'max_speed_rpm': 400.0,
+            'max_temperature_c': 150.0,
+            'setpoint_timeout_s': 1.0,
+            'setpoint_refresh_s': 0.5,
+            'clock_stale_s': 0.75,
         }
         out: dict[str, Any] = {}
         for name, default in floats.items():
@@ -115,8 +125,12 @@ class BenchController(Node):
         out['matrices_dir'] = str(self.declare_parameter('matrices_dir', '').value)
         array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
         out['watch_diagnostics'] = list(self.declare_parameter('watch_diagnostics', [''], array).value or [])
-        out['ignore_diagnostics'] = list(self.declare_parameter(
-            'ignore_diagnostics', ['bench_controller', 'bench_recorder', 'bench_player'], array).value or [])
+        out['ignore_diagnostics'] = list(
+            self.declare_parameter(
+                'ignore_diagnostics', ['bench_controller', 'bench_recorder', 'bench_player'], array
+            ).value
+            or []
+        )
         return out
 
     # ----------------------------------------------------------------- inputs
@@ -163,13 +177,14 @@ class BenchController(Node):
             reason = self.interlocks.check(clock_now)
             stopped_s = wall - self._clock_seen_wall
             if not reason and self.use_sim_time and stopped_s > self.clock_stale_s:
-                reason = (f'sim clock stopped: /clock has not advanced for {stopped_s:.2f} s '
-                          f'(limit {self.clock_stale_s:g} s; simulated bench down?)')
+                reason = (
+                    f'sim clock stopped: /clock has not advanced for {stopped_s:.2f} s '
+                    f'(limit {self.clock_stale_s:g} s; simulated bench down?)'
+                )
             if reason:
                 self._trip(reason)
             else:
-                m = Measurement(self.interlocks.pressure_bar, self.interlocks.speed_rpm,
-                                self.interlocks.temperature_c)
+                m = Measurement(self.interlocks.pressure_bar, self.interlocks.speed_rpm, self.interlocks.temperature_c)
                 before = (seq.phase, seq.step_index)
                 self._wanted = seq.update(self._now_s(), m)
                 if (seq.phase, seq.step_index) != before:
@@ -204,14 +219,15 @@ class BenchController(Node):
         if not (due or force):
             return
         if self.sequencer is None and self._sent is None and self._wanted == SAFE:
-            return          # nothing commanded yet: leave the bench alone until a run starts
+            return  # nothing commanded yet: leave the bench alone until a run starts
         if not self.setpoint_client.service_is_ready():
             seq = self.sequencer
             if seq is not None and seq.active:
                 self._trip(f'{SETPOINT_SERVICE} is not available (drivers down?)')
             return
-        request = SetSetpoints.Request(pressure_bar=float(self._wanted.pressure_bar),
-                                       speed_rpm=float(self._wanted.speed_rpm))
+        request = SetSetpoints.Request(
+            pressure_bar=float(self._wanted.pressure_bar), speed_rpm=float(self._wanted.speed_rpm)
+        )
         sent = self._wanted
         self._in_flight_since = wall
         future = self.setpoint_client.call_async(request)
@@ -225,12 +241,14 @@ class BenchController(Node):
         except Exception as exc:  # a failed call is a fault during a run
             reply = SetSetpoints.Response(accepted=False, reason=f'call failed: {exc}')
         if reply is not None and not reply.accepted:
-            self.get_logger().error(f'drivers refused setpoints {sent.pressure_bar:.2f} bar, '
-                                    f'{sent.speed_rpm:.1f} rpm: {reply.reason}')
+            self.get_logger().error(
+                f'drivers refused setpoints {sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm: {reply.reason}'
+            )
             seq = self.sequencer
             if seq is not None and seq.active:
-                self._trip(f'drivers refused setpoints ({sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm): '
-                           f'{reply.reason}')
+                self._trip(
+                    f'drivers refused setpoints ({sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm): {reply.reason}'
+                )
 
     # ----------------------------------------------------------------- status
     def status(self) -> BenchStatus:
@@ -258,8 +276,14 @@ class BenchController(Node):
 
     def _publish_status(self, wall: float, force: bool = False) -> None:
         msg = self.status()
-        key = (msg.state, msg.run_id, msg.step_index, msg.message, round(msg.pressure_setpoint_bar, 2),
-               round(msg.speed_setpoint_rpm, 1))
+        key = (
+            msg.state,
+            msg.run_id,
+            msg.step_index,
+            msg.message,
+            round(msg.pressure_setpoint_bar, 2),
+            round(msg.speed_setpoint_rpm, 1),
+        )
         if force or key != self._last_status_key or wall - self._last_status_wall >= self.status_period_s:
             self.status_pub.publish(msg)
             self._last_status_key, self._last_status_wall = key, wall
@@ -269,8 +293,10 @@ class BenchController(Node):
         seq = self.sequencer
         if seq is not None and seq.active:
             response.accepted = False
-            response.reason = (f'run {seq.run_id!r} of matrix {seq.matrix.name!r} is active '
-                               f'({seq.phase.name}, step {seq.step_index}); stop it first')
+            response.reason = (
+                f'run {seq.run_id!r} of matrix {seq.matrix.name!r} is active '
+                f'({seq.phase.name}, step {seq.step_index}); stop it first'
+            )
             return response
         try:
             matrix = load_matrix(request.matrix, self.matrices_dir)
@@ -302,16 +328,22 @@ class BenchController(Node):
     def _check_limits(self, matrix: TestMatrix) -> None:
         for step in matrix.steps:
             if step.pressure_bar > self.limits.max_pressure_bar:
-                msg = (f'{matrix.source}: steps[{step.index}].pressure_bar {step.pressure_bar:g} bar exceeds the '
-                       f'over-pressure limit {self.limits.max_pressure_bar:g} bar')
+                msg = (
+                    f'{matrix.source}: steps[{step.index}].pressure_bar {step.pressure_bar:g} bar exceeds the '
+                    f'over-pressure limit {self.limits.max_pressure_bar:g} bar'
+                )
                 raise BenchError(msg)
             if step.speed_rpm > self.limits.max_speed_rpm:
-                msg = (f'{matrix.source}: steps[{step.index}].speed_rpm {step.speed_rpm:g} rpm exceeds the '
-                       f'over-speed limit {self.limits.max_speed_rpm:g} rpm')
+                msg = (
+                    f'{matrix.source}: steps[{step.index}].speed_rpm {step.speed_rpm:g} rpm exceeds the '
+                    f'over-speed limit {self.limits.max_speed_rpm:g} rpm'
+                )
                 raise BenchError(msg)
             if step.timing.cool_below_c >= self.limits.max_temperature_c:
-                msg = (f'{matrix.source}: steps[{step.index}].cool_below_c {step.timing.cool_below_c:g} degC is not '
-                       f'below the over-temperature limit {self.limits.max_temperature_c:g} degC')
+                msg = (
+                    f'{matrix.source}: steps[{step.index}].cool_below_c {step.timing.cool_below_c:g} degC is not '
+                    f'below the over-temperature limit {self.limits.max_temperature_c:g} degC'
+                )
                 raise BenchError(msg)
 
     def _on_stop(self, request: StopRun.Request, response: StopRun.Response) -> StopRun.Response:
@@ -328,8 +360,9 @@ class BenchController(Node):
         self._publish_status(time.monotonic(), force=True)
         return response
 
-    def _on_get_status(self, _request: GetBenchStatus.Request,
-                       response: GetBenchStatus.Response) -> GetBenchStatus.Response:
+    def _on_get_status(
+        self, _request: GetBenchStatus.Request, response: GetBenchStatus.Response
+    ) -> GetBenchStatus.Response:
         response.status = self.status()
         return response
 

@@ -25,8 +25,14 @@ from brake_bench.bag import bag_paths, bench_typestore
 from brake_bench.errors import BenchError
 from brake_bench.nodes.recorder import message_class
 
-DEFAULT_EXCLUDE = ['/clock', '/bench/squeal/peaks', '/bench/squeal/events', '/bench/cea/prediction', '/rosout',
-                   '/parameter_events']
+DEFAULT_EXCLUDE = [
+    '/clock',
+    '/bench/squeal/peaks',
+    '/bench/squeal/events',
+    '/bench/cea/prediction',
+    '/rosout',
+    '/parameter_events',
+]
 
 
 class BenchPlayer(Node):
@@ -53,8 +59,9 @@ class BenchPlayer(Node):
         self.paths = bag_paths(self.bag)
         self.reader = AnyReader(self.paths, default_typestore=bench_typestore())
         self.reader.open()
-        self.connections = [c for c in self.reader.connections
-                            if (not topics or c.topic in topics) and c.topic not in exclude]
+        self.connections = [
+            c for c in self.reader.connections if (not topics or c.topic in topics) and c.topic not in exclude
+        ]
         if not self.connections:
             msg = f'{self.bag}: none of its topics is selected for playback (topics={topics}, exclude={exclude})'
             raise BenchError(msg)
@@ -81,8 +88,9 @@ class BenchPlayer(Node):
         for topic in self.wait_topics:
             while self.pubs[topic].get_subscription_count() == 0:
                 if time.monotonic() > deadline:
-                    self.get_logger().warning(f'no subscriber on {topic} after {self.wait_timeout_s:g} s; '
-                                              'playing anyway')
+                    self.get_logger().warning(
+                        f'no subscriber on {topic} after {self.wait_timeout_s:g} s; playing anyway'
+                    )
                     return
                 time.sleep(0.05)
 
@@ -97,7 +105,7 @@ class BenchPlayer(Node):
             self._wait_for_subscribers()
             start_ns = self.reader.start_time
             self._send_clock(start_ns)
-            time.sleep(0.2)           # let /clock reach the nodes before the first message
+            time.sleep(0.2)  # let /clock reach the nodes before the first message
             t0 = time.monotonic()
             last_clock_wall = 0.0
             for conn, stamp_ns, raw in self.reader.messages(connections=self.connections):
@@ -114,7 +122,7 @@ class BenchPlayer(Node):
                 self.pubs[conn.topic].publish(bytes(raw))
                 self.published += 1
             self._send_clock(self.reader.end_time)
-            time.sleep(self.linger_s)   # reliable delivery of the last messages
+            time.sleep(self.linger_s)  # reliable delivery of the last messages
             self.get_logger().info(f'playback done: {self.published} messages')
         except BaseException as exc:
             self.error = exc

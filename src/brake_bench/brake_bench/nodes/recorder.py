@@ -61,8 +61,9 @@ class BenchRecorder(Node):
         split_bytes = int(self.declare_parameter('split_bytes', 0).value)
         depth = int(self.declare_parameter('queue_depth', 1000).value)
         discovery_s = float(self.declare_parameter('discovery_period_s', 0.5).value)
-        self.selection = parse_selection([t for t in topics if t], [p for p in prefixes if p],
-                                         [e for e in exclude if e])
+        self.selection = parse_selection(
+            [t for t in topics if t], [p for p in prefixes if p], [e for e in exclude if e]
+        )
         self.out_dir = Path(output).expanduser() if output else default_output()
         self.metadata = {
             'brake_bench.recording': self.out_dir.name,
@@ -75,8 +76,9 @@ class BenchRecorder(Node):
         self.topics: dict[str, str] = {}
         self._last_ns = 0
         self._pending: list[tuple[str, str, bytes]] = []
-        self.recorder = SplitRecorder(self.out_dir, split_s=split_s, split_bytes=split_bytes,
-                                      metadata=self.metadata, on_split=self._on_split)
+        self.recorder = SplitRecorder(
+            self.out_dir, split_s=split_s, split_bytes=split_bytes, metadata=self.metadata, on_split=self._on_split
+        )
         self.depth = depth
         self.create_subscription(BenchStatus, STATUS_TOPIC, self._on_status, QoSProfile(depth=100))
         self.diag_pub = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QoSProfile(depth=10))
@@ -85,9 +87,11 @@ class BenchRecorder(Node):
         self.create_timer(discovery_s, self._discover, clock=steady)
         self.create_timer(1.0, self._report, clock=steady)
         self._started = time.monotonic()
-        self.get_logger().info(f'recording to {self.out_dir} (split every {split_s:g} s); topics: '
-                               f'{", ".join(sorted(self.topics)) or "none yet"}; '
-                               f'prefixes {", ".join(self.selection.prefixes) or "none"}')
+        self.get_logger().info(
+            f'recording to {self.out_dir} (split every {split_s:g} s); topics: '
+            f'{", ".join(sorted(self.topics)) or "none yet"}; '
+            f'prefixes {", ".join(self.selection.prefixes) or "none"}'
+        )
 
     # ----------------------------------------------------------------- subscriptions
     def _discover(self) -> None:
@@ -99,7 +103,7 @@ class BenchRecorder(Node):
                 cls = message_class(msgtype)
             except BenchError as exc:
                 self.get_logger().error(f'not recording {topic}: {exc}')
-                self.topics[topic] = msgtype   # do not retry every period
+                self.topics[topic] = msgtype  # do not retry every period
                 continue
             qos = self._qos_for(topic)
             self.create_subscription(cls, topic, self._callback(topic, msgtype), qos, raw=True)
@@ -113,11 +117,15 @@ class BenchRecorder(Node):
         subscription with a deep history is what keeps the recording free of drops at bench rates.
         """
         infos = self.get_publishers_info_by_topic(topic)
-        best_effort = topic == '/clock' or any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
-                                               for i in infos)
-        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=self.depth,
-                          reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.VOLATILE)
+        best_effort = topic == '/clock' or any(
+            i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos
+        )
+        return QoSProfile(
+            history=HistoryPolicy.KEEP_LAST,
+            depth=self.depth,
+            reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.VOLATILE,
+        )
 
     def _callback(self, topic: str, msgtype: str) -> Any:
         def on_message(data: bytes) -> None:
@@ -147,18 +155,31 @@ class BenchRecorder(Node):
     def _on_status(self, msg: BenchStatus) -> None:
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         with self._lock:
-            self.runlog.update(stamp, run_id=msg.run_id, matrix=msg.matrix_name, step_index=msg.step_index,
-                               state=msg.state, state_name=msg.state_name,
-                               pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                               speed_setpoint_rpm=msg.speed_setpoint_rpm, message=msg.message)
+            self.runlog.update(
+                stamp,
+                run_id=msg.run_id,
+                matrix=msg.matrix_name,
+                step_index=msg.step_index,
+                state=msg.state,
+                state_name=msg.state_name,
+                pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                speed_setpoint_rpm=msg.speed_setpoint_rpm,
+                message=msg.message,
+            )
 
     # ----------------------------------------------------------------- index and health
     def _write_index(self, complete: bool) -> None:
         with self._lock:
             steps = [*self.runlog.steps]
             splits = [*self.recorder.splits]
-        write_index(self.out_dir, metadata=self.metadata, splits=splits, steps=steps,
-                    topics={t: ty for t, ty in self.topics.items()}, complete=complete)
+        write_index(
+            self.out_dir,
+            metadata=self.metadata,
+            splits=splits,
+            steps=steps,
+            topics={t: ty for t, ty in self.topics.items()},
+            complete=complete,
+        )
 
     def _on_split(self, _info: SplitInfo) -> None:
         self._write_index(complete=False)
@@ -171,8 +192,10 @@ class BenchRecorder(Node):
             status.level, status.message = DiagnosticStatus.ERROR, f'bag writer failed: {self.recorder.error}'
         else:
             status.level = DiagnosticStatus.OK
-            status.message = (f'{stats.written} messages, {stats.bytes_written / 1e6:.1f} MB in '
-                              f'{stats.splits_closed} closed splits, queue {self.recorder.queue_depth}')
+            status.message = (
+                f'{stats.written} messages, {stats.bytes_written / 1e6:.1f} MB in '
+                f'{stats.splits_closed} closed splits, queue {self.recorder.queue_depth}'
+            )
         status.values = [
             KeyValue(key='messages_written', value=str(stats.written)),
             KeyValue(key='bytes_written', value=str(stats.bytes_written)),
@@ -189,15 +212,17 @@ class BenchRecorder(Node):
 
     def close(self) -> None:
         """Flush the queue, close the last split and write the final index."""
-        for topic, msgtype, data in self._pending:   # no clock ever came: keep them, at time 0
+        for topic, msgtype, data in self._pending:  # no clock ever came: keep them, at time 0
             self.recorder.put(topic, msgtype, 0, data)
         self._pending = []
         splits = self.recorder.close()
         self._write_index(complete=True)
         stats = self.recorder.stats
-        self.get_logger().info(f'recording closed: {self.out_dir}: {stats.written} messages, '
-                               f'{stats.bytes_written / 1e6:.1f} MB in {len(splits)} splits '
-                               f'(peak queue {stats.peak_queue})')
+        self.get_logger().info(
+            f'recording closed: {self.out_dir}: {stats.written} messages, '
+            f'{stats.bytes_written / 1e6:.1f} MB in {len(splits)} splits '
+            f'(peak queue {stats.peak_queue})'
+        )
 
 
 def main(args: list[str] | None = None) -> None:

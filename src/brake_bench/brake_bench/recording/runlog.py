@@ -35,7 +35,7 @@ class StepSpan:
     pressure_setpoint_bar: float = 0.0
     speed_setpoint_rpm: float = 0.0
     states: list[str] = field(default_factory=list)
-    outcome: str = ''            # the run's end state and message when it ended in this step
+    outcome: str = ''  # the run's end state and message when it ended in this step
 
 
 class RunLog:
@@ -45,14 +45,24 @@ class RunLog:
         self.steps: list[StepSpan] = []
         self._current: StepSpan | None = None
 
-    def update(self, stamp_ns: int, *, run_id: str, matrix: str, step_index: int, state: int, state_name: str,
-               pressure_setpoint_bar: float, speed_setpoint_rpm: float, message: str = '') -> None:
+    def update(
+        self,
+        stamp_ns: int,
+        *,
+        run_id: str,
+        matrix: str,
+        step_index: int,
+        state: int,
+        state_name: str,
+        pressure_setpoint_bar: float,
+        speed_setpoint_rpm: float,
+        message: str = '',
+    ) -> None:
         """Feed one BenchStatus (its fields as arguments); opens, extends and closes step spans."""
         cur = self._current
         if state in ACTIVE_STATES and run_id:
             if cur is None or (cur.run_id, cur.step_index) != (run_id, step_index):
-                cur = StepSpan(run_id=run_id, matrix=matrix, step_index=step_index, start_ns=stamp_ns,
-                               end_ns=stamp_ns)
+                cur = StepSpan(run_id=run_id, matrix=matrix, step_index=step_index, start_ns=stamp_ns, end_ns=stamp_ns)
                 self.steps.append(cur)
                 self._current = cur
             cur.end_ns = max(cur.end_ns, stamp_ns)
@@ -67,8 +77,15 @@ class RunLog:
             self._current = None
 
 
-def write_index(out_dir: Path, *, metadata: Mapping[str, str], splits: Iterable[SplitInfo],
-                steps: Iterable[StepSpan], topics: Mapping[str, str], complete: bool) -> Path:
+def write_index(
+    out_dir: Path,
+    *,
+    metadata: Mapping[str, str],
+    splits: Iterable[SplitInfo],
+    steps: Iterable[StepSpan],
+    topics: Mapping[str, str],
+    complete: bool,
+) -> Path:
     """Write recording.yaml atomically (temp file + rename), so a hard kill never leaves it half written."""
     data: dict[str, Any] = {
         'format': 'brake_bench recording 1',

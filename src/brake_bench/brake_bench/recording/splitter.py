@@ -61,10 +61,16 @@ class SplitRecorder:
         clock: monotonic time source in seconds (tests pass their own).
     """
 
-    def __init__(self, out_dir: Path, *, split_s: float = 5.0, split_bytes: int = 0,
-                 metadata: Mapping[str, str] | None = None,
-                 on_split: Callable[[SplitInfo], None] | None = None,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self,
+        out_dir: Path,
+        *,
+        split_s: float = 5.0,
+        split_bytes: int = 0,
+        metadata: Mapping[str, str] | None = None,
+        on_split: Callable[[SplitInfo], None] | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         if not split_s > 0.0:
             msg = f'split_s must be > 0 s, got {split_s!r}'
             raise BenchError(msg)
@@ -167,8 +173,9 @@ class SplitRecorder:
 
     def _close_split(self, writer: BagWriter, first_ns: int, last_ns: int, count: int, size: int) -> None:
         writer.close()
-        info = SplitInfo(path=writer.path, index=len(self.splits), first_ns=first_ns, last_ns=last_ns,
-                         messages=count, bytes=size)
+        info = SplitInfo(
+            path=writer.path, index=len(self.splits), first_ns=first_ns, last_ns=last_ns, messages=count, bytes=size
+        )
         self.splits.append(info)
         self.stats.splits_closed += 1
         if self._on_split is not None:

@@ -16,7 +16,7 @@ _TYPE = re.compile(r'^[A-Za-z][A-Za-z0-9_]*/msg/[A-Za-z][A-Za-z0-9_]*$')
 class TopicSelection:
     """Topics to record: explicit names (type known up front or discovered), plus any under given prefixes."""
 
-    explicit: dict[str, str]          # topic -> type ('' = discover from the graph)
+    explicit: dict[str, str]  # topic -> type ('' = discover from the graph)
     prefixes: tuple[str, ...] = ()
     exclude: frozenset[str] = frozenset()
 
@@ -35,8 +35,9 @@ class TopicSelection:
         return out
 
 
-def parse_selection(entries: Sequence[str], prefixes: Sequence[str] = (),
-                    exclude: Sequence[str] = ()) -> TopicSelection:
+def parse_selection(
+    entries: Sequence[str], prefixes: Sequence[str] = (), exclude: Sequence[str] = ()
+) -> TopicSelection:
     """Parse the recorder's `topics`, `topic_prefixes` and `exclude_topics` parameters; errors name the entry."""
     explicit: dict[str, str] = {}
     for i, entry in enumerate(entries):
@@ -52,5 +53,6 @@ def parse_selection(entries: Sequence[str], prefixes: Sequence[str] = (),
         if not str(prefix).startswith('/'):
             msg = f'topic_prefixes[{i}]: {prefix!r} must start with /'
             raise BenchError(msg)
-    return TopicSelection(explicit=explicit, prefixes=tuple(str(p) for p in prefixes),
-                          exclude=frozenset(str(e) for e in exclude))
+    return TopicSelection(
+        explicit=explicit, prefixes=tuple(str(p) for p in prefixes), exclude=frozenset(str(e) for e in exclude)
+    )

@@ -21,9 +21,16 @@ def installed_nodes(params: Path) -> set[str]:
 
 
 @contextmanager
-def simulated_bench(ros: Any, out: Path, nodes: Sequence[str], *, rate: float = 2.0, seed: int = 0,
-                    overrides: dict[str, dict[str, Any]] | None = None,
-                    config: Path | None = None) -> Iterator[tuple[Graph, BenchSession]]:
+def simulated_bench(
+    ros: Any,
+    out: Path,
+    nodes: Sequence[str],
+    *,
+    rate: float = 2.0,
+    seed: int = 0,
+    overrides: dict[str, dict[str, Any]] | None = None,
+    config: Path | None = None,
+) -> Iterator[tuple[Graph, BenchSession]]:
     """Bring up the named nodes of config/bench.yaml (sim time at `rate`) into `out`; skip when one is not installed.
 
     Yields the graph and a BenchSession on the probe's node; every node is stopped afterwards, and the tail of

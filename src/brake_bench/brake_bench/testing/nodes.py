@@ -28,15 +28,25 @@ class NodeLauncher:
         self.env = dict(os.environ if env is None else env)
         self.processes: list[NodeProcess] = []
 
-    def start(self, module: str, name: str, params: Mapping[str, Any] | None = None,
-              params_file: Path | None = None, ros_args: Sequence[str] = (), echo: bool = False) -> NodeProcess:
+    def start(
+        self,
+        module: str,
+        name: str,
+        params: Mapping[str, Any] | None = None,
+        params_file: Path | None = None,
+        ros_args: Sequence[str] = (),
+        echo: bool = False,
+    ) -> NodeProcess:
         """Start node `name` from `module`; parameters from a dict, a file, or both (the dict wins)."""
         spec = NodeSpec(name, module)
         extra: list[str] = []
         if params is not None:
             extra += ['--params-file', str(write_params_file(self.work_dir / f'{name}.params.yaml', {name: params}))]
-        cmd = node_command(spec, params_file, [*extra, *ros_args]) if params_file else \
-            [sys.executable, '-m', module, '--ros-args', '-r', f'__node:={name}', *extra, *ros_args]
+        cmd = (
+            node_command(spec, params_file, [*extra, *ros_args])
+            if params_file
+            else [sys.executable, '-m', module, '--ros-args', '-r', f'__node:={name}', *extra, *ros_args]
+        )
         proc = NodeProcess(spec, cmd, self.work_dir / f'{name}.log', sys.stderr if echo else None, self.env)
         self.processes.append(proc)
         return proc

@@ -123,13 +123,19 @@ class RosProbe:
         finally:
             self.node.destroy_client(client)
 
-    def subscribe(self, topic: str, msg_type: Any, qos: QoSProfile | None = None,
-                  sensor_data: bool = False) -> Collector:
+    def subscribe(
+        self, topic: str, msg_type: Any, qos: QoSProfile | None = None, sensor_data: bool = False
+    ) -> Collector:
         """Collect every message of a topic from now on."""
         collector = Collector()
         profile = qos_profile_sensor_data if sensor_data else (qos or RELIABLE)
-        self.node.create_subscription(msg_type, topic, collector._on_message, profile,
-                                      event_callbacks=SubscriptionEventCallbacks(matched=collector._on_matched))
+        self.node.create_subscription(
+            msg_type,
+            topic,
+            collector._on_message,
+            profile,
+            event_callbacks=SubscriptionEventCallbacks(matched=collector._on_matched),
+        )
         return collector
 
     def collect(self, topic: str, msg_type: Any, n: int, timeout: float = 10.0) -> list[Any]:
@@ -145,12 +151,16 @@ class RosProbe:
         """Publish a message (the publisher is created once per topic)."""
         self._publisher(topic, type(msg), qos).publish(msg)
 
-    def wait_publisher_matched(self, topic: str, msg_type: Any, qos: QoSProfile | None = None,
-                               subscribers: int = 1, timeout: float = 20.0) -> None:
+    def wait_publisher_matched(
+        self, topic: str, msg_type: Any, qos: QoSProfile | None = None, subscribers: int = 1, timeout: float = 20.0
+    ) -> None:
         """Create our publisher on the topic and wait until that many subscriptions are matched with it."""
         pub = self._publisher(topic, msg_type, qos)
-        self._poll(lambda: pub.get_subscription_count() >= subscribers, timeout,
-                   f'{subscribers} matched subscription(s) on {topic}')
+        self._poll(
+            lambda: pub.get_subscription_count() >= subscribers,
+            timeout,
+            f'{subscribers} matched subscription(s) on {topic}',
+        )
 
     def call(self, service: str, srv_type: Any, request: Any, timeout: float = 10.0) -> Any:
         """Call a service and return its response; raises ServiceCallError (a TimeoutError)."""

@@ -28,11 +28,17 @@ def test_signal_chunks_and_nested_messages_round_trip(tmp_path: Path) -> None:
         bag.add_topic('/bench/squeal/events', 'brake_bench_msgs/msg/SquealEvent')
         for i in range(3):
             bag.write('/bench/audio', 1_000_000_000 + i, serialize_message(_chunk(2000 * i)))
-        event = SquealEvent(event_id=7, frequency_hz=3412.5, harmonic_order=1,
-                            operating_point=OperatingPoint(pressure_bar=3.9, speed_rpm=45.0))
+        event = SquealEvent(
+            event_id=7,
+            frequency_hz=3412.5,
+            harmonic_order=1,
+            operating_point=OperatingPoint(pressure_bar=3.9, speed_rpm=45.0),
+        )
         bag.write('/bench/squeal/events', 2_000_000_000, serialize_message(event))
-    assert topics_in(path) == {'/bench/audio': 'brake_bench_msgs/msg/SignalChunk',
-                               '/bench/squeal/events': 'brake_bench_msgs/msg/SquealEvent'}
+    assert topics_in(path) == {
+        '/bench/audio': 'brake_bench_msgs/msg/SignalChunk',
+        '/bench/squeal/events': 'brake_bench_msgs/msg/SquealEvent',
+    }
     messages = list(read_messages(path))
     chunks = [m.msg for m in messages if m.topic == '/bench/audio']
     assert [c.first_sample_index for c in chunks] == [0, 2000, 4000]

@@ -10,10 +10,35 @@ import pytest
 
 from brake_bench.campaign.report import append_cea_section, append_gap_section, find_report
 
-RUNS = ['source', 'run_id', 'step_index', 'start_s', 'end_s', 'pressure_bar', 'speed_rpm', 'disc_temperature_c',
-        'squeal', 'n_events', 'max_spl_dba']
-EVENTS = ['source', 'channel', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba', 'peak_spl_db', 'prominence_db',
-          'harmonic_order', 'pressure_bar', 'speed_rpm', 'disc_temperature_c', 'run_id', 'step_index']
+RUNS = [
+    'source',
+    'run_id',
+    'step_index',
+    'start_s',
+    'end_s',
+    'pressure_bar',
+    'speed_rpm',
+    'disc_temperature_c',
+    'squeal',
+    'n_events',
+    'max_spl_dba',
+]
+EVENTS = [
+    'source',
+    'channel',
+    'start_s',
+    'end_s',
+    'frequency_hz',
+    'peak_spl_dba',
+    'peak_spl_db',
+    'prominence_db',
+    'harmonic_order',
+    'pressure_bar',
+    'speed_rpm',
+    'disc_temperature_c',
+    'run_id',
+    'step_index',
+]
 
 
 def _write(path: Path, header: list[str], rows: list[list[object]]) -> None:
@@ -24,13 +49,20 @@ def _write(path: Path, header: list[str], rows: list[list[object]]) -> None:
 
 
 def _analysis(tmp_path: Path) -> Path:
-    _write(tmp_path / 'runs.csv', RUNS, [['r', 'x', 0, 0, 8, 2.0, 80, 30, 0, 0, ''],
-                                         ['r', 'x', 1, 9, 17, 4.0, 45, 31, 1, 2, 95.0]])
-    _write(tmp_path / 'events.csv', EVENTS, [
-        ['r', 'audio', 10, 14, 3401.2, 95, 96, 40, 1, 4.0, 45, 31, 'x', 1],
-        ['r', 'audio', 10, 14, 6802.4, 80, 81, 30, 2, 4.0, 45, 31, 'x', 1],   # harmonic: not listed as a tone
-        ['r', 'audio', 11, 13, 2400.4, 85, 86, 30, 1, 4.0, 45, 31, 'x', 1],
-    ])
+    _write(
+        tmp_path / 'runs.csv',
+        RUNS,
+        [['r', 'x', 0, 0, 8, 2.0, 80, 30, 0, 0, ''], ['r', 'x', 1, 9, 17, 4.0, 45, 31, 1, 2, 95.0]],
+    )
+    _write(
+        tmp_path / 'events.csv',
+        EVENTS,
+        [
+            ['r', 'audio', 10, 14, 3401.2, 95, 96, 40, 1, 4.0, 45, 31, 'x', 1],
+            ['r', 'audio', 10, 14, 6802.4, 80, 81, 30, 2, 4.0, 45, 31, 'x', 1],  # harmonic: not listed as a tone
+            ['r', 'audio', 11, 13, 2400.4, 85, 86, 30, 1, 4.0, 45, 31, 'x', 1],
+        ],
+    )
     return tmp_path
 
 
@@ -75,4 +107,4 @@ def test_gap_section_is_appended(tmp_path: Path) -> None:
     append_gap_section(report, analysis)
     after = report.read_text()
     assert after.startswith(before)
-    assert 'gap' in after[len(before):].lower()
+    assert 'gap' in after[len(before) :].lower()

@@ -40,7 +40,7 @@ def _write_campaign(path: Path) -> None:
             t = T0 + i / FS
             msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=FS, first_sample_index=i, full_scale=0.0)
             _stamp(msg, t)
-            msg.data = array.array('f', audio[i:i + n].astype(np.float32).tobytes())
+            msg.data = array.array('f', audio[i : i + n].astype(np.float32).tobytes())
             records.append((t + n / FS, '/bench/audio', msg))
         for t in np.arange(0.0, 9.5, 0.05):
             k = min(int(t // 3.0), 2)
@@ -51,9 +51,16 @@ def _write_campaign(path: Path) -> None:
         for t in np.arange(0.0, 9.5, 0.25):
             k = min(int(t // 3.0), 2)
             done = t >= 9.0
-            st = BenchStatus(state=BenchStatus.STATE_DONE if done else BenchStatus.STATE_HOLDING,
-                             state_name='DONE' if done else 'HOLDING', matrix_name='m', run_id='r1', step_index=k,
-                             step_count=3, pressure_setpoint_bar=STEPS[k][2], speed_setpoint_rpm=STEPS[k][3])
+            st = BenchStatus(
+                state=BenchStatus.STATE_DONE if done else BenchStatus.STATE_HOLDING,
+                state_name='DONE' if done else 'HOLDING',
+                matrix_name='m',
+                run_id='r1',
+                step_index=k,
+                step_count=3,
+                pressure_setpoint_bar=STEPS[k][2],
+                speed_setpoint_rpm=STEPS[k][3],
+            )
             _stamp(st, T0 + t)
             records.append((T0 + t, '/bench/status', st))
         for t, topic, msg in sorted(records, key=lambda r: r[0]):
@@ -72,8 +79,11 @@ def test_campaign_bag_is_split_into_brake_applications(tmp_path: Path) -> None:
     out = tmp_path / 'analysis'
     assert main(['analyze', str(bag), '--out', str(out), '--quiet']) == 0
     runs = _rows(out / 'runs.csv')
-    assert [(r['run_id'], r['step_index'], r['squeal']) for r in runs] == [('r1', '0', '1'), ('r1', '1', '0'),
-                                                                           ('r1', '2', '1')]
+    assert [(r['run_id'], r['step_index'], r['squeal']) for r in runs] == [
+        ('r1', '0', '1'),
+        ('r1', '1', '0'),
+        ('r1', '2', '1'),
+    ]
     assert [float(r['pressure_bar']) for r in runs] == pytest.approx([3.8, 2.0, 4.2])
     assert [float(r['speed_rpm']) for r in runs] == [45.0, 45.0, 80.0]
     assert runs[1]['max_spl_dba'] == ''
@@ -93,8 +103,13 @@ def test_campaign_bag_is_split_into_brake_applications(tmp_path: Path) -> None:
     by_pressure = {c['setpoint']: (c['applications'], c['share']) for c in summary['occurrence']['by_pressure']}
     assert by_pressure == {2.0: (1, 0.0), 3.8: (1, 1.0), 4.2: (1, 1.0)}
     assert [float(r['pressure_setpoint_bar']) for r in runs] == [3.8, 2.0, 4.2]
-    for name in ('spectrogram_campaign_audio.png', 'squeal_frequency_vs_pressure.png',
-                 'squeal_frequency_vs_speed.png', 'squeal_levels.png', 'report.md'):
+    for name in (
+        'spectrogram_campaign_audio.png',
+        'squeal_frequency_vs_pressure.png',
+        'squeal_frequency_vs_speed.png',
+        'squeal_levels.png',
+        'report.md',
+    ):
         assert (out / name).stat().st_size > 1000
     report = (out / 'report.md').read_text()
     assert '2 of 3 brake applications squealed' in report
@@ -107,8 +122,19 @@ def test_unreadable_input_is_named_and_the_rest_analysed(tmp_path: Path, capsys:
     broken = tmp_path / 'broken.flac'
     broken.write_bytes(b'\x00' * 100)
     out = tmp_path / 'out'
-    code = main(['analyze', str(broken), str(good), str(tmp_path / 'missing.wav'), '--out', str(out),
-                 '--sensitivity-mv-per-pa', '50', '--no-plots'])
+    code = main(
+        [
+            'analyze',
+            str(broken),
+            str(good),
+            str(tmp_path / 'missing.wav'),
+            '--out',
+            str(out),
+            '--sensitivity-mv-per-pa',
+            '50',
+            '--no-plots',
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 1
     assert 'broken.flac' in err

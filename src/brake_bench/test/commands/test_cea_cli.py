@@ -42,16 +42,37 @@ def test_query_refuses_bad_input_naming_the_field(capsys: pytest.CaptureFixture[
 def test_sweep_then_query_the_table(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A small sweep writes a table that `cea query --table` answers, flagging a point outside it."""
     out = tmp_path / 't.npz'
-    assert main(['cea', 'sweep', '--pressure-bar', '3:5:1', '--speed-rpm', '0,100', '--mu', '0.4',
-                 '--temperature-c', '35', '--out', str(out)]) == 0
+    assert (
+        main(
+            [
+                'cea',
+                'sweep',
+                '--pressure-bar',
+                '3:5:1',
+                '--speed-rpm',
+                '0,100',
+                '--mu',
+                '0.4',
+                '--temperature-c',
+                '35',
+                '--out',
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert CeaTable.load(out).shape[:4] == (3, 2, 1, 1)
     capsys.readouterr()
-    assert main(['cea', 'query', '--table', str(out), '--pressure-bar', '4', '--speed-rpm', '45', '--mu', '0.4',
-                 '--json']) == 0
+    assert (
+        main(['cea', 'query', '--table', str(out), '--pressure-bar', '4', '--speed-rpm', '45', '--mu', '0.4', '--json'])
+        == 0
+    )
     inside = json.loads(capsys.readouterr().out)
     assert not inside['outside_grid'] and inside['grid_distance'] == pytest.approx(0.45)
-    assert main(['cea', 'query', '--table', str(out), '--pressure-bar', '6', '--speed-rpm', '45', '--mu', '0.4',
-                 '--json']) == 0
+    assert (
+        main(['cea', 'query', '--table', str(out), '--pressure-bar', '6', '--speed-rpm', '45', '--mu', '0.4', '--json'])
+        == 0
+    )
     outside = json.loads(capsys.readouterr().out)
     assert outside['outside_grid'] and outside['unstable_modes'] == []
 
@@ -67,6 +88,11 @@ def test_plot_writes_the_thesis_figures(tmp_path: Path) -> None:
     """`cea plot` writes the five figures as non-empty PNG files."""
     assert main(['cea', 'plot', '--out', str(tmp_path)]) == 0
     names = sorted(p.name for p in tmp_path.glob('*.png'))
-    assert names == ['fig5_8_complex_plane.png', 'fig5_9_unstable_vs_mu.png', 'fig6_1_unstable_vs_pressure.png',
-                     'fig6_2_pad_sets.png', 'fig6_4_slots.png']
+    assert names == [
+        'fig5_8_complex_plane.png',
+        'fig5_9_unstable_vs_mu.png',
+        'fig6_1_unstable_vs_pressure.png',
+        'fig6_2_pad_sets.png',
+        'fig6_4_slots.png',
+    ]
     assert all((tmp_path / n).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' for n in names)

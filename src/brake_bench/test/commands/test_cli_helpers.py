@@ -18,6 +18,7 @@ def test_comma_list_strips_and_drops_empty_items() -> None:
 
 def test_exit_code_of_an_action(capsys: pytest.CaptureFixture[str]) -> None:
     """BenchError: one line naming the command and 2; SystemExit: its code; a normal return: 0."""
+
     def refuse() -> None:
         msg = 'rate = -1 must be > 0'
         raise BenchError(msg)

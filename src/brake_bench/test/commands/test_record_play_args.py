@@ -16,11 +16,23 @@ def _parse(module, argv: list[str]) -> argparse.Namespace:  # type: ignore[no-un
 
 def test_record_arguments_become_recorder_parameters(tmp_path: Path) -> None:
     """--out, --split-s, --topics and --sim-time map onto the recorder node's parameters."""
-    args = _parse(record, ['--out', str(tmp_path / 'r'), '--split-s', '2', '--topics', '/bench/audio, /diagnostics',
-                           '--sim-time', '--config', str(tmp_path / 'none.yaml')])
+    args = _parse(
+        record,
+        [
+            '--out',
+            str(tmp_path / 'r'),
+            '--split-s',
+            '2',
+            '--topics',
+            '/bench/audio, /diagnostics',
+            '--sim-time',
+            '--config',
+            str(tmp_path / 'none.yaml'),
+        ],
+    )
     ros = record.recorder_ros_args(args)
     assert ros[:3] == ['--ros-args', '-r', '__node:=bench_recorder']
-    assert '--params-file' not in ros          # a missing config file is not passed
+    assert '--params-file' not in ros  # a missing config file is not passed
     assert f'output:={(tmp_path / "r").resolve()}' in ros
     assert 'split_s:=2.0' in ros
     assert 'topics:=[/bench/audio,/diagnostics]' in ros
@@ -36,8 +48,19 @@ def test_record_refuses_bad_split(tmp_path: Path) -> None:
 
 def test_play_arguments_become_player_parameters(tmp_path: Path) -> None:
     """The bag path, rate, topic list, clock switch and wait list map onto the player node's parameters."""
-    args = _parse(play, [str(tmp_path / 'bag'), '--rate', '4', '--topics', '/bench/audio', '--no-clock',
-                         '--wait-for', '/bench/audio,/bench/vibration'])
+    args = _parse(
+        play,
+        [
+            str(tmp_path / 'bag'),
+            '--rate',
+            '4',
+            '--topics',
+            '/bench/audio',
+            '--no-clock',
+            '--wait-for',
+            '/bench/audio,/bench/vibration',
+        ],
+    )
     ros = play.player_ros_args(args)
     assert f'bag:={(tmp_path / "bag").resolve()}' in ros
     assert 'rate:=4.0' in ros

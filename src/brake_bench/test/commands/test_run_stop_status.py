@@ -19,8 +19,9 @@ CLI = [sys.executable, '-m', 'brake_bench.cli']
 
 
 def _cli(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([*CLI, *args], capture_output=True, text=True, timeout=timeout, env=dict(os.environ),
-                          check=False)
+    return subprocess.run(
+        [*CLI, *args], capture_output=True, text=True, timeout=timeout, env=dict(os.environ), check=False
+    )
 
 
 def test_run_follows_a_matrix_to_done_and_status_reports_it(ros, repo_root: Path, tmp_path: Path) -> None:
@@ -40,10 +41,17 @@ def test_run_follows_a_matrix_to_done_and_status_reports_it(ros, repo_root: Path
 
 def test_stop_ends_a_run_in_progress(ros, repo_root: Path, tmp_path: Path) -> None:
     """`brake-bench stop` while `run` follows a matrix: the run ends STOPPED with the reason, run exits 1."""
-    with simulated_bench(ros, tmp_path / 'bench', NODES, rate=1.0,
-                         config=repo_root / 'config' / 'bench.yaml') as (_graph, session):
-        follower = subprocess.Popen([*CLI, 'run', 'demo', '--run-id', 'to_stop'], stdout=subprocess.PIPE,
-                                    stderr=subprocess.PIPE, text=True, env=dict(os.environ))
+    with simulated_bench(ros, tmp_path / 'bench', NODES, rate=1.0, config=repo_root / 'config' / 'bench.yaml') as (
+        _graph,
+        session,
+    ):
+        follower = subprocess.Popen(
+            [*CLI, 'run', 'demo', '--run-id', 'to_stop'],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=dict(os.environ),
+        )
         deadline = time.monotonic() + 60.0
         while not any(s.run_id == 'to_stop' and s.state_name == 'HOLDING' for s in list(session.statuses)):
             assert time.monotonic() < deadline, 'the run never reached HOLDING'

@@ -9,8 +9,14 @@ import pytest
 from brake_bench.controller.interlocks import DIAG_ERROR, DIAG_STALE, InterlockLimits, Interlocks
 from brake_bench.errors import BenchError
 
-LIMITS = InterlockLimits(stale_pressure_s=0.5, stale_speed_s=0.5, stale_temperature_s=2.0,
-                         max_pressure_bar=8.0, max_speed_rpm=400.0, max_temperature_c=150.0)
+LIMITS = InterlockLimits(
+    stale_pressure_s=0.5,
+    stale_speed_s=0.5,
+    stale_temperature_s=2.0,
+    max_pressure_bar=8.0,
+    max_speed_rpm=400.0,
+    max_temperature_c=150.0,
+)
 
 
 def _fresh(now: float = 10.0, p: float = 4.0, v: float = 45.0, t: float = 35.0) -> Interlocks:
@@ -31,11 +37,14 @@ def test_no_data_yet_trips() -> None:
     assert Interlocks(LIMITS).check(0.0) == 'stale pressure: no pressure measurement received yet'
 
 
-@pytest.mark.parametrize(('what', 'age', 'expect'), [
-    ('pressure', 0.6, 'stale pressure: no message for 0.60 s (limit 0.5 s'),
-    ('speed', 0.7, 'stale speed: no message for 0.70 s (limit 0.5 s'),
-    ('temperature', 2.5, 'stale disc temperature: no message for 2.50 s (limit 2 s'),
-])
+@pytest.mark.parametrize(
+    ('what', 'age', 'expect'),
+    [
+        ('pressure', 0.6, 'stale pressure: no message for 0.60 s (limit 0.5 s'),
+        ('speed', 0.7, 'stale speed: no message for 0.70 s (limit 0.5 s'),
+        ('temperature', 2.5, 'stale disc temperature: no message for 2.50 s (limit 2 s'),
+    ],
+)
 def test_stale_input_trips_after_its_limit(what: str, age: float, expect: str) -> None:
     """An input that stops arriving trips once its age exceeds its own limit, not before."""
     il = _fresh(now=0.0)
@@ -47,12 +56,15 @@ def test_stale_input_trips_after_its_limit(what: str, age: float, expect: str) -
     assert il.check(now).startswith(expect)
 
 
-@pytest.mark.parametrize(('kw', 'expect'), [
-    ({'p': 8.5}, 'over-pressure: 8.50 bar > limit 8 bar'),
-    ({'v': 420.0}, 'over-speed: 420.0 rpm > limit 400 rpm'),
-    ({'t': 151.0}, 'over-temperature: 151.0 degC > limit 150 degC'),
-    ({'p': math.nan}, 'invalid pressure: measurement is nan'),
-])
+@pytest.mark.parametrize(
+    ('kw', 'expect'),
+    [
+        ({'p': 8.5}, 'over-pressure: 8.50 bar > limit 8 bar'),
+        ({'v': 420.0}, 'over-speed: 420.0 rpm > limit 400 rpm'),
+        ({'t': 151.0}, 'over-temperature: 151.0 degC > limit 150 degC'),
+        ({'p': math.nan}, 'invalid pressure: measurement is nan'),
+    ],
+)
 def test_limits_trip_with_value_and_limit(kw: dict[str, float], expect: str) -> None:
     """Each limit trips with the measured value and the limit in the reason."""
     assert _fresh(**kw).check(10.0) == expect
@@ -80,8 +92,9 @@ def test_driver_stale_flag_trips() -> None:
     il.note_pressure(10.3, 4.0)
     il.note_speed(10.3, 45.0)
     il.note_driver_stale(True)
-    assert il.check(10.4) == ('stale sensor: the drivers flag the operating point stale '
-                              '(oldest input: disc temperature, 0.40 s old)')
+    assert il.check(10.4) == (
+        'stale sensor: the drivers flag the operating point stale (oldest input: disc temperature, 0.40 s old)'
+    )
     il.note_driver_stale(False)
     assert il.check(10.0) == ''
 

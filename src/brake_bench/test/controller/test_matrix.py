@@ -65,9 +65,13 @@ def test_ramp_interpolates_and_steps() -> None:
 
 def test_defaults_and_step_overrides() -> None:
     """Step keys override the matrix defaults, which override the built-in timing."""
-    matrix = parse_matrix({'name': 'm', 'defaults': {'hold_s': 3.0, 'cool_below_c': 50.0},
-                           'steps': [{'speed_rpm': 45, 'pressure_bar': 4, 'hold_s': 7.5}, {'speed_rpm': 40,
-                                                                                          'pressure_bar': 3}]})
+    matrix = parse_matrix(
+        {
+            'name': 'm',
+            'defaults': {'hold_s': 3.0, 'cool_below_c': 50.0},
+            'steps': [{'speed_rpm': 45, 'pressure_bar': 4, 'hold_s': 7.5}, {'speed_rpm': 40, 'pressure_bar': 3}],
+        }
+    )
     assert matrix.steps[0].timing.hold_s == 7.5
     assert matrix.steps[1].timing.hold_s == 3.0
     assert matrix.steps[1].timing.cool_below_c == 50.0
@@ -87,8 +91,10 @@ def test_defaults_and_step_overrides() -> None:
         (_minimal(hold_s=-3.0), 'steps[0].hold_s must be >= 0, got -3'),
         (_minimal(apply_rate_bar_per_s=0.0), 'steps[0].apply_rate_bar_per_s must be > 0'),
         (_minimal(ramp=[[0, 1], [2, 3]]), 'gives both pressure_bar and ramp'),
-        ({'name': 'm', 'steps': [{'speed_rpm': 45, 'ramp': [[0, 1], [2, 3], [1, 2]]}]},
-         'steps[0].ramp[2].time_s must not decrease, got 1 after 2'),
+        (
+            {'name': 'm', 'steps': [{'speed_rpm': 45, 'ramp': [[0, 1], [2, 3], [1, 2]]}]},
+            'steps[0].ramp[2].time_s must not decrease, got 1 after 2',
+        ),
         ({'name': 'm', 'steps': [{'speed_rpm': 45, 'ramp': [[0.5, 1], [2, 3]]}]}, 'ramp[0].time_s must be 0'),
         ({'name': 'm', 'steps': [{'speed_rpm': 45, 'ramp': [[0, -1], [2, 3]]}]}, 'ramp[0].pressure_bar must be >= 0'),
         ({'name': 'm', 'steps': [{'pressure_bar': 4}]}, 'steps[0].speed_rpm is missing'),
@@ -108,10 +114,17 @@ def test_bad_matrices_are_refused_naming_field_and_value(data: object, needle: s
 
 def test_grid_expands_with_repeats() -> None:
     """A grid with repeats gives pressures x speeds x repeats steps."""
-    matrix = parse_matrix({'name': 'g', 'grid': {'pressures_bar': [3.8, 4.0], 'speeds_rpm': [40, 80],
-                                                 'repeats': 2}})
+    matrix = parse_matrix({'name': 'g', 'grid': {'pressures_bar': [3.8, 4.0], 'speeds_rpm': [40, 80], 'repeats': 2}})
     assert [(s.pressure_bar, s.speed_rpm) for s in matrix.steps] == [
-        (3.8, 80), (3.8, 80), (3.8, 40), (3.8, 40), (4.0, 80), (4.0, 80), (4.0, 40), (4.0, 40)]
+        (3.8, 80),
+        (3.8, 80),
+        (3.8, 40),
+        (3.8, 40),
+        (4.0, 80),
+        (4.0, 80),
+        (4.0, 40),
+        (4.0, 40),
+    ]
 
 
 def test_resolve_by_name_and_path(tmp_path: Path) -> None:

@@ -36,8 +36,9 @@ class Plant:
         return Measurement(self.pressure_bar, self.speed_rpm, self.temperature_c)
 
 
-def _run(seq: Sequencer, plant: Plant, max_s: float = 600.0,
-         temps: list[float] | None = None) -> list[tuple[float, Phase, Setpoints]]:
+def _run(
+    seq: Sequencer, plant: Plant, max_s: float = 600.0, temps: list[float] | None = None
+) -> list[tuple[float, Phase, Setpoints]]:
     trace = []
     t = 0.0
     sp = seq.start(t)
@@ -52,11 +53,13 @@ def _run(seq: Sequencer, plant: Plant, max_s: float = 600.0,
     return trace
 
 
-MATRIX = parse_matrix({
-    'name': 'two',
-    'defaults': {'hold_s': 2.0, 'settle_time_s': 0.5, 'apply_rate_bar_per_s': 4.0, 'cool_below_c': 40.0},
-    'steps': [{'speed_rpm': 80, 'pressure_bar': 4.0}, {'speed_rpm': 45, 'pressure_bar': 3.8}],
-})
+MATRIX = parse_matrix(
+    {
+        'name': 'two',
+        'defaults': {'hold_s': 2.0, 'settle_time_s': 0.5, 'apply_rate_bar_per_s': 4.0, 'cool_below_c': 40.0},
+        'steps': [{'speed_rpm': 80, 'pressure_bar': 4.0}, {'speed_rpm': 45, 'pressure_bar': 3.8}],
+    }
+)
 
 
 def test_matrix_runs_to_done_in_fig_5_1_order() -> None:
@@ -120,8 +123,13 @@ def test_hot_disc_waits_for_cool_down() -> None:
 
 def test_pressure_ramp_follows_profile() -> None:
     """A ramp step commands the profile's pressure at the time since the ramp started."""
-    matrix = parse_matrix({'name': 'r', 'defaults': {'settle_time_s': 0.2},
-                           'steps': [{'speed_rpm': 338, 'ramp': [[0, 0.3], [2, 0.3], [2, 2.0], [6, 4.0], [8, 0]]}]})
+    matrix = parse_matrix(
+        {
+            'name': 'r',
+            'defaults': {'settle_time_s': 0.2},
+            'steps': [{'speed_rpm': 338, 'ramp': [[0, 0.3], [2, 0.3], [2, 2.0], [6, 4.0], [8, 0]]}],
+        }
+    )
     seq = Sequencer(matrix, 'r')
     trace = _run(seq, Plant())
     assert seq.phase == Phase.DONE
@@ -137,8 +145,9 @@ def test_pressure_ramp_follows_profile() -> None:
 
 def test_speed_that_never_settles_faults() -> None:
     """A motor that cannot reach the speed trips a fault naming the speed and the timeout; setpoints go safe."""
-    matrix = parse_matrix({'name': 'f', 'defaults': {'settle_timeout_s': 3.0},
-                           'steps': [{'speed_rpm': 80, 'pressure_bar': 4}]})
+    matrix = parse_matrix(
+        {'name': 'f', 'defaults': {'settle_timeout_s': 3.0}, 'steps': [{'speed_rpm': 80, 'pressure_bar': 4}]}
+    )
     seq = Sequencer(matrix, 'r')
     seq.start(0.0)
     t = 0.0
@@ -153,8 +162,13 @@ def test_speed_that_never_settles_faults() -> None:
 
 def test_pressure_that_never_builds_faults() -> None:
     """A brake that cannot build pressure faults after the ramp plus apply_timeout_s."""
-    matrix = parse_matrix({'name': 'f', 'defaults': {'apply_timeout_s': 1.0, 'settle_time_s': 0.0},
-                           'steps': [{'speed_rpm': 80, 'pressure_bar': 4}]})
+    matrix = parse_matrix(
+        {
+            'name': 'f',
+            'defaults': {'apply_timeout_s': 1.0, 'settle_time_s': 0.0},
+            'steps': [{'speed_rpm': 80, 'pressure_bar': 4}],
+        }
+    )
     seq = Sequencer(matrix, 'r')
     seq.start(0.0)
     t = 0.0

@@ -30,8 +30,8 @@ class MiniPlant:
         self.pressure_bar = 0.0
         self.speed_rpm = 0.0
         self.temperature_c = 30.0
-        self.pressure_offset_bar = 0.0      # fault injection: a pressure that runs away
-        self.publish_pressure = True        # fault injection: a frozen pressure sensor
+        self.pressure_offset_bar = 0.0  # fault injection: a pressure that runs away
+        self.publish_pressure = True  # fault injection: a frozen pressure sensor
         self.calls: list[tuple[float, float, float]] = []
         self._stop = threading.Event()
         self.srv = ros.node.create_service(SetSetpoints, '/bench/set_setpoints', self._on_setpoints)
@@ -51,10 +51,16 @@ class MiniPlant:
             self.pressure_bar += (p - self.pressure_bar) * 0.5
             self.speed_rpm += (v - self.speed_rpm) * 0.3
             if self.publish_pressure:
-                self.ros.publish('/bench/pressure',
-                                 FluidPressure(fluid_pressure=(self.pressure_bar + self.pressure_offset_bar) * 1e5))
-            self.ros.publish('/bench/operating_point', OperatingPoint(
-                pressure_bar=self.pressure_bar, speed_rpm=self.speed_rpm, disc_temperature_c=self.temperature_c))
+                self.ros.publish(
+                    '/bench/pressure',
+                    FluidPressure(fluid_pressure=(self.pressure_bar + self.pressure_offset_bar) * 1e5),
+                )
+            self.ros.publish(
+                '/bench/operating_point',
+                OperatingPoint(
+                    pressure_bar=self.pressure_bar, speed_rpm=self.speed_rpm, disc_temperature_c=self.temperature_c
+                ),
+            )
             self.ros.publish('/bench/disc_temperature', Temperature(temperature=self.temperature_c))
             time.sleep(dt)
 
@@ -74,12 +80,22 @@ def plant(ros) -> Iterator[MiniPlant]:  # type: ignore[no-untyped-def]
 
 def _matrix(tmp_path: Path, **defaults: float) -> Path:
     path = tmp_path / 'quick.yaml'
-    path.write_text(yaml.safe_dump({
-        'name': 'quick',
-        'defaults': {'settle_time_s': 0.2, 'hold_s': 0.6, 'apply_rate_bar_per_s': 20.0, 'release_rate_bar_per_s': 20.0,
-                     'cool_below_c': 60.0, **defaults},
-        'steps': [{'speed_rpm': 80, 'pressure_bar': 2.0}, {'speed_rpm': 45, 'pressure_bar': 4.0}],
-    }))
+    path.write_text(
+        yaml.safe_dump(
+            {
+                'name': 'quick',
+                'defaults': {
+                    'settle_time_s': 0.2,
+                    'hold_s': 0.6,
+                    'apply_rate_bar_per_s': 20.0,
+                    'release_rate_bar_per_s': 20.0,
+                    'cool_below_c': 60.0,
+                    **defaults,
+                },
+                'steps': [{'speed_rpm': 80, 'pressure_bar': 2.0}, {'speed_rpm': 45, 'pressure_bar': 4.0}],
+            }
+        )
+    )
     return path
 
 
@@ -88,7 +104,7 @@ def controller(nodes, ros, plant):  # type: ignore[no-untyped-def]
     proc = nodes.start('brake_bench.nodes.controller', 'bench_controller', params={'stale_pressure_s': 0.3})
     ros.wait_for_service('/bench/start_run', StartRun, timeout=30)
     ros.wait_for_topic('/bench/status', timeout=30)
-    time.sleep(0.5)   # the controller has seen sensor data
+    time.sleep(0.5)  # the controller has seen sensor data
     return proc
 
 
@@ -142,14 +158,23 @@ def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_p
     assert again.accepted
 
 
-@pytest.mark.parametrize(('content', 'needle'), [
-    ({'name': 'x', 'steps': [{'speed_rpm': 45, 'pressure_bar': 9.0}]},
-     'steps[0].pressure_bar 9 bar exceeds the over-pressure limit 8 bar'),
-    ({'name': 'x', 'steps': [{'speed_rpm': 45, 'pressure_bar': -1.0}]}, 'steps[0].pressure_bar must be > 0, got -1'),
-    ({'name': 'x', 'steps': [{'speed_rpm': 500, 'pressure_bar': 4.0}]}, 'exceeds the over-speed limit 400 rpm'),
-])
-def test_bad_matrix_refused_and_nothing_changes(ros, controller, plant, tmp_path: Path, content: dict,
-                                                needle: str) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize(
+    ('content', 'needle'),
+    [
+        (
+            {'name': 'x', 'steps': [{'speed_rpm': 45, 'pressure_bar': 9.0}]},
+            'steps[0].pressure_bar 9 bar exceeds the over-pressure limit 8 bar',
+        ),
+        (
+            {'name': 'x', 'steps': [{'speed_rpm': 45, 'pressure_bar': -1.0}]},
+            'steps[0].pressure_bar must be > 0, got -1',
+        ),
+        ({'name': 'x', 'steps': [{'speed_rpm': 500, 'pressure_bar': 4.0}]}, 'exceeds the over-speed limit 400 rpm'),
+    ],
+)
+def test_bad_matrix_refused_and_nothing_changes(
+    ros, controller, plant, tmp_path: Path, content: dict, needle: str
+) -> None:  # type: ignore[no-untyped-def]
     """A matrix that is invalid or beyond the limits is refused with the field and value; the state stays."""
     before = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
     path = tmp_path / 'bad.yaml'
@@ -178,8 +203,10 @@ def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:  # type: ig
 
 def test_frozen_pressure_sensor_trips_stale_interlock(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """No pressure message for longer than the limit faults the run safely, saying which input and how old."""
+
     def freeze() -> None:
         plant.publish_pressure = False
+
     fault = _fault_after(ros, plant, tmp_path, freeze)
     match = re.search(r'stale pressure: no message for ([0-9.]+) s \(limit 0.3 s', fault.message)
     assert match, fault.message
@@ -188,17 +215,25 @@ def test_frozen_pressure_sensor_trips_stale_interlock(ros, controller, plant, tm
 
 def test_over_pressure_trips(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """A measured pressure above the limit faults the run and names the value and limit."""
+
     def runaway() -> None:
         plant.pressure_offset_bar = 7.0
+
     fault = _fault_after(ros, plant, tmp_path, runaway)
     assert re.search(r'interlock: over-pressure: [0-9.]+ bar > limit 8 bar', fault.message), fault.message
 
 
 def test_driver_error_diagnostic_trips(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """An ERROR diagnostic from a driver faults the run with the status name and message."""
+
     def error() -> None:
-        ros.publish('/diagnostics', DiagnosticArray(status=[DiagnosticStatus(
-            level=DiagnosticStatus.ERROR, name='bench_drivers: can', message='bus off')]))
+        ros.publish(
+            '/diagnostics',
+            DiagnosticArray(
+                status=[DiagnosticStatus(level=DiagnosticStatus.ERROR, name='bench_drivers: can', message='bus off')]
+            ),
+        )
+
     fault = _fault_after(ros, plant, tmp_path, error)
     assert 'driver error: bench_drivers: can: bus off' in fault.message
 

@@ -26,9 +26,12 @@ def _chunk(index: int, n: int = 2000) -> SignalChunk:
 
 
 def _params(out: Path, split_s: float = 0.5) -> dict[str, object]:
-    return {'output': str(out), 'split_s': split_s,
-            'topics': [f'/bench/audio={CHUNK_TYPE}', '/bench/status=brake_bench_msgs/msg/BenchStatus'],
-            'topic_prefixes': ['/bench/']}
+    return {
+        'output': str(out),
+        'split_s': split_s,
+        'topics': [f'/bench/audio={CHUNK_TYPE}', '/bench/status=brake_bench_msgs/msg/BenchStatus'],
+        'topic_prefixes': ['/bench/'],
+    }
 
 
 def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type: ignore[no-untyped-def]
@@ -38,21 +41,33 @@ def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type
 
 
 @pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
-def test_recorder_records_every_chunk_and_closes_on_signal(ros, nodes, tmp_path: Path,  # type: ignore[no-untyped-def]
-                                                           stop_signal: int) -> None:
+def test_recorder_records_every_chunk_and_closes_on_signal(
+    ros,
+    nodes,
+    tmp_path: Path,  # type: ignore[no-untyped-def]
+    stop_signal: int,
+) -> None:
     """1000 chunks of 2000 samples, sent quickly: all in the bag, in order, gap-free; closed on SIGINT/SIGTERM."""
     out = tmp_path / 'rec'
     proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out))
-    ros.publish('/bench/audio', _chunk(0))         # creates the publisher; this one may precede matching
+    ros.publish('/bench/audio', _chunk(0))  # creates the publisher; this one may precede matching
     ros.wait_for_subscriber('/bench/audio')
-    time.sleep(1.0)                                 # let the subscription match ours
-    status = BenchStatus(state=BenchStatus.STATE_HOLDING, state_name='HOLDING', run_id='r1', matrix_name='m',
-                         step_index=0, step_count=2)
+    time.sleep(1.0)  # let the subscription match ours
+    status = BenchStatus(
+        state=BenchStatus.STATE_HOLDING, state_name='HOLDING', run_id='r1', matrix_name='m', step_index=0, step_count=2
+    )
     status.header.stamp.sec = 5
     ros.publish('/bench/status', status)
     _publish_chunks(ros, 1, 1000)
-    status2 = BenchStatus(state=BenchStatus.STATE_DONE, state_name='DONE', run_id='r1', matrix_name='m',
-                          step_index=0, step_count=2, message='done')
+    status2 = BenchStatus(
+        state=BenchStatus.STATE_DONE,
+        state_name='DONE',
+        run_id='r1',
+        matrix_name='m',
+        step_index=0,
+        step_count=2,
+        message='done',
+    )
     status2.header.stamp.sec = 6
     ros.publish('/bench/status', status2)
     time.sleep(1.0)
@@ -78,7 +93,7 @@ def test_recorder_killed_hard_leaves_a_readable_recording(ros, nodes, tmp_path: 
     ros.wait_for_subscriber('/bench/audio')
     time.sleep(1.0)
     _publish_chunks(ros, 1, 400)
-    time.sleep(1.5)                # a split boundary passes after the last chunk
+    time.sleep(1.5)  # a split boundary passes after the last chunk
     _publish_chunks(ros, 401, 20)  # these go into the split open at the kill
     nodes.kill(proc)
     assert proc.returncode == -signal.SIGKILL

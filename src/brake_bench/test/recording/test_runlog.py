@@ -11,10 +11,20 @@ from brake_bench.recording.runlog import RunLog, read_index, write_index
 from brake_bench.recording.splitter import SplitInfo
 
 
-def _status(log: RunLog, t: int, step: int, state: int, name: str, run: str = 'r1', p: float = 0.0,
-            message: str = '') -> None:
-    log.update(t, run_id=run, matrix='demo', step_index=step, state=state, state_name=name,
-               pressure_setpoint_bar=p, speed_setpoint_rpm=45.0, message=message)
+def _status(
+    log: RunLog, t: int, step: int, state: int, name: str, run: str = 'r1', p: float = 0.0, message: str = ''
+) -> None:
+    log.update(
+        t,
+        run_id=run,
+        matrix='demo',
+        step_index=step,
+        state=state,
+        state_name=name,
+        pressure_setpoint_bar=p,
+        speed_setpoint_rpm=45.0,
+        message=message,
+    )
 
 
 def test_steps_are_split_by_step_index_and_closed_by_the_end_state() -> None:
@@ -48,8 +58,14 @@ def test_index_round_trip(tmp_path: Path) -> None:
     log = RunLog()
     _status(log, 10, 0, 3, 'HOLDING', p=4.0)
     split = SplitInfo(path=tmp_path / 'split_00000', index=0, first_ns=1, last_ns=9, messages=3, bytes=99)
-    write_index(tmp_path, metadata={'k': 'v'}, splits=[split], steps=log.steps,
-                topics={'/bench/audio': 'brake_bench_msgs/msg/SignalChunk'}, complete=True)
+    write_index(
+        tmp_path,
+        metadata={'k': 'v'},
+        splits=[split],
+        steps=log.steps,
+        topics={'/bench/audio': 'brake_bench_msgs/msg/SignalChunk'},
+        complete=True,
+    )
     data = read_index(tmp_path)
     assert data['complete'] is True
     assert data['splits'][0]['path'] == 'split_00000'

@@ -45,12 +45,11 @@ def test_every_message_is_written_in_order_across_splits(tmp_path: Path) -> None
     """Messages split over several bags read back complete: no sample-index gap, none lost or duplicated."""
     clock = FakeClock()
     seen: list[SplitInfo] = []
-    rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock, on_split=seen.append,
-                        metadata={'run_id': 'r1'})
+    rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock, on_split=seen.append, metadata={'run_id': 'r1'})
     for i in range(300):
         rec.put('/bench/audio', CHUNK, 1_000_000 * i, _chunk(1000 * i))
         if i % 100 == 99:
-            while rec.queue_depth:          # let the writer catch up, then let wall time pass
+            while rec.queue_depth:  # let the writer catch up, then let wall time pass
                 time.sleep(0.01)
             clock.t += 1.5
     splits = rec.close()
@@ -70,7 +69,7 @@ def test_split_by_size(tmp_path: Path) -> None:
     """A byte limit starts a new split once the current one holds that much payload."""
     rec = SplitRecorder(tmp_path / 'rec', split_s=1e6, split_bytes=20_000)
     for i in range(20):
-        rec.put('/bench/audio', CHUNK, i, _chunk(1000 * i))   # ~4 kB each
+        rec.put('/bench/audio', CHUNK, i, _chunk(1000 * i))  # ~4 kB each
     splits = rec.close()
     assert len(splits) >= 3
     assert all(s.bytes <= 20_000 + 5_000 for s in splits)
@@ -111,7 +110,7 @@ def test_refusals(tmp_path: Path) -> None:
         rec.put('/bench/audio', CHUNK, 1, _chunk(0))
 
 
-SCRIPT = textwrap.dedent('''
+SCRIPT = textwrap.dedent("""
     import array, sys, time
     from pathlib import Path
     import numpy as np
@@ -128,14 +127,15 @@ SCRIPT = textwrap.dedent('''
         if len(rec.splits) >= 3:
             print('SPLITS', flush=True)
         time.sleep(0.01)
-''')
+""")
 
 
 def test_hard_kill_leaves_closed_splits_readable(tmp_path: Path) -> None:
     """A writer process killed with SIGKILL leaves every closed split readable with rosbags, gap-free."""
     out = tmp_path / 'rec'
-    proc = subprocess.Popen([sys.executable, '-c', SCRIPT, str(out)], stdout=subprocess.PIPE, text=True,
-                            env=os.environ.copy())
+    proc = subprocess.Popen(
+        [sys.executable, '-c', SCRIPT, str(out)], stdout=subprocess.PIPE, text=True, env=os.environ.copy()
+    )
     try:
         assert proc.stdout is not None
         line = proc.stdout.readline()

@@ -35,7 +35,10 @@ def test_a_closed_probe_leaves_no_subscription_behind(ros_context: None) -> None
         first.subscribe('/probe_test/leak', String)
         watcher.wait_publisher_matched('/probe_test/leak', String)
         first.close()
-        watcher._poll(lambda: watcher.node.count_subscribers('/probe_test/leak') == 0, 10.0,
-                      'the closed probe to leave /probe_test/leak')
+        watcher._poll(
+            lambda: watcher.node.count_subscribers('/probe_test/leak') == 0,
+            10.0,
+            'the closed probe to leave /probe_test/leak',
+        )
     finally:
         watcher.close()

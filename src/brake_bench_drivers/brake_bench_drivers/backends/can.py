@@ -16,9 +16,9 @@ from brake_bench_drivers.errors import DriverError
 class CanBackendKind(StrEnum):
     """Where CAN frames come from."""
 
-    HARDWARE = 'hardware'   # python-can interface from config (socketcan on the bench, pcan, kvaser, ...)
-    SIM = 'sim'             # virtual bus shared with the simulated bench's CAN peer in this process
-    REPLAY = 'replay'       # a python-can log file (.asc, .blf, .log, .csv) played onto a virtual bus
+    HARDWARE = 'hardware'  # python-can interface from config (socketcan on the bench, pcan, kvaser, ...)
+    SIM = 'sim'  # virtual bus shared with the simulated bench's CAN peer in this process
+    REPLAY = 'replay'  # a python-can log file (.asc, .blf, .log, .csv) played onto a virtual bus
 
 
 def open_bus(interface: str, channel: str, bitrate: int = 0, **kwargs: Any) -> can.BusABC:

@@ -50,9 +50,12 @@ def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
         raise DriverError(msg) from exc
     if kind is DaqBackendKind.SIM:
         from brake_bench_drivers.backends.daq_sim import SimDaqBackend
+
         return SimDaqBackend(**options)
     if kind is DaqBackendKind.REPLAY:
         from brake_bench_drivers.backends.daq_replay import ReplayDaqBackend
+
         return ReplayDaqBackend(**options)
     from brake_bench_drivers.backends.daq_hardware import SoundDeviceDaqBackend
+
     return SoundDeviceDaqBackend(**options)

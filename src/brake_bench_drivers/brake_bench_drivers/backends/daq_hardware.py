@@ -18,9 +18,15 @@ class SoundDeviceDaqBackend:
     input (the device's input range). Stamps are the wall time of the stream's start plus index / rate.
     """
 
-    def __init__(self, sample_rate_hz: float, n_channels: int = 2, chunk_samples: int = 1024,
-                 device: str | int | None = None, volts_per_full_scale: float = 10.0,
-                 queue_blocks: int = 256) -> None:
+    def __init__(
+        self,
+        sample_rate_hz: float,
+        n_channels: int = 2,
+        chunk_samples: int = 1024,
+        device: str | int | None = None,
+        volts_per_full_scale: float = 10.0,
+        queue_blocks: int = 256,
+    ) -> None:
         """Configure the stream; nothing is opened before start()."""
         self.sample_rate_hz = float(sample_rate_hz)
         self.n_channels = n_channels
@@ -36,9 +42,13 @@ class SoundDeviceDaqBackend:
     def _callback(self, indata: np.ndarray, frames: int, _time: object, status: object) -> None:
         if getattr(status, 'input_overflow', False):
             self.overflows += 1
-            self._index += frames   # PortAudio lost samples: leave a gap so the driver counts it
-        block = DaqBlock(self._index, self._t0 + self._index / self.sample_rate_hz, self.sample_rate_hz,
-                         indata.astype(np.float64) * self.volts_per_full_scale)
+            self._index += frames  # PortAudio lost samples: leave a gap so the driver counts it
+        block = DaqBlock(
+            self._index,
+            self._t0 + self._index / self.sample_rate_hz,
+            self.sample_rate_hz,
+            indata.astype(np.float64) * self.volts_per_full_scale,
+        )
         self._index += frames
         try:
             self._queue.put_nowait(block)
@@ -49,13 +59,18 @@ class SoundDeviceDaqBackend:
         """Open and start the input stream; raise DriverError naming the device on failure."""
         try:
             import sounddevice
-        except OSError as exc:   # PortAudio library missing
+        except OSError as exc:  # PortAudio library missing
             msg = f'daq hardware backend: sounddevice unavailable ({exc})'
             raise DriverError(msg) from exc
         try:
             self._stream = sounddevice.InputStream(
-                samplerate=self.sample_rate_hz, channels=self.n_channels, blocksize=self.chunk_samples,
-                device=self.device, dtype='float32', callback=self._callback)
+                samplerate=self.sample_rate_hz,
+                channels=self.n_channels,
+                blocksize=self.chunk_samples,
+                device=self.device,
+                dtype='float32',
+                callback=self._callback,
+            )
             self._t0 = time.time()
             self._stream.start()
         except Exception as exc:  # PortAudioError and ValueError for bad device/rate

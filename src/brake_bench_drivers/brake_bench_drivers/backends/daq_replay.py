@@ -18,9 +18,17 @@ class ReplayDaqBackend:
     with another rate or channel count than configured is refused at start with both values named.
     """
 
-    def __init__(self, path: str, sample_rate_hz: float, n_channels: int = 2, chunk_samples: int = 1024,
-                 realtime: bool = True, volts_per_unit_sample: float = 1.0, loop: bool = False,
-                 start_time_s: float | None = None) -> None:
+    def __init__(
+        self,
+        path: str,
+        sample_rate_hz: float,
+        n_channels: int = 2,
+        chunk_samples: int = 1024,
+        realtime: bool = True,
+        volts_per_unit_sample: float = 1.0,
+        loop: bool = False,
+        start_time_s: float | None = None,
+    ) -> None:
         """Configure the replay; nothing is opened before start()."""
         self.path = Path(path)
         self.sample_rate_hz = float(sample_rate_hz)
@@ -78,8 +86,12 @@ class ReplayDaqBackend:
                 return self.read(timeout_s)
             self._done = True
             return None
-        block = DaqBlock(self._index, float(self._start_time) + self._index / self.sample_rate_hz,
-                         self.sample_rate_hz, np.asarray(data) * self.volts_per_unit_sample)
+        block = DaqBlock(
+            self._index,
+            float(self._start_time) + self._index / self.sample_rate_hz,
+            self.sample_rate_hz,
+            np.asarray(data) * self.volts_per_unit_sample,
+        )
         self._index += data.shape[0]
         return block
 

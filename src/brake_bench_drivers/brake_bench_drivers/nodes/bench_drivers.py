@@ -107,21 +107,30 @@ class BenchSimulation(Node):
         config = load_plant_config(plant_path) if plant_path else PlantConfig()
         config = config.with_sample_rate(self.daq.sample_rate_hz)
         if math.isfinite(initial_temperature_c):
-            config = dataclasses.replace(config, thermal=dataclasses.replace(
-                config.thermal, initial_temperature_c=initial_temperature_c))
+            config = dataclasses.replace(
+                config, thermal=dataclasses.replace(config.thermal, initial_temperature_c=initial_temperature_c)
+            )
         truth = load_truth(truth_path or config.truth_path or None, truth_model or None)
         self.bench = SimulatedBench(config, seed=self.seed, truth=truth)
         self.time_offset_s = float(int(time.time()))
         self.peer = PlantCanPeer(self.bench, self.can.codec, self.plant_bus, self.time_offset_s)
-        self.runner = SimRunner(self.bench, self.peer, self.daq_backend.push, self.daq.chunk_samples,
-                                time_offset_s=self.time_offset_s, faults=faults, on_substep=self._publish_clock)
+        self.runner = SimRunner(
+            self.bench,
+            self.peer,
+            self.daq_backend.push,
+            self.daq.chunk_samples,
+            time_offset_s=self.time_offset_s,
+            faults=faults,
+            on_substep=self._publish_clock,
+        )
         self.pub_clock = self.create_publisher(Clock, Topics.CLOCK, QOS_EVENTS) if self.publish_clock else None
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.create_timer(1.0, self._publish_truth)
         self.get_logger().info(
             f'simulated bench: truth {truth.name}, seed {self.seed}, {self.daq.sample_rate_hz:g} Hz, '
             f'real-time factor {self.real_time_factor:g} (0 = unpaced), /clock {"on" if self.publish_clock else "off"}'
-            + (f', faults {[f"{f.kind.value}@{f.time_s:g}" for f in faults]}' if faults else ''))
+            + (f', faults {[f"{f.kind.value}@{f.time_s:g}" for f in faults]}' if faults else '')
+        )
         self._stop = threading.Event()
         self._plant_lock = threading.Lock()
         self.done = threading.Event()
@@ -175,8 +184,14 @@ class BenchSimulation(Node):
         return Report('plant (ground truth)', level, message, values)
 
     def _publish_truth(self) -> None:
-        self.pub_diag.publish(diagnostic_array([self.truth_report()], self.get_name(), 'simulated bench',
-                                               Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9))))
+        self.pub_diag.publish(
+            diagnostic_array(
+                [self.truth_report()],
+                self.get_name(),
+                'simulated bench',
+                Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9)),
+            )
+        )
 
     def _wait_for_drivers(self) -> float:
         """Hold the plant while the drivers lag (a starved CPU): simulated time never outruns its consumers.
@@ -205,8 +220,8 @@ class BenchSimulation(Node):
         name_os_thread('plant')
         try:
             self._publish_clock()
-            time.sleep(0.5)   # let the drivers' clocks and subscriptions come up
-            if not self.publish_clock:   # stamps on the wall clock: anchor plant time to it now
+            time.sleep(0.5)  # let the drivers' clocks and subscriptions come up
+            if not self.publish_clock:  # stamps on the wall clock: anchor plant time to it now
                 self._set_time_offset(time.time() - self.bench.time_s)
             wall0 = time.monotonic()
             sim0 = self.bench.time_s
@@ -221,7 +236,7 @@ class BenchSimulation(Node):
                     wait = due - time.monotonic()
                     if wait > 0:
                         self._stop.wait(wait)
-        except Exception as exc:   # the plant must never die silently (unless the process is shutting down)
+        except Exception as exc:  # the plant must never die silently (unless the process is shutting down)
             if self.context.ok() and not self._stop.is_set():
                 self.get_logger().fatal(f'simulated bench stopped: {exc!r}')
                 raise

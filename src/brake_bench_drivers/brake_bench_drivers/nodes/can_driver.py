@@ -61,11 +61,18 @@ class _Listener(can.Listener):
 class CanDriver(Node):
     """The bench's CAN node: sensor frames in (decoded by the DBC), setpoint frames out."""
 
-    def __init__(self, name: str = 'can_driver', *, bus: can.BusABC | None = None,
-                 cli_args: Sequence[str] | None = None, use_global_arguments: bool = True) -> None:
+    def __init__(
+        self,
+        name: str = 'can_driver',
+        *,
+        bus: can.BusABC | None = None,
+        cli_args: Sequence[str] | None = None,
+        use_global_arguments: bool = True,
+    ) -> None:
         """Open the configured bus (or use the given one, as in simulation) and start publishing."""
-        super().__init__(name, cli_args=list(cli_args) if cli_args is not None else None,
-                         use_global_arguments=use_global_arguments)
+        super().__init__(
+            name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
+        )
         p = self.declare_parameter
         dbc = str(p('dbc_path', '').value) or str(default_dbc_path())
         backend = str(p('backend', 'hardware').value)
@@ -84,11 +91,14 @@ class CanDriver(Node):
             pressure_min_bar=float(p('pressure_min_bar', 0.0).value),
             pressure_max_bar=float(p('pressure_max_bar', 10.0).value),
             speed_min_rpm=float(p('speed_min_rpm', 0.0).value),
-            speed_max_rpm=float(p('speed_max_rpm', 400.0).value))
+            speed_max_rpm=float(p('speed_max_rpm', 400.0).value),
+        )
         self.codec = BenchCodec(dbc)
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
-        if self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum or \
-                self.limits.speed_max_rpm > dbc_setpoint[Quantity.SPEED].maximum:
+        if (
+            self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum
+            or self.limits.speed_max_rpm > dbc_setpoint[Quantity.SPEED].maximum
+        ):
             msg = f'setpoint limits {self.limits} exceed the DBC setpoint ranges {dbc_setpoint}'
             raise DriverError(msg)
         self.inputs = CanInputs(self.codec, stale_cycles)
@@ -99,7 +109,7 @@ class CanDriver(Node):
         self._player: CanLogPlayer | None = None
         self._own_bus = bus is None
         self._closed = False
-        self.newest_frame_s: float | None = None   # newest frame time processed (the plant's lag watch)
+        self.newest_frame_s: float | None = None  # newest frame time processed (the plant's lag watch)
         self._last_emit_s: float | None = None
         self._published_stamps: dict[Quantity, float] = {}
         try:
@@ -148,11 +158,12 @@ class CanDriver(Node):
             self.newest_frame_s = stamp if self.newest_frame_s is None else max(self.newest_frame_s, stamp)
             due = self._last_emit_s is None or stamp - self._last_emit_s >= self._publish_period_s - 1e-6
         if due and self.codec.is_known(msg.arbitration_id):
-            self._emit(stamp)   # published on frame time: exact rate on simulated time, stamps of the data
+            self._emit(stamp)  # published on frame time: exact rate on simulated time, stamps of the data
         for fault in faults:
             if fault.first:
-                self.get_logger().warning(f'{fault.kind} on {fault.where}: {fault.detail} '
-                                          '(reported once, counted on /diagnostics)')
+                self.get_logger().warning(
+                    f'{fault.kind} on {fault.where}: {fault.detail} (reported once, counted on /diagnostics)'
+                )
 
     def on_bus_error(self, exc: Exception) -> None:
         """A bus error in the Notifier thread: log once, count, keep running."""
@@ -163,8 +174,9 @@ class CanDriver(Node):
             self.get_logger().error(f'CAN bus error: {exc}')
 
     # -- setpoints ------------------------------------------------------------------------------------
-    def _on_set_setpoints(self, request: SetSetpoints.Request, response: SetSetpoints.Response
-                          ) -> SetSetpoints.Response:
+    def _on_set_setpoints(
+        self, request: SetSetpoints.Request, response: SetSetpoints.Response
+    ) -> SetSetpoints.Response:
         requested = Setpoints(float(request.pressure_bar), float(request.speed_rpm))
         try:
             self.limits.check(requested)
@@ -232,7 +244,7 @@ class CanDriver(Node):
             msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
             msg.header.frame_id = self.frame_id
             msg.temperature = values[Quantity.TEMPERATURE]
-            msg.variance = 0.75**2   # IR thermometer, +-1.5 degC taken as 2 sigma
+            msg.variance = 0.75**2  # IR thermometer, +-1.5 degC taken as 2 sigma
             self.pub_temperature.publish(msg)
 
     def _watchdog(self) -> None:
@@ -250,22 +262,25 @@ class CanDriver(Node):
             bus = self.inputs.bus_health.report(now_s)
             log = self.inputs.log
             values = dict(bus.values)
-            values.update({
-                'unknown_frames_total': str(log.total('unknown_frame')),
-                'malformed_frames_total': str(log.total('malformed')),
-                'bus_errors_total': str(log.total('bus_error')),
-                'send_errors_total': str(self._send_errors),
-                'pressure_setpoint_bar': f'{self.setpoints.pressure_bar:.3f}',
-                'speed_setpoint_rpm': f'{self.setpoints.speed_rpm:.2f}',
-            })
+            values.update(
+                {
+                    'unknown_frames_total': str(log.total('unknown_frame')),
+                    'malformed_frames_total': str(log.total('malformed')),
+                    'bus_errors_total': str(log.total('bus_error')),
+                    'send_errors_total': str(self._send_errors),
+                    'pressure_setpoint_bar': f'{self.setpoints.pressure_bar:.3f}',
+                    'speed_setpoint_rpm': f'{self.setpoints.speed_rpm:.2f}',
+                }
+            )
         level = Level.WARN if bus.level is Level.WARN else Level.OK
         message = bus.message if bus.level is Level.WARN else 'ok'
         reports.append(Report('bus', level, message, values))
         return reports
 
     def _publish_diagnostics(self) -> None:
-        self.pub_diag.publish(diagnostic_array(self.reports(), self.get_name(), self.hardware_id,
-                                               self.get_clock().now()))
+        self.pub_diag.publish(
+            diagnostic_array(self.reports(), self.get_name(), self.hardware_id, self.get_clock().now())
+        )
 
     def close(self) -> None:
         """Stop the Notifier and the replay, and shut the bus down if this node opened it (idempotent)."""

@@ -32,11 +32,18 @@ MAX_SAMPLE_RATE_HZ = 51200.0
 class DaqDriver(Node):
     """Reads a DAQ backend on its own thread and publishes one SignalChunk per channel per block."""
 
-    def __init__(self, name: str = 'daq_driver', *, backend: DaqBackend | None = None,
-                 cli_args: Sequence[str] | None = None, use_global_arguments: bool = True) -> None:
+    def __init__(
+        self,
+        name: str = 'daq_driver',
+        *,
+        backend: DaqBackend | None = None,
+        cli_args: Sequence[str] | None = None,
+        use_global_arguments: bool = True,
+    ) -> None:
         """Build the configured backend (or use the given one, as in simulation) and start reading."""
-        super().__init__(name, cli_args=list(cli_args) if cli_args is not None else None,
-                         use_global_arguments=use_global_arguments)
+        super().__init__(
+            name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
+        )
         p = self.declare_parameter
         kind = str(p('backend', 'hardware').value)
         self.sample_rate_hz = float(p('sample_rate_hz', 20000.0).value)
@@ -61,8 +68,10 @@ class DaqDriver(Node):
             msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
             raise DriverError(msg)
         self.chunk_samples = max(16, round(self.sample_rate_hz * chunk_duration_s))
-        self.calibrations = (microphone(audio_v_per_pa, input_range_v, 'audio'),
-                             accelerometer(vibration_v_per_g, input_range_v, 'vibration'))
+        self.calibrations = (
+            microphone(audio_v_per_pa, input_range_v, 'audio'),
+            accelerometer(vibration_v_per_g, input_range_v, 'vibration'),
+        )
         self.topics = (Topics.AUDIO, Topics.VIBRATION)
         self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)
         # device (or file) columns holding audio and vibration; the backend opens max + 1 channels
@@ -71,8 +80,9 @@ class DaqDriver(Node):
             msg = f'parameter input_channels = {self.input_channels} must give {len(self.calibrations)} columns >= 0'
             raise DriverError(msg)
         chunk_rate = self.sample_rate_hz / self.chunk_samples
-        self.health = [StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks')
-                       for c in self.calibrations]
+        self.health = [
+            StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks') for c in self.calibrations
+        ]
         self.log = FaultLog()
         self._lock = threading.Lock()
         self.backend_error = ''
@@ -81,15 +91,16 @@ class DaqDriver(Node):
         else:
             kind = 'given (simulated bench)'
         self.backend = backend
-        qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE,
-                         history=HistoryPolicy.KEEP_LAST)
+        qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
         self.publishers_ = [self.create_publisher(SignalChunk, t, qos) for t in self.topics]
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.create_timer(diagnostics_period_s, self._publish_diagnostics)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='daq-reader', daemon=True)
-        self.get_logger().info(f'DAQ backend {kind} at {self.sample_rate_hz:g} Hz, {self.chunk_samples} samples '
-                               f'per chunk, channels {[c.channel for c in self.calibrations]}')
+        self.get_logger().info(
+            f'DAQ backend {kind} at {self.sample_rate_hz:g} Hz, {self.chunk_samples} samples '
+            f'per chunk, channels {[c.channel for c in self.calibrations]}'
+        )
         self._thread.start()
 
     def _make_backend(self, kind: str, options: dict[str, Any]) -> DaqBackend | None:
@@ -100,13 +111,23 @@ class DaqDriver(Node):
                 msg = 'backend = sim needs the simulated bench in this process: run bench_drivers'
                 raise DriverError(msg)
             if k is DaqBackendKind.REPLAY:
-                return make_daq_backend(k, path=options['replay_path'], sample_rate_hz=self.sample_rate_hz,
-                                        n_channels=n, chunk_samples=self.chunk_samples,
-                                        realtime=options['replay_realtime'],
-                                        volts_per_unit_sample=options['replay_volts_per_unit_sample'])
-            return make_daq_backend(k, sample_rate_hz=self.sample_rate_hz, n_channels=n,
-                                    chunk_samples=self.chunk_samples, device=options['device'] or None,
-                                    volts_per_full_scale=options['volts_per_full_scale'])
+                return make_daq_backend(
+                    k,
+                    path=options['replay_path'],
+                    sample_rate_hz=self.sample_rate_hz,
+                    n_channels=n,
+                    chunk_samples=self.chunk_samples,
+                    realtime=options['replay_realtime'],
+                    volts_per_unit_sample=options['replay_volts_per_unit_sample'],
+                )
+            return make_daq_backend(
+                k,
+                sample_rate_hz=self.sample_rate_hz,
+                n_channels=n,
+                chunk_samples=self.chunk_samples,
+                device=options['device'] or None,
+                volts_per_full_scale=options['volts_per_full_scale'],
+            )
         except (DriverError, ValueError) as exc:
             self._backend_failed(str(exc))
             return None
@@ -121,7 +142,7 @@ class DaqDriver(Node):
         try:
             self._read_loop()
         except Exception as exc:
-            if self.context.ok():   # not a shutdown in progress: say why the data stopped
+            if self.context.ok():  # not a shutdown in progress: say why the data stopped
                 self._backend_failed(f'reader stopped: {exc!r}')
                 raise
 
@@ -129,8 +150,11 @@ class DaqDriver(Node):
         if self.backend is None:
             return
         deadline = time.monotonic() + self.wait_for_subscribers_s
-        while time.monotonic() < deadline and not self._stop.is_set() and \
-                any(pub.get_subscription_count() == 0 for pub in self.publishers_):
+        while (
+            time.monotonic() < deadline
+            and not self._stop.is_set()
+            and any(pub.get_subscription_count() == 0 for pub in self.publishers_)
+        ):
             time.sleep(0.05)
         try:
             self.backend.start()
@@ -143,10 +167,17 @@ class DaqDriver(Node):
                 if self.backend.finished:
                     break
                 continue
-            if block.volts.ndim == 2 and block.volts.shape[1] > max(self.input_channels) and \
-                    self.input_channels != list(range(block.volts.shape[1])):
-                block = DaqBlock(block.first_sample_index, block.start_time_s, block.sample_rate_hz,
-                                 block.volts[:, self.input_channels])
+            if (
+                block.volts.ndim == 2
+                and block.volts.shape[1] > max(self.input_channels)
+                and self.input_channels != list(range(block.volts.shape[1]))
+            ):
+                block = DaqBlock(
+                    block.first_sample_index,
+                    block.start_time_s,
+                    block.sample_rate_hz,
+                    block.volts[:, self.input_channels],
+                )
             try:
                 result = self.processor.process(block)
             except DriverError as exc:
@@ -173,12 +204,22 @@ class DaqDriver(Node):
             self.health[i].received(time_s)
             self.health[i].last_value = rms
         if dropped_chunks:
-            self._fault('dropped', where, f'{dropped_chunks} chunk(s) missing before sample '
-                        f'{chunk.first_sample_index}', [i], dropped_chunks)
-        for kind, n, what in (('nan', chunk.nan_samples, 'NaN samples'),
-                              ('clipped', chunk.clipped_samples, 'clipped samples (|x| >= full scale '
-                               f'{chunk.full_scale:g} {chunk.unit})'),
-                              ('out_of_range', chunk.out_of_range_samples, 'samples beyond the DAQ input range')):
+            self._fault(
+                'dropped',
+                where,
+                f'{dropped_chunks} chunk(s) missing before sample {chunk.first_sample_index}',
+                [i],
+                dropped_chunks,
+            )
+        for kind, n, what in (
+            ('nan', chunk.nan_samples, 'NaN samples'),
+            (
+                'clipped',
+                chunk.clipped_samples,
+                f'clipped samples (|x| >= full scale {chunk.full_scale:g} {chunk.unit})',
+            ),
+            ('out_of_range', chunk.out_of_range_samples, 'samples beyond the DAQ input range'),
+        ):
             if n:
                 self._fault(kind, where, f'{n} {what} in the chunk at sample {chunk.first_sample_index}', [i], n)
 
@@ -196,13 +237,15 @@ class DaqDriver(Node):
         with self._lock:
             reports = [h.report(now_s) for h in self.health]
         if self.backend_error:
-            reports = [Report(r.name, Level.ERROR, f'backend unusable: {self.backend_error}', r.values)
-                       for r in reports]
+            reports = [
+                Report(r.name, Level.ERROR, f'backend unusable: {self.backend_error}', r.values) for r in reports
+            ]
         return reports
 
     def _publish_diagnostics(self) -> None:
-        self.pub_diag.publish(diagnostic_array(self.reports(), self.get_name(), self.hardware_id,
-                                               self.get_clock().now()))
+        self.pub_diag.publish(
+            diagnostic_array(self.reports(), self.get_name(), self.hardware_id, self.get_clock().now())
+        )
 
     def close(self) -> None:
         """Stop the reader thread and close the backend (idempotent)."""

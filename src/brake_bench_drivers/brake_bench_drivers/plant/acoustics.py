@@ -11,7 +11,7 @@ from brake_bench_drivers.calibration import STANDARD_GRAVITY_M_S2
 from brake_bench_drivers.plant.config import AcousticsConfig
 
 P_REF_PA = 20e-6
-AUDIBLE_FLOOR = 3e-4   # modal amplitudes below this are not synthesised (far under the ambient noise)
+AUDIBLE_FLOOR = 3e-4  # modal amplitudes below this are not synthesised (far under the ambient noise)
 
 
 def spl_to_peak_pa(spl_db: float) -> float:
@@ -58,8 +58,15 @@ class Acoustics:
         pa = self._mic_peak_pa * amplitude * max(disc_participation, 1e-6) ** self.config.radiation_exponent
         return 20.0 * math.log10(max(pa / math.sqrt(2.0), 1e-12) / P_REF_PA)
 
-    def render(self, sample_pos: np.ndarray, grid_pos: np.ndarray, amplitude: np.ndarray, frequency_hz: np.ndarray,
-               disc_participation: np.ndarray, braking_factor: float) -> tuple[np.ndarray, np.ndarray]:
+    def render(
+        self,
+        sample_pos: np.ndarray,
+        grid_pos: np.ndarray,
+        amplitude: np.ndarray,
+        frequency_hz: np.ndarray,
+        disc_participation: np.ndarray,
+        braking_factor: float,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Volts of microphone and accelerometer at sample positions, amplitudes interpolated on the control grid.
 
         Args:
@@ -91,8 +98,9 @@ class Acoustics:
             vib += c.vibration_ms2_at_limit * wave
         # advance the phases of the silent modes too, so a tone's phase never depends on when it was heard
         for k in np.flatnonzero(amplitude.max(axis=0) <= AUDIBLE_FLOOR):
-            self._phase[k] = float((self._phase[k] + 2.0 * math.pi * float(frequency_hz[0, k]) * n / fs)
-                                   % (2.0 * math.pi))
+            self._phase[k] = float(
+                (self._phase[k] + 2.0 * math.pi * float(frequency_hz[0, k]) * n / fs) % (2.0 * math.pi)
+            )
         ambient_pa = P_REF_PA * 10.0 ** (c.ambient_spl_db / 20.0)
         mic += ambient_pa * self._rng.standard_normal(n)
         if braking_factor > 0.0:

@@ -16,11 +16,11 @@ class ToneSummary:
 
     mode_index: int
     label: str
-    frequency_hz: float          # frequency at peak level [Hz]
-    peak_spl_db: float           # fundamental SPL at the microphone [dB re 20 uPa]
-    peak_vibration_ms2: float    # fundamental back-plate acceleration amplitude [m/s^2]
-    onset_s: float               # plant time the tone first exceeded the audible threshold [s]
-    end_s: float                 # plant time it last exceeded it [s]
+    frequency_hz: float  # frequency at peak level [Hz]
+    peak_spl_db: float  # fundamental SPL at the microphone [dB re 20 uPa]
+    peak_vibration_ms2: float  # fundamental back-plate acceleration amplitude [m/s^2]
+    onset_s: float  # plant time the tone first exceeded the audible threshold [s]
+    end_s: float  # plant time it last exceeded it [s]
 
 
 @dataclass(frozen=True)
@@ -29,19 +29,27 @@ class ApplicationResult:
 
     pressure_bar: float
     speed_rpm: float
-    start_s: float               # plant time the pressure was applied [s]
-    end_s: float                 # plant time the release phase ended [s]
-    disc_temperature_c: float    # true disc temperature when the pressure was applied [degC]
-    squeal: bool                 # any tone exceeded the audible threshold
+    start_s: float  # plant time the pressure was applied [s]
+    end_s: float  # plant time the release phase ended [s]
+    disc_temperature_c: float  # true disc temperature when the pressure was applied [degC]
+    squeal: bool  # any tone exceeded the audible threshold
     tones: tuple[ToneSummary, ...]
     sample_rate_hz: float
-    audio_v: np.ndarray | None       # microphone volts from start_s to end_s (render=True)
-    vibration_v: np.ndarray | None   # accelerometer volts from start_s to end_s (render=True)
+    audio_v: np.ndarray | None  # microphone volts from start_s to end_s (render=True)
+    vibration_v: np.ndarray | None  # accelerometer volts from start_s to end_s (render=True)
 
 
-def run_application(bench: SimulatedBench, pressure_bar: float, speed_rpm: float, hold_s: float = 5.0, *,
-                    render: bool = False, block_s: float = 0.05, release_s: float = 1.0,
-                    max_settle_s: float = 60.0) -> ApplicationResult:
+def run_application(
+    bench: SimulatedBench,
+    pressure_bar: float,
+    speed_rpm: float,
+    hold_s: float = 5.0,
+    *,
+    render: bool = False,
+    block_s: float = 0.05,
+    release_s: float = 1.0,
+    max_settle_s: float = 60.0,
+) -> ApplicationResult:
     """Run one application like the thesis procedure: reach speed, apply and hold pressure, release.
 
     Event level (render=False) follows the same dynamics as signal level, so both give the same tones
@@ -79,8 +87,24 @@ def run_application(bench: SimulatedBench, pressure_bar: float, speed_rpm: float
             entry['end'] = block.state.time_s
             if tone.spl_db > entry['peak']:
                 entry.update(peak=tone.spl_db, frequency=tone.frequency_hz, vibration=tone.vibration_ms2)
-    tones = tuple(sorted((ToneSummary(k, bench.labels[k], e['frequency'], e['peak'], e['vibration'], e['onset'],
-                                      e['end']) for k, e in found.items()), key=lambda t: -t.peak_spl_db))
-    return ApplicationResult(pressure_bar, speed_rpm, start_s, bench.time_s, temperature, bool(tones), tones,
-                             bench.sample_rate_hz, np.concatenate(audio) if render else None,
-                             np.concatenate(vibration) if render else None)
+    tones = tuple(
+        sorted(
+            (
+                ToneSummary(k, bench.labels[k], e['frequency'], e['peak'], e['vibration'], e['onset'], e['end'])
+                for k, e in found.items()
+            ),
+            key=lambda t: -t.peak_spl_db,
+        )
+    )
+    return ApplicationResult(
+        pressure_bar,
+        speed_rpm,
+        start_s,
+        bench.time_s,
+        temperature,
+        bool(tones),
+        tones,
+        bench.sample_rate_hz,
+        np.concatenate(audio) if render else None,
+        np.concatenate(vibration) if render else None,
+    )

@@ -15,20 +15,20 @@ from brake_bench_drivers.plant.squeal import LimitCycles
 from brake_bench_drivers.plant.thermal import DiscThermal
 from brake_bench_drivers.plant.truth import TruthModel, load_truth
 
-PRESSURE_SENSOR_RANGE_BAR = (0.0, 16.0)   # Keller gauge, thesis section 5.2.1
+PRESSURE_SENSOR_RANGE_BAR = (0.0, 16.0)  # Keller gauge, thesis section 5.2.1
 
 
 @dataclass(frozen=True)
 class Tone:
     """One tracked mode of the plant at one moment (its ground truth, not a measurement)."""
 
-    mode_index: int           # index of the mode in the truth model's list
+    mode_index: int  # index of the mode in the truth model's list
     label: str
     frequency_hz: float
-    amplitude: float          # normalised modal amplitude (1 = reference limit cycle)
-    growth_per_s: float       # growth rate the truth gives now, with this application's scatter [1/s]
-    spl_db: float             # fundamental SPL at the microphone [dB re 20 uPa]
-    vibration_ms2: float      # fundamental back-plate acceleration amplitude [m/s^2]
+    amplitude: float  # normalised modal amplitude (1 = reference limit cycle)
+    growth_per_s: float  # growth rate the truth gives now, with this application's scatter [1/s]
+    spl_db: float  # fundamental SPL at the microphone [dB re 20 uPa]
+    vibration_ms2: float  # fundamental back-plate acceleration amplitude [m/s^2]
 
 
 @dataclass(frozen=True)
@@ -41,8 +41,8 @@ class PlantState:
     disc_temperature_c: float
     pressure_setpoint_bar: float
     speed_setpoint_rpm: float
-    application_index: int    # brake applications so far (a pressure setpoint rising over the threshold)
-    tones: tuple[Tone, ...]   # modes above the audible threshold, loudest first
+    application_index: int  # brake applications so far (a pressure setpoint rising over the threshold)
+    tones: tuple[Tone, ...]  # modes above the audible threshold, loudest first
 
 
 @dataclass(frozen=True)
@@ -136,13 +136,16 @@ class SimulatedBench:
 
     def _ask_truth(self) -> None:
         c = self.config.squeal
-        key = (round(self.pressure.pressure_bar / c.truth_pressure_step_bar),
-               round(self.speed.speed_rpm / c.truth_speed_step_rpm),
-               round(self.thermal.temperature_c / c.truth_temperature_step_c))
+        key = (
+            round(self.pressure.pressure_bar / c.truth_pressure_step_bar),
+            round(self.speed.speed_rpm / c.truth_speed_step_rpm),
+            round(self.thermal.temperature_c / c.truth_temperature_step_c),
+        )
         cached = self._truth_cache.get(key)
-        if cached is None:   # ask at the cell's centre, so the answer does not depend on the history
-            modes = self.truth.modes(key[0] * c.truth_pressure_step_bar, key[1] * c.truth_speed_step_rpm,
-                                     key[2] * c.truth_temperature_step_c)
+        if cached is None:  # ask at the cell's centre, so the answer does not depend on the history
+            modes = self.truth.modes(
+                key[0] * c.truth_pressure_step_bar, key[1] * c.truth_speed_step_rpm, key[2] * c.truth_temperature_step_c
+            )
             if len(modes) != self.n_modes:
                 msg = f'truth model {self.truth.name} returned {len(modes)} modes, expected {self.n_modes}'
                 raise DriverError(msg)
@@ -161,7 +164,7 @@ class SimulatedBench:
         self._revolution_phase = (self._revolution_phase + 2.0 * math.pi * v / 60.0 * dt) % (2.0 * math.pi)
         rubbing = p > 0.05 and v > 0.1
         if rubbing and (self._grid_k % self._truth_every == 0 or not self._was_rubbing):
-            self._ask_truth()   # only a rubbing brake can squeal: no truth needed while released
+            self._ask_truth()  # only a rubbing brake can squeal: no truth needed while released
         self._was_rubbing = rubbing
         growth = self._growth_now() if rubbing else np.full(self.n_modes, -self.config.squeal.min_decay_per_s)
         self.cycles.step(growth, dt)
@@ -187,9 +190,13 @@ class SimulatedBench:
             freq = np.array(self._grid_frequency[lo:])
             grid_pos = (k_lo + np.arange(amp.shape[0])) * cs
             audio, vib = self.acoustics.render(
-                np.arange(n0, n1, dtype=np.float64), grid_pos.astype(np.float64), amp, freq,
+                np.arange(n0, n1, dtype=np.float64),
+                grid_pos.astype(np.float64),
+                amp,
+                freq,
                 self._disc_participation,
-                self.acoustics.braking_factor(self.pressure.pressure_bar, self.speed.speed_rpm))
+                self.acoustics.braking_factor(self.pressure.pressure_bar, self.speed.speed_rpm),
+            )
         else:
             audio = vib = np.zeros(0)
         keep_from = n1 // cs - self._grid_first_k
@@ -214,9 +221,16 @@ class SimulatedBench:
             if spl >= audible or vib >= 0.1 * self.config.acoustics.vibration_ms2_at_limit:
                 tones.append(Tone(k, self.labels[k], float(freq[k]), float(a), float(growth[k]), spl, vib))
         tones.sort(key=lambda t: -t.spl_db)
-        return PlantState(self.time_s, self.pressure.pressure_bar, self.speed.speed_rpm,
-                          self.thermal.temperature_c, self.pressure.setpoint_bar, self.speed.setpoint_rpm,
-                          self.application_index, tuple(tones))
+        return PlantState(
+            self.time_s,
+            self.pressure.pressure_bar,
+            self.speed.speed_rpm,
+            self.thermal.temperature_c,
+            self.pressure.setpoint_bar,
+            self.speed.setpoint_rpm,
+            self.application_index,
+            tuple(tones),
+        )
 
     def unstable_modes(self) -> tuple[tuple[str, float, float], ...]:
         """(label, frequency [Hz], growth [1/s]) of the modes the truth calls unstable now, this application."""

@@ -26,7 +26,7 @@ class PlantCanPeer:
         self._cycle = {q: codec.cycle_time_s(q) for q in Quantity}
         self._next_due = dict.fromkeys(Quantity, 0.0)
         self._counter = dict.fromkeys(Quantity, 0)
-        self.muted: set[Quantity] = set()   # quantities whose sensor is "unplugged" (fault injection)
+        self.muted: set[Quantity] = set()  # quantities whose sensor is "unplugged" (fault injection)
         self.log = FaultLog()
         self.sent = 0
 

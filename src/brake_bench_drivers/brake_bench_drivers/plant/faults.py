@@ -11,14 +11,14 @@ from brake_bench_drivers.errors import DriverError
 class FaultKind(StrEnum):
     """A fault of the bench hardware, as the drivers would see it."""
 
-    UNKNOWN_FRAME = 'unknown_frame'                  # a frame id the DBC does not define
-    MALFORMED_FRAME = 'malformed_frame'              # a pressure frame with too few data bytes
+    UNKNOWN_FRAME = 'unknown_frame'  # a frame id the DBC does not define
+    MALFORMED_FRAME = 'malformed_frame'  # a pressure frame with too few data bytes
     PRESSURE_OUT_OF_RANGE = 'pressure_out_of_range'  # a pressure frame carrying 20 bar (> 16 bar gauge range)
-    MUTE_TEMPERATURE = 'mute_temperature'            # the IR thermometer stops sending (stale input)
-    DROP_CAN_FRAME = 'drop_can_frame'                # one speed frame lost on the bus (counter jump)
-    NAN_AUDIO = 'nan_audio'                          # NaN samples in one audio block
-    CLIP_AUDIO = 'clip_audio'                        # the microphone channel saturates the DAQ range in one block
-    DROP_CHUNK = 'drop_chunk'                        # one DAQ block lost (sample index jumps)
+    MUTE_TEMPERATURE = 'mute_temperature'  # the IR thermometer stops sending (stale input)
+    DROP_CAN_FRAME = 'drop_can_frame'  # one speed frame lost on the bus (counter jump)
+    NAN_AUDIO = 'nan_audio'  # NaN samples in one audio block
+    CLIP_AUDIO = 'clip_audio'  # the microphone channel saturates the DAQ range in one block
+    DROP_CHUNK = 'drop_chunk'  # one DAQ block lost (sample index jumps)
 
 
 @dataclass(frozen=True)

@@ -13,15 +13,23 @@ from brake_bench_drivers.plant.bench import SimulatedBench
 from brake_bench_drivers.plant.can_peer import PlantCanPeer
 from brake_bench_drivers.plant.faults import FaultKind, StagedFault
 
-DaqSink = Callable[[int, float, np.ndarray], None]   # (first_sample_index, start_time_s, volts (n, 2))
+DaqSink = Callable[[int, float, np.ndarray], None]  # (first_sample_index, start_time_s, volts (n, 2))
 
 
 class SimRunner:
     """Advances the plant one DAQ chunk per tick, in CAN-cycle sub-steps, and stages the configured faults."""
 
-    def __init__(self, bench: SimulatedBench, peer: PlantCanPeer, daq_sink: DaqSink, chunk_samples: int,
-                 can_step_s: float = 0.01, time_offset_s: float = 0.0,
-                 faults: list[StagedFault] | None = None, on_substep: Callable[[], None] | None = None) -> None:
+    def __init__(
+        self,
+        bench: SimulatedBench,
+        peer: PlantCanPeer,
+        daq_sink: DaqSink,
+        chunk_samples: int,
+        can_step_s: float = 0.01,
+        time_offset_s: float = 0.0,
+        faults: list[StagedFault] | None = None,
+        on_substep: Callable[[], None] | None = None,
+    ) -> None:
         """Tie the plant to its CAN peer and a DAQ sink; stamps are time_offset_s + plant time.
 
         on_substep is called after every CAN-cycle sub-step (the node publishes /clock there).
@@ -57,12 +65,12 @@ class SimRunner:
         elif kind is FaultKind.PRESSURE_OUT_OF_RANGE:
             frame_id = self.peer.codec.frame_id(Quantity.PRESSURE)
             counter = self.peer.take_counter(Quantity.PRESSURE)
-            data = (20000).to_bytes(2, 'little') + bytes([counter, 0])   # 20.000 bar at 0.001 bar/bit
+            data = (20000).to_bytes(2, 'little') + bytes([counter, 0])  # 20.000 bar at 0.001 bar/bit
             bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False, timestamp=stamp))
         elif kind is FaultKind.MUTE_TEMPERATURE:
             self.peer.muted.add(Quantity.TEMPERATURE)
         elif kind is FaultKind.DROP_CAN_FRAME:
-            self.peer.take_counter(Quantity.SPEED)   # a speed frame the bus lost: its counter value is skipped
+            self.peer.take_counter(Quantity.SPEED)  # a speed frame the bus lost: its counter value is skipped
 
     def tick(self) -> np.ndarray | None:
         """Advance one chunk; return the volts handed to the DAQ (None when the chunk was dropped)."""
@@ -86,7 +94,7 @@ class SimRunner:
         if FaultKind.CLIP_AUDIO in kinds:
             limit = self.bench.config.acoustics.input_range_v
             half = volts.shape[0] // 2
-            volts[:half, 0] = np.where(volts[:half, 0] >= 0.0, limit, -limit)   # the ADC saturated
+            volts[:half, 0] = np.where(volts[:half, 0] >= 0.0, limit, -limit)  # the ADC saturated
         self.chunks += 1
         if FaultKind.DROP_CHUNK in kinds:
             return None

@@ -32,8 +32,9 @@ class LimitCycles:
         c = self.config
         a = np.maximum(self.amplitude, c.seed_amplitude)
         sigma = np.asarray(growth_per_s, dtype=np.float64)
-        limit = np.maximum(np.minimum(np.sqrt(np.maximum(sigma, 0.0) / c.growth_reference_per_s),
-                                      c.max_amplitude), c.seed_amplitude)
+        limit = np.maximum(
+            np.minimum(np.sqrt(np.maximum(sigma, 0.0) / c.growth_reference_per_s), c.max_amplitude), c.seed_amplitude
+        )
         with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
             u = (a / limit) ** 2
             e = np.exp(np.minimum(2.0 * sigma * dt_s, 700.0))

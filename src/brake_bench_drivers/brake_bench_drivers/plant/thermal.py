@@ -29,5 +29,6 @@ class DiscThermal:
         h = c.convection_w_per_k + c.convection_w_per_k_per_rad_s * max(speed_rpm, 0.0) * RPM_TO_RAD_S
         equilibrium = c.room_temperature_c + c.heat_into_disc * self.friction_power_w(pressure_bar, speed_rpm) / h
         self.temperature_c = equilibrium + (self.temperature_c - equilibrium) * math.exp(
-            -h * dt_s / c.heat_capacity_j_per_k)
+            -h * dt_s / c.heat_capacity_j_per_k
+        )
         return self.temperature_c

@@ -27,7 +27,7 @@ class TruthMode:
     growth_per_s: float
     label: str
     disc_participation: float
-    occurrence_probability: float = 1.0   # share of brake applications in which the mode can go unstable
+    occurrence_probability: float = 1.0  # share of brake applications in which the mode can go unstable
 
 
 class TruthModel(Protocol):
@@ -55,28 +55,34 @@ class MapMode:
     label: str
     frequency_hz: float
     disc_participation: float
-    growth_max_per_s: float          # growth rate at the window's peak
-    pressure_bar: tuple[float, float, float]      # low, peak, high: unstable strictly inside (low, high)
+    growth_max_per_s: float  # growth rate at the window's peak
+    pressure_bar: tuple[float, float, float]  # low, peak, high: unstable strictly inside (low, high)
     speed_rpm: tuple[float, float, float]
     temperature_c: tuple[float, float, float] = (-50.0, 60.0, 400.0)
     reference_pressure_bar: float = 4.0
-    frequency_per_bar_hz: float = 0.0    # frequency drift with pressure (contact stiffness)
+    frequency_per_bar_hz: float = 0.0  # frequency drift with pressure (contact stiffness)
     reference_temperature_c: float = 35.0
-    frequency_per_c_hz: float = 0.0      # frequency drift with temperature (pad modulus)
+    frequency_per_c_hz: float = 0.0  # frequency drift with temperature (pad modulus)
     occurrence_probability: float = 1.0  # share of applications whose pads/contact let this mode go unstable
 
     def growth(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> float:
         """Growth rate [1/s]: growth_max times the smallest of the three window margins (a stable mode stays stable)."""
         if self.growth_max_per_s <= 0.0:
             return self.growth_max_per_s
-        margin = min(_window(pressure_bar, *self.pressure_bar), _window(speed_rpm, *self.speed_rpm),
-                     _window(disc_temperature_c, *self.temperature_c))
+        margin = min(
+            _window(pressure_bar, *self.pressure_bar),
+            _window(speed_rpm, *self.speed_rpm),
+            _window(disc_temperature_c, *self.temperature_c),
+        )
         return self.growth_max_per_s * margin
 
     def frequency(self, pressure_bar: float, disc_temperature_c: float) -> float:
         """Frequency [Hz] drifting linearly with pressure and temperature."""
-        return (self.frequency_hz + self.frequency_per_bar_hz * (pressure_bar - self.reference_pressure_bar)
-                + self.frequency_per_c_hz * (disc_temperature_c - self.reference_temperature_c))
+        return (
+            self.frequency_hz
+            + self.frequency_per_bar_hz * (pressure_bar - self.reference_pressure_bar)
+            + self.frequency_per_c_hz * (disc_temperature_c - self.reference_temperature_c)
+        )
 
 
 class InstabilityMap:
@@ -93,9 +99,16 @@ class InstabilityMap:
 
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
         """Every map mode with its growth rate and drifted frequency at this operating point."""
-        return tuple(TruthMode(m.frequency(pressure_bar, disc_temperature_c),
-                               m.growth(pressure_bar, speed_rpm, disc_temperature_c), m.label,
-                               m.disc_participation, m.occurrence_probability) for m in self._modes)
+        return tuple(
+            TruthMode(
+                m.frequency(pressure_bar, disc_temperature_c),
+                m.growth(pressure_bar, speed_rpm, disc_temperature_c),
+                m.label,
+                m.disc_participation,
+                m.occurrence_probability,
+            )
+            for m in self._modes
+        )
 
     @classmethod
     def from_list(cls, entries: Sequence[Mapping[str, Any]]) -> InstabilityMap:
@@ -130,7 +143,7 @@ class _Placeholder:
 
 
 _EngineAnswer = tuple[tuple[float, ...], tuple[float, ...], tuple[str, ...], tuple[float, ...]]
-_ENGINE_CACHE: dict[tuple[Any, ...], _EngineAnswer] = {}   # engine answers of this process, shared by the benches
+_ENGINE_CACHE: dict[tuple[Any, ...], _EngineAnswer] = {}  # engine answers of this process, shared by the benches
 
 
 class CeaTruth:
@@ -155,15 +168,26 @@ class CeaTruth:
 
     name = 'cea_engine'
 
-    def __init__(self, effects: Mapping[str, float], mu: float = 0.4, pad_set: str = 'A', slot: str = 'none',
-                 growth_scale: float = 1.0, growth_offset_per_s: float = 0.0,
-                 frequency_limit_hz: float = 10000.0, pressure_loss_bar: float = 0.0,
-                 speed_windows_rpm: Sequence[Sequence[float]] | None = None,
-                 speed_damping_per_s: float = 10.0,
-                 frequency_shift_hz: Mapping[str, float] | None = None,
-                 method: str = 'modal', pressure_step_bar: float = 0.0, temperature_step_c: float = 0.0,
-                 engine_speed_rpm: float = 45.0, doublet_tolerance_hz: float = 15.0,
-                 occasional: Mapping[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        effects: Mapping[str, float],
+        mu: float = 0.4,
+        pad_set: str = 'A',
+        slot: str = 'none',
+        growth_scale: float = 1.0,
+        growth_offset_per_s: float = 0.0,
+        frequency_limit_hz: float = 10000.0,
+        pressure_loss_bar: float = 0.0,
+        speed_windows_rpm: Sequence[Sequence[float]] | None = None,
+        speed_damping_per_s: float = 10.0,
+        frequency_shift_hz: Mapping[str, float] | None = None,
+        method: str = 'modal',
+        pressure_step_bar: float = 0.0,
+        temperature_step_c: float = 0.0,
+        engine_speed_rpm: float = 45.0,
+        doublet_tolerance_hz: float = 15.0,
+        occasional: Mapping[str, Any] | None = None,
+    ) -> None:
         """Bind the engine; growth = scale * real part - offset (the reduced model's real parts are uncalibrated)."""
         try:
             from cea_predictor.conditions import OperatingConditions
@@ -180,8 +204,10 @@ class CeaTruth:
         self._solve = solve
         self.effects = dict(effects)
         if 'disc_gyroscopic' in self.effects and (pressure_step_bar > 0.0 or temperature_step_c > 0.0):
-            msg = ('cea_engine.effects.disc_gyroscopic depends on speed: '
-                   'it cannot be used with the pressure/temperature grid')
+            msg = (
+                'cea_engine.effects.disc_gyroscopic depends on speed: '
+                'it cannot be used with the pressure/temperature grid'
+            )
             raise DriverError(msg)
         self.mu, self.pad_set, self.slot = mu, pad_set, slot
         self.growth_scale, self.growth_offset_per_s = growth_scale, growth_offset_per_s
@@ -190,13 +216,15 @@ class CeaTruth:
         self.speed_windows = [tuple(float(v) for v in w) for w in (speed_windows_rpm or [])]
         for w in self.speed_windows:
             if len(w) not in (3, 4) or not w[0] <= w[1] <= w[2]:
-                msg = (f'cea_engine.speed_windows_rpm entry {list(w)} must be [low, peak, high] ascending, '
-                       'optionally with a 4th value: extra pressure loss in that band [bar]')
+                msg = (
+                    f'cea_engine.speed_windows_rpm entry {list(w)} must be [low, peak, high] ascending, '
+                    'optionally with a 4th value: extra pressure loss in that band [bar]'
+                )
                 raise DriverError(msg)
         self.speed_damping_per_s = speed_damping_per_s
         self.frequency_shift_hz = {str(k): float(v) for k, v in (frequency_shift_hz or {}).items()}
         if method not in ('auto', 'exact', 'modal'):
-            msg = f"cea_engine.method = {method!r} is unknown (known: auto, exact, modal)"
+            msg = f'cea_engine.method = {method!r} is unknown (known: auto, exact, modal)'
             raise DriverError(msg)
         for key, value in (('pressure_step_bar', pressure_step_bar), ('temperature_step_c', temperature_step_c)):
             if not (math.isfinite(value) and value >= 0.0):
@@ -221,9 +249,12 @@ class CeaTruth:
             raise DriverError(msg)
         try:
             band = tuple(float(v) for v in section['band_hz'])
-            out = {'label': str(section['label']), 'band_hz': band,
-                   'effects': {str(k): float(v) for k, v in dict(section['effects']).items()},
-                   'occurrence_probability': float(section['occurrence_probability'])}
+            out = {
+                'label': str(section['label']),
+                'band_hz': band,
+                'effects': {str(k): float(v) for k, v in dict(section['effects']).items()},
+                'occurrence_probability': float(section['occurrence_probability']),
+            }
         except (KeyError, TypeError, ValueError) as exc:
             msg = f'cea_engine.occasional: {exc!r} (needs label, band_hz [low, high], effects, occurrence_probability)'
             raise DriverError(msg) from exc
@@ -231,7 +262,7 @@ class CeaTruth:
             msg = f'cea_engine.occasional.band_hz = {list(band)} must be [low, high], ascending'
             raise DriverError(msg)
         if not 0.0 <= out['occurrence_probability'] <= 1.0:
-            msg = f"cea_engine.occasional.occurrence_probability = {out['occurrence_probability']} must be in [0, 1]"
+            msg = f'cea_engine.occasional.occurrence_probability = {out["occurrence_probability"]} must be in [0, 1]'
             raise DriverError(msg)
         return out
 
@@ -239,23 +270,29 @@ class CeaTruth:
         low, high = self._limits.get(name, (-math.inf, math.inf))
         return min(max(value, low), high)
 
-    def _engine_modes(self, contact_bar: float, speed_rpm: float, temperature_c: float,
-                      effects: Mapping[str, float]) -> list[Any]:
+    def _engine_modes(
+        self, contact_bar: float, speed_rpm: float, temperature_c: float, effects: Mapping[str, float]
+    ) -> list[Any]:
         """The engine's modes at one point, in frequency order except inside a doublet: most unstable first.
 
         The two members of a disc doublet swap their frequency order where they merge; ordering a near-degenerate
         pair by real part keeps the unstable member in one slot, so the plant's limit cycle does not jump slots.
         """
-        conditions = self._conditions(pressure_bar=self._clamp('pressure_bar', contact_bar),
-                                      speed_rpm=self._clamp('speed_rpm', speed_rpm), mu=self.mu,
-                                      disc_temperature_c=self._clamp('disc_temperature_c', temperature_c),
-                                      pad_set=self.pad_set, slot=self.slot)
+        conditions = self._conditions(
+            pressure_bar=self._clamp('pressure_bar', contact_bar),
+            speed_rpm=self._clamp('speed_rpm', speed_rpm),
+            mu=self.mu,
+            disc_temperature_c=self._clamp('disc_temperature_c', temperature_c),
+            pad_set=self.pad_set,
+            slot=self.slot,
+        )
         modes = list(self._solve(conditions, effects, method=self.method).modes)
         ordered: list[Any] = []
         group: list[Any] = []
-        for mode in modes:   # groups: runs of one label whose neighbours lie closer than the tolerance
-            if group and (mode.label != group[-1].label
-                          or mode.frequency_hz - group[-1].frequency_hz >= self.doublet_tolerance_hz):
+        for mode in modes:  # groups: runs of one label whose neighbours lie closer than the tolerance
+            if group and (
+                mode.label != group[-1].label or mode.frequency_hz - group[-1].frequency_hz >= self.doublet_tolerance_hz
+            ):
                 ordered.extend(sorted(group, key=lambda m: -m.real_part_per_s))
                 group = []
             group.append(mode)
@@ -291,9 +328,19 @@ class CeaTruth:
 
     def _raw(self, contact_bar: float, speed_rpm: float, temperature_c: float) -> _EngineAnswer:
         """(frequencies, real parts, labels, disc shares) of the tracked modes at one engine point (cached)."""
-        key = (tuple(sorted(self.effects.items())), self.mu, self.pad_set, self.slot, self.method,
-               self.frequency_limit_hz, self.doublet_tolerance_hz, repr(self.occasional),
-               round(contact_bar, 9), round(speed_rpm, 9), round(temperature_c, 9))
+        key = (
+            tuple(sorted(self.effects.items())),
+            self.mu,
+            self.pad_set,
+            self.slot,
+            self.method,
+            self.frequency_limit_hz,
+            self.doublet_tolerance_hz,
+            repr(self.occasional),
+            round(contact_bar, 9),
+            round(speed_rpm, 9),
+            round(temperature_c, 9),
+        )
         cached = _ENGINE_CACHE.get(key)
         if cached is not None:
             return cached
@@ -301,29 +348,39 @@ class CeaTruth:
         if self.occasional is not None:
             occ = self.occasional
             low, high = occ['band_hz']
-            candidates = [m for m in self._engine_modes(contact_bar, speed_rpm, temperature_c, occ['effects'])
-                          if m.label == occ['label'] and low <= m.frequency_hz <= high]
+            candidates = [
+                m
+                for m in self._engine_modes(contact_bar, speed_rpm, temperature_c, occ['effects'])
+                if m.label == occ['label'] and low <= m.frequency_hz <= high
+            ]
             if not candidates:
-                msg = (f"cea_engine.occasional: no {occ['label']!r} mode in {list(occ['band_hz'])} Hz "
-                       f'at {contact_bar} bar, {temperature_c} degC')
+                msg = (
+                    f'cea_engine.occasional: no {occ["label"]!r} mode in {list(occ["band_hz"])} Hz '
+                    f'at {contact_bar} bar, {temperature_c} degC'
+                )
                 raise DriverError(msg)
             kept.append(max(candidates, key=lambda m: m.real_part_per_s))
-        result = (tuple(float(m.frequency_hz) for m in kept), tuple(float(m.real_part_per_s) for m in kept),
-                  tuple(str(m.label) for m in kept), tuple(float(m.disc_participation) for m in kept))
+        result = (
+            tuple(float(m.frequency_hz) for m in kept),
+            tuple(float(m.real_part_per_s) for m in kept),
+            tuple(str(m.label) for m in kept),
+            tuple(float(m.disc_participation) for m in kept),
+        )
         if len(_ENGINE_CACHE) > 200000:
             _ENGINE_CACHE.clear()
         _ENGINE_CACHE[key] = result
         return result
 
-    def _interpolated(self, contact_bar: float, speed_rpm: float, temperature_c: float
-                      ) -> tuple[list[float], list[float], tuple[str, ...], list[float]]:
+    def _interpolated(
+        self, contact_bar: float, speed_rpm: float, temperature_c: float
+    ) -> tuple[list[float], list[float], tuple[str, ...], list[float]]:
         """Engine answer at a point: exact without a grid, else linear between grid points of p and T."""
         if self.pressure_step_bar <= 0.0 and self.temperature_step_c <= 0.0:
             f, r, labels, d = self._raw(contact_bar, speed_rpm, temperature_c)
             return list(f), list(r), labels, list(d)
         low_p, high_p = self._limits.get('pressure_bar', (0.0, math.inf))
         contact_bar = min(max(contact_bar, low_p), high_p)
-        nodes: list[tuple[float, float, float]] = []   # (weight, p, T)
+        nodes: list[tuple[float, float, float]] = []  # (weight, p, T)
         p_axis = [(1.0, contact_bar)]
         if self.pressure_step_bar > 0.0:
             k = math.floor(contact_bar / self.pressure_step_bar)
@@ -350,27 +407,30 @@ class CeaTruth:
                 f_sum[i] += weight * f[i]
                 r_sum[i] += weight * r[i]
                 d_sum[i] += weight * d[i]
-            if weight > best:   # labels of the nearest grid point
+            if weight > best:  # labels of the nearest grid point
                 best, labels = weight, lab
         return f_sum, r_sum, labels, d_sum
 
     def modes(self, pressure_bar: float, speed_rpm: float, disc_temperature_c: float) -> tuple[TruthMode, ...]:
         """The engine's modes (those below the frequency limit at the first call, always the same ones)."""
         # below the model's pressure range the pads barely touch: the plant lets every mode decay there anyway
-        if self._reference_shares is None:   # the plant reads disc shares once: those of the reference point
+        if self._reference_shares is None:  # the plant reads disc shares once: those of the reference point
             self._reference_shares = self._interpolated(4.0, self.engine_speed_rpm, 35.0)[3]
         margin, band_loss = 1.0, 0.0
-        if self.speed_windows:   # the band the speed is in (the largest margin) and its extra pressure loss
-            margin, band_loss = max((_window(speed_rpm, *w[:3]), w[3] if len(w) > 3 else 0.0)
-                                    for w in self.speed_windows)
+        if self.speed_windows:  # the band the speed is in (the largest margin) and its extra pressure loss
+            margin, band_loss = max(
+                (_window(speed_rpm, *w[:3]), w[3] if len(w) > 3 else 0.0) for w in self.speed_windows
+            )
         frequencies, real_parts, labels, _ = self._interpolated(
-            pressure_bar - self.pressure_loss_bar - band_loss, speed_rpm, disc_temperature_c)
+            pressure_bar - self.pressure_loss_bar - band_loss, speed_rpm, disc_temperature_c
+        )
         n_base = len(frequencies) - (1 if self.occasional is not None else 0)
         out = []
-        for i, (freq, real, label, share) in enumerate(zip(frequencies, real_parts, labels, self._reference_shares,
-                                                           strict=True)):
+        for i, (freq, real, label, share) in enumerate(
+            zip(frequencies, real_parts, labels, self._reference_shares, strict=True)
+        ):
             growth = self.growth_scale * real - self.growth_offset_per_s
-            if growth > 0.0:   # friction-driven: scaled inside the speed bands, damped outside
+            if growth > 0.0:  # friction-driven: scaled inside the speed bands, damped outside
                 growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s
             shift = next((v for k, v in self.frequency_shift_hz.items() if label.startswith(k)), 0.0)
             occurrence = 1.0 if i < n_base else float(self.occasional['occurrence_probability'])  # type: ignore[index]

@@ -19,8 +19,9 @@ def test_log_replay_reaches_a_listener_on_the_virtual_bus(tmp_path: Path, codec:
     with can.Logger(str(path)) as logger:
         for i in range(20):
             frame_id, data = codec.encode(Quantity.PRESSURE, 0.2 * i, i)
-            logger.on_message_received(can.Message(timestamp=1000.0 + 0.01 * i, arbitration_id=frame_id,
-                                                   data=data, is_extended_id=False))
+            logger.on_message_received(
+                can.Message(timestamp=1000.0 + 0.01 * i, arbitration_id=frame_id, data=data, is_extended_id=False)
+            )
     channel = f'replay_test_{os.getpid()}'
     rx = open_bus('virtual', channel)
     tx = open_bus('virtual', channel)

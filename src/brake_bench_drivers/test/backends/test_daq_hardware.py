@@ -28,6 +28,7 @@ def test_missing_portaudio_is_a_clear_driver_error() -> None:
 
 def test_callback_scales_to_volts_and_leaves_gaps_on_overflow() -> None:
     """The stream callback turns full-scale samples into volts; an input overflow leaves an index gap."""
+
     class Status:
         input_overflow = False
 
@@ -39,5 +40,5 @@ def test_callback_scales_to_volts_and_leaves_gaps_on_overflow() -> None:
     first, second = backend.read(0.1), backend.read(0.1)
     assert first.first_sample_index == 0
     np.testing.assert_allclose(first.volts, 5.0)
-    assert second.first_sample_index == 8       # 4 samples lost in the overflow
+    assert second.first_sample_index == 8  # 4 samples lost in the overflow
     assert backend.overflows == 1

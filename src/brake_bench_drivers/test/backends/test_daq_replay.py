@@ -23,8 +23,15 @@ def _wav(path: Path, rate: int = 20000, channels: int = 2, seconds: float = 0.25
 def test_replay_as_fast_as_possible_delivers_the_file_in_chunks(tmp_path: Path) -> None:
     """All samples come back in order, in chunks of the configured size, with running indices."""
     data = _wav(tmp_path / 'run.wav')
-    backend = make_daq_backend('replay', path=str(tmp_path / 'run.wav'), sample_rate_hz=20000.0, n_channels=2,
-                               chunk_samples=1000, realtime=False, start_time_s=100.0)
+    backend = make_daq_backend(
+        'replay',
+        path=str(tmp_path / 'run.wav'),
+        sample_rate_hz=20000.0,
+        n_channels=2,
+        chunk_samples=1000,
+        realtime=False,
+        start_time_s=100.0,
+    )
     backend.start()
     blocks = []
     while (block := backend.read(0.1)) is not None:

@@ -17,12 +17,19 @@ MODULE = 'brake_bench_drivers.nodes.bench_drivers'
 
 
 def _params(tmp_path: Path, sim: dict[str, Any] | None = None, daq: dict[str, Any] | None = None) -> Path:
-    return write_params_file(tmp_path / 'bench_drivers.yaml', {
-        'bench_drivers': {'seed': 1, 'real_time_factor': 3.0, 'publish_clock': True,   # the default truth (engine)
-                          **(sim or {})},
-        'can_driver': {'backend': 'sim', 'publish_rate_hz': 20.0, 'pressure_max_bar': 10.0},
-        'daq_driver': {'backend': 'sim', 'sample_rate_hz': 20000.0, 'chunk_duration_s': 0.05, **(daq or {})},
-    })
+    return write_params_file(
+        tmp_path / 'bench_drivers.yaml',
+        {
+            'bench_drivers': {
+                'seed': 1,
+                'real_time_factor': 3.0,
+                'publish_clock': True,  # the default truth (engine)
+                **(sim or {}),
+            },
+            'can_driver': {'backend': 'sim', 'publish_rate_hz': 20.0, 'pressure_max_bar': 10.0},
+            'daq_driver': {'backend': 'sim', 'sample_rate_hz': 20000.0, 'chunk_duration_s': 0.05, **(daq or {})},
+        },
+    )
 
 
 def _stamp(msg: Any) -> float:
@@ -52,8 +59,9 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
     diag = ros.subscribe('/diagnostics', DiagnosticArray)
     nodes.start(MODULE, 'bench_drivers', params_file=_params(tmp_path))
     ros.wait_for_service('/bench/set_setpoints', SetSetpoints, timeout=30.0)
-    refused = ros.call('/bench/set_setpoints', SetSetpoints,
-                       SetSetpoints.Request(pressure_bar=float('nan'), speed_rpm=50.0))
+    refused = ros.call(
+        '/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=float('nan'), speed_rpm=50.0)
+    )
     assert not refused.accepted
     assert 'pressure_bar = nan' in refused.reason
     refused = ros.call('/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=4.0, speed_rpm=900.0))
@@ -79,35 +87,35 @@ def test_setpoints_over_can_drive_plant_and_signals_are_calibrated(ros, nodes, t
     assert all(20.0 < o.disc_temperature_c < 60.0 for o in late)
     assert not late[-1].stale
     fluid = pressures.wait_for(1)[-1]
-    assert fluid.fluid_pressure == pytest.approx(3.9e5, abs=0.2e5)          # Pa
-    assert 20.0 < temperatures.wait_for(1)[-1].temperature < 60.0          # degC
+    assert fluid.fluid_pressure == pytest.approx(3.9e5, abs=0.2e5)  # Pa
+    assert 20.0 < temperatures.wait_for(1)[-1].temperature < 60.0  # degC
 
     chunks = audio.wait_for(60, timeout=30.0)
     assert {(c.unit, c.channel, c.sample_rate_hz, len(c.data)) for c in chunks} == {('Pa', 'audio', 20000.0, 1000)}
-    assert chunks[0].full_scale == pytest.approx(200.0)                    # 10 V / 50 mV/Pa
+    assert chunks[0].full_scale == pytest.approx(200.0)  # 10 V / 50 mV/Pa
     index = [c.first_sample_index for c in chunks]
-    assert np.all(np.diff(index) == 1000)                                  # no chunk lost
+    assert np.all(np.diff(index) == 1000)  # no chunk lost
     np.testing.assert_allclose(np.diff([_stamp(c) for c in chunks]), 0.05, atol=1e-6)
     vib = vibration.wait_for(5)[-1]
     assert vib.unit == 'm/s^2'
-    assert vib.full_scale == pytest.approx(980.665, rel=1e-6)              # 10 V / (100 mV/g)
+    assert vib.full_scale == pytest.approx(980.665, rel=1e-6)  # 10 V / (100 mV/g)
 
     # squeal at 3.9 bar / 50 rpm: a loud tone near 3.4 kHz in the calibrated microphone signal
-    squeal = [c for c in audio.wait_for(lambda m: _stamp(m[-1]) > start + 4.0, timeout=30.0)
-              if _stamp(c) > start + 2.5]
+    squeal = [c for c in audio.wait_for(lambda m: _stamp(m[-1]) > start + 4.0, timeout=30.0) if _stamp(c) > start + 2.5]
     pa = np.concatenate([np.asarray(c.data, dtype=np.float64) for c in squeal])
     f, pxx = signal.welch(pa, fs=20000.0, nperseg=4096)
     band = (f > 1000) & (f < 9000)
     assert 3250.0 < f[band][np.argmax(pxx[band])] < 3550.0
-    assert 20 * np.log10(np.sqrt(np.mean(pa**2)) / 20e-6) > 85.0           # dB SPL
+    assert 20 * np.log10(np.sqrt(np.mean(pa**2)) / 20e-6) > 85.0  # dB SPL
     # the plant's ground truth agrees: a squeal of its 5ND disc mode, during the hold
     name = 'bench_drivers: plant (ground truth)'
 
     def held_truth(arrays: list[Any]) -> list[Any]:
         return [st for a in arrays if _stamp(a) > start + 2.5 for st in a.status if st.name == name]
 
-    truth = held_truth(diag.wait_for(lambda m: any(st.message.startswith('squeal') for st in held_truth(m)),
-                                     timeout=20.0))[-1]
+    truth = held_truth(
+        diag.wait_for(lambda m: any(st.message.startswith('squeal') for st in held_truth(m)), timeout=20.0)
+    )[-1]
     assert 'disc 5ND' in _value(truth, 'tones')
     # rates, on simulated time: 20 chunks/s, CAN frames at their DBC cycle times, operating point at 20 Hz
     can = (('pressure', 100.0), ('speed', 50.0), ('temperature', 10.0))
@@ -135,8 +143,17 @@ def test_injected_faults_are_reported_once_and_counted(ros, nodes, tmp_path: Pat
 
     from brake_bench_msgs.msg import OperatingPoint
 
-    faults = ['unknown_frame@1.0', 'unknown_frame@1.1', 'malformed_frame@1.2', 'pressure_out_of_range@1.4',
-              'drop_can_frame@1.5', 'nan_audio@1.6', 'clip_audio@1.8', 'drop_chunk@2.0', 'mute_temperature@2.5']
+    faults = [
+        'unknown_frame@1.0',
+        'unknown_frame@1.1',
+        'malformed_frame@1.2',
+        'pressure_out_of_range@1.4',
+        'drop_can_frame@1.5',
+        'nan_audio@1.6',
+        'clip_audio@1.8',
+        'drop_chunk@2.0',
+        'mute_temperature@2.5',
+    ]
     proc = nodes.start(MODULE, 'bench_drivers', params_file=_params(tmp_path, sim={'inject_faults': faults}))
     diag = ros.subscribe('/diagnostics', DiagnosticArray)
     ops = ros.subscribe('/bench/operating_point', OperatingPoint)
@@ -144,8 +161,13 @@ def test_injected_faults_are_reported_once_and_counted(ros, nodes, tmp_path: Pat
     def settled(msgs: list[Any]) -> bool:
         temp = _status(msgs, 'can_driver: temperature')
         audio = _status(msgs, 'daq_driver: audio')
-        return temp is not None and temp.level == b'\x02' and audio is not None and \
-            int(_value(audio, 'dropped_total')) >= 1 and int(_value(audio, 'clipped_total')) > 0
+        return (
+            temp is not None
+            and temp.level == b'\x02'
+            and audio is not None
+            and int(_value(audio, 'dropped_total')) >= 1
+            and int(_value(audio, 'clipped_total')) > 0
+        )
 
     msgs = diag.wait_for(settled, timeout=60.0)
     bus = _status(msgs, 'can_driver: bus')
@@ -161,9 +183,9 @@ def test_injected_faults_are_reported_once_and_counted(ros, nodes, tmp_path: Pat
     assert ops.wait_for(lambda m: m[-1].stale, timeout=10.0)[-1].stale
     # the out-of-range 20 bar reading never entered the data
     assert all(o.pressure_bar < 16.0 for o in ops.messages)
-    assert proc.popen.poll() is None                                       # never crashed
+    assert proc.popen.poll() is None  # never crashed
     log = proc.log_text()
-    assert log.count('unknown_frame on 0x7F0') == 1                        # reported once, then counted
+    assert log.count('unknown_frame on 0x7F0') == 1  # reported once, then counted
     assert 'LINE_PRESSURE' in log
     assert '20 bar outside the sensor range' in log
 

@@ -7,10 +7,19 @@ from brake_bench_drivers.nodes.bench_drivers import node_ros_args
 
 def test_node_remaps_are_dropped_other_arguments_kept() -> None:
     """`-r __node:=x` would rename every node of the process: it is dropped; params files and -p stay."""
-    argv = ['prog', '--ros-args', '-r', '__node:=bench_drivers', '--params-file', 'b.yaml', '-p', 'seed:=3',
-            '-r', '/bench/audio:=/mic']
-    assert node_ros_args(argv) == ['--ros-args', '--params-file', 'b.yaml', '-p', 'seed:=3',
-                                   '-r', '/bench/audio:=/mic']
+    argv = [
+        'prog',
+        '--ros-args',
+        '-r',
+        '__node:=bench_drivers',
+        '--params-file',
+        'b.yaml',
+        '-p',
+        'seed:=3',
+        '-r',
+        '/bench/audio:=/mic',
+    ]
+    assert node_ros_args(argv) == ['--ros-args', '--params-file', 'b.yaml', '-p', 'seed:=3', '-r', '/bench/audio:=/mic']
 
 
 def test_no_ros_args_gives_an_empty_ros_section() -> None:

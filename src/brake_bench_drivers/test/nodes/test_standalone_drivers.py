@@ -21,16 +21,32 @@ def _level(status) -> int:
     return status.level[0] if isinstance(status.level, bytes) else int(status.level)
 
 
-@pytest.mark.parametrize(('module', 'ros_args', 'expected'), [
-    ('daq_driver', ['-p', 'sample_rate_hz:=100.0'], 'daq_driver: sample_rate_hz = 100 is outside [1000, 51200] Hz'),
-    ('can_driver', ['-p', 'publish_rate_hz:=-1.0'], 'can_driver: parameter publish_rate_hz = -1.0 must be a positive'),
-    ('bench_drivers', ['-p', 'clock_period_s:=0.0'],
-     'bench_drivers: parameter clock_period_s = 0.0 must be a positive'),
-])
+@pytest.mark.parametrize(
+    ('module', 'ros_args', 'expected'),
+    [
+        ('daq_driver', ['-p', 'sample_rate_hz:=100.0'], 'daq_driver: sample_rate_hz = 100 is outside [1000, 51200] Hz'),
+        (
+            'can_driver',
+            ['-p', 'publish_rate_hz:=-1.0'],
+            'can_driver: parameter publish_rate_hz = -1.0 must be a positive',
+        ),
+        (
+            'bench_drivers',
+            ['-p', 'clock_period_s:=0.0'],
+            'bench_drivers: parameter clock_period_s = 0.0 must be a positive',
+        ),
+    ],
+)
 def test_bad_parameter_exits_2_naming_it(module: str, ros_args: list[str], expected: str) -> None:
     """Each driver entry point refuses a bad parameter with exit code 2 and one line naming it, no traceback."""
-    proc = subprocess.run([sys.executable, '-m', f'brake_bench_drivers.nodes.{module}', '--ros-args', *ros_args],
-                          capture_output=True, text=True, timeout=120, env=dict(os.environ), check=False)
+    proc = subprocess.run(
+        [sys.executable, '-m', f'brake_bench_drivers.nodes.{module}', '--ros-args', *ros_args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ),
+        check=False,
+    )
     assert proc.returncode == 2, proc.stderr
     assert expected in proc.stderr
     assert 'Traceback' not in proc.stderr
@@ -42,15 +58,24 @@ def test_daq_driver_replays_a_file_calibrated(ros, nodes, tmp_path: Path) -> Non
 
     rate = 20000
     n = rate // 2
-    audio_v = 0.05 * np.where(np.sin(np.arange(n)) >= 0.0, 1.0, -1.0)   # +-1 Pa
-    volts = np.column_stack([np.full(n, -0.1), np.full(n, 3.0), audio_v])   # -1 g, an unused channel, audio
+    audio_v = 0.05 * np.where(np.sin(np.arange(n)) >= 0.0, 1.0, -1.0)  # +-1 Pa
+    volts = np.column_stack([np.full(n, -0.1), np.full(n, 3.0), audio_v])  # -1 g, an unused channel, audio
     soundfile.write(str(tmp_path / 'run.wav'), volts, rate, subtype='FLOAT')
     audio = ros.subscribe('/bench/audio', SignalChunk)
     vibration = ros.subscribe('/bench/vibration', SignalChunk)
-    nodes.start('brake_bench_drivers.nodes.daq_driver', 'daq_driver', params={
-        'backend': 'replay', 'replay_path': str(tmp_path / 'run.wav'), 'replay_realtime': False,
-        'sample_rate_hz': float(rate), 'chunk_duration_s': 0.05, 'wait_for_subscribers_s': 20.0,
-        'input_channels': [2, 0]})
+    nodes.start(
+        'brake_bench_drivers.nodes.daq_driver',
+        'daq_driver',
+        params={
+            'backend': 'replay',
+            'replay_path': str(tmp_path / 'run.wav'),
+            'replay_realtime': False,
+            'sample_rate_hz': float(rate),
+            'chunk_duration_s': 0.05,
+            'wait_for_subscribers_s': 20.0,
+            'input_channels': [2, 0],
+        },
+    )
     chunks = audio.wait_for(10, timeout=30.0)
     assert [c.first_sample_index for c in chunks] == list(range(0, 10000, 1000))
     data = np.concatenate([np.asarray(c.data) for c in chunks])
@@ -65,8 +90,11 @@ def test_daq_driver_reports_wrong_rate_file_and_stays_up(ros, nodes, tmp_path: P
 
     soundfile.write(str(tmp_path / 'r48.wav'), np.zeros((4800, 2)), 48000, subtype='FLOAT')
     diag = ros.subscribe('/diagnostics', DiagnosticArray)
-    proc = nodes.start('brake_bench_drivers.nodes.daq_driver', 'daq_driver', params={
-        'backend': 'replay', 'replay_path': str(tmp_path / 'r48.wav'), 'sample_rate_hz': 20000.0})
+    proc = nodes.start(
+        'brake_bench_drivers.nodes.daq_driver',
+        'daq_driver',
+        params={'backend': 'replay', 'replay_path': str(tmp_path / 'r48.wav'), 'sample_rate_hz': 20000.0},
+    )
     msgs = diag.wait_for(lambda m: any('daq_driver' in s.name for a in m for s in a.status), timeout=30.0)
     status = next(s for a in msgs for s in a.status if s.name == 'daq_driver: audio')
     assert _level(status) == 2
@@ -83,7 +111,7 @@ def test_can_driver_decodes_a_replayed_log(ros, nodes, tmp_path: Path, codec: Be
 
     path = tmp_path / 'bench.log'
     with can.Logger(str(path)) as logger:
-        for i in range(3000):   # 30 s at the pressure frame rate
+        for i in range(3000):  # 30 s at the pressure frame rate
             t = 1000.0 + 0.01 * i
             frames = [codec.encode(Quantity.PRESSURE, 3.75, i)]
             if i % 2 == 0:
@@ -91,12 +119,16 @@ def test_can_driver_decodes_a_replayed_log(ros, nodes, tmp_path: Path, codec: Be
             if i % 10 == 0:
                 frames.append(codec.encode(Quantity.TEMPERATURE, 33.4, i // 10))
             for frame_id, data in frames:
-                logger.on_message_received(can.Message(timestamp=t, arbitration_id=frame_id, data=data,
-                                                       is_extended_id=False))
+                logger.on_message_received(
+                    can.Message(timestamp=t, arbitration_id=frame_id, data=data, is_extended_id=False)
+                )
     ops = ros.subscribe('/bench/operating_point', OperatingPoint)
     pressure = ros.subscribe('/bench/pressure', FluidPressure)
-    nodes.start('brake_bench_drivers.nodes.can_driver', 'can_driver', params={
-        'backend': 'replay', 'replay_path': str(path), 'replay_realtime': True})
+    nodes.start(
+        'brake_bench_drivers.nodes.can_driver',
+        'can_driver',
+        params={'backend': 'replay', 'replay_path': str(path), 'replay_realtime': True},
+    )
     msgs = ops.wait_for(lambda m: any(not o.stale for o in m), timeout=30.0)
     fresh = next(o for o in msgs if not o.stale)
     assert fresh.pressure_bar == pytest.approx(3.75, abs=1e-3)

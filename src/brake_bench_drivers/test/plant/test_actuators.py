@@ -16,7 +16,7 @@ def test_pressure_follows_setpoint_with_lag_and_rate_limit() -> None:
     act = PressureActuator(ActuatorConfig(pressure_time_constant_s=0.3, pressure_rate_bar_per_s=4.0))
     act.setpoint_bar = 4.0
     act.step(0.1)
-    assert act.pressure_bar == pytest.approx(0.4)     # 4 bar/s rate limit
+    assert act.pressure_bar == pytest.approx(0.4)  # 4 bar/s rate limit
     for _ in range(190):
         act.step(0.01)
     assert act.pressure_bar == pytest.approx(4.0, rel=0.01)

@@ -76,12 +76,20 @@ def test_runner_chunks_and_staged_faults(codec: BenchCodec, buses: tuple[can.Bus
     bench = SimulatedBench(PlantConfig(), seed=0, truth=load_truth(model='instability_map'))
     peer = PlantCanPeer(bench, codec, plant_bus)
     got: list[tuple[int, np.ndarray]] = []
-    runner = SimRunner(bench, peer, lambda i, _t, v: got.append((i, v)), chunk_samples=1000,
-                       faults=[StagedFault(FaultKind.DROP_CHUNK, 0.1), StagedFault(FaultKind.UNKNOWN_FRAME, 0.2),
-                               StagedFault(FaultKind.NAN_AUDIO, 0.25)])
+    runner = SimRunner(
+        bench,
+        peer,
+        lambda i, _t, v: got.append((i, v)),
+        chunk_samples=1000,
+        faults=[
+            StagedFault(FaultKind.DROP_CHUNK, 0.1),
+            StagedFault(FaultKind.UNKNOWN_FRAME, 0.2),
+            StagedFault(FaultKind.NAN_AUDIO, 0.25),
+        ],
+    )
     for _ in range(8):
         runner.tick()
     assert [i for i, _ in got] == [0, 1000, 3000, 4000, 5000, 6000, 7000]
     assert all(v.shape == (1000, 2) for _, v in got)
-    assert np.isnan(got[4][1][:, 0]).sum() == 10   # the block starting at 0.25 s = sample 5000
+    assert np.isnan(got[4][1][:, 0]).sum() == 10  # the block starting at 0.25 s = sample 5000
     assert any(m.arbitration_id == 0x7F0 for m in _drain(driver))

@@ -13,8 +13,10 @@ from brake_bench_drivers.plant.truth import InstabilityMap, TruthMode, load_trut
 def test_default_map_truth_dominant_mode_window() -> None:
     """The default map: the 5ND disc mode is unstable at 3.9 bar / 50 rpm, stable at 2.5 and 5.5 bar."""
     truth = load_truth(model='instability_map')
+
     def growth(p: float, v: float) -> float:
         return next(m.growth_per_s for m in truth.modes(p, v, 35.0) if m.label == 'disc 5ND')
+
     assert growth(3.9, 50.0) > 20.0
     assert growth(2.5, 50.0) < 0.0
     assert growth(5.5, 50.0) < 0.0
@@ -25,8 +27,10 @@ def test_default_map_truth_dominant_mode_window() -> None:
 def test_map_frequency_drifts_with_pressure_and_temperature() -> None:
     """+20 Hz/bar and -0.4 Hz/degC around 3400 Hz at 4 bar, 35 degC."""
     truth = load_truth(model='instability_map')
+
     def freq(p: float, t: float) -> float:
         return next(m.frequency_hz for m in truth.modes(p, 50.0, t) if m.label == 'disc 5ND')
+
     assert freq(4.0, 35.0) == pytest.approx(3400.0)
     assert freq(3.5, 35.0) == pytest.approx(3390.0)
     assert freq(4.0, 60.0) == pytest.approx(3390.0)
@@ -44,8 +48,18 @@ def test_clip_modes_mostly_stable() -> None:
 def test_bad_map_entry_names_entry_and_key() -> None:
     """A window that is not ascending names the entry and the key."""
     with pytest.raises(DriverError, match=r'instability_map\[0\]\.pressure_bar'):
-        InstabilityMap.from_list([{'label': 'x', 'frequency_hz': 1000, 'disc_participation': 0.5,
-                                   'growth_max_per_s': 10, 'pressure_bar': [4, 3, 5], 'speed_rpm': [0, 1, 2]}])
+        InstabilityMap.from_list(
+            [
+                {
+                    'label': 'x',
+                    'frequency_hz': 1000,
+                    'disc_participation': 0.5,
+                    'growth_max_per_s': 10,
+                    'pressure_bar': [4, 3, 5],
+                    'speed_rpm': [0, 1, 2],
+                }
+            ]
+        )
 
 
 def test_unknown_model_is_refused() -> None:
@@ -66,10 +80,13 @@ def test_cea_truth_maps_engine_modes_to_growth_rates() -> None:
     assert len(modes) == len(truth.modes(3.0, 80.0, 50.0))
     engine = [m for m in solve(OperatingConditions(4.0, 45.0, 0.4)).modes if 0.0 < m.frequency_hz <= 10000.0]
     assert len(modes) == len(engine)
+
     def key(f: float, g: float, label: str) -> tuple[float, float, str]:
         return (round(f, 6), round(g, 6), label)
-    assert sorted(key(m.frequency_hz, m.growth_per_s, m.label) for m in modes) == \
-        sorted(key(m.frequency_hz, 2.0 * m.real_part_per_s - 1.0, m.label) for m in engine)
+
+    assert sorted(key(m.frequency_hz, m.growth_per_s, m.label) for m in modes) == sorted(
+        key(m.frequency_hz, 2.0 * m.real_part_per_s - 1.0, m.label) for m in engine
+    )
     # frequency order, except that the two members of a near-degenerate doublet come most unstable first
     doublets = 0
     for a, b in itertools.pairwise(modes):
@@ -104,20 +121,24 @@ def test_cea_truth_occasional_mode_comes_from_the_other_pads() -> None:
     from brake_bench_drivers.plant.truth import CeaTruth
 
     other = {'material_damping': 0.0008, 'pad_compressibility': 0.1}
-    truth = CeaTruth({'material_damping': 0.0008},
-                     occasional={'label': 'disc 4ND', 'band_hz': [2500, 2900], 'effects': other,
-                                 'occurrence_probability': 0.35})
+    truth = CeaTruth(
+        {'material_damping': 0.0008},
+        occasional={'label': 'disc 4ND', 'band_hz': [2500, 2900], 'effects': other, 'occurrence_probability': 0.35},
+    )
     modes = truth.modes(3.9, 50.0, 35.0)
     assert [m.occurrence_probability for m in modes[:-1]] == [1.0] * (len(modes) - 1)
     extra = modes[-1]
     assert extra.label == 'disc 4ND' and extra.occurrence_probability == 0.35
-    expected = max((m for m in CeaTruth(other).modes(3.9, 50.0, 35.0)
-                    if m.label == 'disc 4ND' and 2500 <= m.frequency_hz <= 2900), key=lambda m: m.growth_per_s)
+    expected = max(
+        (m for m in CeaTruth(other).modes(3.9, 50.0, 35.0) if m.label == 'disc 4ND' and 2500 <= m.frequency_hz <= 2900),
+        key=lambda m: m.growth_per_s,
+    )
     assert extra.frequency_hz == pytest.approx(expected.frequency_hz)
     assert extra.growth_per_s == pytest.approx(expected.growth_per_s)
     with pytest.raises(DriverError, match='occurrence_probability'):
-        CeaTruth({}, occasional={'label': 'disc 4ND', 'band_hz': [2500, 2900], 'effects': {},
-                                 'occurrence_probability': 1.5})
+        CeaTruth(
+            {}, occasional={'label': 'disc 4ND', 'band_hz': [2500, 2900], 'effects': {}, 'occurrence_probability': 1.5}
+        )
 
 
 def test_truth_file_engine_effects_are_valid_for_the_engine() -> None:
@@ -129,7 +150,7 @@ def test_truth_file_engine_effects_are_valid_for_the_engine() -> None:
 
     section = yaml.safe_load(default_truth_path().read_text())['cea_engine']
     active = effects_mod.check_effects(section['effects'])
-    assert active   # the truth differs from the baseline
+    assert active  # the truth differs from the baseline
     assert all(effects_mod.EFFECTS[name].candidate for name in active)
 
 
@@ -139,16 +160,21 @@ def test_cea_truth_bench_terms() -> None:
     from brake_bench_drivers.plant.truth import CeaTruth
 
     plain = CeaTruth({})
-    bench = CeaTruth({}, pressure_loss_bar=0.5, speed_windows_rpm=[[30, 50, 90]], speed_damping_per_s=10.0,
-                     frequency_shift_hz={'disc': -100.0})
-    ref = plain.modes(3.5, 50.0, 35.0)          # what the bench sees at 4.0 bar line pressure and 50 rpm (peak)
+    bench = CeaTruth(
+        {},
+        pressure_loss_bar=0.5,
+        speed_windows_rpm=[[30, 50, 90]],
+        speed_damping_per_s=10.0,
+        frequency_shift_hz={'disc': -100.0},
+    )
+    ref = plain.modes(3.5, 50.0, 35.0)  # what the bench sees at 4.0 bar line pressure and 50 rpm (peak)
     got = bench.modes(4.0, 50.0, 35.0)
     for r, g in zip(ref, got, strict=True):
         assert g.growth_per_s == pytest.approx(r.growth_per_s)
         assert g.frequency_hz == pytest.approx(r.frequency_hz - (100.0 if r.label.startswith('disc') else 0.0))
     outside = bench.modes(4.0, 150.0, 35.0)
     assert all(m.growth_per_s <= 0.0 for m in outside)
-    edge = bench.modes(4.0, 70.0, 35.0)          # margin 1 - (20/40)^2 = 0.75 of the unstable growth
+    edge = bench.modes(4.0, 70.0, 35.0)  # margin 1 - (20/40)^2 = 0.75 of the unstable growth
     unstable = [(r, g) for r, g in zip(plain.modes(3.5, 70.0, 35.0), edge, strict=True) if r.growth_per_s > 0]
     assert unstable
     for r, g in unstable:
@@ -165,7 +191,7 @@ def test_cea_truth_slots_keep_their_labels_across_pressure() -> None:
     assert [m.label for m in low] == [m.label for m in high]
     disc = [i for i, m in enumerate(high) if m.label == 'disc 5ND']
     assert len(disc) == 2
-    assert high[disc[0]].growth_per_s > 0.0 > high[disc[1]].growth_per_s   # unstable member in the first slot
+    assert high[disc[0]].growth_per_s > 0.0 > high[disc[1]].growth_per_s  # unstable member in the first slot
     assert high[disc[0]].disc_participation > 0.9
     # the plant reads disc shares once (its first, 0 bar answer): the truth gives those of its reference point
     assert [m.disc_participation for m in low] == [m.disc_participation for m in high]
@@ -203,8 +229,10 @@ def test_default_truth_is_the_engine_and_makes_the_thesis_gap() -> None:
     assert sorted(m.label for m in unstable) == ['clip', 'disc 5ND']
     clip = next(m for m in unstable if m.label == 'clip')
     assert clip.frequency_hz < 1250.0 and clip.disc_participation < 0.01
+
     def disc(p: float, v: float) -> TruthMode:
         return max((m for m in truth.modes(p, v, 35.0) if m.label == 'disc 5ND'), key=lambda m: m.growth_per_s)
+
     assert disc(3.9, 50.0).growth_per_s > 10.0
     assert 3350.0 < disc(3.9, 50.0).frequency_hz < 3450.0
     assert disc(2.5, 50.0).growth_per_s < 0.0

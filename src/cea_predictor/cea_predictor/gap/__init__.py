@@ -10,6 +10,18 @@ from cea_predictor.gap.model import CachedSolver, EffectInfo, OperatingPoint, Pr
 from cea_predictor.gap.tables import Campaign, read_campaign
 
 __all__ = [
-    'DEFAULT_TOLERANCE_REL', 'CachedSolver', 'Campaign', 'Diagnosis', 'DiagnosisConfig', 'EffectInfo', 'GapError',
-    'OperatingPoint', 'Prediction', 'SolveFn', 'diagnose', 'engine_solver', 'match', 'read_campaign',
+    'DEFAULT_TOLERANCE_REL',
+    'CachedSolver',
+    'Campaign',
+    'Diagnosis',
+    'DiagnosisConfig',
+    'EffectInfo',
+    'GapError',
+    'OperatingPoint',
+    'Prediction',
+    'SolveFn',
+    'diagnose',
+    'engine_solver',
+    'match',
+    'read_campaign',
 ]

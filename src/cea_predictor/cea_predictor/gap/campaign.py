@@ -42,32 +42,32 @@ class Step:
 class BenchModel:
     """Scatter, noise and detection of the simulated bench at event level (units in the names)."""
 
-    pressure_sd_bar: float = 0.05          # held pressure about its setpoint
+    pressure_sd_bar: float = 0.05  # held pressure about its setpoint
     speed_sd_rpm: float = 0.5
-    temperature_conditioning_sd_c: float = 2.0   # how closely the disc is brought to a matrix temperature
-    temperature_sensor_sd_c: float = 1.5   # IR thermometer accuracy (thesis 5.2.1)
+    temperature_conditioning_sd_c: float = 2.0  # how closely the disc is brought to a matrix temperature
+    temperature_sensor_sd_c: float = 1.5  # IR thermometer accuracy (thesis 5.2.1)
     room_c: float = 22.0
-    heating_c_per_bar_rpm_s: float = 0.0011   # disc temperature rise per (bar x rpm x s) of braking
+    heating_c_per_bar_rpm_s: float = 0.0011  # disc temperature rise per (bar x rpm x s) of braking
     cooling_time_constant_s: float = 300.0
-    pause_s: float = 30.0                  # between brake applications
-    cool_below_c: float = 60.0             # Fig. 5.1: wait below this before the next application
+    pause_s: float = 30.0  # between brake applications
+    cool_below_c: float = 60.0  # Fig. 5.1: wait below this before the next application
     hold_s: float = 10.0
-    frequency_sd_hz: float = 8.0           # tone drift within a step and STFT bin (20 kHz, 4096 pts: 4.9 Hz)
-    growth_scale: float = 1.0              # growth = growth_scale * real part - growth_offset_per_s (plant's law)
+    frequency_sd_hz: float = 8.0  # tone drift within a step and STFT bin (20 kHz, 4096 pts: 4.9 Hz)
+    growth_scale: float = 1.0  # growth = growth_scale * real part - growth_offset_per_s (plant's law)
     growth_offset_per_s: float = 0.0
-    growth_ref_per_s: float = 5.0          # a mode growing at this rate is heard with probability 1 - 1/e
-    level_ref_dba: float = 85.0            # level of a tone growing at growth_ref_per_s
-    level_db_per_decade: float = 12.0      # limit-cycle level rises with growth rate
+    growth_ref_per_s: float = 5.0  # a mode growing at this rate is heard with probability 1 - 1/e
+    level_ref_dba: float = 85.0  # level of a tone growing at growth_ref_per_s
+    level_db_per_decade: float = 12.0  # limit-cycle level rises with growth rate
     level_sd_db: float = 2.0
-    radiation_by_disc_participation: bool = False   # level + 20 log10(dp / reference_dp): the disc radiates
+    radiation_by_disc_participation: bool = False  # level + 20 log10(dp / reference_dp): the disc radiates
     reference_disc_participation: float = 0.7
-    detection_floor_dba: float = 65.0      # tones quieter than this are not detected
+    detection_floor_dba: float = 65.0  # tones quieter than this are not detected
     level_range_dba: tuple[float, float] = (62.0, 115.0)
-    harmonic_above_dba: float = 88.0       # tones louder than this show their 2nd harmonic
-    harmonic_max_hz: float = 10000.0       # analysis band
-    squeal_band_hz: tuple[float, float] = J2521_BAND_HZ   # the detector reports no squeal outside (SAE J2521)
-    spurious_per_run: float = 0.02         # rate of a detected tone nothing physical made
-    runs_per_pad_set: int = 25             # a new pad set (new production scatter draw) after so many runs
+    harmonic_above_dba: float = 88.0  # tones louder than this show their 2nd harmonic
+    harmonic_max_hz: float = 10000.0  # analysis band
+    squeal_band_hz: tuple[float, float] = J2521_BAND_HZ  # the detector reports no squeal outside (SAE J2521)
+    spurious_per_run: float = 0.02  # rate of a detected tone nothing physical made
+    runs_per_pad_set: int = 25  # a new pad set (new production scatter draw) after so many runs
     pad_scatter_sd_fraction: float = 0.25  # pad scatter draw: sd as a fraction of the effect's half range
 
 
@@ -91,9 +91,12 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
         msg = f'truth file {str(path)!r} has no cea_engine section'
         raise GapError(msg)
     effects = {str(k): float(v) for k, v in (section.get('effects') or {}).items()}
-    bench = dataclasses.replace(bench, growth_scale=float(section.get('growth_scale', 1.0)),
-                                growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
-                                radiation_by_disc_participation=True)
+    bench = dataclasses.replace(
+        bench,
+        growth_scale=float(section.get('growth_scale', 1.0)),
+        growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
+        radiation_by_disc_participation=True,
+    )
     return effects, bench, float(section.get('mu', 0.4))
 
 
@@ -124,9 +127,15 @@ def load_matrix(path: Path) -> list[Step]:
             if key not in s:
                 msg = f'matrix {str(path)!r} step {i} lacks {key!r}'
                 raise GapError(msg)
-        steps.append(Step(float(s['pressure_bar']), float(s['speed_rpm']),
-                          None if s.get('disc_temperature_c') is None else float(s['disc_temperature_c']),
-                          int(s.get('repeats', repeats)), str(s.get('label', ''))))
+        steps.append(
+            Step(
+                float(s['pressure_bar']),
+                float(s['speed_rpm']),
+                None if s.get('disc_temperature_c') is None else float(s['disc_temperature_c']),
+                int(s.get('repeats', repeats)),
+                str(s.get('label', '')),
+            )
+        )
     grid = data.get('grid')
     if grid:
         temps = grid.get('temperatures_c') or [None]
@@ -140,11 +149,19 @@ def load_matrix(path: Path) -> list[Step]:
     return steps
 
 
-def grid_steps(pressures_bar: Sequence[float], speeds_rpm: Sequence[float],
-               temperatures_c: Sequence[float | None] = (None,), repeats: int = 1) -> list[Step]:
+def grid_steps(
+    pressures_bar: Sequence[float],
+    speeds_rpm: Sequence[float],
+    temperatures_c: Sequence[float | None] = (None,),
+    repeats: int = 1,
+) -> list[Step]:
     """A full-factorial matrix, temperature outermost, speed decreasing within each pressure."""
-    return [Step(float(p), float(v), t, repeats)
-            for t in temperatures_c for p in pressures_bar for v in sorted(speeds_rpm, reverse=True)]
+    return [
+        Step(float(p), float(v), t, repeats)
+        for t in temperatures_c
+        for p in pressures_bar
+        for v in sorted(speeds_rpm, reverse=True)
+    ]
 
 
 def _draw_pad_scatter(info: EffectInfo, centre: float, bench: BenchModel, rng: np.random.Generator) -> float:
@@ -152,9 +169,16 @@ def _draw_pad_scatter(info: EffectInfo, centre: float, bench: BenchModel, rng: n
     return float(np.clip(rng.normal(centre, sd), info.low, info.high))
 
 
-def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: SolveFn,
-                      effects: Mapping[str, EffectInfo], bench: BenchModel | None = None, seed: int = 0,
-                      source: str = 'sim', mu: float = 0.4) -> Campaign:
+def simulate_campaign(
+    steps: Sequence[Step],
+    truth: Mapping[str, float],
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    bench: BenchModel | None = None,
+    seed: int = 0,
+    source: str = 'sim',
+    mu: float = 0.4,
+) -> Campaign:
     """Simulate the events and runs tables of a campaign whose truth is the model plus `truth` effects."""
     bench = bench or BenchModel()
     unknown = [n for n in truth if n not in effects]
@@ -186,7 +210,8 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
                 t_disc = step.disc_temperature_c + rng.normal(0, bench.temperature_conditioning_sd_c)
             elif t_disc > bench.cool_below_c:
                 wait = bench.cooling_time_constant_s * math.log(
-                    (t_disc - bench.room_c) / (bench.cool_below_c - bench.room_c))
+                    (t_disc - bench.room_c) / (bench.cool_below_c - bench.room_c)
+                )
                 clock += wait
                 t_disc = bench.cool_below_c
             p_true = max(0.3, step.pressure_bar + rng.normal(0, bench.pressure_sd_bar))
@@ -210,15 +235,14 @@ def simulate_campaign(steps: Sequence[Step], truth: Mapping[str, float], solve: 
                 t0 = start + float(rng.uniform(0, 0.5 * bench.hold_s))
                 t1 = min(end, t0 + float(rng.uniform(0.5, 0.5 * bench.hold_s)))
                 if not lo <= fundamental <= hi:
-                    continue        # the detector reports no squeal outside its band (draws kept: same seeds)
-                events.append(Event(source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0,
-                                    p_meas, v_meas, t_meas))
-            runs.append(Run(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2),
-                            round(t_meas, 2), mu))
+                    continue  # the detector reports no squeal outside its band (draws kept: same seeds)
+                events.append(
+                    Event(source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0, p_meas, v_meas, t_meas)
+                )
+            runs.append(Run(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2), round(t_meas, 2), mu))
             t_disc += rise
             clock = end + bench.pause_s
-            t_disc = bench.room_c + (t_disc - bench.room_c) * math.exp(-bench.pause_s
-                                                                       / bench.cooling_time_constant_s)
+            t_disc = bench.room_c + (t_disc - bench.room_c) * math.exp(-bench.pause_s / bench.cooling_time_constant_s)
             k += 1
     campaign = build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
     campaign.band_hz = bench.squeal_band_hz
@@ -237,8 +261,9 @@ def tone_level_dba(real_part_per_s: np.ndarray, bench: BenchModel) -> np.ndarray
     return bench.level_ref_dba + bench.level_db_per_decade * np.log10(sigma / bench.growth_ref_per_s)
 
 
-def _events(freq: np.ndarray, sigma: np.ndarray, disc: np.ndarray | None, bench: BenchModel,
-            rng: np.random.Generator) -> list[tuple[float, float, int, float]]:
+def _events(
+    freq: np.ndarray, sigma: np.ndarray, disc: np.ndarray | None, bench: BenchModel, rng: np.random.Generator
+) -> list[tuple[float, float, int, float]]:
     """Heard tones (frequency, level, harmonic order, frequency of its fundamental)."""
     out: list[tuple[float, float, int, float]] = []
     if freq.size == 0:

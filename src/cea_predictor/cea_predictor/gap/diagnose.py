@@ -64,17 +64,17 @@ class DiagnosisConfig:
     """Settings of one diagnosis (defaults documented in docs/gap.md)."""
 
     tolerance_rel: float = DEFAULT_TOLERANCE_REL
-    grid_size: int = 5                             # coarse values per candidate over its range
-    refine: int = 4                                # values added around the best coarse one
-    refine_top: int = 2                            # refined: the best in sample, and any above min_share
+    grid_size: int = 5  # coarse values per candidate over its range
+    refine: int = 4  # values added around the best coarse one
+    refine_top: int = 2  # refined: the best in sample, and any above min_share
     folds: int = 5
     bootstrap: int = 300
     forward_selection: bool = True
-    forward_candidates: int = 2                    # second effects tried: the best-ranked others
+    forward_candidates: int = 2  # second effects tried: the best-ranked others
     seed: int = 0
-    candidates: tuple[str, ...] | None = None      # None = every effect with candidate=True
-    min_disc_participation: float = 0.0            # > 0: only modes moving the disc this much radiate (predicted)
-    band_hz: tuple[float, float] | None = None     # detector band [Hz]; None: the data's, else SAE J2521
+    candidates: tuple[str, ...] | None = None  # None = every effect with candidate=True
+    min_disc_participation: float = 0.0  # > 0: only modes moving the disc this much radiate (predicted)
+    band_hz: tuple[float, float] | None = None  # detector band [Hz]; None: the data's, else SAE J2521
     selection: SelectionConfig = field(default_factory=SelectionConfig)
 
     def __post_init__(self) -> None:
@@ -104,8 +104,10 @@ class Interval:
 
     def to_dict(self) -> dict[str, float | None]:
         """Plain dict (NaN as None)."""
-        return {k: (v if math.isfinite(v) else None) for k, v in
-                (('value', self.value), ('low', self.low), ('high', self.high))}
+        return {
+            k: (v if math.isfinite(v) else None)
+            for k, v in (('value', self.value), ('low', self.low), ('high', self.high))
+        }
 
 
 @dataclass
@@ -114,25 +116,34 @@ class Comparison:
 
     before: GapMetrics
     after: GapMetrics
-    intervals: dict[str, tuple[Interval, Interval]]      # metric -> (before, after)
-    shrink: dict[str, Interval]                          # 'frequency_error', 'one_minus_f1', 'score'
-    kept_pairs: tuple[int, float, float] = (0, math.nan, math.nan)   # tones matched before and after:
-                                                         # how many, mean |error| before, after [Hz]
-    deleted_shifted: tuple[str, int, int] = ('', 0, 0)   # the mode family most deleted while heard shifted:
-                                                         # label, its hits farther than shifted_above_hz from
-                                                         # their tones before that are misses after, its hits
+    intervals: dict[str, tuple[Interval, Interval]]  # metric -> (before, after)
+    shrink: dict[str, Interval]  # 'frequency_error', 'one_minus_f1', 'score'
+    kept_pairs: tuple[int, float, float] = (0, math.nan, math.nan)  # tones matched before and after:
+    # how many, mean |error| before, after [Hz]
+    deleted_shifted: tuple[str, int, int] = ('', 0, 0)  # the mode family most deleted while heard shifted:
+    # label, its hits farther than shifted_above_hz from
+    # their tones before that are misses after, its hits
     shifted_above_hz: float = math.nan
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
-        return {'before': self.before.to_dict(), 'after': self.after.to_dict(),
-                'intervals': {k: {'before': b.to_dict(), 'after': a.to_dict()}
-                              for k, (b, a) in self.intervals.items()},
-                'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
-                'kept_pairs': {'n': self.kept_pairs[0], 'mean_abs_error_before_hz': self.kept_pairs[1],
-                               'mean_abs_error_after_hz': self.kept_pairs[2]},   # NaN: null, by report.to_json
-                'deleted_shifted': {'label': self.deleted_shifted[0], 'n': self.deleted_shifted[1],
-                                    'family_hits': self.deleted_shifted[2], 'shifted_above_hz': self.shifted_above_hz}}
+        return {
+            'before': self.before.to_dict(),
+            'after': self.after.to_dict(),
+            'intervals': {k: {'before': b.to_dict(), 'after': a.to_dict()} for k, (b, a) in self.intervals.items()},
+            'shrink': {k: v.to_dict() for k, v in self.shrink.items()},
+            'kept_pairs': {
+                'n': self.kept_pairs[0],
+                'mean_abs_error_before_hz': self.kept_pairs[1],
+                'mean_abs_error_after_hz': self.kept_pairs[2],
+            },  # NaN: null, by report.to_json
+            'deleted_shifted': {
+                'label': self.deleted_shifted[0],
+                'n': self.deleted_shifted[1],
+                'family_hits': self.deleted_shifted[2],
+                'shifted_above_hz': self.shifted_above_hz,
+            },
+        }
 
     @property
     def kept_pairs_shrink(self) -> float:
@@ -152,9 +163,9 @@ class Diagnosis:
     localisation: Localisation
     ranked: list[CandidateResult]
     decision: Decision
-    model: CandidateResult | None                 # the corrected model (None when none identified)
+    model: CandidateResult | None  # the corrected model (None when none identified)
     second_effect_tried: list[CandidateResult]
-    comparison: Comparison | None                 # before/after on held-out runs (best candidate if none)
+    comparison: Comparison | None  # before/after on held-out runs (best candidate if none)
     corrected_localisation: Localisation | None
     separating_points: list[dict[str, object]]
     splits: list[Split]
@@ -163,16 +174,21 @@ class Diagnosis:
     campaign: Campaign
     elapsed_s: float
     n_solves: int
-    excluded_runs: list[dict[str, object]] = field(default_factory=list)   # runs the model cannot be asked at
-    band_hz: tuple[float, float] = J2521_BAND_HZ       # the detector band the predictions were seen through
-    band_source: str = 'SAE J2521 default'             # where the band came from: config, measured data, default
-    out_of_band: list[dict[str, object]] = field(default_factory=list)     # baseline unstable modes outside it
-    tone_repeatability_hz: float = math.nan            # the bench's tone drift between repeats (NaN: no repeats)
+    excluded_runs: list[dict[str, object]] = field(default_factory=list)  # runs the model cannot be asked at
+    band_hz: tuple[float, float] = J2521_BAND_HZ  # the detector band the predictions were seen through
+    band_source: str = 'SAE J2521 default'  # where the band came from: config, measured data, default
+    out_of_band: list[dict[str, object]] = field(default_factory=list)  # baseline unstable modes outside it
+    tone_repeatability_hz: float = math.nan  # the bench's tone drift between repeats (NaN: no repeats)
 
 
-def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInfo],
-             config: DiagnosisConfig | None = None, progress: Progress | None = None,
-             solver: CachedSolver | None = None) -> Diagnosis:
+def diagnose(
+    campaign: Campaign,
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    config: DiagnosisConfig | None = None,
+    progress: Progress | None = None,
+    solver: CachedSolver | None = None,
+) -> Diagnosis:
     """Diagnose the gap between a model (baseline = no effects) and a measured campaign."""
     t0 = time.perf_counter()
     config = config or DiagnosisConfig()
@@ -192,14 +208,32 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
     n_cells = int(np.unique(cell_groups(campaign)).size)
     if n_runs < MIN_RUNS or n_cells < MIN_CELLS:
-        reason = (f'{n_runs} runs in {n_cells} operating cells: too few to hold runs out (need at least '
-                  f'{MIN_RUNS} runs in {MIN_CELLS} cells); the gap and where it lies only')
+        reason = (
+            f'{n_runs} runs in {n_cells} operating cells: too few to hold runs out (need at least '
+            f'{MIN_RUNS} runs in {MIN_CELLS} cells); the gap and where it lies only'
+        )
         return Diagnosis(
-            config=config, n_runs=n_runs, n_squeal_runs=int(campaign.squeal().sum()), baseline=base_metrics,
-            localisation=loc, ranked=[], decision=Decision((), (), '', 0.0, 1.0, reason), model=None,
-            second_effect_tried=[], comparison=None, corrected_localisation=None, separating_points=[],
-            splits=[], baseline_predictions=base_preds, corrected_predictions=None, campaign=campaign,
-            elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded, **bench_facts)
+            config=config,
+            n_runs=n_runs,
+            n_squeal_runs=int(campaign.squeal().sum()),
+            baseline=base_metrics,
+            localisation=loc,
+            ranked=[],
+            decision=Decision((), (), '', 0.0, 1.0, reason),
+            model=None,
+            second_effect_tried=[],
+            comparison=None,
+            corrected_localisation=None,
+            separating_points=[],
+            splits=[],
+            baseline_predictions=base_preds,
+            corrected_predictions=None,
+            campaign=campaign,
+            elapsed_s=time.perf_counter() - t0,
+            n_solves=solver.calls,
+            excluded_runs=excluded,
+            **bench_facts,
+        )
 
     splits = make_splits(campaign, config.folds, config.seed)
     groups = cell_groups(campaign)
@@ -210,41 +244,60 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
     for k, name in enumerate(names):
         if progress is not None:
             progress(f'candidate {name} ({k + 1}/{len(names)})', 0, config.grid_size)
-        grids[name] = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), tol,
-                                 progress=progress)
+        grids[name] = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), tol, progress=progress)
     # refine the promising ones: the best few in sample, and any that could reach the threshold
     optimistic = {n: insample_share(g, base_stats) for n, g in grids.items()}
     order = sorted(names, key=lambda n: -optimistic[n])
     for n in order:
         if order.index(n) < config.refine_top or optimistic[n] >= config.selection.min_share:
             grids[n] = refine_grid(campaign, solver, grids[n], config.refine, tol, progress)
-    ranked = sorted((score_candidate(n, grids[n], effects, base_stats, splits, weights, config.selection)
-                     for n in names), key=lambda c: -c.penalised_share)
+    ranked = sorted(
+        (score_candidate(n, grids[n], effects, base_stats, splits, weights, config.selection) for n in names),
+        key=lambda c: -c.penalised_share,
+    )
     decision = decide(ranked, config.selection)
 
     model: CandidateResult | None = ranked[0] if decision.identified else None
     tried: list[CandidateResult] = []
     if model is not None and config.forward_selection and len(names) > 1:
-        others = [c.name for c in ranked if c.name != model.name][:config.forward_candidates]
-        model, tried, refused = _forward(campaign, solver, effects, others, model, base_stats, splits, weights,
-                                         config, progress)
+        others = [c.name for c in ranked if c.name != model.name][: config.forward_candidates]
+        model, tried, refused = _forward(
+            campaign, solver, effects, others, model, base_stats, splits, weights, config, progress
+        )
         if refused:
-            decision = dataclasses.replace(decision, reason=decision.reason + '; second effect refused: '
-                                           + '; '.join(refused))
+            decision = dataclasses.replace(
+                decision, reason=decision.reason + '; second effect refused: ' + '; '.join(refused)
+            )
         if len(model.effects) > 1:
-            decision = Decision(model.effects, decision.indistinguishable, decision.best,
-                                model.penalised_share, max(0.0, 1.0 - max(model.penalised_share, 0.0)),
-                                decision.reason + f'; adding {model.effects[-1]} explains more on held-out runs')
+            decision = Decision(
+                model.effects,
+                decision.indistinguishable,
+                decision.best,
+                model.penalised_share,
+                max(0.0, 1.0 - max(model.penalised_share, 0.0)),
+                decision.reason + f'; adding {model.effects[-1]} explains more on held-out runs',
+            )
 
     shown = model or ranked[0]
-    oof_preds = [solver(r.point, shown.grid.effects_at(int(j)))
-                 for r, j in zip(campaign.runs, shown.oof_index, strict=True)]
-    comparison = compare(campaign, base_preds, oof_preds, base_stats, shown.oof_stats, weights, tol,
-                         config.selection.confidence, shifted_hz)
+    oof_preds = [
+        solver(r.point, shown.grid.effects_at(int(j))) for r, j in zip(campaign.runs, shown.oof_index, strict=True)
+    ]
+    comparison = compare(
+        campaign,
+        base_preds,
+        oof_preds,
+        base_stats,
+        shown.oof_stats,
+        weights,
+        tol,
+        config.selection.confidence,
+        shifted_hz,
+    )
     refusal = None if model is None else final_guards(model, comparison, base_stats, weights, config.selection)
     if refusal is not None:
-        decision = Decision((), (), decision.best, decision.explained_share, 1.0,
-                            f'best candidate {refusal}: none of the candidates')
+        decision = Decision(
+            (), (), decision.best, decision.explained_share, 1.0, f'best candidate {refusal}: none of the candidates'
+        )
         model = None
     corrected_loc = corrected_preds = None
     if model is not None:
@@ -257,11 +310,25 @@ def diagnose(campaign: Campaign, solve: SolveFn, effects: Mapping[str, EffectInf
         separating = separating_points(solver, [by_name[n] for n in decision.indistinguishable], tol)
 
     return Diagnosis(
-        config=config, n_runs=n_runs, n_squeal_runs=int(campaign.squeal().sum()), baseline=base_metrics,
-        localisation=loc, ranked=ranked, decision=decision, model=model, second_effect_tried=tried,
-        comparison=comparison, corrected_localisation=corrected_loc, separating_points=separating,
-        splits=splits, baseline_predictions=base_preds, corrected_predictions=corrected_preds,
-        campaign=campaign, elapsed_s=time.perf_counter() - t0, n_solves=solver.calls, excluded_runs=excluded,
+        config=config,
+        n_runs=n_runs,
+        n_squeal_runs=int(campaign.squeal().sum()),
+        baseline=base_metrics,
+        localisation=loc,
+        ranked=ranked,
+        decision=decision,
+        model=model,
+        second_effect_tried=tried,
+        comparison=comparison,
+        corrected_localisation=corrected_loc,
+        separating_points=separating,
+        splits=splits,
+        baseline_predictions=base_preds,
+        corrected_predictions=corrected_preds,
+        campaign=campaign,
+        elapsed_s=time.perf_counter() - t0,
+        n_solves=solver.calls,
+        excluded_runs=excluded,
         **bench_facts,
     )
 
@@ -300,8 +367,9 @@ def out_of_band_modes(campaign: Campaign, solver: InBand) -> list[dict[str, obje
             groups[-1].append(f)
         for g in groups:
             centre = float(np.median(g))
-            modes.append({'label': label, 'frequency_hz': centre, 'n_runs': len(g),
-                          'side': 'below' if centre < low else 'above'})
+            modes.append(
+                {'label': label, 'frequency_hz': centre, 'n_runs': len(g), 'side': 'below' if centre < low else 'above'}
+            )
     modes.sort(key=lambda m: -int(m['n_runs']))  # type: ignore[call-overload]
     return modes
 
@@ -315,8 +383,7 @@ def _askable(campaign: Campaign, solver: InBand) -> tuple[Campaign, list[dict[st
         try:
             solver(r.point, {})
         except CeaError as exc:
-            excluded.append({'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index,
-                             'reason': str(exc)})
+            excluded.append({'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index, 'reason': str(exc)})
             continue
         keep.append(i)
     if not keep:
@@ -340,10 +407,18 @@ def _candidates(effects: Mapping[str, EffectInfo], chosen: Sequence[str] | None)
     return names
 
 
-def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInfo], names: Sequence[str],
-             first: CandidateResult, base_stats: np.ndarray, splits: Sequence[Split], weights: np.ndarray,
-             config: DiagnosisConfig, progress: Progress | None,
-             ) -> tuple[CandidateResult, list[CandidateResult], list[str]]:
+def _forward(
+    campaign: Campaign,
+    solver: InBand,
+    effects: Mapping[str, EffectInfo],
+    names: Sequence[str],
+    first: CandidateResult,
+    base_stats: np.ndarray,
+    splits: Sequence[Split],
+    weights: np.ndarray,
+    config: DiagnosisConfig,
+    progress: Progress | None,
+) -> tuple[CandidateResult, list[CandidateResult], list[str]]:
     """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
 
     The increment is measured against the first effect at the same full-data value, so the first
@@ -355,15 +430,22 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
     ref_samples = shares(weights @ base_stats, weights @ ref_stats)
     ref_share = float(shares(base_stats.sum(axis=0), ref_stats.sum(axis=0)))
     a = (1.0 - sel.confidence) / 2.0
-    ref_preds = predictions(campaign, solver, fixed)     # the first effect alone (all solved in its grid)
+    ref_preds = predictions(campaign, solver, fixed)  # the first effect alone (all solved in its grid)
     tried = []
     refused: list[str] = []
     best, best_gain = first, sel.min_increment
     for name in names:
         if name in fixed:
             continue
-        grid = solve_grid(campaign, solver, name, effects[name].grid(config.grid_size), config.tolerance_rel,
-                          fixed=fixed, progress=progress)
+        grid = solve_grid(
+            campaign,
+            solver,
+            name,
+            effects[name].grid(config.grid_size),
+            config.tolerance_rel,
+            fixed=fixed,
+            progress=progress,
+        )
         if insample_share(grid, base_stats) - ref_share >= sel.min_increment:
             grid = refine_grid(campaign, solver, grid, config.refine, config.tolerance_rel, progress)
         cand = score_candidate(f'{first.name} + {name}', grid, effects, base_stats, splits, weights, sel)
@@ -373,14 +455,27 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
         if gain >= best_gain and float(np.quantile(gain_samples, a)) > 0:
             losses = extrapolation_losses(first, cand, sel.max_extrapolation_loss)
             if losses:
-                refused.append(f'{name} would add {gain:.0%} but loses '
-                               + ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items()) + ' (extrapolation)')
+                refused.append(
+                    f'{name} would add {gain:.0%} but loses '
+                    + ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items())
+                    + ' (extrapolation)'
+                )
                 continue
             # against the first effect alone, the pair must make the model agree more with what is heard
-            pair_preds = [solver(r.point, cand.grid.effects_at(int(j)))
-                          for r, j in zip(campaign.runs, cand.oof_index, strict=True)]
-            versus_first = compare(campaign, ref_preds, pair_preds, ref_stats,
-                                   cand.oof_stats, weights, config.tolerance_rel, sel.confidence)
+            pair_preds = [
+                solver(r.point, cand.grid.effects_at(int(j)))
+                for r, j in zip(campaign.runs, cand.oof_index, strict=True)
+            ]
+            versus_first = compare(
+                campaign,
+                ref_preds,
+                pair_preds,
+                ref_stats,
+                cand.oof_stats,
+                weights,
+                config.tolerance_rel,
+                sel.confidence,
+            )
             disagreement = agreement_refusal(versus_first, sel)
             if disagreement is not None:
                 refused.append(f'{name} would add {gain:.0%} but {disagreement} (against {first.name} alone)')
@@ -389,8 +484,9 @@ def _forward(campaign: Campaign, solver: InBand, effects: Mapping[str, EffectInf
     return best, tried, refused
 
 
-def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.ndarray, weights: np.ndarray,
-                 sel: SelectionConfig) -> str | None:
+def final_guards(
+    model: CandidateResult, comparison: Comparison, base_stats: np.ndarray, weights: np.ndarray, sel: SelectionConfig
+) -> str | None:
     """Why an identified model is refused (the first guard it fails, in words), or None: it stands.
 
     Each guard refuses a fit that earns its share without being a cause of the gap; docs/gap.md, "Final
@@ -408,8 +504,10 @@ def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.
     if deleted > sel.max_deleted_heard:
         # the share is earned by deleting a mode the bench hears shifted (in the runs where detection missed
         # it), not by moving it onto its tone: that is not the mode's cause either
-        return (f'{model.name} removes false alarms mostly by deleting modes the bench hears shifted ({deleted:.0%} '
-                f'of the removed false alarms were displaced tones, > {sel.max_deleted_heard:.0%})')
+        return (
+            f'{model.name} removes false alarms mostly by deleting modes the bench hears shifted ({deleted:.0%} '
+            f'of the removed false alarms were displaced tones, > {sel.max_deleted_heard:.0%})'
+        )
     shifted = deleted_shifted_refusal(comparison, sel)
     if shifted is not None:
         return f'{model.name} {shifted}'
@@ -418,9 +516,11 @@ def final_guards(model: CandidateResult, comparison: Comparison, base_stats: np.
         # the cause of a gap moves modes onto the tones the bench hears, as close as the baseline's own hits
         # (the bench's drift and scatter); hits gained far looser are modes made unstable near a tone
         n_gained, ratio, err, low = gained
-        return (f'{model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off on average, {ratio:.1f} '
-                f'times the baseline hits\' error (interval from {low:.1f}, > {sel.max_gained_error_ratio:g}): modes '
-                f'made unstable near the tones, not moved onto them')
+        return (
+            f'{model.name} gains {n_gained:.0f} held-out hits matched {err:.1f} Hz off on average, {ratio:.1f} '
+            f"times the baseline hits' error (interval from {low:.1f}, > {sel.max_gained_error_ratio:g}): modes "
+            f'made unstable near the tones, not moved onto them'
+        )
     return None
 
 
@@ -433,11 +533,17 @@ def agreement_refusal(comparison: Comparison, sel: SelectionConfig) -> str | Non
     """
     f1_shrink = comparison.shrink['one_minus_f1'].value
     kept_shrink = comparison.kept_pairs_shrink
-    if (math.isfinite(f1_shrink) and comparison.before.f1 >= sel.min_baseline_f1 and f1_shrink < sel.min_agreement_gain
-            and not (math.isfinite(kept_shrink) and kept_shrink >= sel.min_agreement_gain)):
-        return (f'shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones matched before '
-                f'and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (F1 before '
-                f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears')
+    if (
+        math.isfinite(f1_shrink)
+        and comparison.before.f1 >= sel.min_baseline_f1
+        and f1_shrink < sel.min_agreement_gain
+        and not (math.isfinite(kept_shrink) and kept_shrink >= sel.min_agreement_gain)
+    ):
+        return (
+            f'shrinks neither the held-out 1 - F1 ({f1_shrink:.0%}) nor the error of the tones matched before '
+            f'and after ({kept_shrink:.0%}) by {sel.min_agreement_gain:.0%} (F1 before '
+            f'{comparison.before.f1:.2f}): it does not make the model agree more with what the bench hears'
+        )
     return None
 
 
@@ -451,10 +557,12 @@ def deleted_shifted_refusal(comparison: Comparison, sel: SelectionConfig) -> str
     """
     label, n, hits = comparison.deleted_shifted
     if n >= 3 and n > sel.max_deleted_heard * hits:
-        return (f'turns {n} of the {hits} held-out hits of the {label} modes into misses, hits the bench hears '
-                f'shifted (more than {comparison.shifted_above_hz:.0f} Hz, {sel.shifted_repeatabilities:g} tone '
-                f'repeatabilities, from their tones; > {sel.max_deleted_heard:.0%}): it deletes the mode instead '
-                f'of moving it onto its tones')
+        return (
+            f'turns {n} of the {hits} held-out hits of the {label} modes into misses, hits the bench hears '
+            f'shifted (more than {comparison.shifted_above_hz:.0f} Hz, {sel.shifted_repeatabilities:g} tone '
+            f'repeatabilities, from their tones; > {sel.max_deleted_heard:.0%}): it deletes the mode instead '
+            f'of moving it onto its tones'
+        )
     return None
 
 
@@ -473,8 +581,13 @@ def deleted_heard_share(base_stats: np.ndarray, model_stats: np.ndarray) -> floa
     return float(min(deleted, removed) / removed)
 
 
-def gained_hit_error(base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray | None = None,
-                     confidence: float = 0.90, min_gain: float = 0.05) -> tuple[float, float, float, float] | None:
+def gained_hit_error(
+    base_stats: np.ndarray,
+    model_stats: np.ndarray,
+    weights: np.ndarray | None = None,
+    confidence: float = 0.90,
+    min_gain: float = 0.05,
+) -> tuple[float, float, float, float] | None:
     """Hits a correction gains out of fold, their mean |error| [Hz], its ratio to the baseline's, and its low end.
 
     The gained hits' error is the marginal one, (sum |error| after - before) / (hits after - before), so a
@@ -484,6 +597,7 @@ def gained_hit_error(base_stats: np.ndarray, model_stats: np.ndarray, weights: n
     many modes with many tones sets the error (a falling friction curve: the truth itself pairs 3x looser).
     The low end is that of the ratio's bootstrap interval over `weights` (without weights, the ratio itself).
     """
+
     def ratio(b: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = m[..., TP] - b[..., TP]
         judged = (n >= np.maximum(3.0, min_gain * b[..., TP])) & (n <= b[..., TP])
@@ -511,13 +625,24 @@ def extrapolation_losses(first: CandidateResult, pair: CandidateResult, max_loss
     variable, tested on the high 30 %. The pair holds its first effect at the all-runs value, which
     favours the pair; losing there anyway is strong evidence against the second effect.
     """
-    return {k: first.split_shares[k] - v for k, v in pair.split_shares.items()
-            if k in first.split_shares and first.split_shares[k] - v > max_loss}
+    return {
+        k: first.split_shares[k] - v
+        for k, v in pair.split_shares.items()
+        if k in first.split_shares and first.split_shares[k] - v > max_loss
+    }
 
 
-def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: Sequence[Prediction],
-            base_stats: np.ndarray, model_stats: np.ndarray, weights: np.ndarray, tolerance_rel: float,
-            confidence: float, shifted_hz: float = math.nan) -> Comparison:
+def compare(
+    campaign: Campaign,
+    base_preds: Sequence[Prediction],
+    model_preds: Sequence[Prediction],
+    base_stats: np.ndarray,
+    model_stats: np.ndarray,
+    weights: np.ndarray,
+    tolerance_rel: float,
+    confidence: float,
+    shifted_hz: float = math.nan,
+) -> Comparison:
     """Before/after metrics with bootstrap intervals, and the shrink of frequency error, 1 - F1 and score.
 
     Also the tones matched both before and after (their mean |error| each time), and the hits before that sat
@@ -528,8 +653,11 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
     b_err = {(p.run, p.measured_hz): abs(p.measured_hz - p.predicted_hz) for p in base_pairs}
     m_err = {(p.run, p.measured_hz): abs(p.measured_hz - p.predicted_hz) for p in model_pairs}
     kept = sorted(set(b_err) & set(m_err))
-    kept_pairs = (len(kept), float(np.mean([b_err[k] for k in kept])) if kept else math.nan,
-                  float(np.mean([m_err[k] for k in kept])) if kept else math.nan)
+    kept_pairs = (
+        len(kept),
+        float(np.mean([b_err[k] for k in kept])) if kept else math.nan,
+        float(np.mean([m_err[k] for k in kept])) if kept else math.nan,
+    )
     deleted_shifted = _most_deleted_family(base_pairs, set(m_err), shifted_hz)
     bs, ms = weights @ base_stats, weights @ model_stats
     a = (1.0 - confidence) / 2.0
@@ -560,14 +688,16 @@ def compare(campaign: Campaign, base_preds: Sequence[Prediction], model_preds: S
     shrinks = {
         'frequency_error': iv(float(shrink(mae(full_b), mae(full_m))), shrink(mae(bs), mae(ms))),
         'one_minus_f1': iv(float(shrink(1 - f1(full_b), 1 - f1(full_m))), shrink(1 - f1(bs), 1 - f1(ms))),
-        'score': iv(float(shrink(score_of_sums(full_b), score_of_sums(full_m))),
-                    shrink(score_of_sums(bs), score_of_sums(ms))),
+        'score': iv(
+            float(shrink(score_of_sums(full_b), score_of_sums(full_m))), shrink(score_of_sums(bs), score_of_sums(ms))
+        ),
     }
     return Comparison(before, after, intervals, shrinks, kept_pairs, deleted_shifted, shifted_hz)
 
 
-def _most_deleted_family(base_pairs: Sequence[Pair], kept: set[tuple[int, float]],
-                         shifted_hz: float) -> tuple[str, int, int]:
+def _most_deleted_family(
+    base_pairs: Sequence[Pair], kept: set[tuple[int, float]], shifted_hz: float
+) -> tuple[str, int, int]:
     """(label, deleted shifted hits, hits) of the mode family whose hits a correction deletes most, heard shifted.
 
     Shifted: farther than `shifted_hz` from their tones (NaN: none counted). Families with at least 3 such hits
@@ -585,8 +715,9 @@ def _most_deleted_family(base_pairs: Sequence[Pair], kept: set[tuple[int, float]
     return (label, deleted[label], hits[label])
 
 
-def separating_points(solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float,
-                      top: int = 3) -> list[dict[str, object]]:
+def separating_points(
+    solver: InBand, group: Sequence[CandidateResult], tolerance_rel: float, top: int = 3
+) -> list[dict[str, object]]:
     """Operating points where the fitted models of an indistinguishable group disagree most.
 
     Disagreement between two models at a point: modes one calls unstable that the other does not
@@ -609,14 +740,25 @@ def separating_points(solver: InBand, group: Sequence[CandidateResult], toleranc
                         pi, mi = match(a.frequency_hz, b.frequency_hz, tolerance_rel)
                         d = (a.n - pi.size) + (b.n - pi.size)
                         if pi.size:
-                            d += float(np.sum(np.abs(b.frequency_hz[mi] - a.frequency_hz[pi])
-                                              / (tolerance_rel * a.frequency_hz[pi])))
+                            d += float(
+                                np.sum(
+                                    np.abs(b.frequency_hz[mi] - a.frequency_hz[pi])
+                                    / (tolerance_rel * a.frequency_hz[pi])
+                                )
+                            )
                         if d > worst:
                             worst = d
-                            what = (f'{na}: {_modes_text(a)}; {nb}: {_modes_text(b)}')
+                            what = f'{na}: {_modes_text(a)}; {nb}: {_modes_text(b)}'
                 if worst > 0:
-                    found.append({'pressure_bar': p, 'speed_rpm': s, 'disc_temperature_c': t,
-                                  'disagreement': round(worst, 3), 'predictions': what})
+                    found.append(
+                        {
+                            'pressure_bar': p,
+                            'speed_rpm': s,
+                            'disc_temperature_c': t,
+                            'disagreement': round(worst, 3),
+                            'predictions': what,
+                        }
+                    )
     found.sort(key=lambda d: -float(d['disagreement']))  # type: ignore[arg-type]
     return found[:top]
 

@@ -27,8 +27,8 @@ class CandidateGrid:
     """One candidate's per-run counts over its parameter grid (`varied`), other effects held at `fixed`."""
 
     varied: str
-    values: np.ndarray                       # (n_values,) parameter values
-    stats: np.ndarray                        # (n_values, n_runs, n_stats)
+    values: np.ndarray  # (n_values,) parameter values
+    stats: np.ndarray  # (n_values, n_runs, n_stats)
     fixed: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -46,9 +46,16 @@ def predictions(campaign: Campaign, solver: SolveFn, effects: Mapping[str, float
     return [solver(r.point, effects) for r in campaign.runs]
 
 
-def solve_grid(campaign: Campaign, solver: SolveFn, varied: str, values: np.ndarray, tolerance_rel: float,
-               fixed: Mapping[str, float] | None = None, progress: Progress | None = None,
-               refine: int = 0) -> CandidateGrid:
+def solve_grid(
+    campaign: Campaign,
+    solver: SolveFn,
+    varied: str,
+    values: np.ndarray,
+    tolerance_rel: float,
+    fixed: Mapping[str, float] | None = None,
+    progress: Progress | None = None,
+    refine: int = 0,
+) -> CandidateGrid:
     """Solve the candidate at every grid value and run, and count the gap per run (then `refine_grid`)."""
     fixed = dict(fixed or {})
     values = np.asarray(values, dtype=float)
@@ -57,8 +64,14 @@ def solve_grid(campaign: Campaign, solver: SolveFn, varied: str, values: np.ndar
     return refine_grid(campaign, solver, grid, refine, tolerance_rel, progress) if refine > 0 else grid
 
 
-def refine_grid(campaign: Campaign, solver: SolveFn, grid: CandidateGrid, refine: int, tolerance_rel: float,
-                progress: Progress | None = None) -> CandidateGrid:
+def refine_grid(
+    campaign: Campaign,
+    solver: SolveFn,
+    grid: CandidateGrid,
+    refine: int,
+    tolerance_rel: float,
+    progress: Progress | None = None,
+) -> CandidateGrid:
     """Add `refine` values next to the grid's best value on all runs, where the score changes (`refine_points`).
 
     The fit then resolves a third (a sixth toward a flat valley's edge) of the coarse step for the solves of
@@ -70,8 +83,9 @@ def refine_grid(campaign: Campaign, solver: SolveFn, grid: CandidateGrid, refine
     extra = refine_points(values, score_of_sums(stats.sum(axis=1)), refine)
     if extra.size == 0:
         return grid
-    more = _grid_stats(campaign, solver, grid.varied, extra, tolerance_rel, grid.fixed, progress, values.size,
-                       values.size + extra.size)
+    more = _grid_stats(
+        campaign, solver, grid.varied, extra, tolerance_rel, grid.fixed, progress, values.size, values.size + extra.size
+    )
     values = np.concatenate([values, extra])
     stats = np.concatenate([stats, more])
     order = np.argsort(values, kind='stable')
@@ -116,8 +130,17 @@ def insample_share(grid: CandidateGrid, base_stats: np.ndarray) -> float:
     return 1.0 - float(score_of_sums(sums[j])) / gb if gb > 0 else 0.0
 
 
-def _grid_stats(campaign: Campaign, solver: SolveFn, varied: str, values: np.ndarray, tolerance_rel: float,
-                fixed: Mapping[str, float], progress: Progress | None, done: int, total: int) -> np.ndarray:
+def _grid_stats(
+    campaign: Campaign,
+    solver: SolveFn,
+    varied: str,
+    values: np.ndarray,
+    tolerance_rel: float,
+    fixed: Mapping[str, float],
+    progress: Progress | None,
+    done: int,
+    total: int,
+) -> np.ndarray:
     stats = np.empty((values.size, len(campaign.runs), len(STATS)))
     for j, v in enumerate(values):
         preds = predictions(campaign, solver, {**fixed, varied: float(v)})

@@ -26,13 +26,12 @@ class Split:
     """One train/test partition of the runs (indices into the campaign)."""
 
     name: str
-    kind: str            # 'kfold' or 'extrapolation'
+    kind: str  # 'kfold' or 'extrapolation'
     train: np.ndarray
     test: np.ndarray
 
 
-CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM,
-               'disc_temperature_c': CELL_TEMPERATURE_C}
+CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM, 'disc_temperature_c': CELL_TEMPERATURE_C}
 UNITS = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
 
 

@@ -44,7 +44,7 @@ class Bin:
 class Trend:
     """Slope of the signed frequency error (measured - predicted) of one mode with one operating variable."""
 
-    mode: str                 # 'disc 5ND near 3514 Hz', or 'all modes'
+    mode: str  # 'disc 5ND near 3514 Hz', or 'all modes'
     variable: str
     unit: str
     slope_hz_per_unit: float
@@ -57,16 +57,16 @@ class Trend:
 class ModeGap:
     """How one predicted mode (label near a frequency) or one unpredicted tone fares over the campaign."""
 
-    kind: str                 # 'predicted' (a model mode) or 'unpredicted' (tones nothing predicts)
+    kind: str  # 'predicted' (a model mode) or 'unpredicted' (tones nothing predicts)
     label: str
     frequency_hz: float
-    n_predicted: int          # unstable predictions (a run may hold several modes of one label near it)
+    n_predicted: int  # unstable predictions (a run may hold several modes of one label near it)
     n_hits: int
     n_false_alarms: int
     n_misses: int
     mean_error_hz: float
     pressure_range_bar: tuple[float, float]
-    n_runs: int               # runs in which it is predicted unstable (predicted) or heard (unpredicted)
+    n_runs: int  # runs in which it is predicted unstable (predicted) or heard (unpredicted)
 
 
 @dataclass
@@ -81,10 +81,15 @@ class Localisation:
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json (NaN becomes None)."""
-        return json_safe({'bins': {k: [asdict(b) for b in v] for k, v in self.bins.items()},
-                       'frequency_bands': [asdict(b) for b in self.bands],
-                       'trends': [asdict(t) for t in self.trends],
-                       'modes': [asdict(m) for m in self.modes], 'findings': self.findings})
+        return json_safe(
+            {
+                'bins': {k: [asdict(b) for b in v] for k, v in self.bins.items()},
+                'frequency_bands': [asdict(b) for b in self.bands],
+                'trends': [asdict(t) for t in self.trends],
+                'modes': [asdict(m) for m in self.modes],
+                'findings': self.findings,
+            }
+        )
 
 
 def _edges(values: np.ndarray, variable: str) -> np.ndarray:
@@ -100,8 +105,18 @@ def _edges(values: np.ndarray, variable: str) -> np.ndarray:
 
 def _bin(variable: str, low: float, high: float, stats: np.ndarray, pairs_err: np.ndarray) -> Bin:
     m = metrics_of_sums(stats.sum(axis=0), stats.shape[0])
-    return Bin(variable, float(low), float(high), int(stats.shape[0]), m.true_hits, m.false_alarms, m.misses,
-               m.f1, float(pairs_err.mean()) if pairs_err.size else math.nan, m.score)
+    return Bin(
+        variable,
+        float(low),
+        float(high),
+        int(stats.shape[0]),
+        m.true_hits,
+        m.false_alarms,
+        m.misses,
+        m.f1,
+        float(pairs_err.mean()) if pairs_err.size else math.nan,
+        m.score,
+    )
 
 
 def trends(campaign: Campaign, pairs: Sequence[Pair], tolerance_rel: float) -> list[Trend]:
@@ -117,7 +132,7 @@ def trends(campaign: Campaign, pairs: Sequence[Pair], tolerance_rel: float) -> l
             grp = [p for p, k in zip(items, cl, strict=True) if k == c]
             groups.append((f'{label} near {np.median([p.predicted_hz for p in grp]):.0f} Hz', grp))
     if len(groups) == 1:
-        return _trend(campaign, pairs, groups[0][0])       # one matched mode: all modes are that mode
+        return _trend(campaign, pairs, groups[0][0])  # one matched mode: all modes are that mode
     out = _trend(campaign, pairs, 'all modes')
     for name, grp in groups:
         if len(grp) >= 6:
@@ -165,8 +180,9 @@ def _cluster(freqs: np.ndarray, tolerance_rel: float) -> np.ndarray:
     return labels
 
 
-def modes(campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatched],
-          tolerance_rel: float) -> list[ModeGap]:
+def modes(
+    campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatched], tolerance_rel: float
+) -> list[ModeGap]:
     """Per predicted mode (label, clustered frequency) its hits and false alarms; per unpredicted tone its misses."""
     pressure = campaign.column('pressure_bar')
     out: list[ModeGap] = []
@@ -179,25 +195,47 @@ def modes(campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatch
             grp = [x for x, k in zip(items, cl, strict=True) if k == c]
             errs = np.array([x[3] for x in grp if math.isfinite(x[3])])
             runs = np.array([x[2] for x in grp])
-            out.append(ModeGap('predicted', label, float(np.median([x[1] for x in grp])), len(grp),
-                               int(errs.size), len(grp) - int(errs.size), 0,
-                               float(errs.mean()) if errs.size else math.nan,
-                               (float(pressure[runs].min()), float(pressure[runs].max())), len(set(runs.tolist()))))
+            out.append(
+                ModeGap(
+                    'predicted',
+                    label,
+                    float(np.median([x[1] for x in grp])),
+                    len(grp),
+                    int(errs.size),
+                    len(grp) - int(errs.size),
+                    0,
+                    float(errs.mean()) if errs.size else math.nan,
+                    (float(pressure[runs].min()), float(pressure[runs].max())),
+                    len(set(runs.tolist())),
+                )
+            )
     missed = [u for u in unmatched if u.kind == 'miss']
     if missed:
         cl = _cluster(np.array([u.frequency_hz for u in missed]), tolerance_rel)
         for c in np.unique(cl):
             grp = [u for u, k in zip(missed, cl, strict=True) if k == c]
             runs = np.array([u.run for u in grp])
-            out.append(ModeGap('unpredicted', '', float(np.median([u.frequency_hz for u in grp])), 0, 0, 0,
-                               len(grp), math.nan, (float(pressure[runs].min()), float(pressure[runs].max())),
-                               len(set(runs.tolist()))))
+            out.append(
+                ModeGap(
+                    'unpredicted',
+                    '',
+                    float(np.median([u.frequency_hz for u in grp])),
+                    0,
+                    0,
+                    0,
+                    len(grp),
+                    math.nan,
+                    (float(pressure[runs].min()), float(pressure[runs].max())),
+                    len(set(runs.tolist())),
+                )
+            )
     out.sort(key=lambda m: -(m.n_false_alarms + m.n_misses))
     return out
 
 
-def localise(campaign: Campaign, stats: np.ndarray, pairs: Sequence[Pair], unmatched: Sequence[Unmatched],
-             tolerance_rel: float) -> Localisation:
+def localise(
+    campaign: Campaign, stats: np.ndarray, pairs: Sequence[Pair], unmatched: Sequence[Unmatched], tolerance_rel: float
+) -> Localisation:
     """Map the gap of one model (its per-run `stats`, pairs and unmatched) over the campaign."""
     bins: dict[str, list[Bin]] = {}
     pair_run = np.array([p.run for p in pairs], dtype=int)
@@ -238,8 +276,20 @@ def _bands(pairs: Sequence[Pair], unmatched: Sequence[Unmatched]) -> list[Bin]:
         s[TP], s[FP], s[FN] = len(hits), fa, mi
         err = np.array([p.measured_hz - p.predicted_hz for p in hits])
         m = metrics_of_sums(s, 0)
-        out.append(Bin('frequency_hz', float(lo), float(hi), 0, len(hits), fa, mi, m.f1,
-                       float(err.mean()) if err.size else math.nan, m.score))
+        out.append(
+            Bin(
+                'frequency_hz',
+                float(lo),
+                float(hi),
+                0,
+                len(hits),
+                fa,
+                mi,
+                m.f1,
+                float(err.mean()) if err.size else math.nan,
+                m.score,
+            )
+        )
     return out
 
 
@@ -248,21 +298,29 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
     out = []
     overall = metrics_of_sums(stats.sum(axis=0), stats.shape[0])
     if pair_err.size:
-        out.append(f'matched tones lie {np.mean(pair_err):+.0f} Hz from the predicted modes on average '
-                   f'(|error| {np.mean(np.abs(pair_err)):.0f} Hz over {pair_err.size} pairs)')
+        out.append(
+            f'matched tones lie {np.mean(pair_err):+.0f} Hz from the predicted modes on average '
+            f'(|error| {np.mean(np.abs(pair_err)):.0f} Hz over {pair_err.size} pairs)'
+        )
     for m in loc.modes:
         if m.kind == 'predicted' and m.n_predicted >= 3 and m.n_false_alarms / m.n_predicted >= 0.5:
             several = f' ({m.n_predicted} modes)' if m.n_predicted > m.n_runs else ''
-            out.append(f'{m.label or "mode"} near {m.frequency_hz:.0f} Hz: predicted unstable in {m.n_runs} '
-                       f'runs{several}, heard {m.n_hits} times (false alarm {m.n_false_alarms / m.n_predicted:.0%})')
+            out.append(
+                f'{m.label or "mode"} near {m.frequency_hz:.0f} Hz: predicted unstable in {m.n_runs} '
+                f'runs{several}, heard {m.n_hits} times (false alarm {m.n_false_alarms / m.n_predicted:.0%})'
+            )
         elif m.kind == 'unpredicted' and m.n_misses >= 2:
             lo, hi = m.pressure_range_bar
-            out.append(f'tones near {m.frequency_hz:.0f} Hz heard in {m.n_runs} runs ({lo:.1f}-{hi:.1f} bar) '
-                       'with no unstable mode predicted (misses)')
+            out.append(
+                f'tones near {m.frequency_hz:.0f} Hz heard in {m.n_runs} runs ({lo:.1f}-{hi:.1f} bar) '
+                'with no unstable mode predicted (misses)'
+            )
     for t in loc.trends:
         if t.significant:
-            out.append(f'{t.mode}: frequency error changes {t.slope_hz_per_unit:+.1f} '
-                       f'+- {t.stderr_hz_per_unit:.1f} Hz per {t.unit} of {t.variable}')
+            out.append(
+                f'{t.mode}: frequency error changes {t.slope_hz_per_unit:+.1f} '
+                f'+- {t.stderr_hz_per_unit:.1f} Hz per {t.unit} of {t.variable}'
+            )
     for var, rows in loc.bins.items():
         if len(rows) < 2:
             continue
@@ -271,7 +329,9 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
             continue
         worst = max(enough, key=lambda b: b.score)
         if worst.score > overall.score + 0.15:
-            out.append(f'the gap concentrates at {var} {worst.low:.3g}-{worst.high:.3g} {VARIABLES[var]} '
-                       f'(score {worst.score:.2f} vs {overall.score:.2f} overall; '
-                       f'{worst.false_alarms} false alarms, {worst.misses} misses in {worst.n_runs} runs)')
+            out.append(
+                f'the gap concentrates at {var} {worst.low:.3g}-{worst.high:.3g} {VARIABLES[var]} '
+                f'(score {worst.score:.2f} vs {overall.score:.2f} overall; '
+                f'{worst.false_alarms} false alarms, {worst.misses} misses in {worst.n_runs} runs)'
+            )
     return out

@@ -20,8 +20,9 @@ DEFAULT_TOLERANCE_REL = 0.05
 _FORBIDDEN = 1.0e6
 
 
-def match(predicted_hz: np.ndarray, measured_hz: np.ndarray,
-          tolerance_rel: float = DEFAULT_TOLERANCE_REL) -> tuple[np.ndarray, np.ndarray]:
+def match(
+    predicted_hz: np.ndarray, measured_hz: np.ndarray, tolerance_rel: float = DEFAULT_TOLERANCE_REL
+) -> tuple[np.ndarray, np.ndarray]:
     """Pair predicted and measured frequencies one to one, most pairs first, then least total |error|.
 
     A pair is allowed when |measured - predicted| <= tolerance_rel * predicted.

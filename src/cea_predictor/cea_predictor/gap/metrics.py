@@ -24,8 +24,19 @@ from cea_predictor.gap.matching import match
 from cea_predictor.gap.model import Prediction
 from cea_predictor.gap.tables import Campaign
 
-STATS = ('tp', 'fp', 'fn', 'sum_err_hz', 'sum_abs_err_hz', 'sum_norm_err', 'run_pred', 'run_heard', 'run_both',
-         'fp_displaced', 'tn_run')
+STATS = (
+    'tp',
+    'fp',
+    'fn',
+    'sum_err_hz',
+    'sum_abs_err_hz',
+    'sum_norm_err',
+    'run_pred',
+    'run_heard',
+    'run_both',
+    'fp_displaced',
+    'tn_run',
+)
 TP, FP, FN, SUM_ERR, SUM_ABS, SUM_NORM, RUN_PRED, RUN_HEARD, RUN_BOTH, FP_DISPLACED, TN_RUN = range(len(STATS))
 DISPLACED_FACTOR = 3.0
 """A false alarm with a missed tone within this many tolerances in the same run is a displaced mode."""
@@ -49,8 +60,8 @@ class Unmatched:
 
     run: int
     frequency_hz: float
-    kind: str            # 'false_alarm' or 'miss'
-    label: str           # model's label for false alarms, '' for misses
+    kind: str  # 'false_alarm' or 'miss'
+    label: str  # model's label for false alarms, '' for misses
     real_part_per_s: float
     level_dba: float
 
@@ -66,12 +77,12 @@ class GapMetrics:
     precision: float
     recall: float
     f1: float
-    mean_error_hz: float            # measured - predicted, matched pairs
+    mean_error_hz: float  # measured - predicted, matched pairs
     mean_abs_error_hz: float
-    normalised_error: float         # mean |error| / tolerance over matched pairs, 1 when none matched
-    score: float                    # 1 - F1' (1 - normalised_error), F1' forgiving displaced false alarms
-    run_agreement: float            # share of runs where "squeals" (any unstable mode) agrees with the bench
-    displaced: int = 0              # false alarms with a missed tone within 3 tolerances (shifted modes)
+    normalised_error: float  # mean |error| / tolerance over matched pairs, 1 when none matched
+    score: float  # 1 - F1' (1 - normalised_error), F1' forgiving displaced false alarms
+    run_agreement: float  # share of runs where "squeals" (any unstable mode) agrees with the bench
+    displaced: int = 0  # false alarms with a missed tone within 3 tolerances (shifted modes)
     growth_level_spearman: float = math.nan
 
     def to_dict(self) -> dict[str, float | int]:
@@ -79,8 +90,13 @@ class GapMetrics:
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
 
 
-def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_rel: float,
-              pairs: list[Pair] | None = None, unmatched: list[Unmatched] | None = None) -> np.ndarray:
+def run_stats(
+    campaign: Campaign,
+    predictions: Sequence[Prediction],
+    tolerance_rel: float,
+    pairs: list[Pair] | None = None,
+    unmatched: list[Unmatched] | None = None,
+) -> np.ndarray:
     """Additive per-run counts (rows: runs, columns: STATS); optionally collects the pairs and unmatched."""
     n = len(campaign.runs)
     if len(predictions) != n:
@@ -108,12 +124,29 @@ def run_stats(campaign: Campaign, predictions: Sequence[Prediction], tolerance_r
             dp, _ = match(pred.frequency_hz[left_p], meas[left_m], min(DISPLACED_FACTOR * tolerance_rel, 0.5))
             out[i, FP_DISPLACED] = dp.size
         if pairs is not None:
-            pairs.extend(Pair(i, float(pred.frequency_hz[a]), float(meas[b]), float(pred.real_part_per_s[a]),
-                              tones[b].level_dba, pred.labels[a]) for a, b in zip(pi, mi, strict=True))
+            pairs.extend(
+                Pair(
+                    i,
+                    float(pred.frequency_hz[a]),
+                    float(meas[b]),
+                    float(pred.real_part_per_s[a]),
+                    tones[b].level_dba,
+                    pred.labels[a],
+                )
+                for a, b in zip(pi, mi, strict=True)
+            )
         if unmatched is not None:
             for a in sorted(set(range(pred.n)) - set(pi.tolist())):
-                unmatched.append(Unmatched(i, float(pred.frequency_hz[a]), 'false_alarm', pred.labels[a],
-                                           float(pred.real_part_per_s[a]), math.nan))
+                unmatched.append(
+                    Unmatched(
+                        i,
+                        float(pred.frequency_hz[a]),
+                        'false_alarm',
+                        pred.labels[a],
+                        float(pred.real_part_per_s[a]),
+                        math.nan,
+                    )
+                )
             for b in sorted(set(range(meas.size)) - set(mi.tolist())):
                 unmatched.append(Unmatched(i, float(meas[b]), 'miss', '', math.nan, tones[b].level_dba))
     return out
@@ -176,8 +209,9 @@ def spearman_of_pairs(pairs: Sequence[Pair]) -> float:
     return float(spearmanr(g, lv).statistic)
 
 
-def evaluate(campaign: Campaign, predictions: Sequence[Prediction], tolerance_rel: float,
-             runs: np.ndarray | None = None) -> tuple[GapMetrics, list[Pair], list[Unmatched]]:
+def evaluate(
+    campaign: Campaign, predictions: Sequence[Prediction], tolerance_rel: float, runs: np.ndarray | None = None
+) -> tuple[GapMetrics, list[Pair], list[Unmatched]]:
     """All step-1 metrics of a model over the campaign (or the runs at index `runs`)."""
     pairs: list[Pair] = []
     unmatched: list[Unmatched] = []

@@ -27,7 +27,7 @@ class Prediction:
     frequency_hz: np.ndarray
     real_part_per_s: np.ndarray
     labels: tuple[str, ...]
-    disc_participation: np.ndarray | None = None     # disc share of each mode's kinetic energy [0..1]
+    disc_participation: np.ndarray | None = None  # disc share of each mode's kinetic energy [0..1]
 
     @property
     def n(self) -> int:
@@ -75,7 +75,7 @@ class CachedSolver:
     pressure_step_bar: float = 0.1
     speed_step_rpm: float = 1.0
     temperature_step_c: float = 1.0
-    min_disc_participation: float = 0.0     # modes with less disc share are not predicted squeal (0: all)
+    min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
     _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
 
@@ -101,9 +101,12 @@ class CachedSolver:
             hit = self.solve(key_point, dict(eff))
             if self.min_disc_participation > 0 and hit.disc_participation is not None:
                 keep = hit.disc_participation >= self.min_disc_participation
-                hit = Prediction(hit.frequency_hz[keep], hit.real_part_per_s[keep],
-                                 tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
-                                 hit.disc_participation[keep])
+                hit = Prediction(
+                    hit.frequency_hz[keep],
+                    hit.real_part_per_s[keep],
+                    tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
+                    hit.disc_participation[keep],
+                )
             self._cache[key] = hit
         return hit
 
@@ -133,9 +136,12 @@ def split_band(pred: Prediction, band_hz: tuple[float, float]) -> tuple[Predicti
 def _keep(pred: Prediction, keep: np.ndarray) -> Prediction:
     if keep.all():
         return pred
-    return Prediction(pred.frequency_hz[keep], pred.real_part_per_s[keep],
-                      tuple(lb for lb, k in zip(pred.labels, keep, strict=True) if k),
-                      None if pred.disc_participation is None else pred.disc_participation[keep])
+    return Prediction(
+        pred.frequency_hz[keep],
+        pred.real_part_per_s[keep],
+        tuple(lb for lb, k in zip(pred.labels, keep, strict=True) if k),
+        None if pred.disc_participation is None else pred.disc_participation[keep],
+    )
 
 
 @dataclass

@@ -26,23 +26,23 @@ from cea_predictor.gap.model import EffectInfo
 class SelectionConfig:
     """Thresholds of the decision (documented in docs/gap.md)."""
 
-    min_share: float = 0.10               # a candidate must remove at least this share of the held-out gap
-    penalty_per_parameter: float = 0.02   # share taken off per fitted parameter
-    min_increment: float = 0.05           # a second effect must add at least this share, penalty included
-    tie_probability: float = 0.10         # bootstrap P(best - other <= 0) above which both are named
-    confidence: float = 0.90              # two-sided bootstrap interval level
-    max_f1_loss: float = 0.05             # an identified model may not raise held-out 1 - F1 by more than this
-    min_agreement_gain: float = 0.05      # ... and must shrink it, or the |error| of the tones matched before and
-                                          # after, by at least this
-    min_baseline_f1: float = 0.1          # ... where the baseline's F1 is at least this (below: a silent brake's gap)
+    min_share: float = 0.10  # a candidate must remove at least this share of the held-out gap
+    penalty_per_parameter: float = 0.02  # share taken off per fitted parameter
+    min_increment: float = 0.05  # a second effect must add at least this share, penalty included
+    tie_probability: float = 0.10  # bootstrap P(best - other <= 0) above which both are named
+    confidence: float = 0.90  # two-sided bootstrap interval level
+    max_f1_loss: float = 0.05  # an identified model may not raise held-out 1 - F1 by more than this
+    min_agreement_gain: float = 0.05  # ... and must shrink it, or the |error| of the tones matched before and
+    # after, by at least this
+    min_baseline_f1: float = 0.1  # ... where the baseline's F1 is at least this (below: a silent brake's gap)
     max_extrapolation_loss: float = 0.05  # a second effect may not lose more than this share on any extrapolation
-    max_deleted_heard: float = 0.5        # an identified model may not remove false alarms mostly by deleting
-                                          # modes heard shifted (displaced) instead of moving them onto tones,
-                                          # nor delete most of the hits of a mode family heard shifted
-    max_gained_error_ratio: float = 2.0   # the hits a model gains may sit at most this many times farther from
-                                          # their tones than the baseline's hits (mean |error|)
+    max_deleted_heard: float = 0.5  # an identified model may not remove false alarms mostly by deleting
+    # modes heard shifted (displaced) instead of moving them onto tones,
+    # nor delete most of the hits of a mode family heard shifted
+    max_gained_error_ratio: float = 2.0  # the hits a model gains may sit at most this many times farther from
+    # their tones than the baseline's hits (mean |error|)
     shifted_repeatabilities: float = 3.0  # a hit farther from its tone than this many tone repeatabilities (the
-                                          # bench's own scatter, measured on repeats) is a mode heard shifted
+    # bench's own scatter, measured on repeats) is a mode heard shifted
 
 
 @dataclass
@@ -58,8 +58,14 @@ class FittedParameter:
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
-        return {'effect': self.effect, 'parameter': self.parameter, 'unit': self.unit, 'value': self.value,
-                'interval': list(self.interval), 'grid_step': self.grid_step}
+        return {
+            'effect': self.effect,
+            'parameter': self.parameter,
+            'unit': self.unit,
+            'value': self.value,
+            'interval': list(self.interval),
+            'grid_step': self.grid_step,
+        }
 
 
 @dataclass
@@ -87,10 +93,13 @@ class CandidateResult:
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
         return {
-            'name': self.name, 'effects': list(self.effects),
+            'name': self.name,
+            'effects': list(self.effects),
             'parameters': [p.to_dict() for p in self.parameters],
-            'heldout_share': self.share, 'heldout_share_interval': list(self.share_interval),
-            'penalised_share': self.penalised_share, 'n_parameters': self.n_parameters,
+            'heldout_share': self.share,
+            'heldout_share_interval': list(self.share_interval),
+            'penalised_share': self.penalised_share,
+            'n_parameters': self.n_parameters,
             'split_shares': self.split_shares,
         }
 
@@ -102,8 +111,15 @@ def shares(base_sums: np.ndarray, model_sums: np.ndarray) -> np.ndarray:
     return np.where(gb > 0, 1.0 - gm / np.where(gb > 0, gb, 1.0), 0.0)
 
 
-def score_candidate(name: str, grid: CandidateGrid, infos: Mapping[str, EffectInfo], base_stats: np.ndarray,
-                    splits: Sequence[Split], weights: np.ndarray, config: SelectionConfig) -> CandidateResult:
+def score_candidate(
+    name: str,
+    grid: CandidateGrid,
+    infos: Mapping[str, EffectInfo],
+    base_stats: np.ndarray,
+    splits: Sequence[Split],
+    weights: np.ndarray,
+    config: SelectionConfig,
+) -> CandidateResult:
     """Fit on training folds, score out of fold against the baseline, bootstrap the share and the parameter."""
     oof, oof_index = out_of_fold(grid, splits)
     share = float(shares(base_stats.sum(axis=0), oof.sum(axis=0)))
@@ -119,17 +135,35 @@ def score_candidate(name: str, grid: CandidateGrid, infos: Mapping[str, EffectIn
     full = int(fit_weights(grid, np.ones((1, base_stats.shape[0])))[0])
     boot = grid.values[fit_weights(grid, weights)]
     gaps = np.diff(grid.values)
-    near = gaps[max(full - 1, 0):full + 1]
-    step = float(near.max()) if near.size else 0.0      # the grid's spacing at the fitted value
+    near = gaps[max(full - 1, 0) : full + 1]
+    step = float(near.max()) if near.size else 0.0  # the grid's spacing at the fitted value
     info = infos[grid.varied]
-    params = [FittedParameter(eff, infos[eff].parameter, infos[eff].unit, float(val), (float(val), float(val)), 0.0)
-              for eff, val in grid.fixed.items()]
-    params.append(FittedParameter(grid.varied, info.parameter, info.unit, float(grid.values[full]),
-                                  (float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))), step))
+    params = [
+        FittedParameter(eff, infos[eff].parameter, infos[eff].unit, float(val), (float(val), float(val)), 0.0)
+        for eff, val in grid.fixed.items()
+    ]
+    params.append(
+        FittedParameter(
+            grid.varied,
+            info.parameter,
+            info.unit,
+            float(grid.values[full]),
+            (float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))),
+            step,
+        )
+    )
     return CandidateResult(
-        name=name, effects=grid.effects, parameters=params, share=share, share_interval=interval,
+        name=name,
+        effects=grid.effects,
+        parameters=params,
+        share=share,
+        share_interval=interval,
         penalised_share=share - config.penalty_per_parameter * len(grid.effects),
-        split_shares=split_shares, oof_stats=oof, oof_index=oof_index, share_samples=samples, grid=grid,
+        split_shares=split_shares,
+        oof_stats=oof,
+        oof_index=oof_index,
+        share_samples=samples,
+        grid=grid,
         full_index=full,
     )
 
@@ -138,18 +172,23 @@ def score_candidate(name: str, grid: CandidateGrid, infos: Mapping[str, EffectIn
 class Decision:
     """The diagnosis's answer: the identified effect(s), those it cannot be told from, or none."""
 
-    identified: tuple[str, ...]          # () = none of the candidates
-    indistinguishable: tuple[str, ...]   # candidates named together with the best one (best first)
+    identified: tuple[str, ...]  # () = none of the candidates
+    indistinguishable: tuple[str, ...]  # candidates named together with the best one (best first)
     best: str
-    explained_share: float               # held-out share of the best candidate (penalised)
+    explained_share: float  # held-out share of the best candidate (penalised)
     unexplained_share: float
     reason: str
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
-        return {'identified': list(self.identified) or None, 'indistinguishable': list(self.indistinguishable),
-                'best_candidate': self.best, 'explained_share': self.explained_share,
-                'unexplained_share': self.unexplained_share, 'reason': self.reason}
+        return {
+            'identified': list(self.identified) or None,
+            'indistinguishable': list(self.indistinguishable),
+            'best_candidate': self.best,
+            'explained_share': self.explained_share,
+            'unexplained_share': self.unexplained_share,
+            'reason': self.reason,
+        }
 
 
 def decide(ranked: Sequence[CandidateResult], config: SelectionConfig) -> Decision:
@@ -157,13 +196,25 @@ def decide(ranked: Sequence[CandidateResult], config: SelectionConfig) -> Decisi
     best = ranked[0]
     unexplained = float(max(0.0, 1.0 - max(best.penalised_share, 0.0)))
     if best.penalised_share < config.min_share:
-        return Decision((), (), best.name, best.penalised_share, unexplained,
-                        f'best candidate {best.name} explains {best.penalised_share:.0%} of the held-out gap '
-                        f'(< {config.min_share:.0%}): none of the candidates')
+        return Decision(
+            (),
+            (),
+            best.name,
+            best.penalised_share,
+            unexplained,
+            f'best candidate {best.name} explains {best.penalised_share:.0%} of the held-out gap '
+            f'(< {config.min_share:.0%}): none of the candidates',
+        )
     if best.share_interval[0] <= 0:
-        return Decision((), (), best.name, best.penalised_share, unexplained,
-                        f'best candidate {best.name}: bootstrap interval of its share reaches '
-                        f'{best.share_interval[0]:.0%} (<= 0): none of the candidates')
+        return Decision(
+            (),
+            (),
+            best.name,
+            best.penalised_share,
+            unexplained,
+            f'best candidate {best.name}: bootstrap interval of its share reaches '
+            f'{best.share_interval[0]:.0%} (<= 0): none of the candidates',
+        )
     tied = [best.name]
     for other in ranked[1:]:
         if other.penalised_share < config.min_share:
@@ -174,5 +225,6 @@ def decide(ranked: Sequence[CandidateResult], config: SelectionConfig) -> Decisi
     reason = f'{best.name} explains {best.penalised_share:.0%} of the held-out gap'
     if len(tied) > 1:
         reason += f'; cannot be told from {", ".join(tied[1:])} on the measured points'
-    return Decision(best.effects, tuple(tied) if len(tied) > 1 else (), best.name, best.penalised_share,
-                    unexplained, reason)
+    return Decision(
+        best.effects, tuple(tied) if len(tied) > 1 else (), best.name, best.penalised_share, unexplained, reason
+    )

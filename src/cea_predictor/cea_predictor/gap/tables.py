@@ -24,9 +24,9 @@ from squeal_detector.offline.tables import EVENT_COLUMNS, RUN_COLUMNS
 MODEL_RUN_COLUMNS = ('mu', 'pad_set', 'slot')
 """runs.csv columns beyond the detector's that say how to ask the model (written by the simulator)."""
 _EVENT_REQUIRED = ('source', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba')
-_RUN_FIXED = RUN_COLUMNS[:RUN_COLUMNS.index('disc_temperature_c') + 1]
+_RUN_FIXED = RUN_COLUMNS[: RUN_COLUMNS.index('disc_temperature_c') + 1]
 """A run's identity, span and operating point: the leading columns of runs.csv, all required."""
-if tuple(f.name for f in dataclasses.fields(RunRow)[:len(_RUN_FIXED)]) != _RUN_FIXED:
+if tuple(f.name for f in dataclasses.fields(RunRow)[: len(_RUN_FIXED)]) != _RUN_FIXED:
     msg = f'squeal_detector RunRow no longer starts with the runs.csv columns {_RUN_FIXED}'
     raise ImportError(msg)
 
@@ -58,22 +58,33 @@ def _run_key(self: Run) -> tuple[str, str, int]:
 
 def _run_point(self: Run) -> OperatingPoint:
     """The operating point at which the model is asked."""
-    return OperatingPoint(pressure_bar=self.pressure_bar, speed_rpm=self.speed_rpm,
-                          disc_temperature_c=self.disc_temperature_c, mu=self.mu, pad_set=self.pad_set,
-                          slot=self.slot)
+    return OperatingPoint(
+        pressure_bar=self.pressure_bar,
+        speed_rpm=self.speed_rpm,
+        disc_temperature_c=self.disc_temperature_c,
+        mu=self.mu,
+        pad_set=self.pad_set,
+        slot=self.slot,
+    )
 
 
 Run = dataclasses.make_dataclass(
     'Run',
-    [(f.name, f.type) for f in dataclasses.fields(RunRow)[:len(_RUN_FIXED)]]
-    + [('mu', 'float', field(default=0.4)), ('pad_set', 'str', field(default='A')),
-       ('slot', 'str', field(default='none'))],
+    [(f.name, f.type) for f in dataclasses.fields(RunRow)[: len(_RUN_FIXED)]]
+    + [
+        ('mu', 'float', field(default=0.4)),
+        ('pad_set', 'str', field(default='A')),
+        ('slot', 'str', field(default='none')),
+    ],
     frozen=True,
-    namespace={'__doc__': 'One brake application (a row of runs.csv), silent or not: the fixed fields of '
-                          "squeal_detector's RunRow, then how to ask the model (mu, pad_set, slot).",
-               'key': property(_run_key), 'point': property(_run_point)},
+    namespace={
+        '__doc__': 'One brake application (a row of runs.csv), silent or not: the fixed fields of '
+        "squeal_detector's RunRow, then how to ask the model (mu, pad_set, slot).",
+        'key': property(_run_key),
+        'point': property(_run_point),
+    },
 )
-Run.__module__ = __name__      # picklable as cea_predictor.gap.tables.Run (trials run in worker processes)
+Run.__module__ = __name__  # picklable as cea_predictor.gap.tables.Run (trials run in worker processes)
 
 
 @dataclass(frozen=True)
@@ -94,7 +105,7 @@ class Campaign:
     tones: list[list[Tone]] = field(default_factory=list)
     n_harmonics: list[int] = field(default_factory=list)
     unassigned_events: int = 0
-    band_hz: tuple[float, float] | None = None     # the detector's squeal band, when the data record it
+    band_hz: tuple[float, float] | None = None  # the detector's squeal band, when the data record it
 
     def __len__(self) -> int:
         return len(self.runs)
@@ -165,8 +176,7 @@ def build_campaign(runs: Sequence[Run], events: Sequence[Event], tolerance_rel: 
         t, h = merge_tones(evs, tolerance_rel)
         tones.append(t)
         harms.append(h)
-    return Campaign(runs=list(runs), events=list(events), tones=tones, n_harmonics=harms,
-                    unassigned_events=unassigned)
+    return Campaign(runs=list(runs), events=list(events), tones=tones, n_harmonics=harms, unassigned_events=unassigned)
 
 
 def _run_by_time(runs: Sequence[Run], e: Event) -> int | None:
@@ -180,32 +190,57 @@ def _run_by_time(runs: Sequence[Run], e: Event) -> int | None:
 _REQUIRED = None
 """Default of a field that must be present."""
 _EVENT_TEXT = {'source': _REQUIRED, 'channel': '', 'run_id': ''}
-_EVENT_NUMBERS = {'start_s': _REQUIRED, 'end_s': _REQUIRED, 'frequency_hz': _REQUIRED, 'peak_spl_dba': _REQUIRED,
-                  'harmonic_order': 1.0, 'step_index': -1.0, 'peak_spl_db': math.nan, 'prominence_db': math.nan,
-                  'pressure_bar': math.nan, 'speed_rpm': math.nan, 'disc_temperature_c': math.nan}
+_EVENT_NUMBERS = {
+    'start_s': _REQUIRED,
+    'end_s': _REQUIRED,
+    'frequency_hz': _REQUIRED,
+    'peak_spl_dba': _REQUIRED,
+    'harmonic_order': 1.0,
+    'step_index': -1.0,
+    'peak_spl_db': math.nan,
+    'prominence_db': math.nan,
+    'pressure_bar': math.nan,
+    'speed_rpm': math.nan,
+    'disc_temperature_c': math.nan,
+}
 _RUN_TEXT = {'source': _REQUIRED, 'run_id': _REQUIRED, 'pad_set': 'A', 'slot': 'none'}
-_RUN_NUMBERS = {'step_index': _REQUIRED, 'start_s': _REQUIRED, 'end_s': _REQUIRED, 'pressure_bar': _REQUIRED,
-                'speed_rpm': _REQUIRED, 'disc_temperature_c': _REQUIRED, 'mu': 0.4}
+_RUN_NUMBERS = {
+    'step_index': _REQUIRED,
+    'start_s': _REQUIRED,
+    'end_s': _REQUIRED,
+    'pressure_bar': _REQUIRED,
+    'speed_rpm': _REQUIRED,
+    'disc_temperature_c': _REQUIRED,
+    'mu': 0.4,
+}
 _INTEGERS = ('harmonic_order', 'step_index')
 
 
 def read_events_csv(path: Path) -> list[Event]:
     """Read an events.csv written by `brake-bench analyze` (or `sim campaign`)."""
-    return [Event(**_fields(row, path, line, _EVENT_TEXT, _EVENT_NUMBERS, positive=('frequency_hz',)))
-            for line, row in _read_csv(path, _EVENT_REQUIRED)]
+    return [
+        Event(**_fields(row, path, line, _EVENT_TEXT, _EVENT_NUMBERS, positive=('frequency_hz',)))
+        for line, row in _read_csv(path, _EVENT_REQUIRED)
+    ]
 
 
 def read_runs_csv(path: Path) -> list[Run]:
     """Read a runs.csv (one row per brake application, silent ones included)."""
-    return [Run(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS))
-            for line, row in _read_csv(path, _RUN_FIXED)]
+    return [Run(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS)) for line, row in _read_csv(path, _RUN_FIXED)]
 
 
-def _fields(row: dict[str, str], path: Path, line: int, texts: Mapping[str, str | None],
-            numbers: Mapping[str, float | None], positive: Sequence[str] = ()) -> dict[str, object]:
+def _fields(
+    row: dict[str, str],
+    path: Path,
+    line: int,
+    texts: Mapping[str, str | None],
+    numbers: Mapping[str, float | None],
+    positive: Sequence[str] = (),
+) -> dict[str, object]:
     """One CSV row as dataclass keyword arguments: text fields (empty -> default) and checked numbers."""
-    out: dict[str, object] = {name: (row[name] if default is None else row.get(name) or default)
-                              for name, default in texts.items()}
+    out: dict[str, object] = {
+        name: (row[name] if default is None else row.get(name) or default) for name, default in texts.items()
+    }
     for name, default in numbers.items():
         value = _num(row, name, path, line, default=default, positive=name in positive)
         out[name] = int(value) if name in _INTEGERS else value
@@ -222,28 +257,59 @@ def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, o
 
 def write_events_csv(path: Path, events: Sequence[Event]) -> None:
     """Write events in the events.csv schema of `brake-bench analyze` (the detector-only columns left empty)."""
-    _write_csv(path, EVENT_COLUMNS, ({
-        'source': e.source, 'channel': e.channel, 'start_s': f'{e.start_s:.3f}', 'end_s': f'{e.end_s:.3f}',
-        'frequency_hz': f'{e.frequency_hz:.1f}', 'peak_spl_dba': f'{e.peak_spl_dba:.1f}',
-        'peak_spl_db': f'{e.peak_spl_db:.1f}', 'prominence_db': f'{e.prominence_db:.1f}',
-        'harmonic_order': e.harmonic_order, 'pressure_bar': f'{e.pressure_bar:.3f}', 'speed_rpm': f'{e.speed_rpm:.2f}',
-        'disc_temperature_c': f'{e.disc_temperature_c:.2f}', 'run_id': e.run_id, 'step_index': e.step_index,
-    } for e in events))
+    _write_csv(
+        path,
+        EVENT_COLUMNS,
+        (
+            {
+                'source': e.source,
+                'channel': e.channel,
+                'start_s': f'{e.start_s:.3f}',
+                'end_s': f'{e.end_s:.3f}',
+                'frequency_hz': f'{e.frequency_hz:.1f}',
+                'peak_spl_dba': f'{e.peak_spl_dba:.1f}',
+                'peak_spl_db': f'{e.peak_spl_db:.1f}',
+                'prominence_db': f'{e.prominence_db:.1f}',
+                'harmonic_order': e.harmonic_order,
+                'pressure_bar': f'{e.pressure_bar:.3f}',
+                'speed_rpm': f'{e.speed_rpm:.2f}',
+                'disc_temperature_c': f'{e.disc_temperature_c:.2f}',
+                'run_id': e.run_id,
+                'step_index': e.step_index,
+            }
+            for e in events
+        ),
+    )
 
 
 def write_runs_csv(path: Path, campaign: Campaign) -> None:
     """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot."""
+
     def cells(r: Run, tones: list[Tone]) -> dict[str, object]:
         levels = [t.level_dba for t in tones]
-        return {'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index, 'start_s': f'{r.start_s:.3f}',
-                'end_s': f'{r.end_s:.3f}', 'pressure_bar': f'{r.pressure_bar:.3f}', 'speed_rpm': f'{r.speed_rpm:.2f}',
-                'disc_temperature_c': f'{r.disc_temperature_c:.2f}', 'squeal': int(bool(tones)),
-                'n_events': sum(t.n_events for t in tones), 'max_spl_dba': f'{max(levels):.1f}' if levels else '',
-                'squeal_frequencies_hz': ';'.join(f'{t.frequency_hz:.1f}' for t in tones),
-                'mu': f'{r.mu:.3f}', 'pad_set': r.pad_set, 'slot': r.slot}
+        return {
+            'source': r.source,
+            'run_id': r.run_id,
+            'step_index': r.step_index,
+            'start_s': f'{r.start_s:.3f}',
+            'end_s': f'{r.end_s:.3f}',
+            'pressure_bar': f'{r.pressure_bar:.3f}',
+            'speed_rpm': f'{r.speed_rpm:.2f}',
+            'disc_temperature_c': f'{r.disc_temperature_c:.2f}',
+            'squeal': int(bool(tones)),
+            'n_events': sum(t.n_events for t in tones),
+            'max_spl_dba': f'{max(levels):.1f}' if levels else '',
+            'squeal_frequencies_hz': ';'.join(f'{t.frequency_hz:.1f}' for t in tones),
+            'mu': f'{r.mu:.3f}',
+            'pad_set': r.pad_set,
+            'slot': r.slot,
+        }
 
-    _write_csv(path, (*RUN_COLUMNS, *MODEL_RUN_COLUMNS),
-               (cells(r, tones) for r, tones in zip(campaign.runs, campaign.tones, strict=True)))
+    _write_csv(
+        path,
+        (*RUN_COLUMNS, *MODEL_RUN_COLUMNS),
+        (cells(r, tones) for r, tones in zip(campaign.runs, campaign.tones, strict=True)),
+    )
 
 
 def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
@@ -263,8 +329,10 @@ def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
             msg = f'measured input {str(p)!r} is neither an analysis directory nor an events.csv/runs.csv'
             raise GapError(msg)
         if not ru.is_file():
-            msg = (f'{str(ru)!r} not found: the diagnosis needs runs.csv (silent runs are evidence); '
-                   'run `brake-bench analyze` on the recording first')
+            msg = (
+                f'{str(ru)!r} not found: the diagnosis needs runs.csv (silent runs are evidence); '
+                'run `brake-bench analyze` on the recording first'
+            )
             raise GapError(msg)
         runs.extend(read_runs_csv(ru))
         if ev.is_file():
@@ -306,8 +374,10 @@ def read_band(summary_json: Path) -> tuple[float, float] | None:
     try:
         lo, hi = float(settings['squeal_f_min_hz']), float(settings['squeal_f_max_hz'])
     except (TypeError, ValueError):
-        msg = (f'{str(path)!r}: settings squeal_f_min_hz = {settings["squeal_f_min_hz"]!r}, squeal_f_max_hz = '
-               f'{settings["squeal_f_max_hz"]!r} are not numbers')
+        msg = (
+            f'{str(path)!r}: settings squeal_f_min_hz = {settings["squeal_f_min_hz"]!r}, squeal_f_max_hz = '
+            f'{settings["squeal_f_max_hz"]!r} are not numbers'
+        )
         raise GapError(msg) from None
     for rec in data.get('recordings') or []:
         for ch in (rec.get('channels') or {}).values():
@@ -336,8 +406,9 @@ def _read_csv(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, 
         raise GapError(msg) from exc
 
 
-def _num(row: dict[str, str], name: str, path: Path, line: int, *, default: float | None = None,
-         positive: bool = False) -> float:
+def _num(
+    row: dict[str, str], name: str, path: Path, line: int, *, default: float | None = None, positive: bool = False
+) -> float:
     text = (row.get(name) or '').strip()
     if not text:
         if default is None:

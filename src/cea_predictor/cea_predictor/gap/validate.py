@@ -27,7 +27,7 @@ from cea_predictor.gap.selection import shares
 from cea_predictor.gap.tables import Campaign
 
 NONE = 'none'
-NEGATIVE_EVERY = 4          # every 4th trial a negative control (alternating no effect / non-candidate)
+NEGATIVE_EVERY = 4  # every 4th trial a negative control (alternating no effect / non-candidate)
 
 
 @dataclass(frozen=True)
@@ -35,9 +35,9 @@ class TrialSpec:
     """What one trial injects (withheld from the diagnosis)."""
 
     index: int
-    kind: str                 # 'candidate', 'none' or 'non_candidate'
-    effect: str               # effect name, or 'none'
-    value: float              # injected parameter value (nan for none)
+    kind: str  # 'candidate', 'none' or 'non_candidate'
+    effect: str  # effect name, or 'none'
+    value: float  # injected parameter value (nan for none)
     seed: int
 
 
@@ -47,14 +47,14 @@ class TrialResult:
 
     spec: TrialSpec
     identified: tuple[str, ...]
-    top1: str                           # first identified effect, or 'none'
-    correct: bool                       # top1 == injected (or none for both negative controls)
-    false_attribution: bool             # a negative control given a candidate
+    top1: str  # first identified effect, or 'none'
+    correct: bool  # top1 == injected (or none for both negative controls)
+    false_attribution: bool  # a negative control given a candidate
     identifiable: bool
     oracle_share: float
     recovered_value: float
-    parameter_error: float              # recovered - injected, in the parameter's unit
-    parameter_error_rel: float          # |error| / range width
+    parameter_error: float  # recovered - injected, in the parameter's unit
+    parameter_error_rel: float  # |error| / range width
     shrink: dict[str, float]
     baseline_score: float
     n_runs: int
@@ -97,15 +97,22 @@ def draw_trials(n: int, effects: Mapping[str, EffectInfo], seed: int) -> list[Tr
     return out
 
 
-def run_trial(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
-              config: DiagnosisConfig, bench: BenchModel | None = None, solver: CachedSolver | None = None,
-              identifiable_share: float = 0.2, campaign: Campaign | None = None) -> tuple[TrialResult, Diagnosis]:
+def run_trial(
+    spec: TrialSpec,
+    steps: Sequence[Step],
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    config: DiagnosisConfig,
+    bench: BenchModel | None = None,
+    solver: CachedSolver | None = None,
+    identifiable_share: float = 0.2,
+    campaign: Campaign | None = None,
+) -> tuple[TrialResult, Diagnosis]:
     """Simulate (unless a campaign made elsewhere, e.g. at signal level, is given), diagnose blind, score."""
     t0 = time.perf_counter()
     truth = {} if spec.effect == NONE else {spec.effect: spec.value}
     if campaign is None:
-        campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=spec.seed,
-                                     source=f'trial{spec.index}')
+        campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=spec.seed, source=f'trial{spec.index}')
     solver = solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation)
     d = diagnose(campaign, solve, effects, config, solver=solver)
     top1 = d.decision.identified[0] if d.decision.identified else NONE
@@ -115,7 +122,7 @@ def run_trial(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: M
     if spec.kind == 'candidate':
         tol = config.tolerance_rel
         base = run_stats(campaign, d.baseline_predictions, tol).sum(axis=0)
-        true_preds = predictions(campaign, InBand(solver, d.band_hz), truth)      # seen through the same band
+        true_preds = predictions(campaign, InBand(solver, d.band_hz), truth)  # seen through the same band
         true_model = run_stats(campaign, true_preds, tol).sum(axis=0)
         oracle = float(shares(base, true_model))
         identifiable = oracle >= identifiable_share
@@ -128,11 +135,20 @@ def run_trial(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: M
         err_rel = abs(err) / (info.high - info.low)
     shrink = {} if d.comparison is None else {k: v.value for k, v in d.comparison.shrink.items()}
     result = TrialResult(
-        spec=spec, identified=d.decision.identified, top1=top1,
+        spec=spec,
+        identified=d.decision.identified,
+        top1=top1,
         correct=(top1 == NONE) if negative else (top1 == spec.effect),
-        false_attribution=negative and top1 != NONE, identifiable=identifiable, oracle_share=oracle,
-        recovered_value=recovered, parameter_error=err, parameter_error_rel=err_rel, shrink=shrink,
-        baseline_score=d.baseline.score, n_runs=d.n_runs, elapsed_s=time.perf_counter() - t0,
+        false_attribution=negative and top1 != NONE,
+        identifiable=identifiable,
+        oracle_share=oracle,
+        recovered_value=recovered,
+        parameter_error=err,
+        parameter_error_rel=err_rel,
+        shrink=shrink,
+        baseline_score=d.baseline.score,
+        n_runs=d.n_runs,
+        elapsed_s=time.perf_counter() - t0,
     )
     return result, d
 
@@ -142,14 +158,18 @@ class Validation:
     """All trials and the summary table."""
 
     trials: list[TrialResult]
-    labels: list[str]                      # confusion matrix rows/columns
-    confusion: np.ndarray                  # [true, identified] counts
+    labels: list[str]  # confusion matrix rows/columns
+    confusion: np.ndarray  # [true, identified] counts
     summary: dict[str, float | int] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for validation.json."""
-        return {'summary': json_safe(self.summary), 'labels': self.labels,
-                'confusion': self.confusion.astype(int).tolist(), 'trials': [t.to_dict() for t in self.trials]}
+        return {
+            'summary': json_safe(self.summary),
+            'labels': self.labels,
+            'confusion': self.confusion.astype(int).tolist(),
+            'trials': [t.to_dict() for t in self.trials],
+        }
 
 
 def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) -> Validation:
@@ -189,9 +209,17 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
     return Validation(list(trials), labels, conf, summary)
 
 
-def validate(n: int, seed: int, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
-             config: DiagnosisConfig | None = None, bench: BenchModel | None = None,
-             progress: Callable[[TrialResult], None] | None = None, workers: int = 1) -> Validation:
+def validate(
+    n: int,
+    seed: int,
+    steps: Sequence[Step],
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    config: DiagnosisConfig | None = None,
+    bench: BenchModel | None = None,
+    progress: Callable[[TrialResult], None] | None = None,
+    workers: int = 1,
+) -> Validation:
     """Run n blind trials, in `workers` processes when > 1 (then `solve` must be picklable)."""
     config = config or DiagnosisConfig()
     specs = draw_trials(n, effects, seed)
@@ -217,6 +245,12 @@ def validate(n: int, seed: int, steps: Sequence[Step], solve: SolveFn, effects: 
     return summarise(results, effects)
 
 
-def _trial_only(spec: TrialSpec, steps: Sequence[Step], solve: SolveFn, effects: Mapping[str, EffectInfo],
-                config: DiagnosisConfig, bench: BenchModel | None) -> TrialResult:
+def _trial_only(
+    spec: TrialSpec,
+    steps: Sequence[Step],
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    config: DiagnosisConfig,
+    bench: BenchModel | None,
+) -> TrialResult:
     return run_trial(spec, steps, solve, effects, config, bench)[0]

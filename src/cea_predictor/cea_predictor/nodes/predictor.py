@@ -27,10 +27,14 @@ from cea_predictor.table import CeaTable, Prediction, sweep
 
 def check_query(pressure_bar: float, speed_rpm: float, disc_temperature_c: float, mu: float) -> str:
     """Why a query is refused ('' when it is fine): NaN/inf or outside the model's range, naming the field."""
-    for name, value in (('pressure_bar', pressure_bar), ('speed_rpm', speed_rpm),
-                        ('disc_temperature_c', disc_temperature_c), ('mu', mu)):
+    for name, value in (
+        ('pressure_bar', pressure_bar),
+        ('speed_rpm', speed_rpm),
+        ('disc_temperature_c', disc_temperature_c),
+        ('mu', mu),
+    ):
         if name == 'mu' and math.isnan(value):
-            continue   # NaN mu = the table's default
+            continue  # NaN mu = the table's default
         if not math.isfinite(value):
             return f'{name} = {value} is not a finite number'
         low, high = LIMITS[name]
@@ -44,11 +48,21 @@ def to_msg(pred: Prediction, stamp: object | None = None) -> CeaPrediction:
     msg = CeaPrediction()
     if stamp is not None:
         msg.header.stamp = stamp
-    copy_fields(msg, pred, ('pressure_bar', 'speed_rpm', 'disc_temperature_c', 'mu', 'table_id', 'grid_distance',
-                            'outside_grid'))
-    msg.unstable_modes = [UnstableMode(frequency_hz=m.frequency_hz, real_part_per_s=m.real_part_per_s,
-                                       damping_ratio=m.damping_ratio, label=m.label,
-                                       disc_participation=m.disc_participation) for m in pred.unstable]
+    copy_fields(
+        msg,
+        pred,
+        ('pressure_bar', 'speed_rpm', 'disc_temperature_c', 'mu', 'table_id', 'grid_distance', 'outside_grid'),
+    )
+    msg.unstable_modes = [
+        UnstableMode(
+            frequency_hz=m.frequency_hz,
+            real_part_per_s=m.real_part_per_s,
+            damping_ratio=m.damping_ratio,
+            label=m.label,
+            disc_participation=m.disc_participation,
+        )
+        for m in pred.unstable
+    ]
     return msg
 
 
@@ -63,8 +77,9 @@ class PredictorNode(Node):
         self.mu = float(self.get_parameter('mu').value)
         self.publish_stale = bool(self.get_parameter('publish_stale').value)
         self.table = self._load(str(self.get_parameter('table_path').value))
-        self.get_logger().info(f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, '
-                               f'{self.table.shape[4]} modes per point')
+        self.get_logger().info(
+            f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, {self.table.shape[4]} modes per point'
+        )
         self.stale_skipped = 0
         self.pub = self.create_publisher(CeaPrediction, Topics.CEA_PREDICTION, QOS_EVENTS)
         self.create_subscription(OperatingPoint, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
@@ -97,8 +112,9 @@ class PredictorNode(Node):
             response.accepted = False
             response.reason = reason
             return response
-        pred = self.table.lookup(request.pressure_bar, request.speed_rpm, request.disc_temperature_c, request.mu,
-                                 unstable_only=True)
+        pred = self.table.lookup(
+            request.pressure_bar, request.speed_rpm, request.disc_temperature_c, request.mu, unstable_only=True
+        )
         response.accepted = True
         response.reason = 'outside the table grid: not extrapolated' if pred.outside_grid else ''
         response.prediction = to_msg(pred, self.get_clock().now().to_msg())

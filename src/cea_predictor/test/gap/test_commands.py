@@ -40,9 +40,24 @@ def test_sim_campaign_refuses_an_out_of_range_effect_naming_it(tmp_path, capsys)
 def test_gap_diagnose_writes_gap_json_and_report(tmp_path):
     """Diagnose a simulated campaign with two candidates: gap.json has the documented top-level keys."""
     assert _sim(tmp_path, '--effects', 'pad_compressibility=0.3', '--repeats', '1') == 0
-    rc = main(['gap', 'diagnose', '--measured', str(tmp_path / 'camp'), '--out', str(tmp_path / 'gap'),
-               '--candidates', 'pad_compressibility,material_damping', '--grid-size', '4', '--bootstrap', '40',
-               '--no-forward', '--quiet'])
+    rc = main(
+        [
+            'gap',
+            'diagnose',
+            '--measured',
+            str(tmp_path / 'camp'),
+            '--out',
+            str(tmp_path / 'gap'),
+            '--candidates',
+            'pad_compressibility,material_damping',
+            '--grid-size',
+            '4',
+            '--bootstrap',
+            '40',
+            '--no-forward',
+            '--quiet',
+        ]
+    )
     assert rc == 0
     doc = json.loads((tmp_path / 'gap' / 'gap.json').read_text())
     assert doc['schema'] == 'brake_bench.gap/1'
@@ -54,14 +69,30 @@ def test_gap_diagnose_writes_gap_json_and_report(tmp_path):
     assert (tmp_path / 'gap' / 'gap_ranking.png').stat().st_size > 1000
 
 
-@pytest.mark.parametrize(('flag', 'value', 'field'), [('--tolerance', '0.9', 'tolerance_rel'),
-                                                     ('--grid-size', '1', 'grid_size'),
-                                                     ('--band-hz', '16000:1250', 'band_hz')])
+@pytest.mark.parametrize(
+    ('flag', 'value', 'field'),
+    [
+        ('--tolerance', '0.9', 'tolerance_rel'),
+        ('--grid-size', '1', 'grid_size'),
+        ('--band-hz', '16000:1250', 'band_hz'),
+    ],
+)
 def test_gap_diagnose_refuses_bad_settings_naming_them(tmp_path, capsys, flag, value, field):
     """Bad settings exit 2 with the setting's name and value."""
     assert _sim(tmp_path) == 0
-    rc = main(['gap', 'diagnose', '--measured', str(tmp_path / 'camp'), '--out', str(tmp_path / 'gap'),
-               flag, value, '--quiet'])
+    rc = main(
+        [
+            'gap',
+            'diagnose',
+            '--measured',
+            str(tmp_path / 'camp'),
+            '--out',
+            str(tmp_path / 'gap'),
+            flag,
+            value,
+            '--quiet',
+        ]
+    )
     assert rc == 2
     assert field in capsys.readouterr().err
 
@@ -69,9 +100,26 @@ def test_gap_diagnose_refuses_bad_settings_naming_them(tmp_path, capsys, flag, v
 def test_gap_diagnose_takes_the_detector_band_from_the_command_line(tmp_path):
     """--band-hz overrides the data's band; gap.json says which band was used and where it came from."""
     assert _sim(tmp_path, '--repeats', '1') == 0
-    rc = main(['gap', 'diagnose', '--measured', str(tmp_path / 'camp'), '--out', str(tmp_path / 'gap'),
-               '--candidates', 'material_damping', '--grid-size', '3', '--bootstrap', '20', '--no-forward',
-               '--band-hz', '2000:9000', '--quiet'])
+    rc = main(
+        [
+            'gap',
+            'diagnose',
+            '--measured',
+            str(tmp_path / 'camp'),
+            '--out',
+            str(tmp_path / 'gap'),
+            '--candidates',
+            'material_damping',
+            '--grid-size',
+            '3',
+            '--bootstrap',
+            '20',
+            '--no-forward',
+            '--band-hz',
+            '2000:9000',
+            '--quiet',
+        ]
+    )
     assert rc == 0
     config = json.loads((tmp_path / 'gap' / 'gap.json').read_text())['config']
     assert (config['band_hz'], config['band_source']) == ([2000.0, 9000.0], 'config')

@@ -62,7 +62,7 @@ def test_non_candidate_effect_is_not_attributed(toy, toy_mid, toy_steps):
     campaign = simulate_campaign(toy_steps, {'clip_preload': toy_mid['clip_preload']}, solve, effects, seed=4)
     d = diagnose(campaign, solve, effects, CONFIG)
     assert d.decision.identified == ()
-    assert d.baseline.misses > 20            # the clip tones moved away from every predicted mode
+    assert d.baseline.misses > 20  # the clip tones moved away from every predicted mode
     assert any('no unstable mode predicted' in f for f in d.localisation.findings)
 
 
@@ -76,7 +76,7 @@ def test_second_effect_is_added_only_when_it_explains_more(toy, toy_mid, toy_ste
     single = simulate_campaign(toy_steps, {'material_damping': toy_mid['material_damping']}, solve, effects, seed=8)
     d1 = diagnose(single, solve, effects, CONFIG)
     assert d1.decision.identified == ('material_damping',)
-    assert d1.second_effect_tried                # it did try the others
+    assert d1.second_effect_tried  # it did try the others
 
 
 def test_candidate_list_can_be_restricted_and_unknown_names_are_refused(toy, toy_steps):
@@ -85,8 +85,7 @@ def test_candidate_list_can_be_restricted_and_unknown_names_are_refused(toy, toy
 
     solve, effects = toy
     campaign = simulate_campaign(toy_steps, {}, solve, effects, seed=1)
-    d = diagnose(campaign, solve, effects, DiagnosisConfig(grid_size=5, bootstrap=50,
-                                                           candidates=('material_damping',)))
+    d = diagnose(campaign, solve, effects, DiagnosisConfig(grid_size=5, bootstrap=50, candidates=('material_damping',)))
     assert [c.name for c in d.ranked] == ['material_damping']
     with pytest.raises(GapError, match='no_such_effect'):
         diagnose(campaign, solve, effects, DiagnosisConfig(candidates=('no_such_effect',)))
@@ -111,10 +110,9 @@ def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
         p, v = 2.0 + 0.5 * (k % 6), 30.0 + 10.0 * (k // 6)
         runs.append(Run('b', 'r', k, 10.0 * k, 10.0 * k + 5, p, v, 35.0))
         if rng.random() < 0.3:
-            events.append(Event('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1,
-                                'r', k))
+            events.append(Event('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1, 'r', k))
     d = diagnose(build_campaign(runs, events, 0.05), solve, effects, CONFIG)
-    assert d.ranked[0].penalised_share >= CONFIG.selection.min_share   # it would pass on the score alone
+    assert d.ranked[0].penalised_share >= CONFIG.selection.min_share  # it would pass on the score alone
     assert d.comparison.after.f1 < d.comparison.before.f1
     assert d.decision.identified == ()
     assert 'raise the held-out 1 - F1' in d.decision.reason
@@ -129,8 +127,12 @@ def test_modes_below_the_detector_band_are_reported_apart_not_as_false_alarms(to
     (clip,) = d.out_of_band
     assert clip['label'] == 'clip' and abs(clip['frequency_hz'] - 881) < 50 and clip['n_runs'] == 72
     assert clip['side'] == 'below'
-    wide = diagnose(campaign, solve, effects,
-                    DiagnosisConfig(bootstrap=50, candidates=('material_damping',), band_hz=(500.0, 16000.0)))
+    wide = diagnose(
+        campaign,
+        solve,
+        effects,
+        DiagnosisConfig(bootstrap=50, candidates=('material_damping',), band_hz=(500.0, 16000.0)),
+    )
     assert wide.band_source == 'config' and wide.out_of_band == []
     assert wide.baseline.false_alarms == d.baseline.false_alarms + 72
     with pytest.raises(Exception, match='band_hz'):
@@ -176,9 +178,9 @@ def test_deleting_modes_heard_shifted_is_told_from_moving_them_onto_their_tones(
         return row
 
     base = stats(48, 72, 45)
-    assert deleted_heard_share(base, stats(48, 0, 0)) == pytest.approx(45 / 72)     # deleted: no hit gained
-    assert deleted_heard_share(base, stats(93, 0, 0)) == 0.0                       # moved onto 45 tones
-    assert deleted_heard_share(base, stats(48, 72, 45)) == 0.0                     # nothing removed
+    assert deleted_heard_share(base, stats(48, 0, 0)) == pytest.approx(45 / 72)  # deleted: no hit gained
+    assert deleted_heard_share(base, stats(93, 0, 0)) == 0.0  # moved onto 45 tones
+    assert deleted_heard_share(base, stats(48, 72, 45)) == 0.0  # nothing removed
 
 
 def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
@@ -194,13 +196,13 @@ def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
         return row
 
     base = stats(116, 116 * 7.0)
-    n, ratio, err, low = gained_hit_error(base, stats(146, 116 * 7.0 + 30 * 28.0))    # the gyroscopic case
+    n, ratio, err, low = gained_hit_error(base, stats(146, 116 * 7.0 + 30 * 28.0))  # the gyroscopic case
     assert (n, err) == (30.0, pytest.approx(28.0)) and ratio == pytest.approx(4.0) == low
     # kept pairs brought 1 Hz closer are credited: the gained hits cost (30 * 7 - 116) / 30 Hz each
     _, ratio, err, _ = gained_hit_error(base, stats(146, 116 * 6.0 + 30 * 7.0))
     assert err == pytest.approx((30 * 7.0 - 116) / 30) and ratio < 1.0
-    assert gained_hit_error(base, stats(118, 116 * 7.0 + 2 * 50.0)) is None      # 2 hits: too few to judge
-    assert gained_hit_error(base, stats(90, 90 * 7.0)) is None                    # hits lost, none gained
+    assert gained_hit_error(base, stats(118, 116 * 7.0 + 2 * 50.0)) is None  # 2 hits: too few to judge
+    assert gained_hit_error(base, stats(90, 90 * 7.0)) is None  # hits lost, none gained
     # more hits gained than the baseline had (a falling friction curve, validation trial 34: 256 -> 1602 hits)
     assert gained_hit_error(base, stats(116 + 117, 116 * 7.0 + 117 * 28.0)) is None
     # the bootstrap's lower end: 6 gained hits, one cell holding all of their error, prove little
@@ -219,15 +221,16 @@ def test_a_correction_must_raise_f1_or_bring_the_kept_tones_closer():
     from cea_predictor.gap.selection import SelectionConfig
 
     def comparison(f1_before, f1_shrink, kept):
-        return Comparison(SimpleNamespace(f1=f1_before), None, {}, {'one_minus_f1': Interval(f1_shrink, 0.0, 0.0)},
-                          kept)
+        return Comparison(
+            SimpleNamespace(f1=f1_before), None, {}, {'one_minus_f1': Interval(f1_shrink, 0.0, 0.0)}, kept
+        )
 
     sel = SelectionConfig()
     # the 200-run benchmark: material_damping on top of pad_modulus_temperature, F1 0.794 -> 0.801
     assert 'shrinks neither' in agreement_refusal(comparison(0.794, 0.034, (502, 7.11, 7.43)), sel)
-    assert agreement_refusal(comparison(0.794, 0.142, (502, 7.11, 7.43)), sel) is None    # F1 rises
-    assert agreement_refusal(comparison(0.794, 0.0, (529, 8.02, 7.11)), sel) is None      # a pure shift
-    assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None           # a silent brake's gap
+    assert agreement_refusal(comparison(0.794, 0.142, (502, 7.11, 7.43)), sel) is None  # F1 rises
+    assert agreement_refusal(comparison(0.794, 0.0, (529, 8.02, 7.11)), sel) is None  # a pure shift
+    assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None  # a silent brake's gap
 
 
 def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refused():
@@ -239,25 +242,31 @@ def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refuse
     from cea_predictor.gap.selection import SelectionConfig
 
     def comparison(label, deleted, hits):
-        return Comparison(SimpleNamespace(), None, {}, {}, deleted_shifted=(label, deleted, hits),
-                          shifted_above_hz=20.4)
+        return Comparison(
+            SimpleNamespace(), None, {}, {}, deleted_shifted=(label, deleted, hits), shifted_above_hz=20.4
+        )
 
     sel = SelectionConfig()
     # validation seed 2, trial 23: stiffer clips (+0.18) shift the heard clip modes ~90 Hz; damping deleted 52 of 67
     assert 'deletes the mode' in deleted_shifted_refusal(comparison('clip', 52, 67), sel)
     # the thesis-like case's true damping: 25 of the 77 disc 5ND hits (heard 110-175 Hz low) deleted
     assert deleted_shifted_refusal(comparison('disc 5ND', 25, 77), sel) is None
-    assert deleted_shifted_refusal(comparison('clip', 2, 3), sel) is None        # fewer than 3: too few to judge
+    assert deleted_shifted_refusal(comparison('clip', 2, 3), sel) is None  # fewer than 3: too few to judge
 
     def pair(run, predicted, measured, label):
         return Pair(run, predicted, measured, 1.0, 80.0, label)
 
-    base = [pair(0, 4600.0, 4690.0, 'clip'), pair(1, 4600.0, 4695.0, 'clip'), pair(2, 4600.0, 4605.0, 'clip'),
-            pair(0, 3500.0, 3380.0, 'disc 5ND'), pair(1, 3500.0, 3502.0, 'disc 5ND')]
+    base = [
+        pair(0, 4600.0, 4690.0, 'clip'),
+        pair(1, 4600.0, 4695.0, 'clip'),
+        pair(2, 4600.0, 4605.0, 'clip'),
+        pair(0, 3500.0, 3380.0, 'disc 5ND'),
+        pair(1, 3500.0, 3502.0, 'disc 5ND'),
+    ]
     kept = {(2, 4605.0), (1, 3502.0)}
-    assert _most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)        # 2/3 of the clip hits, 1/2 of the disc's
-    assert _most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)   # only the disc's 120 Hz is shifted
-    assert _most_deleted_family(base, kept, float('nan')) == ('', 0, 0)    # no repeatability: none counted
+    assert _most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)  # 2/3 of the clip hits, 1/2 of the disc's
+    assert _most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)  # only the disc's 120 Hz is shifted
+    assert _most_deleted_family(base, kept, float('nan')) == ('', 0, 0)  # no repeatability: none counted
     # a single deleted pad hit (1 of 1) does not hide the clip family's 3 of 4, which can be judged
     more = [*base, pair(3, 4600.0, 4700.0, 'clip'), pair(0, 5200.0, 5300.0, 'pad')]
     assert _most_deleted_family(more, kept, 20.0) == ('clip', 3, 4)

@@ -28,7 +28,7 @@ from cea_predictor.gap.model import CachedSolver, EffectInfo, engine_solver
 SEED = 1
 STEPS = grid_steps([2.0, 3.0, 4.0, 5.0], [120.0, 30.0], [20.0, 60.0, 100.0], repeats=2)
 CONFIG = DiagnosisConfig(bootstrap=50)
-PARAMETER_TOLERANCE = 1 / 6     # |fitted - injected| <= 1/6 of the range: two refined grid steps (1/12 each)
+PARAMETER_TOLERANCE = 1 / 6  # |fitted - injected| <= 1/6 of the range: two refined grid steps (1/12 each)
 
 SOLVE, EFFECTS = engine_solver()
 SOLVER = CachedSolver(SOLVE)
@@ -51,21 +51,29 @@ def diagnosed(effect: str | None) -> tuple[dict[str, float], Diagnosis]:
 
 
 # Measured on this engine, numbers in docs/gap.md "Identification on the real engine (tests)".
-SCATTER_REASON = ('pad_scatter: the fit follows the campaign\'s own pad-set draws (+176 and +300 Hz about the '
-                  'injected +150 Hz, sd 75 Hz), not the injected centre: fitted +300 Hz [200, 300], 25 % of the '
-                  'range off (the truth itself explains 7.3 % of the gap, the fit 13.6 % penalised)')
-FVS_REASON = ('friction_velocity_slope: any negative slope destabilises the same modes; the weakest slope on the '
-              'grid (-0.042 s/m) scores better than the truth (-0.25 s/m): held-out penalised share 54.4 % vs the '
-              'truth\'s oracle share 48.5 %: 42 % of the range off')
-DAMPING_REASON = ('material_damping moves no frequency, it decides which modes are unstable: the fit (0.00058, truth '
-                  '0.0005) turns 14 of the 43 held-out hits the baseline had at 5.0 Hz into misses (modes the '
-                  'campaign\'s pad-set draws keep unstable) and the 29 left sit 11.2 Hz off: frequency error -124 %, '
-                  'while 1 - F1 shrinks 55 %')
+SCATTER_REASON = (
+    "pad_scatter: the fit follows the campaign's own pad-set draws (+176 and +300 Hz about the "
+    'injected +150 Hz, sd 75 Hz), not the injected centre: fitted +300 Hz [200, 300], 25 % of the '
+    'range off (the truth itself explains 7.3 % of the gap, the fit 13.6 % penalised)'
+)
+FVS_REASON = (
+    'friction_velocity_slope: any negative slope destabilises the same modes; the weakest slope on the '
+    'grid (-0.042 s/m) scores better than the truth (-0.25 s/m): held-out penalised share 54.4 % vs the '
+    "truth's oracle share 48.5 %: 42 % of the range off"
+)
+DAMPING_REASON = (
+    'material_damping moves no frequency, it decides which modes are unstable: the fit (0.00058, truth '
+    '0.0005) turns 14 of the 43 held-out hits the baseline had at 5.0 Hz into misses (modes the '
+    "campaign's pad-set draws keep unstable) and the 29 left sit 11.2 Hz off: frequency error -124 %, "
+    'while 1 - F1 shrinks 55 %'
+)
 
 
 def _cases(xfails: dict[str, str]) -> list:
-    return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=xfails[n])) if n in xfails else n
-            for n in CANDIDATES]
+    return [
+        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=xfails[n])) if n in xfails else n
+        for n in CANDIDATES
+    ]
 
 
 def test_the_matrix_holds_out_whole_cells_and_extrapolates_in_temperature():

@@ -46,4 +46,4 @@ def test_extrapolation_cuts_between_cell_levels_not_inside_one(toy):
     v = camp.column('speed_rpm')
     assert np.all(v[s.train] < 75.0) and np.all(v[s.test] > 75.0)
     assert s.train.size + s.test.size == len(camp)
-    assert 'speed_rpm > 7' in s.name        # the cut lies between the levels
+    assert 'speed_rpm > 7' in s.name  # the cut lies between the levels

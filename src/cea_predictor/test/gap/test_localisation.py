@@ -33,8 +33,9 @@ def test_temperature_trend_sign_and_silent_clip_mode_are_named(toy, toy_steps):
     assert trend.slope_hz_per_unit < 0 and trend.significant
     clip = [m for m in loc.modes if m.label == 'clip' and abs(m.frequency_hz - 4325) < 50]
     assert clip and clip[0].n_false_alarms == clip[0].n_predicted == clip[0].n_runs == 72
-    assert any('clip near 4325 Hz: predicted unstable in 72 runs, heard 0 times (false alarm 100%)' in f
-               for f in loc.findings)
+    assert any(
+        'clip near 4325 Hz: predicted unstable in 72 runs, heard 0 times (false alarm 100%)' in f for f in loc.findings
+    )
 
 
 def test_bins_cover_every_run_once(toy, toy_steps):

@@ -12,8 +12,11 @@ from cea_predictor.gap.tables import Event, Run, build_campaign
 
 def _campaign(tones_per_run):
     runs = [Run('bench', 'r', i, 10.0 * i, 10.0 * i + 8, 4.0, 45.0, 35.0) for i in range(len(tones_per_run))]
-    events = [Event('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
-              for i, tones in enumerate(tones_per_run) for f, lv in tones]
+    events = [
+        Event('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
+        for i, tones in enumerate(tones_per_run)
+        for f, lv in tones
+    ]
     return build_campaign(runs, events, 0.05)
 
 
@@ -26,8 +29,15 @@ def _pred(*modes):
 def test_thesis_like_run_counts_hits_false_alarms_and_misses():
     """7 unstable modes, one squeal at 3400 Hz and one at 2400 Hz: 1 hit, 6 false alarms, 1 miss."""
     camp = _campaign([[(3400.0, 95.0), (2400.0, 80.0)]])
-    pred = _pred((881, 5, 'clip'), (3514, 20, 'disc 5ND'), (3786, 3, 'clip'), (4325, 2, 'clip'),
-                 (4358, 2, 'clip'), (4363, 2, 'clip'), (4639, 1, 'clip'))
+    pred = _pred(
+        (881, 5, 'clip'),
+        (3514, 20, 'disc 5ND'),
+        (3786, 3, 'clip'),
+        (4325, 2, 'clip'),
+        (4358, 2, 'clip'),
+        (4363, 2, 'clip'),
+        (4639, 1, 'clip'),
+    )
     m, pairs, unmatched = evaluate(camp, [pred], 0.05)
     assert (m.true_hits, m.false_alarms, m.misses) == (1, 6, 1)
     assert m.precision == pytest.approx(1 / 7)
@@ -97,7 +107,7 @@ def test_silence_predicted_where_the_bench_is_silent_counts_as_agreement():
     camp = _campaign([[] for _ in range(10)] + [[(5000.0, 66.0)]])
     quiet, _, _ = evaluate(camp, [_pred() for _ in range(11)], 0.05)
     loud, _, _ = evaluate(camp, [_pred((3514, 20, 'disc')) for _ in range(11)], 0.05)
-    assert quiet.f1 == 0.0 and loud.f1 == 0.0          # the reported F1 has no true negatives
+    assert quiet.f1 == 0.0 and loud.f1 == 0.0  # the reported F1 has no true negatives
     # 10 silent agreements against 1 miss and 1 squealing run predicted silent (the silence credit's counterpart)
     assert quiet.score == pytest.approx(1 - 20 / 22)
     assert loud.score == 1.0

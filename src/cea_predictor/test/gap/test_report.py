@@ -58,8 +58,12 @@ def test_runs_the_model_cannot_be_asked_at_are_left_out_and_named(tmp_path):
     (ana / 'runs.csv').write_text('\n'.join([*lines, ','.join(cells)]) + '\n')
     from cea_predictor.gap.tables import read_campaign
 
-    d = diagnose(read_campaign([ana], 0.05), solve, effects,
-                 DiagnosisConfig(candidates=('material_damping',), bootstrap=20, forward_selection=False))
+    d = diagnose(
+        read_campaign([ana], 0.05),
+        solve,
+        effects,
+        DiagnosisConfig(candidates=('material_damping',), bootstrap=20, forward_selection=False),
+    )
     assert d.n_runs == 6
     assert len(d.excluded_runs) == 1 and d.excluded_runs[0]['step_index'] == 99
     assert 'pressure_bar' in d.excluded_runs[0]['reason']

@@ -22,8 +22,12 @@ def test_campaign_tables_round_trip_through_csv(tmp_path, toy, toy_steps):
 
 def test_events_merge_into_tones_and_harmonics_are_set_apart():
     """Mic and accelerometer events of one tone merge; a 2nd harmonic is counted, not a tone."""
-    evs = [Event('b', 'audio', 0, 1, 3400.0, 90.0), Event('b', 'vibration', 0, 1, 3410.0, 85.0),
-           Event('b', 'audio', 0, 1, 6800.0, 75.0, harmonic_order=2), Event('b', 'audio', 2, 3, 2400.0, 70.0)]
+    evs = [
+        Event('b', 'audio', 0, 1, 3400.0, 90.0),
+        Event('b', 'vibration', 0, 1, 3410.0, 85.0),
+        Event('b', 'audio', 0, 1, 6800.0, 75.0, harmonic_order=2),
+        Event('b', 'audio', 2, 3, 2400.0, 70.0),
+    ]
     tones, n_harm = merge_tones(evs, 0.05)
     assert [round(t.frequency_hz) for t in tones] == [2400, 3405]
     assert tones[1].level_dba == 90.0
@@ -40,8 +44,8 @@ def test_missing_runs_csv_is_a_clear_error(tmp_path):
 def test_bad_field_is_named_with_file_line_and_value(tmp_path):
     """A non-numeric pressure names the file, the line, the field and the value."""
     (tmp_path / 'runs.csv').write_text(
-        'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\n'
-        'b,r,0,0,1,four,45,35\n')
+        'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\nb,r,0,0,1,four,45,35\n'
+    )
     with pytest.raises(GapError, match=r"line 2: field 'pressure_bar' = 'four'"):
         read_campaign([tmp_path], 0.05)
 
@@ -50,9 +54,11 @@ def test_events_without_run_columns_are_assigned_by_time(tmp_path):
     """Events lacking run_id fall into the run whose time span holds them."""
     (tmp_path / 'runs.csv').write_text(
         'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\n'
-        'b,r,0,0,10,4,45,35\nb,r,1,20,30,3,45,35\n')
+        'b,r,0,0,10,4,45,35\nb,r,1,20,30,3,45,35\n'
+    )
     (tmp_path / 'events.csv').write_text(
-        'source,channel,start_s,end_s,frequency_hz,peak_spl_dba\nb,audio,22,24,3400,90\n')
+        'source,channel,start_s,end_s,frequency_hz,peak_spl_dba\nb,audio,22,24,3400,90\n'
+    )
     camp = read_campaign([tmp_path], 0.05)
     assert [len(t) for t in camp.tones] == [0, 1]
 
@@ -62,11 +68,20 @@ def test_the_detector_band_is_read_from_the_analysis_summary(tmp_path):
     import json
 
     (tmp_path / 'runs.csv').write_text(
-        'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\nb,r,0,0,10,4,45,35\n')
-    assert read_campaign([tmp_path], 0.05).band_hz is None          # not recorded: the diagnosis uses J2521
-    summary = {'settings': {'squeal_f_min_hz': 1250.0, 'squeal_f_max_hz': 16000.0},
-               'recordings': [{'channels': {'mic': {'kind': 'sound', 'sample_rate_hz': 20000.0},
-                                            'acc': {'kind': 'vibration', 'sample_rate_hz': 12000.0}}}]}
+        'source,run_id,step_index,start_s,end_s,pressure_bar,speed_rpm,disc_temperature_c\nb,r,0,0,10,4,45,35\n'
+    )
+    assert read_campaign([tmp_path], 0.05).band_hz is None  # not recorded: the diagnosis uses J2521
+    summary = {
+        'settings': {'squeal_f_min_hz': 1250.0, 'squeal_f_max_hz': 16000.0},
+        'recordings': [
+            {
+                'channels': {
+                    'mic': {'kind': 'sound', 'sample_rate_hz': 20000.0},
+                    'acc': {'kind': 'vibration', 'sample_rate_hz': 12000.0},
+                }
+            }
+        ],
+    }
     (tmp_path / 'summary.json').write_text(json.dumps(summary))
     assert read_campaign([tmp_path], 0.05).band_hz == (1250.0, 10000.0)
     summary['settings']['squeal_f_min_hz'] = 'low'

@@ -11,8 +11,12 @@ from cea_predictor.table import CeaTable, sweep
 
 pytestmark = pytest.mark.dds
 
-AXES = {'pressure_bar': [2.0, 3.0, 4.0, 5.0], 'speed_rpm': [0.0, 100.0], 'mu': [0.3, 0.4, 0.5],
-        'disc_temperature_c': [20.0, 60.0]}
+AXES = {
+    'pressure_bar': [2.0, 3.0, 4.0, 5.0],
+    'speed_rpm': [0.0, 100.0],
+    'mu': [0.3, 0.4, 0.5],
+    'disc_temperature_c': [20.0, 60.0],
+}
 
 
 @pytest.fixture(scope='module')
@@ -49,7 +53,7 @@ def test_predicts_at_the_operating_point_and_answers_queries(ros, nodes, table_f
         msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, msg.stale = p, s, t, stale
         ros.publish(Topics.OPERATING_POINT, msg, QOS_EVENTS)
     got = preds.wait_for(3, timeout=30.0)
-    assert len(got) == 3   # the stale point is not predicted
+    assert len(got) == 3  # the stale point is not predicted
     for msg, (p, s, t, _) in zip(got, points[:3], strict=True):
         ref = table.lookup(p, s, t, None)
         assert msg.table_id == table.table_id
@@ -65,15 +69,18 @@ def test_predicts_at_the_operating_point_and_answers_queries(ros, nodes, table_f
     assert ok.accepted and ok.prediction.mu == 0.5
     ref = table.lookup(4.0, 45.0, 35.0, 0.5)
     assert [m.real_part_per_s for m in ok.prediction.unstable_modes] == pytest.approx(
-        [m.real_part_per_s for m in ref.unstable])
+        [m.real_part_per_s for m in ref.unstable]
+    )
     default_mu = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 45.0, 35.0, math.nan))
     assert default_mu.accepted and default_mu.prediction.mu == 0.4
     outside = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 45.0, 35.0, 0.7))
     assert outside.accepted and outside.prediction.outside_grid and not outside.prediction.unstable_modes
-    for req, field in ((_request(math.nan, 45.0, 35.0, 0.4), 'pressure_bar'),
-                       (_request(4.0, -5.0, 35.0, 0.4), 'speed_rpm'),
-                       (_request(4.0, 45.0, math.inf, 0.4), 'disc_temperature_c'),
-                       (_request(4.0, 45.0, 35.0, 3.0), 'mu')):
+    for req, field in (
+        (_request(math.nan, 45.0, 35.0, 0.4), 'pressure_bar'),
+        (_request(4.0, -5.0, 35.0, 0.4), 'speed_rpm'),
+        (_request(4.0, 45.0, math.inf, 0.4), 'disc_temperature_c'),
+        (_request(4.0, 45.0, 35.0, 3.0), 'mu'),
+    ):
         refused = ros.call(Topics.CEA_QUERY, QueryCea, req)
         assert not refused.accepted and field in refused.reason
 
@@ -85,9 +92,14 @@ def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
     import sys
 
     missing = tmp_path / 'nope.npz'
-    proc = subprocess.run([sys.executable, '-m', 'cea_predictor.nodes.predictor', '--ros-args', '-p',
-                           f'table_path:={missing}'], capture_output=True, text=True, timeout=120,
-                          env=dict(os.environ), check=False)
+    proc = subprocess.run(
+        [sys.executable, '-m', 'cea_predictor.nodes.predictor', '--ros-args', '-p', f'table_path:={missing}'],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ),
+        check=False,
+    )
     assert proc.returncode == 2, proc.stderr
     assert f'cea_predictor: table_path {missing} does not exist' in proc.stderr
     assert 'Traceback' not in proc.stderr

@@ -53,8 +53,15 @@ def from_time(stamp: Time) -> float:
 def chunk_from_msg(msg: SignalChunk) -> Chunk:
     """The core's Chunk of a SignalChunk message (samples viewed, not copied, as float32)."""
     data = np.frombuffer(msg.data, dtype=np.float32) if len(msg.data) else np.empty(0, dtype=np.float32)
-    return Chunk(msg.channel, msg.unit, float(msg.sample_rate_hz), int(msg.first_sample_index),
-                 from_time(msg.header.stamp), data, float(msg.full_scale))
+    return Chunk(
+        msg.channel,
+        msg.unit,
+        float(msg.sample_rate_hz),
+        int(msg.first_sample_index),
+        from_time(msg.header.stamp),
+        data,
+        float(msg.full_scale),
+    )
 
 
 def _doubles(values: np.ndarray) -> array.array:
@@ -96,9 +103,24 @@ def event_message(update: EventUpdate) -> SquealEventMsg:
     msg.state = int(update.state)
     msg.start = to_time(e.start_s)
     msg.end = to_time(e.end_s)
-    copy_fields(msg, e, ('event_id', 'channel', 'duration_s', 'frequency_hz', 'frequency_min_hz', 'frequency_max_hz',
-                         'peak_spl_dba', 'peak_spl_db', 'prominence_db', 'harmonic_order', 'fundamental_hz',
-                         'confirmed'))
+    copy_fields(
+        msg,
+        e,
+        (
+            'event_id',
+            'channel',
+            'duration_s',
+            'frequency_hz',
+            'frequency_min_hz',
+            'frequency_max_hz',
+            'peak_spl_dba',
+            'peak_spl_db',
+            'prominence_db',
+            'harmonic_order',
+            'fundamental_hz',
+            'confirmed',
+        ),
+    )
     op = e.operating_point
     msg.operating_point.header.stamp = to_time(e.peak_time_s)
     copy_fields(msg.operating_point, op, ('pressure_bar', 'speed_rpm', 'disc_temperature_c'))
@@ -129,8 +151,15 @@ class SquealDetectorNode(Node):
         _warm_up(self.settings)
         self.detector = Detector(self.settings)
         self._last_sent: dict[int, float] = {}
-        self.counts = {'chunks': 0, 'frames': 0, 'nan_frames': 0, 'clipped_frames': 0, 'gap_frames': 0,
-                       'events': 0, 'bad_chunks': 0}
+        self.counts = {
+            'chunks': 0,
+            'frames': 0,
+            'nan_frames': 0,
+            'clipped_frames': 0,
+            'gap_frames': 0,
+            'events': 0,
+            'bad_chunks': 0,
+        }
         self._cpu_s = 0.0
         self._last_error = ''
         self.peaks_pub = self.create_publisher(SpectrumPeaks, Topics.PEAKS, QOS_EVENTS)
@@ -147,18 +176,21 @@ class SquealDetectorNode(Node):
         self.get_logger().info(
             f'squeal detector ready: {s.window} {s.window_length_s:g} s, {100 * s.overlap:g} % overlap; squeal = '
             f'tone >= {s.onset_level_dba:g} dB(A) in {s.squeal_f_min_hz:g}-{s.squeal_f_max_hz:g} Hz for '
-            f'>= {s.min_duration_s:g} s; listening on {audio_topic}, {vibration_topic}')
+            f'>= {s.min_duration_s:g} s; listening on {audio_topic}, {vibration_topic}'
+        )
 
     def _on_operating_point(self, msg: OperatingPointMsg) -> None:
         self.detector.add_operating_point(
             from_time(msg.header.stamp),
-            OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)))
+            OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)),
+        )
 
     def _end_when_idle(self) -> None:
         """When no chunk came for idle_end_s (the DAQ stopped), end the open events instead of holding them."""
         if time.monotonic() - self._last_chunk > self.idle_end_s and self.detector.open_events:
-            self.get_logger().info(f'no samples for {self.idle_end_s:g} s: ending {self.detector.open_events} '
-                                   'open event(s)')
+            self.get_logger().info(
+                f'no samples for {self.idle_end_s:g} s: ending {self.detector.open_events} open event(s)'
+            )
             self._publish_updates(self.detector.finish())
 
     def _on_chunk(self, msg: SignalChunk) -> None:
@@ -218,9 +250,9 @@ class SquealDetectorNode(Node):
             if det.stream is not None and det.stream.gaps:
                 problems.append(f'{name}: {det.stream.gaps} gaps, {det.stream.dropped_samples} samples dropped')
         if self.counts['nan_frames'] or self.counts['clipped_frames']:
-            problems.append(f"{self.counts['nan_frames']} NaN frames, {self.counts['clipped_frames']} clipped")
+            problems.append(f'{self.counts["nan_frames"]} NaN frames, {self.counts["clipped_frames"]} clipped')
         if self.counts['bad_chunks']:
-            problems.append(f"{self.counts['bad_chunks']} chunks refused: {self._last_error}")
+            problems.append(f'{self.counts["bad_chunks"]} chunks refused: {self._last_error}')
         status.level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
         status.message = '; '.join(problems) if problems else 'ok'
         values = [KeyValue(key=k, value=str(v)) for k, v in self.counts.items()]

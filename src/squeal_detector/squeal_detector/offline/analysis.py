@@ -86,8 +86,9 @@ class RecordingAnalysis:
 class RecordingAnalyzer:
     """Feeds one recording's chunks, operating points and pressures (in recorded order) through the Detector."""
 
-    def __init__(self, source: str, path: str, settings: DetectorSettings | None = None, *,
-                 spectrogram: bool = True) -> None:
+    def __init__(
+        self, source: str, path: str, settings: DetectorSettings | None = None, *, spectrogram: bool = True
+    ) -> None:
         self.source = source
         self.path = path
         self.settings = settings if settings is not None else DetectorSettings()
@@ -159,9 +160,19 @@ class RecordingAnalyzer:
         duration = self._t1 - t0 if math.isfinite(self._t1) else 0.0
         op = np.asarray(self._op, dtype=np.float64).reshape(-1, 4)
         return RecordingAnalysis(
-            source=self.source, path=self.path, settings=self.settings, t0_s=t0, duration_s=duration,
-            events=self.events, channels=self.stats, spectrograms=self.spectrograms,
-            pressure=(np.asarray(self._line_t), np.asarray(self._line)) if self._line else
-            (np.asarray(self._pressure_t), np.asarray(self._pressure)),
+            source=self.source,
+            path=self.path,
+            settings=self.settings,
+            t0_s=t0,
+            duration_s=duration,
+            events=self.events,
+            channels=self.stats,
+            spectrograms=self.spectrograms,
+            pressure=(np.asarray(self._line_t), np.asarray(self._line))
+            if self._line
+            else (np.asarray(self._pressure_t), np.asarray(self._pressure)),
             operating_points=(op[:, 0], op[:, 1], op[:, 2], op[:, 3]),
-            steps=list(steps), elapsed_s=time.perf_counter() - self._started, metadata=dict(self.metadata))
+            steps=list(steps),
+            elapsed_s=time.perf_counter() - self._started,
+            metadata=dict(self.metadata),
+        )

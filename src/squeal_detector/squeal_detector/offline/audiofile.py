@@ -24,10 +24,15 @@ def unit_of(channel: str) -> str:
     return 'm/s^2' if channel.startswith(('vibration', 'accel')) else 'Pa'
 
 
-def analyze_audio_file(path: Path, settings: DetectorSettings | None = None, *,
-                       channels: Sequence[str] = ('audio', 'vibration'),
-                       sensitivity_mv_per_pa: float | None = None, sensitivity_mv_per_g: float | None = None,
-                       progress: Callable[[float], None] | None = None) -> RecordingAnalysis:
+def analyze_audio_file(
+    path: Path,
+    settings: DetectorSettings | None = None,
+    *,
+    channels: Sequence[str] = ('audio', 'vibration'),
+    sensitivity_mv_per_pa: float | None = None,
+    sensitivity_mv_per_g: float | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> RecordingAnalysis:
     """Analyse a WAV/FLAC file; its channels are named in order by `channels` (extra ones are skipped).
 
     Without a sensitivity, samples are taken as calibrated (Pa, m/s^2); with one, as volts. PCM files
@@ -67,11 +72,20 @@ def analyze_audio_file(path: Path, settings: DetectorSettings | None = None, *,
                 # Several channels go in interleaved slices, as the live node sees them.
                 step = len(data) if len(names) == 1 else max(1, round(_INTERLEAVE_S * fs))
                 for lo in range(0, len(data), step):
-                    part = data[lo:lo + step]
+                    part = data[lo : lo + step]
                     for c, name in enumerate(names):
                         full_scale = scales[c] * (1.0 - 2.0**-15) if pcm else 0.0
-                        analyzer.chunk(Chunk(name, unit_of(name), fs, index + lo, (index + lo) / fs,
-                                             part[:, c] * scales[c], full_scale))
+                        analyzer.chunk(
+                            Chunk(
+                                name,
+                                unit_of(name),
+                                fs,
+                                index + lo,
+                                (index + lo) / fs,
+                                part[:, c] * scales[c],
+                                full_scale,
+                            )
+                        )
                 index += len(data)
                 if progress is not None and info.frames:
                     progress(min(1.0, index / info.frames))

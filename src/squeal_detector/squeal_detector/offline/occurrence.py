@@ -19,7 +19,7 @@ def third_octave_band(frequency_hz: float) -> int | None:
     """The J2521-range one-third-octave band (its nominal centre) holding a frequency, or None outside."""
     for centre in THIRD_OCTAVE_CENTRES_HZ:
         exact = 1000.0 * 10.0 ** (round(10.0 * math.log10(centre / 1000.0)) / 10.0)
-        if exact * 10.0 ** (-0.05) <= frequency_hz < exact * 10.0 ** 0.05:
+        if exact * 10.0 ** (-0.05) <= frequency_hz < exact * 10.0**0.05:
             return centre
     return None
 
@@ -40,16 +40,29 @@ def _by_condition(runs: Sequence[RunRow], attr: str, setpoint: str | None, width
         for value in sorted({round(getattr(r, setpoint), 3) for r in runs}):
             inside = [r for r in runs if round(getattr(r, setpoint), 3) == value]
             n = sum(1 for r in inside if r.squeal)
-            rows.append({'setpoint': value, 'range': [value, value], 'applications': len(inside),
-                         'applications_with_squeal': n, 'share': _share(n, len(inside))})
+            rows.append(
+                {
+                    'setpoint': value,
+                    'range': [value, value],
+                    'applications': len(inside),
+                    'applications_with_squeal': n,
+                    'share': _share(n, len(inside)),
+                }
+            )
         return rows
     for lo, hi in _bins([getattr(r, attr) for r in runs], width):
         inside = [r for r in runs if lo <= getattr(r, attr) < hi]
         if not inside:
             continue
         n = sum(1 for r in inside if r.squeal)
-        rows.append({'range': [lo, hi], 'applications': len(inside), 'applications_with_squeal': n,
-                     'share': _share(n, len(inside))})
+        rows.append(
+            {
+                'range': [lo, hi],
+                'applications': len(inside),
+                'applications_with_squeal': n,
+                'share': _share(n, len(inside)),
+            }
+        )
     return rows
 
 
@@ -57,8 +70,13 @@ def _share(n: int, total: int) -> float:
     return n / total if total else math.nan
 
 
-def occurrence_summary(runs: Sequence[RunRow], *, pressure_bin_bar: float = 0.5, speed_bin_rpm: float = 10.0,
-                       temperature_bin_c: float = 10.0) -> dict[str, Any]:
+def occurrence_summary(
+    runs: Sequence[RunRow],
+    *,
+    pressure_bin_bar: float = 0.5,
+    speed_bin_rpm: float = 10.0,
+    temperature_bin_c: float = 10.0,
+) -> dict[str, Any]:
     """Share of brake applications with squeal: overall, per band, per level class and per operating condition.
 
     Bands are one-third octaves of 1.25-16 kHz; conditions are the steps' pressure and speed setpoints (bins of
@@ -80,15 +98,17 @@ def occurrence_summary(runs: Sequence[RunRow], *, pressure_bin_bar: float = 0.5,
     by_level = []
     for lo, hi in LEVEL_CLASSES_DBA:
         n = sum(1 for r in squealing if lo <= r.max_spl_dba < hi)
-        by_level.append({'level_dba': [lo, hi if math.isfinite(hi) else None], 'applications': n,
-                         'share': _share(n, total)})
+        by_level.append(
+            {'level_dba': [lo, hi if math.isfinite(hi) else None], 'applications': n, 'share': _share(n, total)}
+        )
     out['by_level'] = by_level
-    conditions = (('by_pressure', 'pressure_bar', 'pressure_setpoint_bar', pressure_bin_bar),
-                  ('by_speed', 'speed_rpm', 'speed_setpoint_rpm', speed_bin_rpm),
-                  ('by_temperature', 'disc_temperature_c', None, temperature_bin_c))
+    conditions = (
+        ('by_pressure', 'pressure_bar', 'pressure_setpoint_bar', pressure_bin_bar),
+        ('by_speed', 'speed_rpm', 'speed_setpoint_rpm', speed_bin_rpm),
+        ('by_temperature', 'disc_temperature_c', None, temperature_bin_c),
+    )
     for key, attr, setpoint, width in conditions:
         out[key] = _by_condition(runs, attr, setpoint, width)
     freqs = [f for r in runs for f in r.squeal_frequencies_hz]
-    out['squeal_frequencies_hz'] = {'count': len(freqs),
-                                    'median': float(np.median(freqs)) if freqs else None}
+    out['squeal_frequencies_hz'] = {'count': len(freqs), 'median': float(np.median(freqs)) if freqs else None}
     return out

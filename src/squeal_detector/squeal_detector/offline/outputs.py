@@ -17,8 +17,14 @@ def _safe(name: str) -> str:
     return re.sub(r'[^A-Za-z0-9_.-]+', '_', name).strip('_') or 'recording'
 
 
-def write_outputs(analyses: Sequence[RecordingAnalysis], out_dir: Path, failures: Sequence[tuple[str, str]] = (),
-                  *, title: str = 'Brake squeal analysis', plots: bool = True) -> dict[str, Path]:
+def write_outputs(
+    analyses: Sequence[RecordingAnalysis],
+    out_dir: Path,
+    failures: Sequence[tuple[str, str]] = (),
+    *,
+    title: str = 'Brake squeal analysis',
+    plots: bool = True,
+) -> dict[str, Path]:
     """Write every output of the analyses into out_dir (created); returns file label -> path."""
     out_dir.mkdir(parents=True, exist_ok=True)
     events: list[EventRow] = []
@@ -48,7 +54,7 @@ def write_outputs(analyses: Sequence[RecordingAnalysis], out_dir: Path, failures
     names = [*files, 'summary.json', 'report.md']
     summary = write_summary_json(summary_path, analyses, runs, failures, names)
     files['summary.json'] = summary_path
-    files['report.md'] = write_report(out_dir, title, analysis_sections(analyses, sound, runs, summary, images,
-                                                                        failures))
+    files['report.md'] = write_report(
+        out_dir, title, analysis_sections(analyses, sound, runs, summary, images, failures)
+    )
     return files
-

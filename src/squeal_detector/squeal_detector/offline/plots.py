@@ -22,8 +22,11 @@ def _pyplot():
     return plt
 
 
-def smooth_pressure(t: NDArray[np.float64], p: NDArray[np.float64], window_s: float = 0.5,
-                    ) -> NDArray[np.float64]:
+def smooth_pressure(
+    t: NDArray[np.float64],
+    p: NDArray[np.float64],
+    window_s: float = 0.5,
+) -> NDArray[np.float64]:
     """Savitzky-Golay smoothing of the brake pressure (thesis 5.2.2: caliper vibration makes it fluctuate).
 
     Window window_s (odd number of samples at the median sample spacing), polynomial order 2; series too short
@@ -39,8 +42,12 @@ def smooth_pressure(t: NDArray[np.float64], p: NDArray[np.float64], window_s: fl
     return savgol_filter(p, n, 2)
 
 
-def plot_spectrogram(analysis: RecordingAnalysis, channel: str, path: Path, events: Sequence[EventRow] = (),
-                     ) -> Path:
+def plot_spectrogram(
+    analysis: RecordingAnalysis,
+    channel: str,
+    path: Path,
+    events: Sequence[EventRow] = (),
+) -> Path:
     """Spectrogram of one channel (levels in dB) with the smoothed brake pressure over it and the events marked."""
     plt = _pyplot()
     spec = analysis.spectrograms[channel]
@@ -53,11 +60,20 @@ def plot_spectrogram(analysis: RecordingAnalysis, channel: str, path: Path, even
         vmin = vmax - 70.0
         dt = float(np.median(np.diff(rel))) if len(rel) > 1 else analysis.settings.window_length_s
         extent = (float(rel[0]), float(rel[-1] + dt), float(freqs[0]) / 1000.0, float(freqs[-1]) / 1000.0)
-        im = ax.imshow(levels, origin='lower', aspect='auto', extent=extent, cmap='magma', vmin=vmin, vmax=vmax,
-                       interpolation='nearest')
+        im = ax.imshow(
+            levels,
+            origin='lower',
+            aspect='auto',
+            extent=extent,
+            cmap='magma',
+            vmin=vmin,
+            vmax=vmax,
+            interpolation='nearest',
+        )
         bar = fig.colorbar(im, ax=ax, pad=0.08)
-        bar.set_label(f'bin level ({1 / analysis.settings.window_length_s:g} Hz bins, max-pooled) '
-                      f'[dB re {spec.reference.label}]')
+        bar.set_label(
+            f'bin level ({1 / analysis.settings.window_length_s:g} Hz bins, max-pooled) [dB re {spec.reference.label}]'
+        )
     from matplotlib.patches import Rectangle
 
     for r in events:
@@ -65,10 +81,17 @@ def plot_spectrogram(analysis: RecordingAnalysis, channel: str, path: Path, even
         if e.channel != channel:
             continue
         pad = 0.004 * e.frequency_hz
-        ax.add_patch(Rectangle((r.start_s, (e.frequency_min_hz - pad) / 1000.0), r.end_s - r.start_s,
-                               (e.frequency_max_hz - e.frequency_min_hz + 2 * pad) / 1000.0, fill=False,
-                               edgecolor='cyan' if e.is_squeal else 'deepskyblue', lw=0.9,
-                               ls='-' if e.is_squeal else ':'))
+        ax.add_patch(
+            Rectangle(
+                (r.start_s, (e.frequency_min_hz - pad) / 1000.0),
+                r.end_s - r.start_s,
+                (e.frequency_max_hz - e.frequency_min_hz + 2 * pad) / 1000.0,
+                fill=False,
+                edgecolor='cyan' if e.is_squeal else 'deepskyblue',
+                lw=0.9,
+                ls='-' if e.is_squeal else ':',
+            )
+        )
         label = f'{e.frequency_hz:.0f} Hz' + ('' if e.is_squeal else f' ({e.harmonic_order}x)')
         ax.annotate(label, (r.start_s, e.frequency_max_hz / 1000.0 + 0.05), color='cyan', fontsize=7)
     ax.set_xlabel('time [s]')
@@ -88,8 +111,15 @@ def plot_spectrogram(analysis: RecordingAnalysis, channel: str, path: Path, even
     return path
 
 
-def _scatter(path: Path, x: Sequence[float], y: Sequence[float], c: Sequence[float], xlabel: str, title: str,
-             clabel: str = 'peak level [dB(A)]') -> Path:
+def _scatter(
+    path: Path,
+    x: Sequence[float],
+    y: Sequence[float],
+    c: Sequence[float],
+    xlabel: str,
+    title: str,
+    clabel: str = 'peak level [dB(A)]',
+) -> Path:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5), constrained_layout=True)
     if len(x):
@@ -117,10 +147,22 @@ def plot_campaign(events: Sequence[EventRow], runs: Sequence[RunRow], out_dir: P
     p = [e.operating_point.pressure_bar for e in sq]
     v = [e.operating_point.speed_rpm for e in sq]
     paths = [
-        _scatter(out_dir / 'squeal_frequency_vs_pressure.png', p, f, spl, 'brake-line pressure [bar]',
-                 f'Squeal frequency vs pressure ({len(sq)} squeals, thesis Fig. 5.6)'),
-        _scatter(out_dir / 'squeal_frequency_vs_speed.png', v, f, spl, 'disc speed [rpm]',
-                 f'Squeal frequency vs speed ({len(sq)} squeals, thesis Fig. 5.7)'),
+        _scatter(
+            out_dir / 'squeal_frequency_vs_pressure.png',
+            p,
+            f,
+            spl,
+            'brake-line pressure [bar]',
+            f'Squeal frequency vs pressure ({len(sq)} squeals, thesis Fig. 5.6)',
+        ),
+        _scatter(
+            out_dir / 'squeal_frequency_vs_speed.png',
+            v,
+            f,
+            spl,
+            'disc speed [rpm]',
+            f'Squeal frequency vs speed ({len(sq)} squeals, thesis Fig. 5.7)',
+        ),
     ]
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5), constrained_layout=True)

@@ -103,18 +103,29 @@ def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
     steps = analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
     rows = []
     for s in steps:
-        inside = [e for e in analysis.events
-                  if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s]
+        inside = [
+            e for e in analysis.events if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s
+        ]
         p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
         if math.isnan(p):
             p = s.pressure_setpoint_bar
         if math.isnan(v):
             v = s.speed_setpoint_rpm
-        rows.append(RunRow(
-            source=analysis.source, run_id=s.run_id, step_index=s.step_index,
-            start_s=s.start_s - analysis.t0_s, end_s=s.end_s - analysis.t0_s,
-            pressure_bar=p, speed_rpm=v, disc_temperature_c=temp, n_events=len(inside),
-            max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
-            squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
-            pressure_setpoint_bar=s.pressure_setpoint_bar, speed_setpoint_rpm=s.speed_setpoint_rpm))
+        rows.append(
+            RunRow(
+                source=analysis.source,
+                run_id=s.run_id,
+                step_index=s.step_index,
+                start_s=s.start_s - analysis.t0_s,
+                end_s=s.end_s - analysis.t0_s,
+                pressure_bar=p,
+                speed_rpm=v,
+                disc_temperature_c=temp,
+                n_events=len(inside),
+                max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
+                squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
+                pressure_setpoint_bar=s.pressure_setpoint_bar,
+                speed_setpoint_rpm=s.speed_setpoint_rpm,
+            )
+        )
     return rows

@@ -47,20 +47,20 @@ class ReducedSpectrogram:
             return
         n_rows = len(self.frequencies_hz)
         g = self.row_group
-        pooled = power[:, 0: n_rows * g: g].astype(np.float32)  # max over groups of g bins, slice by slice
+        pooled = power[:, 0 : n_rows * g : g].astype(np.float32)  # max over groups of g bins, slice by slice
         for j in range(1, g):
-            np.maximum(pooled, power[:, j: n_rows * g: g], out=pooled, casting='same_kind')
+            np.maximum(pooled, power[:, j : n_rows * g : g], out=pooled, casting='same_kind')
         times = np.asarray(times_s, dtype=np.float64)
         if self._pending is not None:
             pooled = np.concatenate((self._pending, pooled))
             times = np.concatenate((self._pending_t, times))
         full = len(times) // self.pool * self.pool
         if full:
-            cols = pooled[0:full:self.pool].copy()
+            cols = pooled[0 : full : self.pool].copy()
             for j in range(1, self.pool):
-                np.maximum(cols, pooled[j:full:self.pool], out=cols)
+                np.maximum(cols, pooled[j : full : self.pool], out=cols)
             self._cols.append(_db(cols, self.reference.value))
-            self._times.append(times[:full:self.pool])
+            self._times.append(times[: full : self.pool])
             self._n_cols += len(cols)
         self._pending = pooled[full:] if full < len(times) else None
         self._pending_t = times[full:] if full < len(times) else None
@@ -77,8 +77,7 @@ class ReducedSpectrogram:
         if len(cols) % 2:  # an odd last column waits, as levels, for its partner
             extra = (self.reference.value**2 * 10.0 ** (cols[-1:].astype(np.float64) / 10.0)).astype(np.float32)
             self._pending = extra if self._pending is None else np.concatenate((extra, self._pending))
-            self._pending_t = times[-1:] if self._pending_t is None else np.concatenate((times[-1:],
-                                                                                          self._pending_t))
+            self._pending_t = times[-1:] if self._pending_t is None else np.concatenate((times[-1:], self._pending_t))
         self.pool *= 2
 
     def matrix(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]]:

@@ -14,16 +14,45 @@ from squeal_detector.offline.occurrence import occurrence_summary
 from squeal_detector.offline.runs import EventRow, RunRow
 
 EVENT_COLUMNS = (
-    'source', 'channel', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba', 'peak_spl_db', 'prominence_db',
-    'harmonic_order', 'pressure_bar', 'speed_rpm', 'disc_temperature_c', 'run_id', 'step_index',
+    'source',
+    'channel',
+    'start_s',
+    'end_s',
+    'frequency_hz',
+    'peak_spl_dba',
+    'peak_spl_db',
+    'prominence_db',
+    'harmonic_order',
+    'pressure_bar',
+    'speed_rpm',
+    'disc_temperature_c',
+    'run_id',
+    'step_index',
     # beyond the fixed interface:
-    'fundamental_hz', 'frequency_min_hz', 'frequency_max_hz', 'duration_s', 'confirmed', 'clipped', 'event_id',
+    'fundamental_hz',
+    'frequency_min_hz',
+    'frequency_max_hz',
+    'duration_s',
+    'confirmed',
+    'clipped',
+    'event_id',
 )
 """events.csv columns: the fixed ones first (shared with the gap diagnosis), then the detector's extras."""
 RUN_COLUMNS = (
-    'source', 'run_id', 'step_index', 'start_s', 'end_s', 'pressure_bar', 'speed_rpm', 'disc_temperature_c',
-    'squeal', 'n_events', 'max_spl_dba',
-    'squeal_frequencies_hz', 'pressure_setpoint_bar', 'speed_setpoint_rpm',
+    'source',
+    'run_id',
+    'step_index',
+    'start_s',
+    'end_s',
+    'pressure_bar',
+    'speed_rpm',
+    'disc_temperature_c',
+    'squeal',
+    'n_events',
+    'max_spl_dba',
+    'squeal_frequencies_hz',
+    'pressure_setpoint_bar',
+    'speed_setpoint_rpm',
 )
 """runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated) and the step's setpoints."""
 
@@ -37,12 +66,29 @@ def event_cells(row: EventRow) -> list[str]:
     """The cells of one events.csv row."""
     e = row.event
     op = e.operating_point
-    return [row.source, e.channel, _num(row.start_s, 3), _num(row.end_s, 3), _num(e.frequency_hz, 2),
-            _num(e.peak_spl_dba, 2), _num(e.peak_spl_db, 2), _num(e.prominence_db, 1), str(e.harmonic_order),
-            _num(op.pressure_bar, 3), _num(op.speed_rpm, 2), _num(op.disc_temperature_c, 2), row.run_id,
-            '' if row.step_index < 0 else str(row.step_index),
-            _num(e.fundamental_hz, 2), _num(e.frequency_min_hz, 2), _num(e.frequency_max_hz, 2),
-            _num(e.duration_s, 3), str(int(e.confirmed)), str(int(e.clipped)), str(e.event_id)]
+    return [
+        row.source,
+        e.channel,
+        _num(row.start_s, 3),
+        _num(row.end_s, 3),
+        _num(e.frequency_hz, 2),
+        _num(e.peak_spl_dba, 2),
+        _num(e.peak_spl_db, 2),
+        _num(e.prominence_db, 1),
+        str(e.harmonic_order),
+        _num(op.pressure_bar, 3),
+        _num(op.speed_rpm, 2),
+        _num(op.disc_temperature_c, 2),
+        row.run_id,
+        '' if row.step_index < 0 else str(row.step_index),
+        _num(e.fundamental_hz, 2),
+        _num(e.frequency_min_hz, 2),
+        _num(e.frequency_max_hz, 2),
+        _num(e.duration_s, 3),
+        str(int(e.confirmed)),
+        str(int(e.clipped)),
+        str(e.event_id),
+    ]
 
 
 def write_events_csv(path: Path, rows: Sequence[EventRow]) -> Path:
@@ -61,11 +107,24 @@ def write_runs_csv(path: Path, rows: Sequence[RunRow]) -> Path:
         w = csv.writer(f)
         w.writerow(RUN_COLUMNS)
         for r in rows:
-            w.writerow([r.source, r.run_id, str(r.step_index), _num(r.start_s, 3), _num(r.end_s, 3),
-                        _num(r.pressure_bar, 3), _num(r.speed_rpm, 2), _num(r.disc_temperature_c, 2),
-                        str(int(r.squeal)), str(r.n_events), _num(r.max_spl_dba, 2),
-                        ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz),
-                        _num(r.pressure_setpoint_bar, 3), _num(r.speed_setpoint_rpm, 2)])
+            w.writerow(
+                [
+                    r.source,
+                    r.run_id,
+                    str(r.step_index),
+                    _num(r.start_s, 3),
+                    _num(r.end_s, 3),
+                    _num(r.pressure_bar, 3),
+                    _num(r.speed_rpm, 2),
+                    _num(r.disc_temperature_c, 2),
+                    str(int(r.squeal)),
+                    str(r.n_events),
+                    _num(r.max_spl_dba, 2),
+                    ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz),
+                    _num(r.pressure_setpoint_bar, 3),
+                    _num(r.speed_setpoint_rpm, 2),
+                ]
+            )
     return path
 
 
@@ -95,8 +154,13 @@ def recording_summary(analysis: RecordingAnalysis, runs: Sequence[RunRow]) -> di
     }
 
 
-def write_summary_json(path: Path, analyses: Sequence[RecordingAnalysis], runs: Sequence[RunRow],
-                       failures: Sequence[tuple[str, str]], files: Sequence[str]) -> dict[str, Any]:
+def write_summary_json(
+    path: Path,
+    analyses: Sequence[RecordingAnalysis],
+    runs: Sequence[RunRow],
+    failures: Sequence[tuple[str, str]],
+    files: Sequence[str],
+) -> dict[str, Any]:
     """Write summary.json: settings, per-recording summaries, the occurrence summary, failures and files."""
     per_source: dict[str, list[RunRow]] = {}
     for r in runs:
@@ -104,8 +168,10 @@ def write_summary_json(path: Path, analyses: Sequence[RecordingAnalysis], runs: 
     settings = analyses[0].settings.to_mapping() if analyses else {}
     data = {
         'format': 'brake_bench analysis 1',
-        'level_references': {'sound': '20 uPa (dB), dB(A) IEC 61672', 'vibration': (
-            f"{settings.get('vibration_reference_m_s2', 1.0):g} m/s^2")},
+        'level_references': {
+            'sound': '20 uPa (dB), dB(A) IEC 61672',
+            'vibration': (f'{settings.get("vibration_reference_m_s2", 1.0):g} m/s^2'),
+        },
         'times': 'start_s/end_s are seconds from the start of each recording (its t0_s)',
         'settings': settings,
         'recordings': [recording_summary(a, per_source.get(a.source, [])) for a in analyses],

@@ -24,17 +24,23 @@ def _chunks(channel: str, unit: str, x: np.ndarray, skip: tuple[float, float] | 
         t = T0 + i / FS
         if skip is not None and skip[0] <= t - T0 < skip[1]:
             continue  # dropped chunks: the index jumps
-        out.append(Chunk(channel, unit, FS, i, t, x[i:i + CHUNK].astype(np.float32), 0.0))
+        out.append(Chunk(channel, unit, FS, i, t, x[i : i + CHUNK].astype(np.float32), 0.0))
     return out
 
 
 def _scenario() -> tuple[list[Chunk], list[tuple[float, OperatingPoint]]]:
     """4 s: a 3400 Hz squeal with its 2nd harmonic, a second tone, a drop of 1.0 s, NaN samples; accelerometer."""
-    audio = synthesize(5.0, FS, [Tone(3400.0, 85.0, 0.3, 1.6), Tone(6800.0, 76.0, 0.3, 1.6),
-                                 Tone(2450.0, 80.0, 0.8, 4.5)], noise_spl_db=45.0, seed=1)
-    audio[int(3.0 * FS):int(3.1 * FS)] = np.nan
-    accel = synthesize(5.0, FS, [Tone(3400.0, 50.0, 0.3, 1.6, reference=1.0)], noise_spl_db=0.0,
-                       noise_reference=1.0, seed=2)
+    audio = synthesize(
+        5.0,
+        FS,
+        [Tone(3400.0, 85.0, 0.3, 1.6), Tone(6800.0, 76.0, 0.3, 1.6), Tone(2450.0, 80.0, 0.8, 4.5)],
+        noise_spl_db=45.0,
+        seed=1,
+    )
+    audio[int(3.0 * FS) : int(3.1 * FS)] = np.nan
+    accel = synthesize(
+        5.0, FS, [Tone(3400.0, 50.0, 0.3, 1.6, reference=1.0)], noise_spl_db=0.0, noise_reference=1.0, seed=2
+    )
     chunks = _chunks('audio', 'Pa', audio, skip=(2.0, 2.2)) + _chunks('vibration', 'm/s^2', accel)
     chunks.sort(key=lambda c: (c.stamp_s, c.channel))
     ops = [(T0 + t, OperatingPoint(2.0 + t, 45.0, 35.0)) for t in np.arange(0.0, 5.0, 0.05)]
@@ -85,8 +91,9 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
     for c in chunks:
         while next_op is not None and next_op[0] <= c.stamp_s:
             t, op = next_op
-            m = OperatingPointMsg(pressure_bar=op.pressure_bar, speed_rpm=op.speed_rpm,
-                                  disc_temperature_c=op.disc_temperature_c)
+            m = OperatingPointMsg(
+                pressure_bar=op.pressure_bar, speed_rpm=op.speed_rpm, disc_temperature_c=op.disc_temperature_c
+            )
             m.header.stamp = to_time(t)
             ros.publish(Topics.OPERATING_POINT, m, QOS_EVENTS)
             next_op = next(op_iter, None)
@@ -94,8 +101,9 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
         time.sleep(0.004)
     # The last tone ends at 4.5 s, before the data does: every event ends without a shutdown.
     got = events.wait_for(lambda ms: sum(m.state == SquealEvent.STATE_ENDED for m in ms) >= len(expected), 60.0)
-    ended = sorted((m for m in got if m.state == SquealEvent.STATE_ENDED), key=lambda m: (from_time(m.start),
-                                                                                         m.frequency_hz))
+    ended = sorted(
+        (m for m in got if m.state == SquealEvent.STATE_ENDED), key=lambda m: (from_time(m.start), m.frequency_hz)
+    )
     assert len(ended) == len(expected)
     for m, e in zip(ended, expected, strict=True):
         assert m.channel == e.channel
@@ -142,8 +150,10 @@ def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_ba
     y = synthesize(1.5, fs2, [Tone(12000.0, 85.0, 0.3, 5.0)], noise_spl_db=45.0, seed=4)
     t1 = T0 + 2.0
     chunks = _chunks('audio', 'Pa', x)
-    chunks += [Chunk('audio', 'Pa', fs2, i, t1 + i / fs2, y[i:i + 960].astype(np.float32), 0.0)
-               for i in range(0, len(y), 960)]
+    chunks += [
+        Chunk('audio', 'Pa', fs2, i, t1 + i / fs2, y[i : i + 960].astype(np.float32), 0.0)
+        for i in range(0, len(y), 960)
+    ]
     bad = Chunk('audio', 'V', fs2, len(y), t1 + len(y) / fs2, np.zeros(960, dtype=np.float32), 0.0)
     nodes.start('squeal_detector.nodes.detector', 'squeal_detector', params={'idle_end_s': 1.0})
     ros.wait_for_subscriber(Topics.AUDIO, timeout=30.0)
@@ -164,8 +174,9 @@ def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_ba
     assert from_time(second.start) - t1 == pytest.approx(0.3, abs=0.03)
     assert from_time(second.end) - t1 == pytest.approx(1.5 - 0.05, abs=0.06)
     # Peaks above the 10 kHz Nyquist frequency of 20 kHz come only from the restarted 48 kHz STFT.
-    peaks.wait_for(lambda ms: any(from_time(m.header.stamp) > t1 and any(f > 11000.0 for f in m.frequencies_hz)
-                                  for m in ms), 10.0)
+    peaks.wait_for(
+        lambda ms: any(from_time(m.header.stamp) > t1 and any(f > 11000.0 for f in m.frequencies_hz) for m in ms), 10.0
+    )
 
     def restarted_and_refused(ms: list) -> bool:
         for m in ms:
@@ -185,8 +196,14 @@ def test_bad_parameter_exits_2_naming_it() -> None:
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-p', 'overlap:=1.5'],
-                          capture_output=True, text=True, timeout=120, env=dict(os.environ), check=False)
+    proc = subprocess.run(
+        [sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-p', 'overlap:=1.5'],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ),
+        check=False,
+    )
     assert proc.returncode == 2, proc.stderr
     assert 'squeal_detector: overlap must be in [0, 1), got 1.5' in proc.stderr
     assert 'Traceback' not in proc.stderr

@@ -34,7 +34,7 @@ def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: 
         final = session.run_matrix('demo', 'detector_e2e', timeout_s=300.0)
         assert final.state_name == 'DONE', final.message
         time.sleep(1.5)  # the detector's last ENDED updates reach the recorder
-        live_squeal_count = len(session.squeals)   # what the progress line showed as "squeals so far"
+        live_squeal_count = len(session.squeals)  # what the progress line showed as "squeals so far"
     recording = out / 'recording'
     live = [m.msg for m in read_messages(recording, ['/bench/squeal/events'])]
     live = [m for m in live if m.state == m.STATE_ENDED and m.channel == 'audio']

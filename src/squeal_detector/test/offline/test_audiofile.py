@@ -55,8 +55,9 @@ def test_pcm_full_scale_flags_clipping(tmp_path: Path) -> None:
 def test_two_channels_are_audio_and_vibration(tmp_path: Path) -> None:
     """A 2-channel file is microphone + accelerometer; agreeing tones are confirmed."""
     mic = synthesize(3.0, FS, [Tone(3400.0, 85.0, 0.5, 2.5)], noise_spl_db=45.0, seed=1)
-    acc = synthesize(3.0, FS, [Tone(3400.0, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0,
-                     noise_reference=1.0, seed=2)
+    acc = synthesize(
+        3.0, FS, [Tone(3400.0, 50.0, 0.5, 2.5, reference=1.0)], noise_spl_db=0.0, noise_reference=1.0, seed=2
+    )
     path = tmp_path / 'both.wav'
     write_audio_file(path, np.stack([mic, acc], axis=1), FS)
     a = analyze_audio_file(path)

@@ -26,8 +26,12 @@ def test_third_octave_bands() -> None:
 
 def test_shares_by_band_level_and_condition() -> None:
     """Four applications, two squealing: shares overall, per band, level class and pressure bin."""
-    runs = [_run(0, 3.5, 45.0, (3400.0, 6800.0), 85.0), _run(1, 3.5, 45.0, ()), _run(2, 4.2, 80.0, (2450.0,), 72.0),
-            _run(3, 4.2, 80.0, ())]
+    runs = [
+        _run(0, 3.5, 45.0, (3400.0, 6800.0), 85.0),
+        _run(1, 3.5, 45.0, ()),
+        _run(2, 4.2, 80.0, (2450.0,), 72.0),
+        _run(3, 4.2, 80.0, ()),
+    ]
     s = occurrence_summary(runs)
     assert s['applications'] == 4
     assert s['applications_with_squeal'] == 2
@@ -60,8 +64,11 @@ def test_conditions_are_the_setpoints_when_known() -> None:
     def at(run: RunRow, p: float, v: float) -> RunRow:
         return dataclasses.replace(run, pressure_setpoint_bar=p, speed_setpoint_rpm=v)
 
-    runs = [at(_run(0, 3.97, 44.8, (3400.0,), 85.0), 4.0, 45.0), at(_run(1, 4.02, 45.3, ()), 4.0, 45.0),
-            at(_run(2, 1.99, 80.1, ()), 2.0, 80.0)]
+    runs = [
+        at(_run(0, 3.97, 44.8, (3400.0,), 85.0), 4.0, 45.0),
+        at(_run(1, 4.02, 45.3, ()), 4.0, 45.0),
+        at(_run(2, 1.99, 80.1, ()), 2.0, 80.0),
+    ]
     s = occurrence_summary(runs)
     assert [(c['setpoint'], c['applications'], c['share']) for c in s['by_pressure']] == [(2.0, 1, 0.0), (4.0, 2, 0.5)]
     assert [c['setpoint'] for c in s['by_speed']] == [45.0, 80.0]
