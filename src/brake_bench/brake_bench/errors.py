@@ -1,5 +1,5 @@
-"""Errors of the brake_bench package."""
+"""Errors of the brake_bench package: the workspace's one error base, re-exported."""
 
+from bench_config.errors import BenchError
 
-class BenchError(Exception):
-    """A bench-level error whose message names the file, field or value at fault."""
+__all__ = ['BenchError']
