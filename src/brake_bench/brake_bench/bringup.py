@@ -22,6 +22,7 @@ from typing import IO, Any
 
 import yaml
 
+from bench_config.files import read_text
 from brake_bench.errors import BenchError
 
 BRINGUP_SECTION = 'brake_bench_up'
@@ -53,7 +54,7 @@ def read_params_file(path: Path) -> dict[str, Any]:
         msg = f'{path}: config file not found'
         raise BenchError(msg)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(read_text(path, 'parameter file'))
     except yaml.YAMLError as exc:
         msg = f'{path}: not valid YAML: {exc}'
         raise BenchError(msg) from exc

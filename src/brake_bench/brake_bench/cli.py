@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
+import os
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 # Subcommand name -> module. Each module defines HELP (one line), add_arguments(parser) and run(args) -> int,
 # and imports heavy dependencies inside run() so that `--help` stays fast.
@@ -53,28 +54,47 @@ def comma_list(text: str) -> list[str]:
     return [item.strip() for item in text.split(',') if item.strip()]
 
 
-def exit_code(command: str, action: Callable[[], object]) -> int:
-    """Run a command's action: BenchError -> `brake-bench COMMAND: message` on stderr and 2, SystemExit -> its code."""
-    from brake_bench.errors import BenchError
-
-    try:
-        action()
-    except BenchError as exc:
-        print(f'brake-bench {command}: {exc}', file=sys.stderr)
-        return 2
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    return 0
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    """Parse the command line and run the chosen subcommand; returns the process exit code."""
+    """Parse the command line and run the chosen subcommand; returns the process exit code.
+
+    The one place where errors become exit codes: a BenchError (bad input) is one line on stderr and 2, a
+    BenchFailedError (the bench failed) one line and 1, an OSError (a path that cannot be read or written) one line
+    naming the path and 2. Anything else is a defect of the program: one line saying so and 1; the traceback
+    only with BRAKE_BENCH_TRACEBACK=1.
+    """
+    from bench_config.errors import BenchError
+
     parser = build_parser()
     args = parser.parse_args(argv)
+    prefix = f'brake-bench {args.command}'
     try:
         return int(args._run(args) or 0)
     except KeyboardInterrupt:
         return 130
+    except SystemExit as exc:  # a node's main ends with SystemExit(code)
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    except BenchError as exc:
+        print(f'{prefix}: {exc}', file=sys.stderr)
+        return exc.exit_code
+    except OSError as exc:
+        print(f'{prefix}: {os_error_line(exc)}', file=sys.stderr)
+        return 2
+    except Exception as exc:
+        if os.environ.get('BRAKE_BENCH_TRACEBACK'):
+            raise
+        print(
+            f'{prefix}: internal error ({type(exc).__name__}: {exc}); please report it, '
+            'BRAKE_BENCH_TRACEBACK=1 shows where',
+            file=sys.stderr,
+        )
+        return 1
+
+
+def os_error_line(exc: OSError) -> str:
+    """'path: reason' of an OSError ('out.txt: Is a directory'), the path first as every other message."""
+    reason = exc.strerror or str(exc)
+    paths = [str(p) for p in (exc.filename, exc.filename2) if p is not None]
+    return f'{" -> ".join(paths)}: {reason}' if paths else reason
 
 
 if __name__ == '__main__':

@@ -3,8 +3,9 @@
 rclpy's own signal handlers shut the context down and raise KeyboardInterrupt wherever the process happens
 to be (even in an import or a finally clause), so a node interrupted early dies by the signal. Here the signals
 only set a flag; the spin loop sees it, the node's `close()` (if it has one) runs, e.g. to close a bag.
-A node that refuses its configuration (an error of the package's type while it is built) exits 2 with one line
-on stderr, the same way for every node, instead of a traceback.
+A node that refuses its configuration (a BenchError, the workspace's one error base, while it is built or
+spun) exits with the error's code (2 bad input, 1 a failure of the bench) and one line on stderr, the same way
+for every node, instead of a traceback.
 """
 
 from __future__ import annotations
@@ -19,18 +20,20 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from bench_config.errors import BenchError
+
 
 def run_node(
     factory: Callable[[], Node | Sequence[Node]],
     args: Sequence[str] | None = None,
     *,
     name: str = '',
-    config_errors: tuple[type[Exception], ...] = (),
 ) -> int:
     """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
 
-    An exception of a type in `config_errors` raised by `factory` is bad configuration: its message (which names
-    the field and the value) is printed as `name: message` on stderr and 2 is returned, with rclpy shut down.
+    A BenchError raised by `factory` or out of a callback is bad configuration or a failure of the bench: its
+    message (which names the field and the value) is printed as `name: message` on stderr and its exit_code
+    (2 or 1) returned, after the nodes are closed and rclpy is shut down.
 
     One executor thread: callbacks stay short and heavy work has threads of its own (plant, DAQ reader, CAN
     receiver). rclpy's multi-threaded executor busy-loops on ready entities whose callback group is busy and
@@ -46,19 +49,23 @@ def run_node(
     rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     try:
         made = factory()
-    except config_errors as exc:
+    except BenchError as exc:
         print(f'{name or "node"}: {exc}', file=sys.stderr)
         rclpy.try_shutdown()
-        return 2
+        return exc.exit_code
     nodes = [made] if isinstance(made, Node) else list(made)
     executor = SingleThreadedExecutor()
     for node in nodes:
         executor.add_node(node)
+    code = 0
     try:
         while not stop.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
     except ExternalShutdownException:
         pass
+    except BenchError as exc:
+        print(f'{name or "node"}: {exc}', file=sys.stderr)
+        code = exc.exit_code
     finally:
         for node in nodes:
             close = getattr(node, 'close', None)
@@ -68,4 +75,4 @@ def run_node(
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return code

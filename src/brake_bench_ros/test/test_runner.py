@@ -14,10 +14,11 @@ pytestmark = pytest.mark.dds
 _SCRIPT = textwrap.dedent("""
     import sys
 
+    from bench_config.errors import BenchError, BenchFailedError
     from brake_bench_ros import run_node
 
 
-    class BadConfig(Exception):
+    class BadConfig(BenchError):
         pass
 
 
@@ -25,7 +26,7 @@ _SCRIPT = textwrap.dedent("""
         raise {error}('sample_rate_hz = -1 is outside [1000, 51200] Hz')
 
 
-    sys.exit(run_node(factory, [sys.argv[0]], name='fake_node', config_errors=(BadConfig,)))
+    sys.exit(run_node(factory, [sys.argv[0]], name='fake_node'))
 """)
 
 
@@ -43,6 +44,12 @@ def _run(error: str) -> subprocess.CompletedProcess[str]:
 def test_config_error_exits_2_with_one_line_naming_the_field() -> None:
     proc = _run('BadConfig')
     assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip() == 'fake_node: sample_rate_hz = -1 is outside [1000, 51200] Hz'
+
+
+def test_bench_failure_exits_1_with_one_line() -> None:
+    proc = _run('BenchFailedError')
+    assert proc.returncode == 1, proc.stderr
     assert proc.stderr.strip() == 'fake_node: sample_rate_hz = -1 is outside [1000, 51200] Hz'
 
 

@@ -1,4 +1,4 @@
-"""One rosbag2 file (MCAP storage) written from serialized CDR messages."""
+"""One rosbag2 file (MCAP storage) written from serialized CDR messages, every chunk sealed with its CRC."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from types import TracebackType
 
 from rosbags.rosbag2 import StoragePlugin, Writer
 
+from brake_bench.bag.mcap_split import seal_chunk_crcs
 from brake_bench.bag.typestore import bench_typestore
 from brake_bench.errors import BenchError
 
@@ -25,6 +26,7 @@ class BagWriter:
         self._connections: dict[str, object] = {}
         self._store = bench_typestore()
         self._writer.open()
+        self._closed = False
         self.messages = 0
         self.bytes = 0
 
@@ -44,8 +46,13 @@ class BagWriter:
         self.bytes += len(data)
 
     def close(self) -> None:
-        """Finish the bag: MCAP summary and metadata.yaml are written only here."""
+        """Finish the bag: MCAP summary and metadata.yaml are written only here, then every chunk's CRC."""
+        if self._closed:
+            return
+        self._closed = True
         self._writer.close()
+        for mcap in self.path.glob('*.mcap'):
+            seal_chunk_crcs(mcap)
 
     def __enter__(self) -> BagWriter:
         return self

@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from brake_bench.controller.squeals import is_microphone_squeal
-from brake_bench.errors import BenchError
+from brake_bench.errors import BenchError, BenchFailedError
 
 FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
 
@@ -148,13 +148,13 @@ class BenchSession:
         return names & set(self.node.get_node_names())
 
     def call(self, service: str, srv_type: Any, request: Any, timeout_s: float = 10.0) -> Any:
-        """Call a service (async, waited on here); raises BenchError when it is absent or silent."""
+        """Call a service (async, waited on here); raises BenchFailedError when it is absent or silent."""
         from brake_bench_ros import ServiceCallError, call_service
 
         try:
             return call_service(self.node, service, srv_type, request, timeout_s)
         except ServiceCallError as exc:
-            raise BenchError(str(exc)) from exc
+            raise BenchFailedError(str(exc)) from exc
 
     def start(self, matrix: str, run_id: str, ready_timeout_s: float = 30.0) -> str:
         """Start a matrix, retrying while the controller says the bench is not ready yet; returns the run id."""
@@ -227,11 +227,11 @@ class BenchSession:
                 return None
             if alive is not None and not alive():
                 msg = 'a node of the graph died during the run (see the node logs)'
-                raise BenchError(msg)
+                raise BenchFailedError(msg)
             if time.monotonic() > deadline:
                 self.stop(f'timeout after {timeout_s:g} s')
                 msg = f'run {run_id} did not finish within {timeout_s:g} s of wall time; stopped'
-                raise BenchError(msg)
+                raise BenchFailedError(msg)
 
     def run_matrix(
         self,

@@ -162,75 +162,101 @@ class ChunkMerger:
             self._flush(channel)
 
 
-def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) -> Any:
-    """Analyse one bench recording: every SignalChunk through the detector in recorded order, split by step."""
+def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, quiet: bool = False) -> Any:
+    """Analyse one bench recording split by split: every intact SignalChunk through the detector, split by step.
+
+    A damaged split or chunk is named on stderr (one line each) and in the analysis (its span a gap); the steps
+    it overlaps say so in their outcome, so a lost split never reads as a silent brake application.
+    """
     import numpy as np
 
-    from brake_bench.bag import open_recording
+    from brake_bench.bag import Damage, RecordingReader
     from brake_bench.errors import BenchError
-    from brake_bench.recording.runlog import RunLog, read_index
+    from brake_bench.recording.runlog import RunLog, StepSpan, read_index
     from squeal_detector.detector import Chunk
-    from squeal_detector.offline.analysis import RecordingAnalyzer, Step
+    from squeal_detector.offline.analysis import DataDamage, RecordingAnalyzer, Step
     from squeal_detector.operating_point import OperatingPoint
 
-    with open_recording(path) as reader:
-        topics = {c.topic: c.msgtype for c in reader.connections}
-        if SIGNAL_CHUNK not in topics.values():
-            msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
-            raise BenchError(msg)
-        wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
-        conns = [c for c in reader.connections if c.msgtype in wanted]
-        start_ns, end_ns = reader.start_time, reader.end_time
-        analyzer = RecordingAnalyzer(path.name, str(path), settings)
-        analyzer.metadata['topics'] = ', '.join(sorted(c.topic for c in conns))
-        runlog = RunLog()
-        merger = ChunkMerger(analyzer.chunk)
-        for i, (conn, timestamp_ns, raw) in enumerate(reader.messages(connections=conns)):
-            msgtype = conn.msgtype
-            msg = reader.deserialize(raw, msgtype)
-            if msgtype == SIGNAL_CHUNK:
-                merger.add(
-                    Chunk(
-                        msg.channel,
-                        msg.unit,
-                        float(msg.sample_rate_hz),
-                        int(msg.first_sample_index),
-                        _stamp_s(msg.header.stamp),
-                        np.asarray(msg.data),
-                        float(msg.full_scale),
-                    )
-                )
-            elif msgtype == OPERATING_POINT:
-                analyzer.operating_point(
+    def named(damage: Damage) -> None:
+        if not quiet:
+            print(f'  {path.name}/{damage.line()}', file=sys.stderr, flush=True)
+
+    reader = RecordingReader(path, on_damage=named)
+    topics = reader.topics
+    if SIGNAL_CHUNK not in topics.values():
+        msg = f'{path}: no SignalChunk topic recorded in its readable splits (topics: {sorted(topics)})'
+        raise BenchError(msg)
+    wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
+    selected = sorted(t for t, m in topics.items() if m in wanted)
+    start_ns, end_ns = reader.start_ns, reader.end_ns
+    analyzer = RecordingAnalyzer(path.name, str(path), settings)
+    analyzer.metadata['topics'] = ', '.join(selected)
+    runlog = RunLog()
+    merger = ChunkMerger(analyzer.chunk)
+    for i, raw in enumerate(reader.messages(selected)):
+        msgtype = raw.msgtype
+        timestamp_ns = raw.timestamp_ns
+        try:
+            msg = reader.deserialize(raw)
+        except Exception as exc:  # CRC-less chunks can still hold a message that does not decode
+            what = f'a {raw.topic} message does not decode ({exc}); dropped'
+            reader.note_damage(Damage(path.name, what, raw.timestamp_ns, raw.timestamp_ns, 1))
+            continue
+        if msgtype == SIGNAL_CHUNK:
+            merger.add(
+                Chunk(
+                    msg.channel,
+                    msg.unit,
+                    float(msg.sample_rate_hz),
+                    int(msg.first_sample_index),
                     _stamp_s(msg.header.stamp),
-                    OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)),
+                    np.asarray(msg.data),
+                    float(msg.full_scale),
                 )
-            elif msgtype == FLUID_PRESSURE:
-                analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
-            elif msgtype == BENCH_STATUS:
-                stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
-                runlog.update(
-                    stamp_ns,
-                    run_id=msg.run_id,
-                    matrix=msg.matrix_name,
-                    step_index=msg.step_index,
-                    state=msg.state,
-                    state_name=msg.state_name,
-                    pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                    speed_setpoint_rpm=msg.speed_setpoint_rpm,
-                    message=msg.message,
-                )
-            if progress is not None and i % 200 == 0 and end_ns > start_ns:
-                progress((timestamp_ns - start_ns) / (end_ns - start_ns))
+            )
+        elif msgtype == OPERATING_POINT:
+            analyzer.operating_point(
+                _stamp_s(msg.header.stamp),
+                OperatingPoint(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, bool(msg.stale)),
+            )
+        elif msgtype == FLUID_PRESSURE:
+            analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+        elif msgtype == BENCH_STATUS:
+            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
+            runlog.update(
+                stamp_ns,
+                run_id=msg.run_id,
+                matrix=msg.matrix_name,
+                step_index=msg.step_index,
+                state=msg.state,
+                state_name=msg.state_name,
+                pressure_setpoint_bar=msg.pressure_setpoint_bar,
+                speed_setpoint_rpm=msg.speed_setpoint_rpm,
+                message=msg.message,
+            )
+        if progress is not None and i % 200 == 0 and end_ns > start_ns:
+            progress((timestamp_ns - start_ns) / (end_ns - start_ns))
     merger.flush()
     spans = runlog.steps
-    if not spans and path.is_dir():
+    if path.is_dir() and (not spans or any(d.lost for d in reader.damage)):
+        # The recorder's index knows every step even where the recorded /bench/status was lost.
         try:
-            from brake_bench.recording.runlog import StepSpan
-
-            spans = [StepSpan(**s) for s in read_index(path).get('steps', [])]
-        except Exception:
-            spans = []
+            indexed = [StepSpan(**s) for s in read_index(path).get('steps', [])]
+        except (BenchError, TypeError, ValueError):
+            indexed = []
+        spans = indexed or spans
+    gaps = [d for d in reader.damage if d.lost]
+    analyzer.damage = [
+        DataDamage(
+            d.line(),
+            d.start_ns * 1e-9 if d.start_ns is not None else math.nan,
+            d.end_ns * 1e-9 if d.end_ns is not None else math.nan,
+            d.messages_lost,
+        )
+        for d in reader.damage
+    ]
+    if reader.chunks_unchecked:
+        analyzer.metadata['chunks_without_crc'] = str(reader.chunks_unchecked)
     steps = [
         Step(
             s.run_id,
@@ -240,29 +266,62 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
             s.pressure_setpoint_bar,
             s.speed_setpoint_rpm,
             s.matrix,
-            s.outcome,
+            _with_gaps(s.outcome, s.start_ns, s.end_ns, gaps),
         )
         for s in spans
     ]
     return analyzer.finish(steps)
 
 
+def _with_gaps(outcome: str, start_ns: int, end_ns: int, gaps: list[Any]) -> str:
+    """The step's outcome, with the data lost inside it named ('DONE; data lost: 4.2 s (split_00002: ...)')."""
+    inside = [g for g in gaps if None not in (g.start_ns, g.end_ns) and g.start_ns < end_ns and g.end_ns > start_ns]
+    if not inside:
+        return outcome
+    lost_s = sum((min(g.end_ns, end_ns) - max(g.start_ns, start_ns)) * 1e-9 for g in inside)
+    note = f'data lost: {lost_s:.1f} s ({"; ".join(g.file for g in inside)})'
+    return f'{outcome}; {note}' if outcome else note
+
+
 def _is_bag(path: Path) -> bool:
     return path.is_dir() or path.suffix in {'.mcap', '.db3'}
+
+
+def check_out_dir(out: Path) -> None:
+    """Refuse, before any analysis, a --out that names a file or a place that cannot be written."""
+    import os
+
+    from brake_bench.errors import BenchError
+
+    if out.exists() and not out.is_dir():
+        msg = f'--out {out}: exists and is not a folder'
+        raise BenchError(msg)
+    existing = out
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        msg = f'--out {out}: cannot be created: {existing} is a file, not a folder'
+        raise BenchError(msg)
+    if not os.access(existing, os.W_OK | os.X_OK):
+        msg = f'--out {out}: cannot write in {existing} (permission denied or read-only)'
+        raise BenchError(msg)
 
 
 def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is reported by name and skipped); 0 if all were analysed."""
     from brake_bench.errors import BenchError
-    from squeal_detector.errors import DetectorError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
     from squeal_detector.offline.outputs import write_outputs
 
-    try:
-        settings = _settings(args.config)
-    except (BenchError, DetectorError) as exc:
-        print(f'brake-bench analyze: bad detector settings: {exc}', file=sys.stderr)
-        return 2
+    settings = _settings(args.config)
+    for option, value in (
+        ('--sensitivity-mv-per-pa', args.sensitivity_mv_per_pa),
+        ('--sensitivity-mv-per-g', args.sensitivity_mv_per_g),
+    ):
+        if value is not None and not (0 < value < math.inf):
+            msg = f'{option} = {value!r}: the sensitivity must be a positive, finite number of mV'
+            raise BenchError(msg)
+    check_out_dir(args.out)
     channels = [c.strip() for c in args.channels.split(',') if c.strip()]
     analyses, failures = [], []
     seen: dict[str, int] = {}
@@ -284,11 +343,11 @@ def run(args: argparse.Namespace) -> int:
                     progress=progress,
                 )
             elif _is_bag(path):
-                analysis = analyze_bag(path, settings, progress)
+                analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
             else:
                 msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
                 raise BenchError(msg)
-        except (BenchError, DetectorError, OSError, ValueError, KeyError) as exc:
+        except (BenchError, OSError) as exc:
             text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
             print(f'brake-bench analyze: {text}', file=sys.stderr, flush=True)
             failures.append((str(path), text))
@@ -308,8 +367,8 @@ def run(args: argparse.Namespace) -> int:
                 flush=True,
             )
     if not analyses:
-        print('brake-bench analyze: nothing could be analysed', file=sys.stderr)
-        return 2
+        msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
+        raise BenchError(msg)
     files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
     print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
     return 1 if failures else 0

@@ -80,6 +80,7 @@ def _print_modes(modes, header: str) -> None:
 
 
 def _sweep(args: argparse.Namespace) -> int:
+    from cea_predictor.errors import CeaError
     from cea_predictor.grid import DEFAULT_AXES, default_table_path, parse_axis
     from cea_predictor.table import sweep
 
@@ -91,7 +92,11 @@ def _sweep(args: argparse.Namespace) -> int:
         ('disc_temperature_c', args.temperature_c),
     ):
         if text is not None:
-            axes[name] = parse_axis(text)
+            try:
+                axes[name] = parse_axis(text)
+            except ValueError as exc:
+                msg = f'axis {name} = {text!r}: {exc}'
+                raise CeaError(msg) from exc
     total = 1
     for v in axes.values():
         total *= len(v)
@@ -180,25 +185,19 @@ def _query(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen action; 2 on bad input (the message names the field)."""
-    from cea_predictor.errors import CeaError
+    if args.cea_action == 'sweep':
+        return _sweep(args)
+    if args.cea_action == 'query':
+        return _query(args)
+    if args.cea_action == 'import':
+        from cea_predictor.abaqus import import_manifest
 
-    try:
-        if args.cea_action == 'sweep':
-            return _sweep(args)
-        if args.cea_action == 'query':
-            return _query(args)
-        if args.cea_action == 'import':
-            from cea_predictor.abaqus import import_manifest
-
-            table = import_manifest(args.manifest)
-            path = table.save(args.out)
-            print(f'wrote {path}: {table.shape[:4]} grid from Abaqus, id {table.table_id}')
-            return 0
-        from cea_predictor.plots import thesis_figures
-
-        for p in thesis_figures(args.out):
-            print(p)
+        table = import_manifest(args.manifest)
+        path = table.save(args.out)
+        print(f'wrote {path}: {table.shape[:4]} grid from Abaqus, id {table.table_id}')
         return 0
-    except (CeaError, ValueError) as exc:
-        print(f'brake-bench cea {args.cea_action}: {exc}', file=sys.stderr)
-        return 2
+    from cea_predictor.plots import thesis_figures
+
+    for p in thesis_figures(args.out):
+        print(p)
+    return 0

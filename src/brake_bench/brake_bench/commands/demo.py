@@ -9,6 +9,7 @@ the sim-to-real gap diagnosis to the report, and prints where everything is.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from pathlib import Path
 
@@ -62,22 +63,21 @@ def run(args: argparse.Namespace) -> int:
 
     from brake_bench.bringup import Graph, load_bringup
     from brake_bench.campaign.session import BenchSession, prepare_params, recording_summary
-    from brake_bench.errors import BenchError
+    from brake_bench.errors import BenchError, BenchFailedError
 
     wall0 = time.monotonic()
     out: Path = args.out.expanduser().resolve()
-    if out.exists() and any(out.iterdir()):
-        print(f'brake-bench demo: {out} exists and is not empty; choose a new --out', file=sys.stderr)
-        return 2
-    if args.rate < 0:
-        print(f'brake-bench demo: --rate must be >= 0, got {args.rate}', file=sys.stderr)
-        return 2
-    try:
-        params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed)
-        config = load_bringup(params)
-    except BenchError as exc:
-        print(f'brake-bench demo: {exc}', file=sys.stderr)
-        return 2
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        msg = f'{out} exists and is not an empty folder; choose a new --out'
+        raise BenchError(msg)
+    if not (0 <= args.rate < math.inf):
+        msg = f'--rate must be a finite number >= 0, got {args.rate}'
+        raise BenchError(msg)
+    if not (0 < args.timeout_s < math.inf):
+        msg = f'--timeout-s must be a finite number of seconds > 0, got {args.timeout_s}'
+        raise BenchError(msg)
+    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed)
+    config = load_bringup(params)
     for name, module in skipped:
         print(f'brake-bench demo: node {name} ({module}) is not installed: running without it')
 
@@ -100,11 +100,8 @@ def run(args: argparse.Namespace) -> int:
         missing = graph.wait_ready(session.nodes_up, config.startup_timeout_s + 20.0)
         if missing or graph.dead():
             dead = ', '.join(f'{p.spec.name} (exit {p.returncode}, log {p.log_path})' for p in graph.dead())
-            print(
-                f'brake-bench demo: graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}',
-                file=sys.stderr,
-            )
-            return 1
+            msg = f'graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}'
+            raise BenchFailedError(msg)
         final = session.run_matrix(
             args.matrix,
             run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
@@ -114,9 +111,6 @@ def run(args: argparse.Namespace) -> int:
             log=lambda line: print(line, flush=True),
         )
         time.sleep(1.0)  # the recorder receives the last messages
-    except BenchError as exc:
-        print(f'brake-bench demo: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
         codes = graph.stop()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 HELP = 'Play a recording (bag or folder of split bags) into the running graph with /clock; run nodes with sim time.'
@@ -49,19 +50,14 @@ def player_ros_args(args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the player node in this process until the recording has been played."""
-    import sys
-
     from brake_bench.bag import bag_paths
-    from brake_bench.cli import exit_code
+    from brake_bench.errors import BenchError
 
-    if not args.rate > 0:
-        print(f'brake-bench play: --rate must be > 0 (1.0 = real time), got {args.rate}', file=sys.stderr)
-        return 2
+    if not (0 < args.rate < math.inf):
+        msg = f'--rate must be a finite number > 0 (1.0 = real time), got {args.rate}'
+        raise BenchError(msg)
+    bag_paths(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
+    from brake_bench.nodes.player import main
 
-    def play() -> None:
-        bag_paths(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
-        from brake_bench.nodes.player import main
-
-        main(['brake-bench-play', *player_ros_args(args)])
-
-    return exit_code('play', play)
+    main(['brake-bench-play', *player_ros_args(args)])
+    return 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 HELP = 'Record every bench topic (config/bench.yaml bench_recorder section) to split MCAP bags until Ctrl-C.'
@@ -55,12 +56,11 @@ def recorder_ros_args(args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the recorder node in this process; Ctrl-C or SIGTERM closes the recording complete."""
-    import sys
-
-    from brake_bench.cli import exit_code
+    from brake_bench.errors import BenchError
     from brake_bench.nodes.recorder import main
 
-    if args.split_s is not None and not args.split_s > 0:
-        print(f'brake-bench record: --split-s must be > 0 s, got {args.split_s}', file=sys.stderr)
-        return 2
-    return exit_code('record', lambda: main(['brake-bench-record', *recorder_ros_args(args)]))
+    if args.split_s is not None and not (0 < args.split_s < math.inf):
+        msg = f'--split-s must be a finite number of seconds > 0, got {args.split_s}'
+        raise BenchError(msg)
+    main(['brake-bench-record', *recorder_ros_args(args)])
+    return 0

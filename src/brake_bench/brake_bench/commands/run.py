@@ -37,23 +37,16 @@ def run(args: argparse.Namespace) -> int:
     from brake_bench.errors import BenchError
 
     if not args.timeout_s > 0:
-        print(f'brake-bench run: --timeout-s must be > 0 s, got {args.timeout_s}', file=sys.stderr)
-        return 2
+        msg = f'--timeout-s must be > 0 s, got {args.timeout_s}'
+        raise BenchError(msg)
     stop = threading.Event()
     previous = {s: signal.signal(s, lambda _n, _f: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     run_id = args.run_id or f'{Path(args.matrix).stem}_{time.strftime("%Y%m%d_%H%M%S")}'
     session = BenchSession()
     try:
-        try:
-            run_id = session.start(args.matrix, run_id, ready_timeout_s=args.wait_s)
-        except BenchError as exc:
-            print(f'brake-bench run: {exc}', file=sys.stderr)
-            return 2
+        run_id = session.start(args.matrix, run_id, ready_timeout_s=args.wait_s)
         print(f'run {run_id}: matrix {args.matrix!r} started', flush=True)
         final = session.wait_final(run_id, args.timeout_s, stop=stop, log=lambda line: print(line, flush=True))
-    except BenchError as exc:
-        print(f'brake-bench run: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
         for sig, handler in previous.items():

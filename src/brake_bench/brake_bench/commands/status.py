@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 HELP = "Print the bench controller's state, run, step and progress."
 
@@ -15,16 +14,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(_args: argparse.Namespace) -> int:
     """Print one status line; 1 when the controller does not answer."""
     from brake_bench.campaign.session import BenchSession
-    from brake_bench.errors import BenchError
     from brake_bench_msgs.srv import GetBenchStatus
     from brake_bench_ros import Topics
 
     session = BenchSession()
     try:
         s = session.call(Topics.GET_STATUS, GetBenchStatus, GetBenchStatus.Request()).status
-    except BenchError as exc:
-        print(f'brake-bench status: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
     step = f'step {s.step_index + 1}/{s.step_count}' if s.step_count else 'no step'

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 HELP = 'Stop the bench run in progress: pressure released, motor stopped (always accepted).'
 
@@ -16,14 +15,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Ask the controller to stop; 0 when it answered, 1 when it is not there."""
     from brake_bench.campaign.session import BenchSession
-    from brake_bench.errors import BenchError
 
     session = BenchSession()
     try:
         session.stop(args.reason)
-    except BenchError as exc:
-        print(f'brake-bench stop: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
     print(f'stop requested: {args.reason}')

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 import pytest
 
-from brake_bench.cli import add_command_modules, comma_list, exit_code
-from brake_bench.errors import BenchError
+from brake_bench.cli import add_command_modules, comma_list, main
+from brake_bench.errors import BenchError, BenchFailedError
 
 
 def test_comma_list_strips_and_drops_empty_items() -> None:
@@ -16,18 +15,40 @@ def test_comma_list_strips_and_drops_empty_items() -> None:
     assert comma_list('') == []
 
 
-def test_exit_code_of_an_action(capsys: pytest.CaptureFixture[str]) -> None:
-    """BenchError: one line naming the command and 2; SystemExit: its code; a normal return: 0."""
+@pytest.mark.parametrize(
+    ('error', 'code', 'line'),
+    [
+        (BenchError('rate = -1 must be > 0'), 2, 'brake-bench stop: rate = -1 must be > 0'),
+        (
+            BenchFailedError('service /bench/stop_run not available'),
+            1,
+            'brake-bench stop: service /bench/stop_run not available',
+        ),
+        (IsADirectoryError(21, 'Is a directory', 'out.csv'), 2, 'brake-bench stop: out.csv: Is a directory'),
+        (
+            ZeroDivisionError('float division by zero'),
+            1,
+            'brake-bench stop: internal error (ZeroDivisionError: float division by zero); '
+            'please report it, BRAKE_BENCH_TRACEBACK=1 shows where',
+        ),
+        (SystemExit(3), 3, ''),
+    ],
+)
+def test_main_is_the_one_place_errors_become_exit_codes(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], error: BaseException, code: int, line: str
+) -> None:
+    """BenchError: one line and 2; BenchFailedError: one line and 1; OSError: path and reason, 2; a defect: 1."""
+    from brake_bench.commands import stop
 
-    def refuse() -> None:
-        msg = 'rate = -1 must be > 0'
-        raise BenchError(msg)
+    def fail(_args: argparse.Namespace) -> int:
+        raise error
 
-    assert exit_code('play', refuse) == 2
-    assert capsys.readouterr().err == 'brake-bench play: rate = -1 must be > 0\n'
-    assert exit_code('play', lambda: sys.exit(3)) == 3
-    assert exit_code('play', sys.exit) == 0
-    assert exit_code('play', lambda: None) == 0
+    monkeypatch.delenv('BRAKE_BENCH_TRACEBACK', raising=False)
+    monkeypatch.setattr(stop, 'run', fail)
+    assert main(['stop']) == code
+    err = capsys.readouterr().err
+    assert err == (f'{line}\n' if line else '')
+    assert 'Traceback' not in err
 
 
 def test_add_command_modules_registers_installed_modules_only() -> None:

@@ -264,7 +264,7 @@ def _make() -> list[Node]:
 
 def main(args: list[str] | None = None) -> int:
     """Run the simulated bench with both drivers in this process."""
-    return run_node(_make, args, name='bench_drivers', config_errors=(DriverError,))
+    return run_node(_make, args, name='bench_drivers')
 
 
 if __name__ == '__main__':

@@ -297,7 +297,7 @@ class CanDriver(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the CAN driver alone (hardware bench or CAN log replay)."""
-    return run_node(CanDriver, args, name='can_driver', config_errors=(DriverError,))
+    return run_node(CanDriver, args, name='can_driver')
 
 
 if __name__ == '__main__':

@@ -259,7 +259,7 @@ class DaqDriver(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the DAQ driver alone (hardware bench or file replay)."""
-    return run_node(DaqDriver, args, name='daq_driver', config_errors=(DriverError,))
+    return run_node(DaqDriver, args, name='daq_driver')
 
 
 if __name__ == '__main__':

@@ -123,7 +123,7 @@ class PredictorNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the predictor node until SIGINT/SIGTERM."""
-    return run_node(PredictorNode, args, name='cea_predictor', config_errors=(CeaError,))
+    return run_node(PredictorNode, args, name='cea_predictor')
 
 
 if __name__ == '__main__':

@@ -283,7 +283,7 @@ def _warm_up(settings: DetectorSettings) -> None:
 
 def main(args: list[str] | None = None) -> int:
     """Run the squeal detector until SIGINT/SIGTERM."""
-    return run_node(SquealDetectorNode, args, name='squeal_detector', config_errors=(DetectorError,))
+    return run_node(SquealDetectorNode, args, name='squeal_detector')
 
 
 if __name__ == '__main__':

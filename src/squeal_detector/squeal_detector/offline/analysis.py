@@ -34,6 +34,22 @@ class Step:
     outcome: str = ''
 
 
+@dataclass(frozen=True)
+class DataDamage:
+    """A part of a recording that is lost or unreadable (a damaged split or chunk, a truncated file).
+
+    Its span is a gap in the analysis: nothing in it was heard or missed, it was not there to analyse.
+    """
+
+    what: str
+    """What is damaged and how, naming the file (e.g. 'split_00002/split_00002_0.mcap: truncated')."""
+    start_s: float = math.nan
+    """Start of the span lost [s] in the recording's time base (NaN when unknown)."""
+    end_s: float = math.nan
+    messages_lost: int = 0
+    """Messages known to be lost (from the file's index; 0 when unknown)."""
+
+
 @dataclass
 class ChannelStats:
     """What a channel held: rate, frames, and the quality problems met."""
@@ -71,6 +87,8 @@ class RecordingAnalysis:
     elapsed_s: float = 0.0
     """Wall time the analysis took [s]."""
     metadata: dict[str, str] = field(default_factory=dict)
+    damage: list[DataDamage] = field(default_factory=list)
+    """Damaged or missing parts of the recording; their spans were not analysed."""
 
     @property
     def sound_events(self) -> list[SquealEvent]:
@@ -106,6 +124,7 @@ class RecordingAnalyzer:
         self._line: list[float] = []
         self._started = time.perf_counter()
         self.metadata: dict[str, str] = {}
+        self.damage: list[DataDamage] = []
 
     def chunk(self, chunk: Chunk) -> None:
         """Analyse one chunk."""
@@ -175,4 +194,16 @@ class RecordingAnalyzer:
             steps=list(steps),
             elapsed_s=time.perf_counter() - self._started,
             metadata=dict(self.metadata),
+            damage=list(self.damage),
         )
+
+
+def damage_line(damage: DataDamage, t0_s: float = 0.0) -> str:
+    """One line on a damage: what, the span lost (seconds from t0_s) when known, the messages lost when known."""
+    span = (
+        f'; gap {damage.start_s - t0_s:.3f}-{damage.end_s - t0_s:.3f} s ({damage.end_s - damage.start_s:.3f} s)'
+        if math.isfinite(damage.start_s) and math.isfinite(damage.end_s)
+        else ''
+    )
+    lost = f', {damage.messages_lost} messages lost' if damage.messages_lost else ''
+    return f'{damage.what}{span}{lost}'

@@ -10,11 +10,16 @@ import numpy as np
 
 from squeal_detector.detector import Chunk
 from squeal_detector.errors import DetectorError
-from squeal_detector.offline.analysis import RecordingAnalysis, RecordingAnalyzer
+from squeal_detector.offline.analysis import DataDamage, RecordingAnalysis, RecordingAnalyzer
 from squeal_detector.settings import DetectorSettings
 
 AUDIO_SUFFIXES = ('.wav', '.flac')
 STANDARD_GRAVITY = 9.80665
+P_REF_PA = 20e-6
+MAX_SPL_DB = 194.0
+"""The loudest undistorted sound air carries (an RMS of about one atmosphere); louder samples mean a wrong scale."""
+MAX_PLAUSIBLE_PA = math.sqrt(2.0) * P_REF_PA * 10.0 ** (MAX_SPL_DB / 20.0)
+"""Peak [Pa] of a tone at MAX_SPL_DB: a microphone sample beyond it is refused."""
 _BLOCK_S = 60.0
 _INTERLEAVE_S = 2.0
 
@@ -40,6 +45,7 @@ def analyze_audio_file(
     """
     import soundfile
 
+    settings = settings if settings is not None else DetectorSettings()
     try:
         info = soundfile.info(str(path))
     except Exception as exc:
@@ -51,21 +57,33 @@ def analyze_audio_file(
         msg = f'{path}: no channel names given for its {info.channels} channel(s)'
         raise DetectorError(msg)
     for name in names:
-        if unit_of(name) == 'Pa':
-            sens = sensitivity_mv_per_pa
-            scales.append(1.0 if sens is None else 1000.0 / sens)
-        else:
-            sens = sensitivity_mv_per_g
-            scales.append(1.0 if sens is None else 1000.0 * STANDARD_GRAVITY / sens)
+        sens = sensitivity_mv_per_pa if unit_of(name) == 'Pa' else sensitivity_mv_per_g
         if sens is not None and not (math.isfinite(sens) and sens > 0.0):
             msg = f'sensitivity for channel {name!r} must be a positive number of mV, got {sens!r}'
             raise DetectorError(msg)
+        if unit_of(name) == 'Pa':
+            scales.append(1.0 if sens is None else 1000.0 / sens)
+        else:
+            scales.append(1.0 if sens is None else 1000.0 * STANDARD_GRAVITY / sens)
+    fs = float(info.samplerate)
+    refuse_unanalysable(path, fs, int(info.frames), settings)
     pcm = info.subtype.startswith('PCM')
     analyzer = RecordingAnalyzer(path.name, str(path), settings)
     analyzer.metadata.update({'format': info.format, 'subtype': info.subtype, 'channels': str(info.channels)})
-    fs = float(info.samplerate)
+    truncated = wav_truncation(path)
+    if truncated is not None:
+        declared, present = truncated
+        analyzer.damage.append(
+            DataDamage(
+                f'{path.name}: truncated: its header declares {declared} frames ({declared / fs:.3f} s), '
+                f'the file holds {present} ({present / fs:.3f} s)',
+                present / fs,
+                declared / fs,
+            )
+        )
     block = max(1, round(_BLOCK_S * fs))
     index = 0
+    finite = [0] * len(names)
     try:
         with soundfile.SoundFile(str(path)) as f:
             for data in f.blocks(blocksize=block, dtype='float64', always_2d=True):
@@ -75,16 +93,13 @@ def analyze_audio_file(
                     part = data[lo : lo + step]
                     for c, name in enumerate(names):
                         full_scale = scales[c] * (1.0 - 2.0**-15) if pcm else 0.0
+                        samples = part[:, c] * scales[c]
+                        ok = np.isfinite(samples)
+                        finite[c] += int(np.count_nonzero(ok))
+                        if unit_of(name) == 'Pa':
+                            _refuse_implausible(path, name, samples, ok, (index + lo) / fs, fs)
                         analyzer.chunk(
-                            Chunk(
-                                name,
-                                unit_of(name),
-                                fs,
-                                index + lo,
-                                (index + lo) / fs,
-                                part[:, c] * scales[c],
-                                full_scale,
-                            )
+                            Chunk(name, unit_of(name), fs, index + lo, (index + lo) / fs, samples, full_scale)
                         )
                 index += len(data)
                 if progress is not None and info.frames:
@@ -94,7 +109,80 @@ def analyze_audio_file(
     except Exception as exc:
         msg = f'{path}: read failed after {index} samples: {exc}'
         raise DetectorError(msg) from exc
+    for c, name in enumerate(names):
+        if finite[c] == 0:
+            msg = f'{path}: channel {name!r} has no finite sample ({index} samples, all NaN or inf): nothing to analyse'
+            raise DetectorError(msg)
     return analyzer.finish()
+
+
+def refuse_unanalysable(path: Path, sample_rate_hz: float, frames: int, settings: DetectorSettings) -> None:
+    """Refuse a file the detector cannot analyse: shorter than one STFT window, or squeal band above Nyquist."""
+    window = round(settings.window_length_s * sample_rate_hz)
+    if frames < window:
+        msg = (
+            f'{path}: too short to analyse: {frames} samples ({frames / sample_rate_hz:.3f} s) is less than one '
+            f'STFT window of window_length_s = {settings.window_length_s:g} s ({window} samples)'
+        )
+        raise DetectorError(msg)
+    nyquist = sample_rate_hz / 2.0
+    if settings.squeal_f_min_hz >= nyquist:
+        msg = (
+            f'{path}: sample rate {sample_rate_hz:g} Hz: the squeal band from squeal_f_min_hz = '
+            f'{settings.squeal_f_min_hz:g} Hz lies above its Nyquist frequency {nyquist:g} Hz'
+        )
+        raise DetectorError(msg)
+
+
+def _refuse_implausible(
+    path: Path, channel: str, samples: np.ndarray, finite: np.ndarray, t0_s: float, sample_rate_hz: float
+) -> None:
+    if not finite.any():
+        return
+    magnitude = np.abs(np.where(finite, samples, 0.0))
+    i = int(np.argmax(magnitude))
+    peak = float(magnitude[i])
+    if peak > MAX_PLAUSIBLE_PA:
+        level = 20.0 * math.log10(peak / math.sqrt(2.0) / P_REF_PA)
+        msg = (
+            f'{path}: channel {channel!r} at {t0_s + i / sample_rate_hz:.3f} s: a sample of {peak:.3g} Pa '
+            f'(the peak of a {level:.0f} dB SPL tone) is above {MAX_SPL_DB:g} dB SPL, the loudest sound air '
+            'carries: wrong scale or sensitivity?'
+        )
+        raise DetectorError(msg)
+
+
+def wav_truncation(path: Path) -> tuple[int, int] | None:
+    """(frames the WAV header declares, frames the file holds) when its data chunk is cut short, else None.
+
+    libsndfile reads a cut WAV without a word, as if it were complete; the RIFF header says how long it was.
+    A data size of 0 or 0xFFFFFFFF (a writer that never went back to fill it in) declares nothing.
+    """
+    if path.suffix.lower() != '.wav':
+        return None
+    size = path.stat().st_size
+    with path.open('rb') as f:
+        head = f.read(12)
+        if len(head) < 12 or head[:4] != b'RIFF' or head[8:12] != b'WAVE':
+            return None
+        block_align = 0
+        while True:
+            chunk = f.read(8)
+            if len(chunk) < 8:
+                return None
+            cid, length = chunk[:4], int.from_bytes(chunk[4:], 'little')
+            if cid == b'fmt ':
+                fmt = f.read(length + (length & 1))
+                block_align = int.from_bytes(fmt[12:14], 'little') if len(fmt) >= 14 else 0
+                continue
+            if cid == b'data':
+                if not block_align or length in (0, 0xFFFFFFFF):
+                    return None
+                present = max(0, size - f.tell())
+                if present >= length:
+                    return None
+                return length // block_align, present // block_align
+            f.seek(length + (length & 1), 1)
 
 
 def is_audio_file(path: Path) -> bool:

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from squeal_detector.errors import DetectorError
-from squeal_detector.offline.analysis import RecordingAnalysis
+from squeal_detector.offline.analysis import RecordingAnalysis, damage_line
 from squeal_detector.offline.runs import EventRow, RunRow
 
 REPORT_FILE = 'report.md'
@@ -141,6 +141,11 @@ def analysis_sections(
     )
     if failures:
         body += '\n\nNot analysed:\n\n' + '\n'.join(f'- `{name}`: {err}' for name, err in failures)
+    damage = [(a, d) for a in analyses for d in a.damage]
+    if damage:
+        body += '\n\nDamaged data (its spans are gaps, not analysed; the intact rest is):\n\n' + '\n'.join(
+            f'- `{a.source}`: {damage_line(d, a.t0_s)}' for a, d in damage
+        )
     sections.append(ReportSection('Recordings', body, images.get('spectrograms', [])))
     sq_rows = [
         [

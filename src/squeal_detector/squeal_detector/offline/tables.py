@@ -151,6 +151,7 @@ def recording_summary(analysis: RecordingAnalysis, runs: Sequence[RunRow]) -> di
         'applications': len(runs),
         'applications_with_squeal': sum(1 for r in runs if r.squeal),
         'metadata': analysis.metadata,
+        'damage': [vars(d) for d in analysis.damage],
     }
 
 
