@@ -28,12 +28,14 @@ def run_node(
     args: Sequence[str] | None = None,
     *,
     name: str = '',
+    until: Callable[[Sequence[Node]], bool] | None = None,
 ) -> int:
     """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
 
     A BenchError raised by `factory` or out of a callback is bad configuration or a failure of the bench: its
     message (which names the field and the value) is printed as `name: message` on stderr and its exit_code
-    (2 or 1) returned, after the nodes are closed and rclpy is shut down.
+    (2 or 1) returned, after the nodes are closed and rclpy is shut down. `until(nodes)` true ends the spin too
+    (a node with a finite job, the player).
 
     One executor thread: callbacks stay short and heavy work has threads of its own (plant, DAQ reader, CAN
     receiver). rclpy's multi-threaded executor busy-loops on ready entities whose callback group is busy and
@@ -59,7 +61,7 @@ def run_node(
         executor.add_node(node)
     code = 0
     try:
-        while not stop.is_set() and rclpy.ok():
+        while not stop.is_set() and rclpy.ok() and not (until is not None and until(nodes)):
             executor.spin_once(timeout_sec=0.1)
     except ExternalShutdownException:
         pass

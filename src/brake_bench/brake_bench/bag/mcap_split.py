@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import BinaryIO
 
 from mcap.data_stream import ReadDataStream
-from mcap.exceptions import McapError
+from mcap.exceptions import EndOfFile, McapError, RecordLengthLimitExceeded
 from mcap.reader import SeekingReader
 from mcap.records import Channel, Chunk, ChunkIndex, Message, MessageIndex, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
@@ -208,10 +208,12 @@ class McapSplit:
             except Exception as exc:  # the file is cut or garbled here: nothing after it can be found
                 offset = stream._stream.count
                 where = (
-                    f'cut short at byte {size} (a record runs past the end)'
-                    if offset >= size
+                    f'cut short: the file ends at byte {size}, inside a record'
+                    if offset >= size or isinstance(exc, EndOfFile | RecordLengthLimitExceeded)
                     else f'unreadable from byte {offset} of {size} ({_reason(exc)})'
                 )
+                if scan_only and number == 0 and not self.channels:
+                    raise McapError(where) from exc  # nothing readable at all: the split cannot be opened
                 if not scan_only:
                     self._damaged(
                         Damage(

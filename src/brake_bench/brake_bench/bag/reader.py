@@ -130,7 +130,7 @@ def list_splits(path: Path) -> SplitListing:
             listing.damage.append(Damage(_rel(p, root.resolve()), 'missing: listed, but no such file', start, end))
     listing.splits = sorted(by_path.values(), key=lambda s: s.name)
     for split in listing.splits:
-        if not split.has_metadata and split.listed_start_ns is None:
+        if not split.has_metadata:
             listing.damage.append(Damage(split.name, f'no {METADATA} beside it: read from the MCAP itself', lost=False))
     return listing
 
@@ -156,6 +156,8 @@ class RecordingReader:
                 what = f'cannot be opened ({exc}); skipped'
                 self.note_damage(Damage(f.name, what, f.listed_start_ns, f.listed_end_ns))
                 continue
+            if split.start_ns is None:
+                split.start_ns = f.listed_start_ns
             self._files[id(split)] = f
             self.splits.append(split)
         self.splits.sort(key=lambda s: (s.start_ns if s.start_ns is not None else 2**63, s.name))

@@ -166,7 +166,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
     """Analyse one bench recording split by split: every intact SignalChunk through the detector, split by step.
 
     A damaged split or chunk is named on stderr (one line each) and in the analysis (its span a gap); the steps
-    it overlaps say so in their outcome, so a lost split never reads as a silent brake application.
+    it overlaps say so (runs.csv data_lost_s), so a lost split never reads as a silent brake application.
     """
     import numpy as np
 
@@ -245,13 +245,13 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
         except (BenchError, TypeError, ValueError):
             indexed = []
         spans = indexed or spans
-    gaps = [d for d in reader.damage if d.lost]
     analyzer.damage = [
         DataDamage(
             d.line(),
             d.start_ns * 1e-9 if d.start_ns is not None else math.nan,
             d.end_ns * 1e-9 if d.end_ns is not None else math.nan,
             d.messages_lost,
+            d.lost,
         )
         for d in reader.damage
     ]
@@ -266,21 +266,11 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
             s.pressure_setpoint_bar,
             s.speed_setpoint_rpm,
             s.matrix,
-            _with_gaps(s.outcome, s.start_ns, s.end_ns, gaps),
+            s.outcome,
         )
         for s in spans
     ]
     return analyzer.finish(steps)
-
-
-def _with_gaps(outcome: str, start_ns: int, end_ns: int, gaps: list[Any]) -> str:
-    """The step's outcome, with the data lost inside it named ('DONE; data lost: 4.2 s (split_00002: ...)')."""
-    inside = [g for g in gaps if None not in (g.start_ns, g.end_ns) and g.start_ns < end_ns and g.end_ns > start_ns]
-    if not inside:
-        return outcome
-    lost_s = sum((min(g.end_ns, end_ns) - max(g.start_ns, start_ns)) * 1e-9 for g in inside)
-    note = f'data lost: {lost_s:.1f} s ({"; ".join(g.file for g in inside)})'
-    return f'{outcome}; {note}' if outcome else note
 
 
 def _is_bag(path: Path) -> bool:
@@ -308,7 +298,7 @@ def check_out_dir(out: Path) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Analyse every input (an unreadable one is reported by name and skipped); 0 if all were analysed."""
+    """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
     from brake_bench.errors import BenchError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
     from squeal_detector.offline.outputs import write_outputs
@@ -371,4 +361,10 @@ def run(args: argparse.Namespace) -> int:
         raise BenchError(msg)
     files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
     print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
-    return 1 if failures else 0
+    damaged = [a.source for a in analyses if any(d.lost for d in a.damage)]
+    if damaged:
+        print(
+            f'brake-bench analyze: data lost in {", ".join(damaged)}: the damage is named above and in the report',
+            file=sys.stderr,
+        )
+    return 1 if failures or damaged else 0

@@ -50,13 +50,13 @@ def player_ros_args(args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the player node in this process until the recording has been played."""
-    from brake_bench.bag import bag_paths
+    from brake_bench.bag import list_splits
     from brake_bench.errors import BenchError
 
     if not (0 < args.rate < math.inf):
         msg = f'--rate must be a finite number > 0 (1.0 = real time), got {args.rate}'
         raise BenchError(msg)
-    bag_paths(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
+    list_splits(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
     from brake_bench.nodes.player import main
 
     main(['brake-bench-play', *player_ros_args(args)])

@@ -3,27 +3,28 @@
 The detector and predictor (run with use_sim_time) then process old data as if it were live. Messages go
 out as the recorded CDR bytes (no deserialize round trip), paced on the steady clock by their bag time; /clock
 follows bag time. Recorded detector/predictor outputs are not republished by default, so the nodes under test
-produce them afresh.
+produce them afresh. The recording is read split by split: every damaged split or chunk is one warning line,
+the intact rest is played, and the last line says how much was skipped.
 """
 
 from __future__ import annotations
 
+import math
 import threading
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
-from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
-from brake_bench.bag import bag_paths, bench_typestore
-from brake_bench.errors import BenchError
+from brake_bench.bag import Damage, RecordingReader
+from brake_bench.errors import BenchError, BenchFailedError
 from brake_bench.nodes.recorder import message_class
+from brake_bench_ros import run_node
 
 DEFAULT_EXCLUDE = [
     '/clock',
@@ -53,35 +54,54 @@ class BenchPlayer(Node):
         if not str(self.bag) or str(self.bag) == '.':
             msg = 'parameter bag: give the recording to play (a bag folder or a folder of split bags)'
             raise BenchError(msg)
-        if not self.rate > 0.0:
-            msg = f'parameter rate must be > 0 (1.0 = real time), got {self.rate!r}'
+        if not (0.0 < self.rate < math.inf):
+            msg = f'parameter rate must be a finite number > 0 (1.0 = real time), got {self.rate!r}'
             raise BenchError(msg)
-        self.paths = bag_paths(self.bag)
-        self.reader = AnyReader(self.paths, default_typestore=bench_typestore())
-        self.reader.open()
-        self.connections = [
-            c for c in self.reader.connections if (not topics or c.topic in topics) and c.topic not in exclude
-        ]
-        if not self.connections:
-            msg = f'{self.bag}: none of its topics is selected for playback (topics={topics}, exclude={exclude})'
-            raise BenchError(msg)
+        self.reader = RecordingReader(self.bag, on_damage=self._warn_damage)
+        selected = {t: m for t, m in self.reader.topics.items() if (not topics or t in topics) and t not in exclude}
         qos = QoSProfile(depth=1000)
         self.pubs: dict[str, Any] = {}
-        for conn in self.connections:
-            if conn.topic not in self.pubs:
-                self.pubs[conn.topic] = self.create_publisher(message_class(conn.msgtype), conn.topic, qos)
+        for topic, msgtype in sorted(selected.items()):
+            try:
+                self.pubs[topic] = self.create_publisher(message_class(msgtype), topic, qos)
+            except BenchError as exc:
+                self._warn_damage(Damage(topic, f'not played: {exc}', lost=False))
+        if not self.pubs:
+            msg = f'{self.bag}: none of its topics is selected for playback (topics={topics}, exclude={exclude})'
+            raise BenchError(msg)
         self.clock_pub = self.create_publisher(Clock, '/clock', QoSProfile(depth=10)) if self.publish_clock else None
         self.wait_topics = [t for t in wait_topics if t in self.pubs]
         self.done = threading.Event()
         self.published = 0
         self.error: BaseException | None = None
-        duration = (self.reader.end_time - self.reader.start_time) * 1e-9
+        self.duration_s = (self.reader.end_ns - self.reader.start_ns) * 1e-9
         self.get_logger().info(
-            f'playing {self.bag} ({len(self.paths)} bag(s), {duration:.1f} s, '
-            f'{sum(c.msgcount for c in self.connections)} messages on {len(self.pubs)} topics) at {self.rate:g}x'
+            f'playing {self.bag} ({len(self.reader.splits)} readable split(s), {self.duration_s:.1f} s, '
+            f'{len(self.pubs)} topics) at {self.rate:g}x'
         )
+        self.create_timer(0.1, self._check_failed)
         self._thread = threading.Thread(target=self._play, name='bag-player', daemon=True)
         self._thread.start()
+
+    def _warn_damage(self, damage: Damage) -> None:
+        self.get_logger().warning(f'{self.bag.name}/{damage.line()}')
+
+    def _check_failed(self) -> None:
+        """In the executor: a failed playback ends the node through run_node (exit 1, one line)."""
+        if self.done.is_set() and self.error is not None:
+            msg = f'{self.bag}: playback failed after {self.published} messages: {self.error}'
+            raise BenchFailedError(msg)
+
+    def skipped(self) -> str:
+        """How much of the recording was not played, for the last line."""
+        r = self.reader
+        lost = [d for d in r.damage if d.lost]
+        if not lost:
+            return 'nothing skipped'
+        return (
+            f'skipped {len(lost)} damaged part(s): {r.chunks_dropped} chunk(s), {r.messages_lost} message(s) known '
+            f'lost, {r.gap_s:.1f} s of bench time'
+        )
 
     def _wait_for_subscribers(self) -> None:
         deadline = time.monotonic() + self.wait_timeout_s
@@ -103,12 +123,13 @@ class BenchPlayer(Node):
     def _play(self) -> None:
         try:
             self._wait_for_subscribers()
-            start_ns = self.reader.start_time
+            start_ns = self.reader.start_ns
             self._send_clock(start_ns)
             time.sleep(0.2)  # let /clock reach the nodes before the first message
             t0 = time.monotonic()
             last_clock_wall = 0.0
-            for conn, stamp_ns, raw in self.reader.messages(connections=self.connections):
+            for message in self.reader.messages(self.pubs):
+                stamp_ns = message.timestamp_ns
                 target = t0 + (stamp_ns - start_ns) * 1e-9 / self.rate
                 while True:
                     now = time.monotonic()
@@ -119,43 +140,25 @@ class BenchPlayer(Node):
                     if now >= target:
                         break
                     time.sleep(min(target - now, self.clock_period_s))
-                self.pubs[conn.topic].publish(bytes(raw))
+                self.pubs[message.topic].publish(message.data)
                 self.published += 1
-            self._send_clock(self.reader.end_time)
+            self._send_clock(self.reader.end_ns)
             time.sleep(self.linger_s)  # reliable delivery of the last messages
-            self.get_logger().info(f'playback done: {self.published} messages')
+            self.get_logger().info(f'playback done: {self.published} messages played, {self.skipped()}')
         except BaseException as exc:
             self.error = exc
             self.get_logger().error(f'playback failed: {exc}')
         finally:
             self.done.set()
 
-    def close(self) -> None:
-        """Close the bag reader."""
-        self.reader.close()
-
 
 def main(args: list[str] | None = None) -> None:
-    """Play the recording once and exit (0 when all was published)."""
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = BenchPlayer()
-        while rclpy.ok() and not node.done.is_set():
-            rclpy.spin_once(node, timeout_sec=0.1)
-        code = 1 if node.error is not None else 0
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
-    except BenchError as exc:
-        print(f'bench_player: {exc}', flush=True)
-        code = 2
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    raise SystemExit(code)
+    """Play the recording once and exit: 0 when it was played, 2 for a bad recording or parameter, 1 on failure."""
+
+    def played(nodes: Sequence[Node]) -> bool:
+        return all(n.done.is_set() and n.error is None for n in nodes if isinstance(n, BenchPlayer))
+
+    raise SystemExit(run_node(BenchPlayer, args, name='bench_player', until=played))
 
 
 if __name__ == '__main__':

@@ -227,7 +227,7 @@ class BenchRecorder(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Record until SIGINT/SIGTERM, then close the bag complete."""
-    raise SystemExit(run_node(BenchRecorder, args))
+    raise SystemExit(run_node(BenchRecorder, args, name='bench_recorder'))
 
 
 if __name__ == '__main__':

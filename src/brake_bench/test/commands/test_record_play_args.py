@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from brake_bench.cli import main
 from brake_bench.commands import play, record
 
 
@@ -41,8 +42,7 @@ def test_record_arguments_become_recorder_parameters(tmp_path: Path) -> None:
 
 def test_record_refuses_bad_split(tmp_path: Path) -> None:
     """A split period that is not positive is refused before anything starts."""
-    args = _parse(record, ['--out', str(tmp_path / 'r'), '--split-s', '0'])
-    assert record.run(args) == 2
+    assert main(['record', '--out', str(tmp_path / 'r'), '--split-s', '0']) == 2
     assert not (tmp_path / 'r').exists()
 
 
@@ -71,5 +71,5 @@ def test_play_arguments_become_player_parameters(tmp_path: Path) -> None:
 
 def test_play_refuses_bad_rate_and_missing_bag(tmp_path: Path) -> None:
     """Rate <= 0 and a path that is no recording are refused with exit code 2."""
-    assert play.run(_parse(play, [str(tmp_path), '--rate', '0'])) == 2
-    assert play.run(_parse(play, [str(tmp_path / 'nothing')])) == 2
+    assert main(['play', str(tmp_path), '--rate', '0']) == 2
+    assert main(['play', str(tmp_path / 'nothing')]) == 2

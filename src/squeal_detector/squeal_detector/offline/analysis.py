@@ -48,6 +48,8 @@ class DataDamage:
     end_s: float = math.nan
     messages_lost: int = 0
     """Messages known to be lost (from the file's index; 0 when unknown)."""
+    lost: bool = True
+    """False for a note that loses no data (e.g. a split read without its metadata.yaml)."""
 
 
 @dataclass

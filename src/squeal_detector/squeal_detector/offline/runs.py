@@ -55,6 +55,8 @@ class RunRow:
     squeal_frequencies_hz: tuple[float, ...] = ()
     pressure_setpoint_bar: float = math.nan
     speed_setpoint_rpm: float = math.nan
+    data_lost_s: float = 0.0
+    """Seconds of the application lost to damaged data (a gap: neither silent nor squealing)."""
 
     @property
     def squeal(self) -> bool:
@@ -126,6 +128,11 @@ def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
                 squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
                 pressure_setpoint_bar=s.pressure_setpoint_bar,
                 speed_setpoint_rpm=s.speed_setpoint_rpm,
+                data_lost_s=sum(
+                    max(0.0, min(d.end_s, s.end_s) - max(d.start_s, s.start_s))
+                    for d in analysis.damage
+                    if d.lost and math.isfinite(d.start_s) and math.isfinite(d.end_s)
+                ),
             )
         )
     return rows

@@ -53,8 +53,10 @@ RUN_COLUMNS = (
     'squeal_frequencies_hz',
     'pressure_setpoint_bar',
     'speed_setpoint_rpm',
+    'data_lost_s',
 )
-"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated) and the step's setpoints."""
+"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated), the step's setpoints and the
+seconds of it lost to damaged data (0: all of it was analysed)."""
 
 
 def _num(value: float, digits: int) -> str:
@@ -123,6 +125,7 @@ def write_runs_csv(path: Path, rows: Sequence[RunRow]) -> Path:
                     ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz),
                     _num(r.pressure_setpoint_bar, 3),
                     _num(r.speed_setpoint_rpm, 2),
+                    _num(r.data_lost_s, 3),
                 ]
             )
     return path
