@@ -166,7 +166,11 @@ class RecordingReader:
             following = self.splits[i + 1].start_ns if i + 1 < len(self.splits) else None
             split.end_hint_ns = self._files[id(split)].listed_end_ns or following
         if not self.splits:
-            lines = '; '.join(d.line() for d in self.damage) or 'no split found'
+            lines = (
+                f'{len(self.damage)} damaged part(s), each named above'
+                if self.on_damage is not None and self.damage
+                else '; '.join(d.line() for d in self.damage) or 'no split found'
+            )
             msg = f'{path}: no readable split in this recording ({lines})'
             raise BenchError(msg)
 

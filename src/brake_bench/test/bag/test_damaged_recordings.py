@@ -11,6 +11,8 @@ import array
 import csv
 import json
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -231,3 +233,51 @@ def test_a_recording_with_no_readable_split_is_refused_in_one_line(recording: Pa
     with pytest.raises(BenchError, match='no readable split in this recording') as info:
         RecordingReader(recording)
     assert '\n' not in str(info.value)
+
+
+def _play(recording: Path) -> subprocess.CompletedProcess[str]:
+    options = ['--rate', '20', '--no-clock', '--wait-for', '']
+    return subprocess.run(
+        [sys.executable, '-m', 'brake_bench.cli', 'play', str(recording), *options],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+
+
+@pytest.mark.dds
+def test_play_names_each_damage_in_one_line_plays_the_rest_and_says_what_it_skipped(recording: Path) -> None:
+    """Found 7: `play` gave tracebacks on cut, empty or bad-metadata bags."""
+    _mcap(recording, 0).write_bytes(b'')  # empty
+    blob = _mcap(recording, 1).read_bytes()
+    _mcap(recording, 1).write_bytes(blob[: len(blob) // 2])  # cut
+    (recording / 'split_00002' / 'metadata.yaml').write_bytes(b'\x89\x00 not: [yaml')  # bad metadata
+    proc = _play(recording)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert 'Traceback' not in out
+    lines = out.splitlines()
+    assert sum('split_00000/split_00000.mcap: cannot be opened (empty file)' in line for line in lines) == 1
+    assert sum('split_00001/split_00001.mcap: cannot be opened (cut short' in line for line in lines) == 1
+    assert sum('split_00002/metadata.yaml: unreadable' in line for line in lines) == 1
+    (done,) = [line for line in lines if 'playback done' in line]
+    assert f'{MESSAGES_PER_SPLIT} messages played' in done
+    assert 'skipped 2 damaged part(s)' in done
+    assert '6.0 s of bench time' in done
+
+
+@pytest.mark.dds
+def test_play_of_a_recording_with_nothing_readable_is_one_line_and_exit_2(recording: Path) -> None:
+    for k in range(3):
+        _mcap(recording, k).write_bytes(b'')
+    proc = _play(recording)
+    assert proc.returncode == 2, proc.stderr
+    assert 'Traceback' not in proc.stdout + proc.stderr
+    *named, last = proc.stderr.strip().splitlines()
+    assert len(named) == 3
+    for k, line in enumerate(named):
+        assert f'split_0000{k}/split_0000{k}.mcap: cannot be opened (empty file)' in line
+    assert last == (
+        f'bench_player: {recording}: no readable split in this recording (3 damaged part(s), each named above)'
+    )
