@@ -22,9 +22,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument('--effect', default='pad_modulus_temperature=-0.005')
     args = parser.parse_args(argv)
 
-    from cea_predictor.gap.campaign import grid_steps, simulate_campaign
-    from cea_predictor.gap.diagnose import DiagnosisConfig, diagnose
-    from cea_predictor.gap.model import OperatingPoint, engine_solver
+    from gap_diagnosis.diagnosis import DiagnosisConfig, diagnose
+    from gap_diagnosis.prediction import OperatingPoint, engine_solver
+    from gap_diagnosis.simulation.campaign import grid_steps, simulate_campaign
 
     solve, effects = engine_solver()
     name, value = args.effect.split('=')

@@ -14,6 +14,7 @@
   <exec_depend>brake_bench_drivers</exec_depend>
   <exec_depend>squeal_detector</exec_depend>
   <exec_depend>cea_predictor</exec_depend>
+  <exec_depend>gap_diagnosis</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>

@@ -3,7 +3,7 @@
 <package format="3">
   <name>cea_predictor</name>
   <version>0.1.0</version>
-  <description>Reduced-order complex eigenvalue analysis of the brake, CEA tables, the predictor node and the sim-to-real gap diagnosis.</description>
+  <description>Reduced-order complex eigenvalue analysis of the brake, CEA tables, Abaqus import and the predictor node.</description>
   <maintainer email="nvh-bench@example.com">Brake bench developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,7 +11,6 @@
   <exec_depend>bench_config</exec_depend>
   <exec_depend>brake_bench_msgs</exec_depend>
   <exec_depend>brake_bench_ros</exec_depend>
-  <exec_depend>squeal_detector</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -16,7 +16,7 @@ setup(
     zip_safe=True,
     maintainer='Brake bench developers',
     maintainer_email='nvh-bench@example.com',
-    description='Reduced-order complex eigenvalue analysis of the brake, CEA tables, the predictor node and the sim-to-real gap diagnosis.',
+    description='Reduced-order complex eigenvalue analysis of the brake, CEA tables, Abaqus import and the predictor node.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

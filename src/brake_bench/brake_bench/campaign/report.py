@@ -2,7 +2,7 @@
 
 The analysis report itself (events, campaign views, J2521 occurrence) is `brake-bench analyze`'s; this module
 appends two Markdown sections to it: what the baseline CEA predicts at each measured operating point next to
-what the bench measured, and the sim-to-real gap diagnosis of `cea_predictor.gap` when it is installed.
+what the bench measured, and the sim-to-real gap diagnosis of `gap_diagnosis` when it is installed.
 """
 
 from __future__ import annotations
@@ -118,13 +118,13 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
 
 
 def append_gap_section(report: Path, analysis: Path, level: int = 2) -> None:
-    """Append the sim-to-real gap diagnosis (cea_predictor.gap) of the analysed campaign."""
+    """Append the sim-to-real gap diagnosis (gap_diagnosis) of the analysed campaign."""
     h = '#' * level
-    if importlib.util.find_spec('cea_predictor.gap.report') is None:
+    if importlib.util.find_spec('gap_diagnosis.report.diagnosis_report') is None:
         with report.open('a') as f:
-            f.write(f'\n{h} Sim-to-real gap\n\nThe gap diagnosis (`cea_predictor.gap`) is not installed.\n')
+            f.write(f'\n{h} Sim-to-real gap\n\nThe gap diagnosis (`gap_diagnosis`) is not installed.\n')
         return
-    from cea_predictor.gap.report import write_section
+    from gap_diagnosis.report.diagnosis_report import write_section
 
     try:
         write_section(report, [analysis], analysis / 'gap', level=level)

@@ -8,10 +8,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from cea_predictor.gap.campaign import Step
-    from cea_predictor.gap.diagnose import DiagnosisConfig
-    from cea_predictor.gap.model import EffectInfo, SolveFn
-    from cea_predictor.gap.validate import TrialResult, Validation
+    from gap_diagnosis.diagnosis import DiagnosisConfig
+    from gap_diagnosis.prediction import EffectInfo, SolveFn
+    from gap_diagnosis.simulation.campaign import Step
+    from gap_diagnosis.validation.validate import TrialResult, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
 
@@ -63,7 +63,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    # defaults live in cea_predictor.gap.diagnose.DiagnosisConfig (not imported here: --help stays fast)
+    # defaults live in gap_diagnosis.diagnosis.DiagnosisConfig (not imported here: --help stays fast)
     p.add_argument(
         '--tolerance',
         type=float,
@@ -109,7 +109,7 @@ def _band(text: str) -> tuple[float, float]:
 def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
     from dataclasses import replace
 
-    from cea_predictor.gap.diagnose import DiagnosisConfig
+    from gap_diagnosis.diagnosis import DiagnosisConfig
 
     cands = tuple(x.strip() for x in args.candidates.split(',') if x.strip()) or None
     c = DiagnosisConfig(
@@ -146,10 +146,10 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
-    from cea_predictor.gap import report
-    from cea_predictor.gap.diagnose import diagnose
-    from cea_predictor.gap.model import engine_solver
-    from cea_predictor.gap.tables import read_campaign
+    from gap_diagnosis.report import diagnosis_report as report
+    from gap_diagnosis.diagnosis import diagnose
+    from gap_diagnosis.inputs import read_campaign
+    from gap_diagnosis.prediction import engine_solver
 
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -189,10 +189,10 @@ def _diagnose(args: argparse.Namespace) -> int:
 def _validate(args: argparse.Namespace) -> int:
     import json
 
-    from cea_predictor.gap.campaign import load_matrix
-    from cea_predictor.gap.model import engine_solver
-    from cea_predictor.gap.validate import validate
-    from cea_predictor.gap.validation_report import write_validation
+    from gap_diagnosis.prediction import engine_solver
+    from gap_diagnosis.simulation.campaign import load_matrix
+    from gap_diagnosis.validation.report import write_validation
+    from gap_diagnosis.validation.validate import validate
 
     if args.trials < 1:
         print(f'brake-bench gap validate: --trials {args.trials} must be >= 1', file=sys.stderr)
@@ -246,7 +246,7 @@ def _signal_trials(
     from dataclasses import replace
 
     from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
-    from cea_predictor.gap.validate import run_trial, summarise
+    from gap_diagnosis.validation.validate import run_trial, summarise
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
     specs = [t.spec for t in v.trials if t.spec.kind == 'candidate'][: args.signal_trials]

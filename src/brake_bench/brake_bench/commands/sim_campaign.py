@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from cea_predictor.gap.campaign import Step
-    from cea_predictor.gap.tables import Campaign
+    from gap_diagnosis.inputs import Campaign
+    from gap_diagnosis.simulation.campaign import Step
 
 HELP = 'Simulate a campaign at event level: truth = CEA + effects, noise, pad scatter -> events.csv, runs.csv'
 
@@ -62,7 +62,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def parse_effects(text: str) -> dict[str, float]:
     """Parse NAME=VALUE,NAME=VALUE into a dict; raises GapError naming the bad item."""
-    from cea_predictor.gap.errors import GapError
+    from gap_diagnosis.errors import GapError
 
     out: dict[str, float] = {}
     for item in (x.strip() for x in text.split(',')):
@@ -96,8 +96,8 @@ def plant_campaign(
     brake_bench_drivers TruthModel (default: the plant's configured truth, config/sim/truth.yaml).
     """
     from brake_bench_drivers.plant import SimulatedBench, run_application
-    from cea_predictor.gap.matching import DEFAULT_TOLERANCE_REL
-    from cea_predictor.gap.tables import Event, Run, build_campaign
+    from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
+    from gap_diagnosis.inputs import Event, Run, build_campaign
     from squeal_detector.aweighting import a_weighting_db
     from squeal_detector.detector import detect_samples
 
@@ -184,9 +184,9 @@ def run(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from cea_predictor.errors import CeaError
-    from cea_predictor.gap.campaign import BenchModel, load_matrix, simulate_campaign
-    from cea_predictor.gap.model import engine_solver
-    from cea_predictor.gap.tables import write_events_csv, write_runs_csv
+    from gap_diagnosis.inputs import write_events_csv, write_runs_csv
+    from gap_diagnosis.prediction import engine_solver
+    from gap_diagnosis.simulation.campaign import BenchModel, load_matrix, simulate_campaign
 
     try:
         steps = load_matrix(args.matrix)
@@ -198,7 +198,7 @@ def run(args: argparse.Namespace) -> int:
         mu = 0.4
         if args.level == 'event':
             if args.truth is not None:
-                from cea_predictor.gap.campaign import truth_from_file
+                from gap_diagnosis.simulation.campaign import truth_from_file
 
                 truth, bench, mu = truth_from_file(args.truth, bench)
             campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=args.seed, mu=mu)

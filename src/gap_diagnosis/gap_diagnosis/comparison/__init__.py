@@ -1,0 +1,1 @@
+"""Comparison: predicted unstable modes matched one to one to measured tones, and the gap metrics of the match."""

@@ -1,0 +1,230 @@
+"""The simulation side of the gap: operating points, predictions, and a cached solver over the CEA engine.
+
+The diagnosis never imports the engine directly: it takes a `SolveFn` (dependency injection), so that
+the method can be tested on a tiny analytic model and run on the real engine (`engine_solver`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cea_predictor.conditions import OperatingConditions
+from gap_diagnosis.errors import GapError
+
+OperatingPoint = OperatingConditions
+"""One operating point of a brake application, in bench units: the CEA's own `OperatingConditions` (pressure,
+speed, mu, disc temperature, pad set, slot; validated against the model's range, a CeaError outside it)."""
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """The unstable modes a model predicts at one operating point, sorted by frequency."""
+
+    frequency_hz: np.ndarray
+    real_part_per_s: np.ndarray
+    labels: tuple[str, ...]
+    disc_participation: np.ndarray | None = None  # disc share of each mode's kinetic energy [0..1]
+
+    @property
+    def n(self) -> int:
+        """Number of unstable modes."""
+        return int(self.frequency_hz.size)
+
+
+@dataclass(frozen=True)
+class EffectInfo:
+    """An effect model's physical parameter and range, as the diagnosis uses it."""
+
+    name: str
+    parameter: str
+    unit: str
+    low: float
+    high: float
+    default: float
+    description: str = ''
+    candidate: bool = True
+
+    def grid(self, n: int) -> np.ndarray:
+        """Parameter values to fit over: n values spanning [low, high] (geometric when the range spans decades)."""
+        if n < 2:
+            msg = f'grid size n={n} must be at least 2'
+            raise GapError(msg)
+        if self.low > 0 and self.high / self.low > 20:
+            return np.geomspace(self.low, self.high, n)
+        return np.linspace(self.low, self.high, n)
+
+
+SolveFn = Callable[[OperatingPoint, Mapping[str, float]], Prediction]
+"""A model: operating point and effects {name: parameter value} -> unstable modes. Empty effects = baseline."""
+
+
+@dataclass
+class CachedSolver:
+    """Memoise a `SolveFn` on operating points rounded to the bench's measurement resolution.
+
+    Rounding (0.1 bar, 1 rpm, 1 degC by default) lies within the sensors' accuracy (IR thermometer
+    +-1.5 degC) and the bench's pressure scatter, shifts the modes by a few hertz at most, and lets a
+    campaign's repeated steps (and the trials of a validation) share one solve.
+    """
+
+    solve: SolveFn
+    pressure_step_bar: float = 0.1
+    speed_step_rpm: float = 1.0
+    temperature_step_c: float = 1.0
+    min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
+    calls: int = 0
+    _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
+
+    def rounded(self, point: OperatingPoint) -> OperatingPoint:
+        """The point at which the cache solves for `point`."""
+        return OperatingPoint(
+            pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
+            speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
+            disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
+            mu=point.mu,
+            pad_set=point.pad_set,
+            slot=point.slot,
+        )
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """Solve at the rounded point with the given effects (cached)."""
+        eff = tuple(sorted((effects or {}).items()))
+        key_point = self.rounded(point)
+        key = (key_point, eff)
+        hit = self._cache.get(key)
+        if hit is None:
+            self.calls += 1
+            hit = self.solve(key_point, dict(eff))
+            if self.min_disc_participation > 0 and hit.disc_participation is not None:
+                keep = hit.disc_participation >= self.min_disc_participation
+                hit = Prediction(
+                    hit.frequency_hz[keep],
+                    hit.real_part_per_s[keep],
+                    tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
+                    hit.disc_participation[keep],
+                )
+            self._cache[key] = hit
+        return hit
+
+    def __len__(self) -> int:
+        return len(self._cache)
+
+
+J2521_BAND_HZ = (1250.0, 16000.0)
+"""SAE J2521's squeal band [Hz]: the detector reports no squeal outside it (squeal_detector's default)."""
+
+
+def checked_band(band_hz: tuple[float, float]) -> tuple[float, float]:
+    """(low, high) as floats; a GapError naming band_hz unless 0 <= low < high, both finite."""
+    lo, hi = (float(x) for x in band_hz)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+        msg = f'band_hz = {band_hz!r} must be (low, high) in Hz with 0 <= low < high'
+        raise GapError(msg)
+    return lo, hi
+
+
+def split_band(pred: Prediction, band_hz: tuple[float, float]) -> tuple[Prediction, Prediction]:
+    """The unstable modes inside the detector's band (what it can report) and those outside it."""
+    inside = (pred.frequency_hz >= band_hz[0]) & (pred.frequency_hz <= band_hz[1])
+    return _keep(pred, inside), _keep(pred, ~inside)
+
+
+def _keep(pred: Prediction, keep: np.ndarray) -> Prediction:
+    if keep.all():
+        return pred
+    return Prediction(
+        pred.frequency_hz[keep],
+        pred.real_part_per_s[keep],
+        tuple(lb for lb, k in zip(pred.labels, keep, strict=True) if k),
+        None if pred.disc_participation is None else pred.disc_participation[keep],
+    )
+
+
+@dataclass
+class InBand:
+    """A cached solver seen through the detector's band: only modes it could report are predicted squeal.
+
+    A mode below SAE J2521's 1.25 kHz (the engine's 881 Hz clip mode) can never be heard by the squeal
+    detector, so counting it as a false alarm charges the model for what the bench cannot measure; those
+    modes are kept apart (`outside`) and reported separately.
+    """
+
+    solver: CachedSolver
+    band_hz: tuple[float, float] = J2521_BAND_HZ
+    _cache: dict[tuple, tuple[Prediction, Prediction]] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        self.band_hz = checked_band(self.band_hz)
+
+    @property
+    def calls(self) -> int:
+        """Solves of the wrapped solver."""
+        return self.solver.calls
+
+    def _split(self, point: OperatingPoint, effects: Mapping[str, float] | None) -> tuple[Prediction, Prediction]:
+        key = (self.solver.rounded(point), tuple(sorted((effects or {}).items())))
+        hit = self._cache.get(key)
+        if hit is None:
+            hit = split_band(self.solver(point, effects), self.band_hz)
+            self._cache[key] = hit
+        return hit
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """The unstable modes inside the band."""
+        return self._split(point, effects)[0]
+
+    def outside(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+        """The unstable modes outside the band (never heard by the detector, reported apart)."""
+        return self._split(point, effects)[1]
+
+
+def _round(value: float, step: float) -> float:
+    if not math.isfinite(value):
+        msg = f'operating point value {value!r} is not finite'
+        raise GapError(msg)
+    return round(round(value / step) * step, 6)
+
+
+class EngineSolve:
+    """The built-in CEA engine (`cea_predictor.engine.solve`) as a picklable `SolveFn`."""
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+        """Solve at the point with the effects; the unstable modes as a Prediction."""
+        from cea_predictor.engine import solve
+
+        result = solve(point, dict(effects) if effects else None)
+        modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
+        return Prediction(
+            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
+            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
+            labels=tuple(str(m.label) for m in modes),
+            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
+        )
+
+
+def engine_effects() -> dict[str, EffectInfo]:
+    """The engine's effect registry (`cea_predictor.effects.EFFECTS`) as EffectInfo."""
+    from cea_predictor.effects import EFFECTS
+
+    return {
+        name: EffectInfo(
+            name=spec.name,
+            parameter=spec.parameter,
+            unit=spec.unit,
+            low=float(spec.low),
+            high=float(spec.high),
+            default=float(spec.default),
+            description=spec.description,
+            candidate=bool(spec.candidate),
+        )
+        for name, spec in EFFECTS.items()
+    }
+
+
+def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
+    """The built-in CEA engine as a `SolveFn`, with its effect registry."""
+    return EngineSolve(), engine_effects()

@@ -1,0 +1,1 @@
+"""Report: gap.json, the Markdown report and the plots of one diagnosis."""

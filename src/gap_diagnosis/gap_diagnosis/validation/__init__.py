@@ -1,0 +1,1 @@
+"""Validation: blind trials of the diagnosis on simulated campaigns, and their report."""
