@@ -146,10 +146,10 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
-    from gap_diagnosis.report import diagnosis_report as report
     from gap_diagnosis.diagnosis import diagnose
     from gap_diagnosis.inputs import read_campaign
     from gap_diagnosis.prediction import engine_solver
+    from gap_diagnosis.report import diagnosis_report as report
 
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
