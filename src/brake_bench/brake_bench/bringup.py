@@ -8,7 +8,6 @@ with the same parameter file, and the whole graph is shut down when any node die
 from __future__ import annotations
 
 import importlib.util
-import os
 import re
 import signal
 import subprocess
@@ -22,6 +21,7 @@ from typing import IO, Any
 
 import yaml
 
+from bench_config import config_path
 from brake_bench.errors import BenchError
 
 BRINGUP_SECTION = 'brake_bench_up'
@@ -274,6 +274,5 @@ class Graph:
 
 
 def default_config_path() -> Path:
-    """config/bench.yaml of the workspace (BRAKE_BENCH_ROOT set by scripts/env.sh), else of the working directory."""
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    return (Path(root) if root else Path.cwd()) / 'config' / 'bench.yaml'
+    """config/bench.yaml of the workspace (bench_config.config_dir's resolution order)."""
+    return config_path('bench.yaml')

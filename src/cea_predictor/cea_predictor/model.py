@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from bench_config import config_path
 from cea_predictor import shapes
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.errors import CeaError
@@ -32,13 +33,7 @@ SIDES = {'outer': 1.0, 'inner': -1.0}  # outer pad on the +z (outboard) disc fac
 
 def default_model_path() -> Path:
     """The model parameter file of this repository (config/cea/brake_model.yaml)."""
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        candidate = parent / 'config' / 'cea' / 'brake_model.yaml'
-        if candidate.is_file():
-            return candidate
-    msg = f'config/cea/brake_model.yaml not found above {here}'
-    raise CeaError(msg)
+    return config_path('cea', 'brake_model.yaml')
 
 
 @dataclass(frozen=True)

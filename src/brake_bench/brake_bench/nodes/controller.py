@@ -9,7 +9,6 @@ watchdog trips when /clock stops advancing (a simulator that died), so every int
 from __future__ import annotations
 
 import math
-import os
 import signal
 import threading
 import time
@@ -26,6 +25,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import FluidPressure, Temperature
 
+from bench_config import config_path
 from brake_bench.controller.interlocks import InterlockLimits, Interlocks
 from brake_bench.controller.matrix import TestMatrix, load_matrix
 from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
@@ -40,8 +40,7 @@ SETPOINT_SERVICE = Topics.SET_SETPOINTS
 
 
 def _default_matrices_dir() -> str:
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    return str((Path(root) if root else Path.cwd()) / 'config' / 'matrices')
+    return str(config_path('matrices'))
 
 
 class BenchController(Node):

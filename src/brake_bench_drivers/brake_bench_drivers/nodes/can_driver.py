@@ -14,6 +14,7 @@ from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
 
+from bench_config import config_path
 from brake_bench_drivers.backends.can import CanBackendKind, CanLogPlayer, open_bus
 from brake_bench_drivers.can_inputs import CanInputs
 from brake_bench_drivers.codec import BenchCodec, Quantity
@@ -32,13 +33,7 @@ BAR_TO_PA = 1e5
 
 def default_dbc_path() -> Path:
     """config/can/bench.dbc of the workspace."""
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    if root:
-        return Path(root) / 'config' / 'can' / 'bench.dbc'
-    for parent in Path(__file__).resolve().parents:
-        if (parent / 'config' / 'can' / 'bench.dbc').exists():
-            return parent / 'config' / 'can' / 'bench.dbc'
-    return Path('config/can/bench.dbc')
+    return config_path('can', 'bench.dbc')
 
 
 class _Listener(can.Listener):

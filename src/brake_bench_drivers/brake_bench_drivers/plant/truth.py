@@ -8,7 +8,6 @@ and a fallback when the engine is absent). Both come from config/sim/truth.yaml.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +15,7 @@ from typing import Any, Protocol
 
 import yaml
 
+from bench_config import config_path
 from brake_bench_drivers.errors import DriverError
 
 
@@ -439,17 +439,8 @@ class CeaTruth:
 
 
 def default_truth_path() -> Path:
-    """config/sim/truth.yaml of the workspace (BRAKE_BENCH_ROOT, else found from this file)."""
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    if root:
-        return Path(root) / 'config' / 'sim' / 'truth.yaml'
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        candidate = parent / 'config' / 'sim' / 'truth.yaml'
-        if candidate.exists():
-            return candidate
-    msg = 'cannot find config/sim/truth.yaml: set BRAKE_BENCH_ROOT'
-    raise DriverError(msg)
+    """config/sim/truth.yaml of the workspace."""
+    return config_path('sim', 'truth.yaml')
 
 
 def engine_available() -> bool:
