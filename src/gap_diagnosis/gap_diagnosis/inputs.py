@@ -404,6 +404,9 @@ def _read_csv(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, 
     except OSError as exc:
         msg = f'cannot read {str(path)!r}: {exc}'
         raise GapError(msg) from exc
+    except (UnicodeDecodeError, csv.Error) as exc:
+        msg = f'{str(path)!r} is not a text CSV table: {exc}'
+        raise GapError(msg) from exc
 
 
 def _num(

@@ -130,15 +130,12 @@ def _config(args: argparse.Namespace, seed: int = 0) -> DiagnosisConfig:
 
 def run(args: argparse.Namespace) -> int:
     """Dispatch to diagnose or validate; 2 on bad input (message names the field), 0 on success."""
-    from cea_predictor.errors import CeaError
+    from brake_bench.commands.analyze import check_out_dir
 
-    try:
-        if args.gap_command == 'diagnose':
-            return _diagnose(args)
-        return _validate(args)
-    except CeaError as exc:
-        print(f'brake-bench gap {args.gap_command}: {exc}', file=sys.stderr)
-        return 2
+    check_out_dir(args.out)
+    if args.gap_command == 'diagnose':
+        return _diagnose(args)
+    return _validate(args)
 
 
 def _is_bag(p: Path) -> bool:
@@ -146,24 +143,25 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
+    from brake_bench.errors import BenchError
     from gap_diagnosis.diagnosis import diagnose
     from gap_diagnosis.inputs import read_campaign
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.report import diagnosis_report as report
 
     out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
     measured: list[Path] = []
     for i, p in enumerate(args.measured):
         if _is_bag(p):
             from brake_bench.cli import main as cli_main
 
+            out.mkdir(parents=True, exist_ok=True)
             target = out / f'analysis_{i}'
             _say(args, f'analysing bag {p} -> {target}')
             rc = cli_main(['analyze', str(p), '--out', str(target)])
             if rc:
-                print(f'brake-bench gap diagnose: analysing {p} failed (exit {rc})', file=sys.stderr)
-                return rc
+                msg = f'analysing {p} failed (exit {rc}; the reason is above)'
+                raise BenchError(msg)
             measured.append(target)
         else:
             measured.append(p)
@@ -172,6 +170,7 @@ def _diagnose(args: argparse.Namespace) -> int:
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
     solve, effects = engine_solver()
     d = diagnose(campaign, solve, effects, config, progress=None if args.quiet else _progress)
+    out.mkdir(parents=True, exist_ok=True)
     files = report.write(d, out, [str(p) for p in args.measured])
     dec = d.decision
     verdict = ' + '.join(dec.identified) if dec.identified else 'none of the candidates'
@@ -189,14 +188,15 @@ def _diagnose(args: argparse.Namespace) -> int:
 def _validate(args: argparse.Namespace) -> int:
     import json
 
+    from brake_bench.errors import BenchError
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.validation.report import write_validation
     from gap_diagnosis.validation.validate import validate
 
     if args.trials < 1:
-        print(f'brake-bench gap validate: --trials {args.trials} must be >= 1', file=sys.stderr)
-        return 2
+        msg = f'--trials {args.trials} must be >= 1'
+        raise BenchError(msg)
     steps = load_matrix(args.matrix)
     solve, effects = engine_solver()
     n_runs = sum(s.repeats for s in steps)

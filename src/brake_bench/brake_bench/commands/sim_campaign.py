@@ -9,7 +9,6 @@ Registered by `brake_bench.commands.sim` as its `campaign` action: `add_argument
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -183,44 +182,36 @@ def run(args: argparse.Namespace) -> int:
     import json
     from dataclasses import replace
 
-    from cea_predictor.errors import CeaError
+    from brake_bench.commands.analyze import check_out_dir
     from gap_diagnosis.inputs import write_events_csv, write_runs_csv
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.simulation.campaign import BenchModel, load_matrix, simulate_campaign
 
-    try:
-        steps = load_matrix(args.matrix)
-        if args.repeats is not None:
-            steps = [replace(s, repeats=args.repeats) for s in steps]
-        solve, effects = engine_solver()
-        bench = BenchModel()
-        truth = parse_effects(args.effects)
-        mu = 0.4
-        if args.level == 'event':
-            if args.truth is not None:
-                from gap_diagnosis.simulation.campaign import truth_from_file
+    check_out_dir(args.out)
+    steps = load_matrix(args.matrix)
+    if args.repeats is not None:
+        steps = [replace(s, repeats=args.repeats) for s in steps]
+    solve, effects = engine_solver()
+    bench = BenchModel()
+    truth = parse_effects(args.effects)
+    mu = 0.4
+    if args.level == 'event':
+        if args.truth is not None:
+            from gap_diagnosis.simulation.campaign import truth_from_file
 
-                truth, bench, mu = truth_from_file(args.truth, bench)
-            campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=args.seed, mu=mu)
-        else:
-            from brake_bench_drivers.errors import DriverError
+            truth, bench, mu = truth_from_file(args.truth, bench)
+        campaign = simulate_campaign(steps, truth, solve, effects, bench, seed=args.seed, mu=mu)
+    else:
+        if truth:
+            from cea_predictor.effects import check_effects
 
-            try:
-                if truth:
-                    from cea_predictor.effects import check_effects
+            check_effects(truth)
+        model = cea_truth(truth, args.truth) if truth else None
+        if model is None and args.truth is not None:
+            from brake_bench_drivers.plant.truth import load_truth
 
-                    check_effects(truth)
-                model = cea_truth(truth, args.truth) if truth else None
-                if model is None and args.truth is not None:
-                    from brake_bench_drivers.plant.truth import load_truth
-
-                    model = load_truth(args.truth)
-                campaign = plant_campaign(steps, seed=args.seed, truth=model, level=args.level, hold_s=args.hold_s)
-            except DriverError as exc:
-                raise CeaError(str(exc)) from exc
-    except CeaError as exc:
-        print(f'brake-bench sim campaign: {exc}', file=sys.stderr)
-        return 2
+            model = load_truth(args.truth)
+        campaign = plant_campaign(steps, seed=args.seed, truth=model, level=args.level, hold_s=args.hold_s)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     write_events_csv(out / 'events.csv', campaign.events)

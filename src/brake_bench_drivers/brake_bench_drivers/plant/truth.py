@@ -16,6 +16,8 @@ from typing import Any, Protocol
 import yaml
 
 from bench_config import config_path
+from bench_config.errors import BenchError
+from bench_config.files import read_text
 from brake_bench_drivers.errors import DriverError
 
 
@@ -475,10 +477,13 @@ def load_truth(path: str | Path | None = None, model: str | None = None) -> Trut
     """Load the truth model from YAML (default config/sim/truth.yaml)."""
     path = Path(path) if path else default_truth_path()
     try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except (OSError, yaml.YAMLError) as exc:
+        data = yaml.safe_load(read_text(path, 'truth file')) or {}
+    except (BenchError, yaml.YAMLError) as exc:
         msg = f'cannot read truth model {path}: {exc}'
         raise DriverError(msg) from exc
+    if not isinstance(data, dict):
+        msg = f'{path}: a truth file is a mapping (cea_engine:, instability_map:), got {type(data).__name__}'
+        raise DriverError(msg)
     return truth_from_mapping(data, model)
 
 

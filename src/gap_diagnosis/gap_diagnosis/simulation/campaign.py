@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bench_config.errors import BenchError
+from bench_config.files import read_text
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
 from gap_diagnosis.inputs import Campaign, Event, Run, build_campaign
@@ -82,11 +84,11 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
     import yaml
 
     try:
-        data = yaml.safe_load(Path(path).read_text())
-    except (OSError, yaml.YAMLError) as exc:
+        data = yaml.safe_load(read_text(Path(path), 'truth file'))
+    except (BenchError, yaml.YAMLError) as exc:
         msg = f'cannot read truth file {str(path)!r}: {exc}'
         raise GapError(msg) from exc
-    section = (data or {}).get('cea_engine')
+    section = data.get('cea_engine') if isinstance(data, dict) else None
     if not isinstance(section, dict):
         msg = f'truth file {str(path)!r} has no cea_engine section'
         raise GapError(msg)
@@ -110,8 +112,8 @@ def load_matrix(path: Path) -> list[Step]:
 
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
+        data = yaml.safe_load(read_text(path, 'matrix file'))
+    except (BenchError, yaml.YAMLError) as exc:
         msg = f'cannot read matrix {str(path)!r}: {exc}'
         raise GapError(msg) from exc
     if not isinstance(data, dict):
