@@ -175,6 +175,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
     from brake_bench.recording.runlog import RunLog, StepSpan, read_index
     from squeal_detector.detector import Chunk
     from squeal_detector.offline.analysis import DataDamage, RecordingAnalyzer, Step
+    from squeal_detector.offline.audiofile import MAX_PLAUSIBLE_PA, MAX_SPL_DB
     from squeal_detector.operating_point import OperatingPoint
 
     def named(damage: Damage) -> None:
@@ -203,6 +204,15 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
             reader.note_damage(Damage(path.name, what, raw.timestamp_ns, raw.timestamp_ns, 1))
             continue
         if msgtype == SIGNAL_CHUNK:
+            data = np.asarray(msg.data)
+            peak = float(np.max(np.abs(data), initial=0.0, where=np.isfinite(data)))
+            if msg.unit == 'Pa' and peak > MAX_PLAUSIBLE_PA:
+                what = (
+                    f'a {raw.topic} chunk holds {peak:.3g} Pa, above {MAX_SPL_DB:g} dB SPL (the loudest sound air '
+                    'carries): garbage, dropped'
+                )
+                reader.note_damage(Damage(path.name, what, raw.timestamp_ns, raw.timestamp_ns, 1))
+                continue
             merger.add(
                 Chunk(
                     msg.channel,
@@ -210,7 +220,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
                     float(msg.sample_rate_hz),
                     int(msg.first_sample_index),
                     _stamp_s(msg.header.stamp),
-                    np.asarray(msg.data),
+                    data,
                     float(msg.full_scale),
                 )
             )

@@ -281,3 +281,26 @@ def test_play_of_a_recording_with_nothing_readable_is_one_line_and_exit_2(record
     assert last == (
         f'bench_player: {recording}: no readable split in this recording (3 damaged part(s), each named above)'
     )
+
+
+def test_garbage_samples_in_a_chunk_without_crc_are_dropped_not_analysed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A chunk a CRC cannot vouch for (written unsealed) may hold garbage: 1.7e38 Pa is dropped and named."""
+    audio = synthesize(2.0, FS, [Tone(3400.0, 85.0, 0.5, 1.5)], noise_spl_db=45.0).astype(np.float32)
+    audio[20000:21000] = 1.7e38
+    path = tmp_path / 'bag'
+    with BagWriter(path) as bag:
+        bag.add_topic('/bench/audio', 'brake_bench_msgs/msg/SignalChunk')
+        for i in range(0, len(audio), CHUNK):
+            msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=FS, first_sample_index=i, full_scale=0.0)
+            _stamp(msg, T0 + i / FS)
+            msg.data = array.array('f', audio[i : i + CHUNK].tobytes())
+            bag.write('/bench/audio', round((T0 + (i + CHUNK) / FS) * 1e9), serialize_message(msg))
+    code = main(['analyze', str(path), '--out', str(tmp_path / 'out'), '--no-plots'])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert 'a /bench/audio chunk holds 1.7e+38 Pa, above 194 dB SPL' in err
+    events = _rows(tmp_path / 'out' / 'events.csv')
+    assert all(float(e['peak_spl_db']) < 100.0 for e in events)
+    assert [round(float(e['frequency_hz']), -1) for e in events] == [3400.0]

@@ -2,22 +2,17 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 
 import pytest
 
 from brake_bench.cli import main
-from brake_bench.commands import sim_campaign
 
 
 def _sim(tmp_path, *extra):
-    parser = argparse.ArgumentParser()
-    sim_campaign.add_arguments(parser)
     matrix = tmp_path / 'm.yaml'
     matrix.write_text('grid:\n  pressures_bar: [3.0, 4.0, 5.0]\n  speeds_rpm: [45, 90]\n  temperatures_c: [30, 80]\n')
-    args = parser.parse_args(['--matrix', str(matrix), '--seed', '3', '--out', str(tmp_path / 'camp'), *extra])
-    return sim_campaign.run(args)
+    return main(['sim', 'campaign', '--matrix', str(matrix), '--seed', '3', '--out', str(tmp_path / 'camp'), *extra])
 
 
 def test_sim_campaign_writes_the_analysis_tables(tmp_path):
