@@ -16,6 +16,7 @@ import threading
 from collections.abc import Callable, Sequence
 
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -48,7 +49,11 @@ def run_node(
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, on_signal)
-    rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    except RCLError as exc:  # e.g. a --params-file rcl cannot parse (rcl logs the detail)
+        print(f'{name or "node"}: cannot start: {exc}', file=sys.stderr)
+        return 2
     try:
         made = factory()
     except BenchError as exc:

@@ -91,7 +91,7 @@ def import_manifest(manifest: str | Path) -> CeaTable:
     try:
         with manifest.open(newline='') as fh:
             rows = list(csv.DictReader(fh))
-    except OSError as exc:
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
         msg = f'cannot read manifest {manifest}: {exc}'
         raise CeaError(msg) from exc
     need = ['file', *[n for n, _ in AXES]]

@@ -51,11 +51,14 @@ def player_ros_args(args: argparse.Namespace) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     """Run the player node in this process until the recording has been played."""
     from brake_bench.bag import list_splits
+    from brake_bench.bringup import read_params_file
     from brake_bench.errors import BenchError
 
     if not (0 < args.rate < math.inf):
         msg = f'--rate must be a finite number > 0 (1.0 = real time), got {args.rate}'
         raise BenchError(msg)
+    if args.config.is_file():
+        read_params_file(args.config)  # a file rcl cannot parse is refused here, in one line
     list_splits(Path(args.bag).expanduser())  # refuse a path that is no recording before any ROS set-up
     from brake_bench.nodes.player import main
 

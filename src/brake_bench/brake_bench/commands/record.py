@@ -56,11 +56,14 @@ def recorder_ros_args(args: argparse.Namespace) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the recorder node in this process; Ctrl-C or SIGTERM closes the recording complete."""
+    from brake_bench.bringup import read_params_file
     from brake_bench.errors import BenchError
     from brake_bench.nodes.recorder import main
 
     if args.split_s is not None and not (0 < args.split_s < math.inf):
         msg = f'--split-s must be a finite number of seconds > 0, got {args.split_s}'
         raise BenchError(msg)
+    if args.config.is_file():
+        read_params_file(args.config)  # a file rcl cannot parse is refused here, in one line
     main(['brake-bench-record', *recorder_ros_args(args)])
     return 0

@@ -127,6 +127,21 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'{f["taken_dir"]}: recording folder exists already; choose a new output path',
     ),
+    'record --config binary': (
+        lambda f: ['record', '--out', str(f['new']), '--config', str(f['binary'])],
+        2,
+        lambda f: f'{f["binary"]}: not a text parameter file',
+    ),
+    'play --config binary': (
+        lambda f: ['play', str(f['taken_dir']), '--config', str(f['binary'])],
+        2,
+        lambda f: f'{f["binary"]}: not a text parameter file',
+    ),
+    'cea import a binary manifest': (
+        lambda f: ['cea', 'import', '--manifest', str(f['binary_csv']), '--out', str(f['new'] / 't.npz')],
+        2,
+        lambda f: f'cannot read manifest {f["binary_csv"]}',
+    ),
     'record --split-s inf': (
         lambda f: ['record', '--out', str(f['new']), '--split-s', 'inf'],
         2,
