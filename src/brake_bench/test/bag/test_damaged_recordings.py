@@ -304,3 +304,49 @@ def test_garbage_samples_in_a_chunk_without_crc_are_dropped_not_analysed(
     events = _rows(tmp_path / 'out' / 'events.csv')
     assert all(float(e['peak_spl_db']) < 100.0 for e in events)
     assert [round(float(e['frequency_hz']), -1) for e in events] == [3400.0]
+
+
+def _write_long_bag(path: Path, n: int = 600) -> None:
+    """A bag of n 50 ms chunks of 1000 float32 samples (rosbags closes a chunk past 1 MiB: about 256 each)."""
+    with BagWriter(path) as bag:
+        bag.add_topic('/bench/audio', 'brake_bench_msgs/msg/SignalChunk')
+        for i in range(n):
+            msg = SignalChunk(channel='audio', unit='Pa', sample_rate_hz=FS, first_sample_index=i * CHUNK)
+            msg.data = array.array('f', np.full(CHUNK, 0.5, np.float32).tobytes())
+            bag.write('/bench/audio', 10**9 + i * 50_000_000, serialize_message(msg))
+
+
+def test_damage_in_one_chunk_of_a_long_split_loses_that_chunk_only(tmp_path: Path) -> None:
+    path = tmp_path / 'bag'
+    _write_long_bag(path)
+    (mcap,) = path.glob('*.mcap')
+    blob = bytearray(mcap.read_bytes())
+    mid = len(blob) // 2
+    blob[mid : mid + 64] = np.random.default_rng(13).bytes(64)
+    mcap.write_bytes(bytes(blob))
+    reader = RecordingReader(path)
+    kept = [reader.deserialize(m).first_sample_index // CHUNK for m in reader.messages()]
+    (damage,) = reader.damage
+    assert damage.what.startswith('chunk 2 of 3 (byte ')
+    assert len(kept) + damage.messages_lost == 600
+    lost = sorted(set(range(600)) - set(kept))
+    assert lost == list(range(lost[0], lost[0] + damage.messages_lost))  # one contiguous chunk's worth
+    assert damage.start_ns == 10**9 + lost[0] * 50_000_000
+    assert damage.end_ns == 10**9 + lost[-1] * 50_000_000
+
+
+def test_a_split_cut_before_its_summary_is_read_up_to_the_cut(tmp_path: Path) -> None:
+    path = tmp_path / 'bag'
+    _write_long_bag(path)
+    (mcap,) = path.glob('*.mcap')
+    blob = mcap.read_bytes()
+    mcap.write_bytes(blob[: len(blob) * 2 // 3])  # inside the second chunk: no summary, no footer
+    reader = RecordingReader(path)
+    kept = [reader.deserialize(m).first_sample_index // CHUNK for m in reader.messages()]
+    assert kept == list(range(len(kept)))  # the first chunk, whole and in order
+    assert 200 < len(kept) < 300
+    (damage,) = reader.damage
+    assert 'cut short: the file ends at byte' in damage.what
+    assert '1 chunks before it read, the rest of the file lost' in damage.what
+    assert damage.start_ns == 10**9 + (len(kept) - 1) * 50_000_000
+    assert damage.end_ns == 10**9 + 599 * 50_000_000  # the split's end as its metadata.yaml lists it
