@@ -206,7 +206,7 @@ class McapSplit:
             except StopIteration:
                 return
             except Exception as exc:  # the file is cut or garbled here: nothing after it can be found
-                offset = stream._stream.count
+                offset = f.tell()
                 where = (
                     f'cut short: the file ends at byte {size}, inside a record'
                     if offset >= size or isinstance(exc, EndOfFile | RecordLengthLimitExceeded)
