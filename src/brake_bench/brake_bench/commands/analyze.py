@@ -265,6 +265,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
         )
         for d in reader.damage
     ]
+    analyzer.metadata['chunks_dropped'] = str(reader.chunks_dropped)
     if reader.chunks_unchecked:
         analyzer.metadata['chunks_without_crc'] = str(reader.chunks_unchecked)
     steps = [

@@ -156,6 +156,7 @@ def test_random_bytes_mid_file_drop_the_chunk_named_never_decoded(
     assert [r['step_index'] for r in runs] == ['0', '1', '2']
     assert [float(r['data_lost_s']) for r in runs] == pytest.approx([STEP_S, 0.0, 0.0], abs=0.1)
     summary = json.loads((tmp_path / 'out' / 'summary.json').read_text())
+    assert summary['recordings'][0]['metadata']['chunks_dropped'] == '1'
     (lost,) = summary['recordings'][0]['damage']
     assert lost['messages_lost'] == MESSAGES_PER_SPLIT
     assert lost['end_s'] - lost['start_s'] == pytest.approx(STEP_S, abs=0.1)
