@@ -16,7 +16,6 @@ import threading
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -51,7 +50,7 @@ def run_node(
         signal.signal(sig, on_signal)
     try:
         rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
-    except RCLError as exc:  # e.g. a --params-file rcl cannot parse (rcl logs the detail)
+    except RuntimeError as exc:  # rclpy's RCLError: e.g. a --params-file rcl cannot parse (rcl logs the detail)
         print(f'{name or "node"}: cannot start: {exc}', file=sys.stderr)
         return 2
     try:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from types import TracebackType
 
+from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from brake_bench.bag.mcap_split import seal_chunk_crcs
@@ -23,7 +24,7 @@ class BagWriter:
         self._writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
         for key, value in (metadata or {}).items():
             self._writer.set_custom_data(key, value)
-        self._connections: dict[str, object] = {}
+        self._connections: dict[str, Connection] = {}
         self._store = bench_typestore()
         self._writer.open()
         self._closed = False
