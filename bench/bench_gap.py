@@ -22,8 +22,9 @@ def main(argv: list[str]) -> int:
     parser.add_argument('--effect', default='pad_modulus_temperature=-0.005')
     args = parser.parse_args(argv)
 
+    from cea_predictor.conditions import OperatingConditions
     from gap_diagnosis.diagnosis import DiagnosisConfig, diagnose
-    from gap_diagnosis.prediction import OperatingPoint, engine_solver
+    from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.simulation.campaign import grid_steps, simulate_campaign
 
     solve, effects = engine_solver()
@@ -31,7 +32,7 @@ def main(argv: list[str]) -> int:
     t = time.perf_counter()
     n = 50
     for i in range(n):
-        solve(OperatingPoint(pressure_bar=3.0 + 0.02 * i, speed_rpm=45.0, disc_temperature_c=35.0), {})
+        solve(OperatingConditions(pressure_bar=3.0 + 0.02 * i, speed_rpm=45.0, disc_temperature_c=35.0), {})
     solve_ms = (time.perf_counter() - t) / n * 1e3
 
     steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=args.repeats)

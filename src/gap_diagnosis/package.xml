@@ -10,6 +10,7 @@
   <exec_depend>bench_config</exec_depend>
   <exec_depend>cea_predictor</exec_depend>
   <exec_depend>squeal_detector</exec_depend>
+  <exec_depend>brake_bench_drivers</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

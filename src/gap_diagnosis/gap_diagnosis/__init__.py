@@ -6,20 +6,19 @@ Judged on held-out runs, and validated blind on simulated campaigns (see docs/ga
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL, match
 from gap_diagnosis.diagnosis import Diagnosis, DiagnosisConfig, diagnose
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.inputs import Campaign, read_campaign
-from gap_diagnosis.prediction import CachedSolver, EffectInfo, OperatingPoint, Prediction, SolveFn, engine_solver
+from gap_diagnosis.inputs import MeasuredCampaign, read_campaign
+from gap_diagnosis.prediction import CachedSolver, EffectInfo, SolveFn, UnstableModes, engine_solver
 
 __all__ = [
     'DEFAULT_TOLERANCE_REL',
     'CachedSolver',
-    'Campaign',
     'Diagnosis',
     'DiagnosisConfig',
     'EffectInfo',
     'GapError',
-    'OperatingPoint',
-    'Prediction',
+    'MeasuredCampaign',
     'SolveFn',
+    'UnstableModes',
     'diagnose',
     'engine_solver',
     'match',

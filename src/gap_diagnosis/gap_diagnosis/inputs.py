@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.prediction import OperatingPoint
 from squeal_detector.offline.runs import RunRow
 from squeal_detector.offline.tables import EVENT_COLUMNS, RUN_COLUMNS
 
@@ -51,14 +51,14 @@ class Event:
     disc_temperature_c: float = math.nan
 
 
-def _run_key(self: Run) -> tuple[str, str, int]:
+def _run_key(self: RecordedStep) -> tuple[str, str, int]:
     """Identity of the brake application: (source, run_id, step_index)."""
     return (self.source, self.run_id, self.step_index)
 
 
-def _run_point(self: Run) -> OperatingPoint:
+def _run_point(self: RecordedStep) -> OperatingConditions:
     """The operating point at which the model is asked."""
-    return OperatingPoint(
+    return OperatingConditions(
         pressure_bar=self.pressure_bar,
         speed_rpm=self.speed_rpm,
         disc_temperature_c=self.disc_temperature_c,
@@ -68,8 +68,8 @@ def _run_point(self: Run) -> OperatingPoint:
     )
 
 
-Run = dataclasses.make_dataclass(
-    'Run',
+RecordedStep = dataclasses.make_dataclass(
+    'RecordedStep',
     [(f.name, f.type) for f in dataclasses.fields(RunRow)[: len(_RUN_FIXED)]]
     + [
         ('mu', 'float', field(default=0.4)),
@@ -84,11 +84,11 @@ Run = dataclasses.make_dataclass(
         'point': property(_run_point),
     },
 )
-Run.__module__ = __name__  # picklable as gap_diagnosis.inputs.Run (trials run in worker processes)
+RecordedStep.__module__ = __name__  # picklable as gap_diagnosis.inputs.RecordedStep (trials run in worker processes)
 
 
 @dataclass(frozen=True)
-class Tone:
+class DetectedTone:
     """One squeal tone heard in a run: the events of the run merged by frequency."""
 
     frequency_hz: float
@@ -97,12 +97,12 @@ class Tone:
 
 
 @dataclass
-class Campaign:
+class MeasuredCampaign:
     """Runs and their measured tones (fundamentals; harmonics are kept apart and not matched)."""
 
-    runs: list[Run]
+    runs: list[RecordedStep]
     events: list[Event]
-    tones: list[list[Tone]] = field(default_factory=list)
+    tones: list[list[DetectedTone]] = field(default_factory=list)
     n_harmonics: list[int] = field(default_factory=list)
     unassigned_events: int = 0
     band_hz: tuple[float, float] | None = None  # the detector's squeal band, when the data record it
@@ -118,11 +118,11 @@ class Campaign:
         """Whether each run had at least one fundamental tone."""
         return np.array([len(t) > 0 for t in self.tones], dtype=bool)
 
-    def subset(self, index: Sequence[int] | np.ndarray) -> Campaign:
+    def subset(self, index: Sequence[int] | np.ndarray) -> MeasuredCampaign:
         """The campaign restricted to the runs at `index` (events kept for those runs only)."""
         idx = [int(i) for i in np.asarray(index, dtype=int)]
         keys = {self.runs[i].key for i in idx}
-        return Campaign(
+        return MeasuredCampaign(
             runs=[self.runs[i] for i in idx],
             events=[e for e in self.events if (e.source, e.run_id, e.step_index) in keys],
             tones=[self.tones[i] for i in idx],
@@ -131,7 +131,7 @@ class Campaign:
         )
 
 
-def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[Tone], int]:
+def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[DetectedTone], int]:
     """Merge a run's fundamental events into tones (events within `tolerance_rel`/2 of each other are one tone).
 
     Returns the tones sorted by frequency and the number of harmonic events (order >= 2), which are not tones.
@@ -145,7 +145,7 @@ def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[Ton
         else:
             groups.append([e])
     tones = [
-        Tone(
+        DetectedTone(
             frequency_hz=float(np.median([e.frequency_hz for e in g])),
             level_dba=float(max(e.peak_spl_dba for e in g)),
             n_events=len(g),
@@ -155,7 +155,7 @@ def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[Ton
     return tones, n_harm
 
 
-def build_campaign(runs: Sequence[Run], events: Sequence[Event], tolerance_rel: float) -> Campaign:
+def build_campaign(runs: Sequence[RecordedStep], events: Sequence[Event], tolerance_rel: float) -> MeasuredCampaign:
     """Assign events to runs (by run_id/step_index, else by source and time) and merge them into tones."""
     if not runs:
         msg = 'campaign has no runs (runs.csv empty?)'
@@ -176,10 +176,12 @@ def build_campaign(runs: Sequence[Run], events: Sequence[Event], tolerance_rel: 
         t, h = merge_tones(evs, tolerance_rel)
         tones.append(t)
         harms.append(h)
-    return Campaign(runs=list(runs), events=list(events), tones=tones, n_harmonics=harms, unassigned_events=unassigned)
+    return MeasuredCampaign(
+        runs=list(runs), events=list(events), tones=tones, n_harmonics=harms, unassigned_events=unassigned
+    )
 
 
-def _run_by_time(runs: Sequence[Run], e: Event) -> int | None:
+def _run_by_time(runs: Sequence[RecordedStep], e: Event) -> int | None:
     mid = 0.5 * (e.start_s + e.end_s)
     for i, r in enumerate(runs):
         if r.source == e.source and r.start_s <= mid <= r.end_s:
@@ -224,9 +226,11 @@ def read_events_csv(path: Path) -> list[Event]:
     ]
 
 
-def read_runs_csv(path: Path) -> list[Run]:
+def read_runs_csv(path: Path) -> list[RecordedStep]:
     """Read a runs.csv (one row per brake application, silent ones included)."""
-    return [Run(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS)) for line, row in _read_csv(path, _RUN_FIXED)]
+    return [
+        RecordedStep(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS)) for line, row in _read_csv(path, _RUN_FIXED)
+    ]
 
 
 def _fields(
@@ -282,10 +286,10 @@ def write_events_csv(path: Path, events: Sequence[Event]) -> None:
     )
 
 
-def write_runs_csv(path: Path, campaign: Campaign) -> None:
+def write_runs_csv(path: Path, campaign: MeasuredCampaign) -> None:
     """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot."""
 
-    def cells(r: Run, tones: list[Tone]) -> dict[str, object]:
+    def cells(r: RecordedStep, tones: list[DetectedTone]) -> dict[str, object]:
         levels = [t.level_dba for t in tones]
         return {
             'source': r.source,
@@ -312,9 +316,9 @@ def write_runs_csv(path: Path, campaign: Campaign) -> None:
     )
 
 
-def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> Campaign:
+def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> MeasuredCampaign:
     """Read one or more analysis directories (each with events.csv and runs.csv) or events.csv files."""
-    runs: list[Run] = []
+    runs: list[RecordedStep] = []
     events: list[Event] = []
     bands: list[tuple[float, float]] = []
     for raw in paths:

@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from gap_diagnosis.comparison.metrics import FN, FP, STATS, TP, Pair, Unmatched, metrics_of_sums
-from gap_diagnosis.inputs import Campaign
+from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.jsonsafe import json_safe
 
 VARIABLES = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
@@ -119,7 +119,7 @@ def _bin(variable: str, low: float, high: float, stats: np.ndarray, pairs_err: n
     )
 
 
-def trends(campaign: Campaign, pairs: Sequence[Pair], tolerance_rel: float) -> list[Trend]:
+def trends(campaign: MeasuredCampaign, pairs: Sequence[Pair], tolerance_rel: float) -> list[Trend]:
     """Error trends per matched mode (label, clustered frequency) with at least 6 pairs, and over all modes.
 
     When a single mode holds every pair, its trend is the only one, under its own name.
@@ -140,7 +140,7 @@ def trends(campaign: Campaign, pairs: Sequence[Pair], tolerance_rel: float) -> l
     return out
 
 
-def _trend(campaign: Campaign, pairs: Sequence[Pair], mode: str) -> list[Trend]:
+def _trend(campaign: MeasuredCampaign, pairs: Sequence[Pair], mode: str) -> list[Trend]:
     """Multiple linear regression of the signed error on pressure, speed and temperature (OLS slopes, s.e.)."""
     out: list[Trend] = []
     if len(pairs) < 6:
@@ -181,7 +181,7 @@ def _cluster(freqs: np.ndarray, tolerance_rel: float) -> np.ndarray:
 
 
 def modes(
-    campaign: Campaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatched], tolerance_rel: float
+    campaign: MeasuredCampaign, pairs: Sequence[Pair], unmatched: Sequence[Unmatched], tolerance_rel: float
 ) -> list[ModeGap]:
     """Per predicted mode (label, clustered frequency) its hits and false alarms; per unpredicted tone its misses."""
     pressure = campaign.column('pressure_bar')
@@ -234,7 +234,11 @@ def modes(
 
 
 def localise(
-    campaign: Campaign, stats: np.ndarray, pairs: Sequence[Pair], unmatched: Sequence[Unmatched], tolerance_rel: float
+    campaign: MeasuredCampaign,
+    stats: np.ndarray,
+    pairs: Sequence[Pair],
+    unmatched: Sequence[Unmatched],
+    tolerance_rel: float,
 ) -> Localisation:
     """Map the gap of one model (its per-run `stats`, pairs and unmatched) over the campaign."""
     bins: dict[str, list[Bin]] = {}

@@ -15,13 +15,9 @@ import numpy as np
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.errors import GapError
 
-OperatingPoint = OperatingConditions
-"""One operating point of a brake application, in bench units: the CEA's own `OperatingConditions` (pressure,
-speed, mu, disc temperature, pad set, slot; validated against the model's range, a CeaError outside it)."""
-
 
 @dataclass(frozen=True)
-class Prediction:
+class UnstableModes:
     """The unstable modes a model predicts at one operating point, sorted by frequency."""
 
     frequency_hz: np.ndarray
@@ -58,7 +54,7 @@ class EffectInfo:
         return np.linspace(self.low, self.high, n)
 
 
-SolveFn = Callable[[OperatingPoint, Mapping[str, float]], Prediction]
+SolveFn = Callable[[OperatingConditions, Mapping[str, float]], UnstableModes]
 """A model: operating point and effects {name: parameter value} -> unstable modes. Empty effects = baseline."""
 
 
@@ -77,11 +73,11 @@ class CachedSolver:
     temperature_step_c: float = 1.0
     min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
-    _cache: dict[tuple, Prediction] = field(default_factory=dict, repr=False)
+    _cache: dict[tuple, UnstableModes] = field(default_factory=dict, repr=False)
 
-    def rounded(self, point: OperatingPoint) -> OperatingPoint:
+    def rounded(self, point: OperatingConditions) -> OperatingConditions:
         """The point at which the cache solves for `point`."""
-        return OperatingPoint(
+        return OperatingConditions(
             pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
             speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
             disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
@@ -90,7 +86,7 @@ class CachedSolver:
             slot=point.slot,
         )
 
-    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+    def __call__(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """Solve at the rounded point with the given effects (cached)."""
         eff = tuple(sorted((effects or {}).items()))
         key_point = self.rounded(point)
@@ -101,7 +97,7 @@ class CachedSolver:
             hit = self.solve(key_point, dict(eff))
             if self.min_disc_participation > 0 and hit.disc_participation is not None:
                 keep = hit.disc_participation >= self.min_disc_participation
-                hit = Prediction(
+                hit = UnstableModes(
                     hit.frequency_hz[keep],
                     hit.real_part_per_s[keep],
                     tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
@@ -127,16 +123,16 @@ def checked_band(band_hz: tuple[float, float]) -> tuple[float, float]:
     return lo, hi
 
 
-def split_band(pred: Prediction, band_hz: tuple[float, float]) -> tuple[Prediction, Prediction]:
+def split_band(pred: UnstableModes, band_hz: tuple[float, float]) -> tuple[UnstableModes, UnstableModes]:
     """The unstable modes inside the detector's band (what it can report) and those outside it."""
     inside = (pred.frequency_hz >= band_hz[0]) & (pred.frequency_hz <= band_hz[1])
     return _keep(pred, inside), _keep(pred, ~inside)
 
 
-def _keep(pred: Prediction, keep: np.ndarray) -> Prediction:
+def _keep(pred: UnstableModes, keep: np.ndarray) -> UnstableModes:
     if keep.all():
         return pred
-    return Prediction(
+    return UnstableModes(
         pred.frequency_hz[keep],
         pred.real_part_per_s[keep],
         tuple(lb for lb, k in zip(pred.labels, keep, strict=True) if k),
@@ -155,7 +151,7 @@ class InBand:
 
     solver: CachedSolver
     band_hz: tuple[float, float] = J2521_BAND_HZ
-    _cache: dict[tuple, tuple[Prediction, Prediction]] = field(default_factory=dict, repr=False)
+    _cache: dict[tuple, tuple[UnstableModes, UnstableModes]] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         self.band_hz = checked_band(self.band_hz)
@@ -165,7 +161,9 @@ class InBand:
         """Solves of the wrapped solver."""
         return self.solver.calls
 
-    def _split(self, point: OperatingPoint, effects: Mapping[str, float] | None) -> tuple[Prediction, Prediction]:
+    def _split(
+        self, point: OperatingConditions, effects: Mapping[str, float] | None
+    ) -> tuple[UnstableModes, UnstableModes]:
         key = (self.solver.rounded(point), tuple(sorted((effects or {}).items())))
         hit = self._cache.get(key)
         if hit is None:
@@ -173,11 +171,11 @@ class InBand:
             self._cache[key] = hit
         return hit
 
-    def __call__(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+    def __call__(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """The unstable modes inside the band."""
         return self._split(point, effects)[0]
 
-    def outside(self, point: OperatingPoint, effects: Mapping[str, float] | None = None) -> Prediction:
+    def outside(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """The unstable modes outside the band (never heard by the detector, reported apart)."""
         return self._split(point, effects)[1]
 
@@ -192,13 +190,13 @@ def _round(value: float, step: float) -> float:
 class EngineSolve:
     """The built-in CEA engine (`cea_predictor.engine.solve`) as a picklable `SolveFn`."""
 
-    def __call__(self, point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
-        """Solve at the point with the effects; the unstable modes as a Prediction."""
+    def __call__(self, point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
+        """Solve at the point with the effects; the unstable modes as UnstableModes."""
         from cea_predictor.engine import solve
 
         result = solve(point, dict(effects) if effects else None)
         modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
-        return Prediction(
+        return UnstableModes(
             frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
             real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
             labels=tuple(str(m.label) for m in modes),

@@ -17,9 +17,20 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gap_diagnosis.comparison.metrics import score_of_sums
-from gap_diagnosis.fitting.grid import CandidateGrid, fit_weights, out_of_fold, split_test_sums
-from gap_diagnosis.fitting.holdout import Split
-from gap_diagnosis.prediction import EffectInfo
+from gap_diagnosis.fitting.grid import (
+    CandidateGrid,
+    Progress,
+    fit_weights,
+    insample_share,
+    out_of_fold,
+    refine_grid,
+    solve_grid,
+    split_test_sums,
+)
+from gap_diagnosis.fitting.holdout import Split, bootstrap_interval
+from gap_diagnosis.guards import MIN_SHARE, SHARE_INTERVAL, Refusal
+from gap_diagnosis.inputs import MeasuredCampaign
+from gap_diagnosis.prediction import EffectInfo, InBand
 
 
 @dataclass(frozen=True)
@@ -124,8 +135,7 @@ def score_candidate(
     oof, oof_index = out_of_fold(grid, splits)
     share = float(shares(base_stats.sum(axis=0), oof.sum(axis=0)))
     samples = shares(weights @ base_stats, weights @ oof)
-    a = (1.0 - config.confidence) / 2.0
-    interval = (float(np.quantile(samples, a)), float(np.quantile(samples, 1 - a)))
+    interval = bootstrap_interval(samples, config.confidence)
     split_shares = {}
     for s in splits:
         if s.kind == 'kfold':
@@ -148,7 +158,7 @@ def score_candidate(
             info.parameter,
             info.unit,
             float(grid.values[full]),
-            (float(np.quantile(boot, a)), float(np.quantile(boot, 1 - a))),
+            bootstrap_interval(boot, config.confidence),
             step,
         )
     )
@@ -168,7 +178,7 @@ def score_candidate(
     )
 
 
-@dataclass
+@dataclass(frozen=True)
 class Decision:
     """The diagnosis's answer: the identified effect(s), those it cannot be told from, or none."""
 
@@ -178,6 +188,7 @@ class Decision:
     explained_share: float  # held-out share of the best candidate (penalised)
     unexplained_share: float
     reason: str
+    refusal: Refusal | None = None  # the guard that refused the best candidate (None: identified, or no fit)
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json."""
@@ -190,31 +201,78 @@ class Decision:
             'reason': self.reason,
         }
 
+    @classmethod
+    def refused(
+        cls, refusal: Refusal, best: str = '', explained_share: float = 0.0, unexplained_share: float = 1.0
+    ) -> Decision:
+        """None of the candidates, as a guard decided."""
+        return cls(
+            identified=(),
+            indistinguishable=(),
+            best=best,
+            explained_share=explained_share,
+            unexplained_share=unexplained_share,
+            reason=refusal.message,
+            refusal=refusal,
+        )
+
+
+def rank_candidates(
+    campaign: MeasuredCampaign,
+    solver: InBand,
+    effects: Mapping[str, EffectInfo],
+    names: Sequence[str],
+    base_stats: np.ndarray,
+    splits: Sequence[Split],
+    weights: np.ndarray,
+    config: SelectionConfig,
+    *,
+    grid_size: int,
+    refine: int,
+    refine_top: int,
+    tolerance_rel: float,
+    progress: Progress | None = None,
+) -> list[CandidateResult]:
+    """Fit every candidate over its grid, refine the promising ones, score each held out: best first.
+
+    Refined: the `refine_top` best in sample, and any whose in-sample share could reach `min_share`.
+    """
+    grids: dict[str, CandidateGrid] = {}
+    for k, name in enumerate(names):
+        if progress is not None:
+            progress(f'candidate {name} ({k + 1}/{len(names)})', 0, grid_size)
+        grids[name] = solve_grid(
+            campaign, solver, name, effects[name].grid(grid_size), tolerance_rel, progress=progress
+        )
+    optimistic = {n: insample_share(g, base_stats) for n, g in grids.items()}
+    order = sorted(names, key=lambda n: -optimistic[n])
+    for n in order:
+        if order.index(n) < refine_top or optimistic[n] >= config.min_share:
+            grids[n] = refine_grid(campaign, solver, grids[n], refine, tolerance_rel, progress)
+    return sorted(
+        (score_candidate(n, grids[n], effects, base_stats, splits, weights, config) for n in names),
+        key=lambda c: -c.penalised_share,
+    )
+
 
 def decide(ranked: Sequence[CandidateResult], config: SelectionConfig) -> Decision:
     """Identify the best candidate, name the ones it cannot be told from, or answer none."""
     best = ranked[0]
     unexplained = float(max(0.0, 1.0 - max(best.penalised_share, 0.0)))
     if best.penalised_share < config.min_share:
-        return Decision(
-            (),
-            (),
-            best.name,
-            best.penalised_share,
-            unexplained,
+        refusal = Refusal(
+            MIN_SHARE,
             f'best candidate {best.name} explains {best.penalised_share:.0%} of the held-out gap '
             f'(< {config.min_share:.0%}): none of the candidates',
         )
+        return Decision.refused(refusal, best.name, best.penalised_share, unexplained)
     if best.share_interval[0] <= 0:
-        return Decision(
-            (),
-            (),
-            best.name,
-            best.penalised_share,
-            unexplained,
+        refusal = Refusal(
+            SHARE_INTERVAL,
             f'best candidate {best.name}: bootstrap interval of its share reaches '
             f'{best.share_interval[0]:.0%} (<= 0): none of the candidates',
         )
+        return Decision.refused(refusal, best.name, best.penalised_share, unexplained)
     tied = [best.name]
     for other in ranked[1:]:
         if other.penalised_share < config.min_share:
@@ -226,5 +284,10 @@ def decide(ranked: Sequence[CandidateResult], config: SelectionConfig) -> Decisi
     if len(tied) > 1:
         reason += f'; cannot be told from {", ".join(tied[1:])} on the measured points'
     return Decision(
-        best.effects, tuple(tied) if len(tied) > 1 else (), best.name, best.penalised_share, unexplained, reason
+        identified=best.effects,
+        indistinguishable=tuple(tied) if len(tied) > 1 else (),
+        best=best.name,
+        explained_share=best.penalised_share,
+        unexplained_share=unexplained,
+        reason=reason,
     )

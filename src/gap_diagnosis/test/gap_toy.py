@@ -12,7 +12,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from gap_diagnosis.prediction import EffectInfo, OperatingPoint, Prediction
+from cea_predictor.conditions import OperatingConditions
+from gap_diagnosis.prediction import EffectInfo, UnstableModes
 
 TOY_EFFECTS = {
     'pad_compressibility': EffectInfo('pad_compressibility', 'stiffening', '1/bar', 0.0, 1.0, 0.0),
@@ -26,7 +27,7 @@ TOY_EFFECTS = {
 MID = {name: 0.5 * (e.low + e.high) for name, e in TOY_EFFECTS.items()} | {'pad_scatter': 0.02}
 
 
-def toy_solve(point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+def toy_solve(point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
     """Four modes: disc 5ND ~3514 Hz unstable at 3-4 bar, two clip modes always unstable, a stable disc 2ND."""
     e = {k: float(v) for k, v in effects.items()}
     p, v, t = point.pressure_bar, point.speed_rpm, point.disc_temperature_c
@@ -48,4 +49,4 @@ def toy_solve(point: OperatingPoint, effects: Mapping[str, float]) -> Prediction
     labels = ('clip', 'disc 2ND', 'disc 5ND', 'clip')
     keep = sig > 0
     order = np.argsort(freqs[keep])
-    return Prediction(freqs[keep][order], sig[keep][order], tuple(np.array(labels)[keep][order]))
+    return UnstableModes(freqs[keep][order], sig[keep][order], tuple(np.array(labels)[keep][order]))

@@ -95,27 +95,28 @@ def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
     """An effect silencing a brake that squeals in 30 % of its runs is refused: held-out 1 - F1 would grow."""
     import numpy as np
 
-    from gap_diagnosis.inputs import Event, Run, build_campaign
-    from gap_diagnosis.prediction import EffectInfo, Prediction
+    from gap_diagnosis.guards import F1_LOSS
+    from gap_diagnosis.inputs import Event, RecordedStep, build_campaign
+    from gap_diagnosis.prediction import EffectInfo, UnstableModes
 
     def solve(point, effects):
         if effects.get('quiet', 0.0) > 0.0:
-            return Prediction(np.zeros(0), np.zeros(0), ())
-        return Prediction(np.array([3000.0]), np.array([10.0]), ('disc',))
+            return UnstableModes(np.zeros(0), np.zeros(0), ())
+        return UnstableModes(np.array([3000.0]), np.array([10.0]), ('disc',))
 
     effects = {'quiet': EffectInfo('quiet', 'quietness', '-', 0.0, 1.0, 0.0)}
     rng = np.random.default_rng(0)
     runs, events = [], []
     for k in range(60):
         p, v = 2.0 + 0.5 * (k % 6), 30.0 + 10.0 * (k // 6)
-        runs.append(Run('b', 'r', k, 10.0 * k, 10.0 * k + 5, p, v, 35.0))
+        runs.append(RecordedStep('b', 'r', k, 10.0 * k, 10.0 * k + 5, p, v, 35.0))
         if rng.random() < 0.3:
             events.append(Event('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1, 'r', k))
     d = diagnose(build_campaign(runs, events, 0.05), solve, effects, CONFIG)
     assert d.ranked[0].penalised_share >= CONFIG.selection.min_share  # it would pass on the score alone
     assert d.comparison.after.f1 < d.comparison.before.f1
     assert d.decision.identified == ()
-    assert 'raise the held-out 1 - F1' in d.decision.reason
+    assert d.decision.refusal.guard == F1_LOSS
 
 
 def test_modes_below_the_detector_band_are_reported_apart_not_as_false_alarms(toy, toy_steps):
@@ -156,7 +157,7 @@ def test_a_second_effect_that_fails_where_the_campaign_extrapolates_is_refused()
     """The pair's extrapolation-split shares are compared with the first effect's alone: a loss > 5 % refuses it."""
     from types import SimpleNamespace
 
-    from gap_diagnosis.diagnosis import extrapolation_losses
+    from gap_diagnosis.forward_selection import extrapolation_losses
 
     first = SimpleNamespace(split_shares={'extrapolate T': 0.47, 'extrapolate p': 0.47, 'extrapolate v': 0.37})
     proxy = SimpleNamespace(split_shares={'extrapolate T': 0.18, 'extrapolate p': 0.18, 'extrapolate v': 0.49})
@@ -170,7 +171,7 @@ def test_deleting_modes_heard_shifted_is_told_from_moving_them_onto_their_tones(
     import numpy as np
 
     from gap_diagnosis.comparison.metrics import FP, FP_DISPLACED, STATS, TP
-    from gap_diagnosis.diagnosis import deleted_heard_share
+    from gap_diagnosis.guards import deleted_heard_share
 
     def stats(tp, fp, displaced):
         row = np.zeros((1, len(STATS)))
@@ -188,7 +189,7 @@ def test_hits_gained_far_looser_than_the_baseline_hits_are_measured_as_such():
     import numpy as np
 
     from gap_diagnosis.comparison.metrics import STATS, SUM_ABS, TP
-    from gap_diagnosis.diagnosis import gained_hit_error
+    from gap_diagnosis.guards import gained_hit_error
 
     def stats(tp, sum_abs):
         row = np.zeros((1, len(STATS)))
@@ -217,17 +218,18 @@ def test_a_correction_must_raise_f1_or_bring_the_kept_tones_closer():
     """The agreement check, as applied to the identified model and to a second effect against the first alone."""
     from types import SimpleNamespace
 
-    from gap_diagnosis.diagnosis import Comparison, Interval, agreement_refusal
+    from gap_diagnosis.comparison.before_after import Comparison, Interval, KeptPairs
+    from gap_diagnosis.guards import AGREEMENT, agreement_refusal
     from gap_diagnosis.selection import SelectionConfig
 
     def comparison(f1_before, f1_shrink, kept):
         return Comparison(
-            SimpleNamespace(f1=f1_before), None, {}, {'one_minus_f1': Interval(f1_shrink, 0.0, 0.0)}, kept
+            SimpleNamespace(f1=f1_before), None, {}, {'one_minus_f1': Interval(f1_shrink, 0.0, 0.0)}, KeptPairs(*kept)
         )
 
     sel = SelectionConfig()
     # the 200-run benchmark: material_damping on top of pad_modulus_temperature, F1 0.794 -> 0.801
-    assert 'shrinks neither' in agreement_refusal(comparison(0.794, 0.034, (502, 7.11, 7.43)), sel)
+    assert agreement_refusal(comparison(0.794, 0.034, (502, 7.11, 7.43)), sel).guard == AGREEMENT
     assert agreement_refusal(comparison(0.794, 0.142, (502, 7.11, 7.43)), sel) is None  # F1 rises
     assert agreement_refusal(comparison(0.794, 0.0, (529, 8.02, 7.11)), sel) is None  # a pure shift
     assert agreement_refusal(comparison(0.05, 0.0, (3, 7.0, 7.0)), sel) is None  # a silent brake's gap
@@ -237,18 +239,19 @@ def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refuse
     """Hits far beyond the bench's tone repeatability that become misses: the family's mode deleted, not moved."""
     from types import SimpleNamespace
 
+    from gap_diagnosis.comparison.before_after import Comparison, DeletedShifted, most_deleted_family
     from gap_diagnosis.comparison.metrics import Pair
-    from gap_diagnosis.diagnosis import Comparison, _most_deleted_family, deleted_shifted_refusal
+    from gap_diagnosis.guards import DELETED_SHIFTED, deleted_shifted_refusal
     from gap_diagnosis.selection import SelectionConfig
 
     def comparison(label, deleted, hits):
         return Comparison(
-            SimpleNamespace(), None, {}, {}, deleted_shifted=(label, deleted, hits), shifted_above_hz=20.4
+            SimpleNamespace(), None, {}, {}, deleted_shifted=DeletedShifted(label, deleted, hits), shifted_above_hz=20.4
         )
 
     sel = SelectionConfig()
     # validation seed 2, trial 23: stiffer clips (+0.18) shift the heard clip modes ~90 Hz; damping deleted 52 of 67
-    assert 'deletes the mode' in deleted_shifted_refusal(comparison('clip', 52, 67), sel)
+    assert deleted_shifted_refusal(comparison('clip', 52, 67), sel).guard == DELETED_SHIFTED
     # the thesis-like case's true damping: 25 of the 77 disc 5ND hits (heard 110-175 Hz low) deleted
     assert deleted_shifted_refusal(comparison('disc 5ND', 25, 77), sel) is None
     assert deleted_shifted_refusal(comparison('clip', 2, 3), sel) is None  # fewer than 3: too few to judge
@@ -264,9 +267,9 @@ def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refuse
         pair(1, 3500.0, 3502.0, 'disc 5ND'),
     ]
     kept = {(2, 4605.0), (1, 3502.0)}
-    assert _most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)  # 2/3 of the clip hits, 1/2 of the disc's
-    assert _most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)  # only the disc's 120 Hz is shifted
-    assert _most_deleted_family(base, kept, float('nan')) == ('', 0, 0)  # no repeatability: none counted
+    assert most_deleted_family(base, kept, 20.0) == ('clip', 2, 3)  # 2/3 of the clip hits, 1/2 of the disc's
+    assert most_deleted_family(base, kept, 100.0) == ('disc 5ND', 1, 2)  # only the disc's 120 Hz is shifted
+    assert most_deleted_family(base, kept, float('nan')) == ('', 0, 0)  # no repeatability: none counted
     # a single deleted pad hit (1 of 1) does not hide the clip family's 3 of 4, which can be judged
     more = [*base, pair(3, 4600.0, 4700.0, 'clip'), pair(0, 5200.0, 5300.0, 'pad')]
-    assert _most_deleted_family(more, kept, 20.0) == ('clip', 3, 4)
+    assert most_deleted_family(more, kept, 20.0) == ('clip', 3, 4)

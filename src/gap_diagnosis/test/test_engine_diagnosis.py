@@ -158,6 +158,7 @@ def test_stiffer_clips_are_not_blamed_on_a_damping_that_deletes_the_shifted_clip
     Before the deleted-shifted-hits guard, material damping was named at 25 % of the held-out gap; now the
     best candidate is still damping and it is refused, by that guard (docs/gap.md, "Final guards").
     """
+    from gap_diagnosis.guards import DELETED_SHIFTED
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.validation.validate import draw_trials, run_trial
 
@@ -167,6 +168,6 @@ def test_stiffer_clips_are_not_blamed_on_a_damping_that_deletes_the_shifted_clip
     result, d = run_trial(spec, steps, SOLVE, EFFECTS, CONFIG, solver=SOLVER)
     assert result.top1 == 'none' and not result.false_attribution
     assert d.decision.best == 'material_damping'
-    assert 'hears shifted' in d.decision.reason
+    assert d.decision.refusal.guard == DELETED_SHIFTED
     label, deleted, hits = d.comparison.deleted_shifted
     assert label == 'clip' and deleted > 0.5 * hits

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from gap_diagnosis.comparison.metrics import evaluate, run_stats, score_of_sums
-from gap_diagnosis.inputs import Event, Run, build_campaign
-from gap_diagnosis.prediction import Prediction
+from gap_diagnosis.inputs import Event, RecordedStep, build_campaign
+from gap_diagnosis.prediction import UnstableModes
 
 
 def _campaign(tones_per_run):
-    runs = [Run('bench', 'r', i, 10.0 * i, 10.0 * i + 8, 4.0, 45.0, 35.0) for i in range(len(tones_per_run))]
+    runs = [RecordedStep('bench', 'r', i, 10.0 * i, 10.0 * i + 8, 4.0, 45.0, 35.0) for i in range(len(tones_per_run))]
     events = [
         Event('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
         for i, tones in enumerate(tones_per_run)
@@ -23,7 +23,7 @@ def _campaign(tones_per_run):
 def _pred(*modes):
     f = np.array([m[0] for m in modes], dtype=float)
     s = np.array([m[1] for m in modes], dtype=float)
-    return Prediction(f, s, tuple(m[2] for m in modes))
+    return UnstableModes(f, s, tuple(m[2] for m in modes))
 
 
 def test_thesis_like_run_counts_hits_false_alarms_and_misses():
@@ -131,7 +131,8 @@ def test_silencing_a_squealing_brake_cannot_beat_keeping_its_modes_on_the_tones(
 
 def test_modes_outside_the_detector_band_are_not_false_alarms_and_are_kept_apart():
     """The 881 Hz clip mode lies below SAE J2521's 1.25 kHz: seen through the band it is neither hit nor false alarm."""
-    from gap_diagnosis.prediction import CachedSolver, InBand, OperatingPoint
+    from cea_predictor.conditions import OperatingConditions
+    from gap_diagnosis.prediction import CachedSolver, InBand
 
     def solve(point, effects):
         return _pred((881, 5, 'clip'), (3514, 20, 'disc 5ND'), (4358, 2, 'clip'))
@@ -139,11 +140,11 @@ def test_modes_outside_the_detector_band_are_not_false_alarms_and_are_kept_apart
     camp = _campaign([[(3400.0, 95.0)]])
     banded = InBand(CachedSolver(solve))
     assert banded.band_hz == (1250.0, 16000.0)
-    pred = banded(OperatingPoint(4.0, 45.0), {})
+    pred = banded(OperatingConditions(4.0, 45.0), {})
     m, _, _ = evaluate(camp, [pred], 0.05)
     assert (m.true_hits, m.false_alarms, m.misses) == (1, 1, 0)
-    assert banded.outside(OperatingPoint(4.0, 45.0), {}).frequency_hz.tolist() == [881.0]
+    assert banded.outside(OperatingConditions(4.0, 45.0), {}).frequency_hz.tolist() == [881.0]
     wide = InBand(CachedSolver(solve), (500.0, 16000.0))
-    assert evaluate(camp, [wide(OperatingPoint(4.0, 45.0), {})], 0.05)[0].false_alarms == 2
+    assert evaluate(camp, [wide(OperatingConditions(4.0, 45.0), {})], 0.05)[0].false_alarms == 2
     with pytest.raises(Exception, match='band_hz'):
         InBand(CachedSolver(solve), (2000.0, 1000.0))

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from gap_diagnosis.diagnosis import DiagnosisConfig
     from gap_diagnosis.prediction import EffectInfo, SolveFn
-    from gap_diagnosis.simulation.campaign import Step
+    from gap_diagnosis.simulation.campaign import MatrixStep
     from gap_diagnosis.validation.validate import TrialResult, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
@@ -237,7 +237,7 @@ def _validate(args: argparse.Namespace) -> int:
 def _signal_trials(
     args: argparse.Namespace,
     v: Validation,
-    steps: list[Step],
+    steps: list[MatrixStep],
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
@@ -245,7 +245,7 @@ def _signal_trials(
     """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
     from dataclasses import replace
 
-    from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
+    from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
     from gap_diagnosis.validation.validate import run_trial, summarise
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]

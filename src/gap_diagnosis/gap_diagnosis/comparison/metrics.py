@@ -21,8 +21,8 @@ import numpy as np
 from scipy.stats import spearmanr
 
 from gap_diagnosis.comparison.matching import match
-from gap_diagnosis.inputs import Campaign
-from gap_diagnosis.prediction import Prediction
+from gap_diagnosis.inputs import MeasuredCampaign
+from gap_diagnosis.prediction import UnstableModes
 
 STATS = (
     'tp',
@@ -91,8 +91,8 @@ class GapMetrics:
 
 
 def run_stats(
-    campaign: Campaign,
-    predictions: Sequence[Prediction],
+    campaign: MeasuredCampaign,
+    predictions: Sequence[UnstableModes],
     tolerance_rel: float,
     pairs: list[Pair] | None = None,
     unmatched: list[Unmatched] | None = None,
@@ -210,7 +210,10 @@ def spearman_of_pairs(pairs: Sequence[Pair]) -> float:
 
 
 def evaluate(
-    campaign: Campaign, predictions: Sequence[Prediction], tolerance_rel: float, runs: np.ndarray | None = None
+    campaign: MeasuredCampaign,
+    predictions: Sequence[UnstableModes],
+    tolerance_rel: float,
+    runs: np.ndarray | None = None,
 ) -> tuple[GapMetrics, list[Pair], list[Unmatched]]:
     """All step-1 metrics of a model over the campaign (or the runs at index `runs`)."""
     pairs: list[Pair] = []
@@ -222,3 +225,23 @@ def evaluate(
     unmatched = [u for u in unmatched if u.run in keep]
     sums = stats[idx].sum(axis=0)
     return metrics_of_sums(sums, idx.size, spearman_of_pairs(pairs)), pairs, unmatched
+
+
+@dataclass
+class ModelGap:
+    """One model's gap over the whole campaign: its predictions, per-run counts, metrics, pairs and unmatched."""
+
+    predictions: list[UnstableModes]
+    stats: np.ndarray  # (n_runs, len(STATS))
+    metrics: GapMetrics
+    pairs: list[Pair]
+    unmatched: list[Unmatched]
+
+
+def model_gap(campaign: MeasuredCampaign, predictions: Sequence[UnstableModes], tolerance_rel: float) -> ModelGap:
+    """Count, pair and measure a model's predictions against every run of the campaign, in one pass."""
+    pairs: list[Pair] = []
+    unmatched: list[Unmatched] = []
+    stats = run_stats(campaign, predictions, tolerance_rel, pairs, unmatched)
+    metrics = metrics_of_sums(stats.sum(axis=0), len(campaign.runs), spearman_of_pairs(pairs))
+    return ModelGap(list(predictions), stats, metrics, pairs, unmatched)

@@ -13,13 +13,13 @@ import math
 import numpy as np
 
 from gap_diagnosis.fitting.holdout import cell_groups
-from gap_diagnosis.inputs import Campaign
+from gap_diagnosis.inputs import MeasuredCampaign
 
 MIN_REPEAT_TONES = 10
 """Fewer tones with a repeat than this: no repeatability is claimed (NaN)."""
 
 
-def tone_repeatability_hz(campaign: Campaign, tolerance_rel: float) -> float:
+def tone_repeatability_hz(campaign: MeasuredCampaign, tolerance_rel: float) -> float:
     """Median distance [Hz] from a tone to the nearest tone of another run in its cell (within the tolerance).
 
     NaN when fewer than MIN_REPEAT_TONES tones have a repeat (a campaign without repeated cells).

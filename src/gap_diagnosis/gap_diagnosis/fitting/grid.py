@@ -15,8 +15,8 @@ import numpy as np
 
 from gap_diagnosis.comparison.metrics import STATS, run_stats, score_of_sums
 from gap_diagnosis.fitting.holdout import Split
-from gap_diagnosis.inputs import Campaign
-from gap_diagnosis.prediction import Prediction, SolveFn
+from gap_diagnosis.inputs import MeasuredCampaign
+from gap_diagnosis.prediction import SolveFn, UnstableModes
 
 Progress = Callable[[str, int, int], None]
 """Progress callback: (what, done, total)."""
@@ -41,13 +41,13 @@ class CandidateGrid:
         return {**self.fixed, self.varied: float(self.values[index])}
 
 
-def predictions(campaign: Campaign, solver: SolveFn, effects: Mapping[str, float]) -> list[Prediction]:
+def predictions(campaign: MeasuredCampaign, solver: SolveFn, effects: Mapping[str, float]) -> list[UnstableModes]:
     """The model's prediction at every run's operating point."""
     return [solver(r.point, effects) for r in campaign.runs]
 
 
 def solve_grid(
-    campaign: Campaign,
+    campaign: MeasuredCampaign,
     solver: SolveFn,
     varied: str,
     values: np.ndarray,
@@ -65,7 +65,7 @@ def solve_grid(
 
 
 def refine_grid(
-    campaign: Campaign,
+    campaign: MeasuredCampaign,
     solver: SolveFn,
     grid: CandidateGrid,
     refine: int,
@@ -131,7 +131,7 @@ def insample_share(grid: CandidateGrid, base_stats: np.ndarray) -> float:
 
 
 def _grid_stats(
-    campaign: Campaign,
+    campaign: MeasuredCampaign,
     solver: SolveFn,
     varied: str,
     values: np.ndarray,

@@ -9,12 +9,13 @@ on its high end, which is where a wrongly shaped effect fails.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.inputs import Campaign
+from gap_diagnosis.inputs import MeasuredCampaign
 
 CELL_PRESSURE_BAR = 0.25
 CELL_SPEED_RPM = 5.0
@@ -35,12 +36,12 @@ CELL_WIDTHS = {'pressure_bar': CELL_PRESSURE_BAR, 'speed_rpm': CELL_SPEED_RPM, '
 UNITS = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
 
 
-def cell_levels(campaign: Campaign, variable: str) -> np.ndarray:
+def cell_levels(campaign: MeasuredCampaign, variable: str) -> np.ndarray:
     """Each run's cell level along one operating variable (its value in cell widths, rounded)."""
     return np.round(campaign.column(variable) / CELL_WIDTHS[variable])
 
 
-def cell_groups(campaign: Campaign) -> np.ndarray:
+def cell_groups(campaign: MeasuredCampaign) -> np.ndarray:
     """Group label of each run: its operating cell."""
     cells = np.stack([cell_levels(campaign, v) for v in CELL_WIDTHS], axis=1)
     _, labels = np.unique(cells, axis=0, return_inverse=True)
@@ -70,7 +71,7 @@ def grouped_kfold(groups: np.ndarray, k: int, rng: np.random.Generator) -> list[
     return out
 
 
-def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float = 0.3) -> Split | None:
+def extrapolation_split(campaign: MeasuredCampaign, variable: str, test_fraction: float = 0.3) -> Split | None:
     """Train on the low levels of `variable`, test on the high ones, cut between two cell levels.
 
     The cut falls at the boundary of the variable's cell levels whose test share of runs is nearest to
@@ -97,7 +98,7 @@ def extrapolation_split(campaign: Campaign, variable: str, test_fraction: float 
     return Split(f'extrapolate {variable} > {cut:.3g} {UNITS[variable]}', 'extrapolation', train, test)
 
 
-def make_splits(campaign: Campaign, k: int = 5, seed: int = 0) -> list[Split]:
+def make_splits(campaign: MeasuredCampaign, k: int = 5, seed: int = 0) -> list[Split]:
     """The diagnosis's splits: grouped k-fold plus extrapolation in temperature, pressure and speed."""
     rng = np.random.default_rng(seed)
     splits = grouped_kfold(cell_groups(campaign), k, rng)
@@ -115,3 +116,17 @@ def bootstrap_weights(groups: np.ndarray, n: int, rng: np.random.Generator) -> n
     counts = np.zeros((n, uniq.size))
     np.add.at(counts, (np.repeat(np.arange(n), uniq.size), draws.ravel()), 1.0)
     return counts[:, inv.ravel()]
+
+
+def bootstrap_interval(samples: np.ndarray, confidence: float) -> tuple[float, float]:
+    """The two-sided `confidence` interval (low, high) of bootstrap samples; non-finite samples are left out.
+
+    The one place the diagnosis turns resamples into an interval: shares, fitted parameters, before/after
+    metrics, a second effect's gain and the gained hits' error ratio. (NaN, NaN) when no sample is finite.
+    """
+    finite = np.asarray(samples, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    if finite.size == 0:
+        return math.nan, math.nan
+    a = (1.0 - confidence) / 2.0
+    return float(np.quantile(finite, a)), float(np.quantile(finite, 1 - a))

@@ -19,16 +19,17 @@ from pathlib import Path
 
 import numpy as np
 
+from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.inputs import Campaign, Event, Run, build_campaign
-from gap_diagnosis.prediction import J2521_BAND_HZ, EffectInfo, OperatingPoint, SolveFn
+from gap_diagnosis.inputs import Event, MeasuredCampaign, RecordedStep, build_campaign
+from gap_diagnosis.prediction import J2521_BAND_HZ, EffectInfo, SolveFn
 
 PAD_SCATTER = 'pad_scatter'
 
 
 @dataclass(frozen=True)
-class Step:
+class MatrixStep:
     """One brake application of a test matrix (temperature None: as the thermal model leaves the disc)."""
 
     pressure_bar: float
@@ -100,7 +101,7 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
     return effects, bench, float(section.get('mu', 0.4))
 
 
-def load_matrix(path: Path) -> list[Step]:
+def load_matrix(path: Path) -> list[MatrixStep]:
     """Read a test matrix YAML (config/matrices format): a `steps` list and/or a `grid`.
 
     The grid's pressures_bar x speeds_rpm (x temperatures_c when given) runs pressure by pressure,
@@ -117,7 +118,7 @@ def load_matrix(path: Path) -> list[Step]:
     if not isinstance(data, dict):
         msg = f'matrix {str(path)!r} is not a mapping'
         raise GapError(msg)
-    steps: list[Step] = []
+    steps: list[MatrixStep] = []
     repeats = int(data.get('repeats', 1))
     for i, s in enumerate(data.get('steps') or []):
         if 'ramp' in s:
@@ -128,7 +129,7 @@ def load_matrix(path: Path) -> list[Step]:
                 msg = f'matrix {str(path)!r} step {i} lacks {key!r}'
                 raise GapError(msg)
         steps.append(
-            Step(
+            MatrixStep(
                 float(s['pressure_bar']),
                 float(s['speed_rpm']),
                 None if s.get('disc_temperature_c') is None else float(s['disc_temperature_c']),
@@ -142,7 +143,7 @@ def load_matrix(path: Path) -> list[Step]:
         for t in temps:
             for p in grid['pressures_bar']:
                 for v in sorted(grid['speeds_rpm'], reverse=True):
-                    steps.append(Step(float(p), float(v), None if t is None else float(t), repeats))
+                    steps.append(MatrixStep(float(p), float(v), None if t is None else float(t), repeats))
     if not steps:
         msg = f'matrix {str(path)!r} has no steps and no grid'
         raise GapError(msg)
@@ -154,10 +155,10 @@ def grid_steps(
     speeds_rpm: Sequence[float],
     temperatures_c: Sequence[float | None] = (None,),
     repeats: int = 1,
-) -> list[Step]:
+) -> list[MatrixStep]:
     """A full-factorial matrix, temperature outermost, speed decreasing within each pressure."""
     return [
-        Step(float(p), float(v), t, repeats)
+        MatrixStep(float(p), float(v), t, repeats)
         for t in temperatures_c
         for p in pressures_bar
         for v in sorted(speeds_rpm, reverse=True)
@@ -170,7 +171,7 @@ def _draw_pad_scatter(info: EffectInfo, centre: float, bench: BenchModel, rng: n
 
 
 def simulate_campaign(
-    steps: Sequence[Step],
+    steps: Sequence[MatrixStep],
     truth: Mapping[str, float],
     solve: SolveFn,
     effects: Mapping[str, EffectInfo],
@@ -178,7 +179,7 @@ def simulate_campaign(
     seed: int = 0,
     source: str = 'sim',
     mu: float = 0.4,
-) -> Campaign:
+) -> MeasuredCampaign:
     """Simulate the events and runs tables of a campaign whose truth is the model plus `truth` effects."""
     bench = bench or BenchModel()
     unknown = [n for n in truth if n not in effects]
@@ -194,7 +195,7 @@ def simulate_campaign(
     scatter_info = effects.get(PAD_SCATTER)
     scatter = scatter_info is not None
     scatter_centre = truth.get(PAD_SCATTER, scatter_info.default if scatter_info is not None else 0.0)
-    runs: list[Run] = []
+    runs: list[RecordedStep] = []
     events: list[Event] = []
     t_disc = bench.room_c + 10.0
     clock = 0.0
@@ -221,7 +222,9 @@ def simulate_campaign(
             eff = dict(truth)
             if scatter:
                 eff[PAD_SCATTER] = pad_value
-            pred = solve(OperatingPoint(pressure_bar=p_true, speed_rpm=v_true, disc_temperature_c=t_mean, mu=mu), eff)
+            pred = solve(
+                OperatingConditions(pressure_bar=p_true, speed_rpm=v_true, disc_temperature_c=t_mean, mu=mu), eff
+            )
             start, end = clock, clock + bench.hold_s
             p_meas = p_true + rng.normal(0, 0.01)
             v_meas = v_true + rng.normal(0, 0.1)
@@ -239,7 +242,9 @@ def simulate_campaign(
                 events.append(
                     Event(source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0, p_meas, v_meas, t_meas)
                 )
-            runs.append(Run(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2), round(t_meas, 2), mu))
+            runs.append(
+                RecordedStep(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2), round(t_meas, 2), mu)
+            )
             t_disc += rise
             clock = end + bench.pause_s
             t_disc = bench.room_c + (t_disc - bench.room_c) * math.exp(-bench.pause_s / bench.cooling_time_constant_s)

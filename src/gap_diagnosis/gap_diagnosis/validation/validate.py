@@ -20,11 +20,11 @@ import numpy as np
 from gap_diagnosis.comparison.metrics import run_stats
 from gap_diagnosis.diagnosis import Diagnosis, DiagnosisConfig, diagnose
 from gap_diagnosis.fitting.grid import predictions
-from gap_diagnosis.inputs import Campaign
+from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.jsonsafe import json_safe
 from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
-from gap_diagnosis.simulation.campaign import BenchModel, Step, simulate_campaign
+from gap_diagnosis.simulation.campaign import BenchModel, MatrixStep, simulate_campaign
 
 NONE = 'none'
 NEGATIVE_EVERY = 4  # every 4th trial a negative control (alternating no effect / non-candidate)
@@ -99,14 +99,14 @@ def draw_trials(n: int, effects: Mapping[str, EffectInfo], seed: int) -> list[Tr
 
 def run_trial(
     spec: TrialSpec,
-    steps: Sequence[Step],
+    steps: Sequence[MatrixStep],
     solve: SolveFn,
     effects: Mapping[str, EffectInfo],
     config: DiagnosisConfig,
     bench: BenchModel | None = None,
     solver: CachedSolver | None = None,
     identifiable_share: float = 0.2,
-    campaign: Campaign | None = None,
+    campaign: MeasuredCampaign | None = None,
 ) -> tuple[TrialResult, Diagnosis]:
     """Simulate (unless a campaign made elsewhere, e.g. at signal level, is given), diagnose blind, score."""
     t0 = time.perf_counter()
@@ -212,7 +212,7 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
 def validate(
     n: int,
     seed: int,
-    steps: Sequence[Step],
+    steps: Sequence[MatrixStep],
     solve: SolveFn,
     effects: Mapping[str, EffectInfo],
     config: DiagnosisConfig | None = None,
@@ -247,7 +247,7 @@ def validate(
 
 def _trial_only(
     spec: TrialSpec,
-    steps: Sequence[Step],
+    steps: Sequence[MatrixStep],
     solve: SolveFn,
     effects: Mapping[str, EffectInfo],
     config: DiagnosisConfig,
