@@ -1,14 +1,13 @@
 """Measured campaigns: brake applications (runs) and their squeal tones, read from `brake-bench analyze` tables.
 
-`events.csv` and `runs.csv` have one schema, the detector's (`squeal_detector.offline.tables`: EVENT_COLUMNS,
-RUN_COLUMNS; a run's fixed fields are those of `squeal_detector.offline.runs.RunRow`); the campaign simulator
-writes the same tables, so that a simulated campaign and a bench campaign enter the diagnosis by one path.
+`events.csv` and `runs.csv` have one schema and one reader, the detector's (`squeal_detector.offline.tables`:
+EVENT_COLUMNS, RUN_COLUMNS, read_event_records, read_run_records); the campaign simulator writes the same
+tables, so that a simulated campaign and a bench campaign enter the diagnosis by one path.
 """
 
 from __future__ import annotations
 
 import csv
-import dataclasses
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -18,73 +17,47 @@ import numpy as np
 
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.errors import GapError
-from squeal_detector.offline.runs import RunRow
-from squeal_detector.offline.tables import EVENT_COLUMNS, RUN_COLUMNS
+from squeal_detector.errors import DetectorError
+from squeal_detector.offline.tables import (
+    EVENT_COLUMNS,
+    RUN_COLUMNS,
+    EventRecord,
+    RunRecord,
+    read_event_records,
+    read_run_records,
+)
 
 MODEL_RUN_COLUMNS = ('mu', 'pad_set', 'slot')
 """runs.csv columns beyond the detector's that say how to ask the model (written by the simulator)."""
-_EVENT_REQUIRED = ('source', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba')
-_RUN_FIXED = RUN_COLUMNS[: RUN_COLUMNS.index('disc_temperature_c') + 1]
-"""A run's identity, span and operating point: the leading columns of runs.csv, all required."""
-if tuple(f.name for f in dataclasses.fields(RunRow)[: len(_RUN_FIXED)]) != _RUN_FIXED:
-    msg = f'squeal_detector RunRow no longer starts with the runs.csv columns {_RUN_FIXED}'
-    raise ImportError(msg)
+MODEL_RUN_TEXTS = {'pad_set': 'A', 'slot': 'none'}
+MODEL_RUN_NUMBERS = {'mu': 0.4}
+"""The model columns' defaults where a runs.csv (the bench's) lacks them."""
 
 
 @dataclass(frozen=True)
-class Event:
-    """One detected squeal event (a row of events.csv)."""
+class RecordedStep(RunRecord):
+    """One brake application (a row of runs.csv), silent or not: its fixed fields, then how to ask the model."""
 
-    source: str
-    channel: str
-    start_s: float
-    end_s: float
-    frequency_hz: float
-    peak_spl_dba: float
-    harmonic_order: int = 1
-    run_id: str = ''
-    step_index: int = -1
-    peak_spl_db: float = math.nan
-    prominence_db: float = math.nan
-    pressure_bar: float = math.nan
-    speed_rpm: float = math.nan
-    disc_temperature_c: float = math.nan
+    mu: float = 0.4
+    pad_set: str = 'A'
+    slot: str = 'none'
 
+    @property
+    def key(self) -> tuple[str, str, int]:
+        """Identity of the brake application: (source, run_id, step_index)."""
+        return (self.source, self.run_id, self.step_index)
 
-def _run_key(self: RecordedStep) -> tuple[str, str, int]:
-    """Identity of the brake application: (source, run_id, step_index)."""
-    return (self.source, self.run_id, self.step_index)
-
-
-def _run_point(self: RecordedStep) -> OperatingConditions:
-    """The operating point at which the model is asked."""
-    return OperatingConditions(
-        pressure_bar=self.pressure_bar,
-        speed_rpm=self.speed_rpm,
-        disc_temperature_c=self.disc_temperature_c,
-        mu=self.mu,
-        pad_set=self.pad_set,
-        slot=self.slot,
-    )
-
-
-RecordedStep = dataclasses.make_dataclass(
-    'RecordedStep',
-    [(f.name, f.type) for f in dataclasses.fields(RunRow)[: len(_RUN_FIXED)]]
-    + [
-        ('mu', 'float', field(default=0.4)),
-        ('pad_set', 'str', field(default='A')),
-        ('slot', 'str', field(default='none')),
-    ],
-    frozen=True,
-    namespace={
-        '__doc__': 'One brake application (a row of runs.csv), silent or not: the fixed fields of '
-        "squeal_detector's RunRow, then how to ask the model (mu, pad_set, slot).",
-        'key': property(_run_key),
-        'point': property(_run_point),
-    },
-)
-RecordedStep.__module__ = __name__  # picklable as gap_diagnosis.inputs.RecordedStep (trials run in worker processes)
+    @property
+    def point(self) -> OperatingConditions:
+        """The operating point at which the model is asked."""
+        return OperatingConditions(
+            pressure_bar=self.pressure_bar,
+            speed_rpm=self.speed_rpm,
+            disc_temperature_c=self.disc_temperature_c,
+            mu=self.mu,
+            pad_set=self.pad_set,
+            slot=self.slot,
+        )
 
 
 @dataclass(frozen=True)
@@ -101,7 +74,7 @@ class MeasuredCampaign:
     """Runs and their measured tones (fundamentals; harmonics are kept apart and not matched)."""
 
     runs: list[RecordedStep]
-    events: list[Event]
+    events: list[EventRecord]
     tones: list[list[DetectedTone]] = field(default_factory=list)
     n_harmonics: list[int] = field(default_factory=list)
     unassigned_events: int = 0
@@ -131,14 +104,14 @@ class MeasuredCampaign:
         )
 
 
-def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[DetectedTone], int]:
+def merge_tones(events: Iterable[EventRecord], tolerance_rel: float) -> tuple[list[DetectedTone], int]:
     """Merge a run's fundamental events into tones (events within `tolerance_rel`/2 of each other are one tone).
 
     Returns the tones sorted by frequency and the number of harmonic events (order >= 2), which are not tones.
     """
     fundamentals = sorted((e for e in events if e.harmonic_order <= 1), key=lambda e: e.frequency_hz)
     n_harm = sum(1 for e in events if e.harmonic_order > 1)
-    groups: list[list[Event]] = []
+    groups: list[list[EventRecord]] = []
     for e in fundamentals:
         if groups and e.frequency_hz - groups[-1][-1].frequency_hz <= 0.5 * tolerance_rel * e.frequency_hz:
             groups[-1].append(e)
@@ -155,13 +128,15 @@ def merge_tones(events: Iterable[Event], tolerance_rel: float) -> tuple[list[Det
     return tones, n_harm
 
 
-def build_campaign(runs: Sequence[RecordedStep], events: Sequence[Event], tolerance_rel: float) -> MeasuredCampaign:
+def build_campaign(
+    runs: Sequence[RecordedStep], events: Sequence[EventRecord], tolerance_rel: float
+) -> MeasuredCampaign:
     """Assign events to runs (by run_id/step_index, else by source and time) and merge them into tones."""
     if not runs:
         msg = 'campaign has no runs (runs.csv empty?)'
         raise GapError(msg)
     by_key: dict[tuple[str, str, int], int] = {r.key: i for i, r in enumerate(runs)}
-    per_run: list[list[Event]] = [[] for _ in runs]
+    per_run: list[list[EventRecord]] = [[] for _ in runs]
     unassigned = 0
     for e in events:
         i = by_key.get((e.source, e.run_id, e.step_index)) if e.run_id else None
@@ -181,7 +156,7 @@ def build_campaign(runs: Sequence[RecordedStep], events: Sequence[Event], tolera
     )
 
 
-def _run_by_time(runs: Sequence[RecordedStep], e: Event) -> int | None:
+def _run_by_time(runs: Sequence[RecordedStep], e: EventRecord) -> int | None:
     mid = 0.5 * (e.start_s + e.end_s)
     for i, r in enumerate(runs):
         if r.source == e.source and r.start_s <= mid <= r.end_s:
@@ -189,66 +164,14 @@ def _run_by_time(runs: Sequence[RecordedStep], e: Event) -> int | None:
     return None
 
 
-_REQUIRED = None
-"""Default of a field that must be present."""
-_EVENT_TEXT = {'source': _REQUIRED, 'channel': '', 'run_id': ''}
-_EVENT_NUMBERS = {
-    'start_s': _REQUIRED,
-    'end_s': _REQUIRED,
-    'frequency_hz': _REQUIRED,
-    'peak_spl_dba': _REQUIRED,
-    'harmonic_order': 1.0,
-    'step_index': -1.0,
-    'peak_spl_db': math.nan,
-    'prominence_db': math.nan,
-    'pressure_bar': math.nan,
-    'speed_rpm': math.nan,
-    'disc_temperature_c': math.nan,
-}
-_RUN_TEXT = {'source': _REQUIRED, 'run_id': _REQUIRED, 'pad_set': 'A', 'slot': 'none'}
-_RUN_NUMBERS = {
-    'step_index': _REQUIRED,
-    'start_s': _REQUIRED,
-    'end_s': _REQUIRED,
-    'pressure_bar': _REQUIRED,
-    'speed_rpm': _REQUIRED,
-    'disc_temperature_c': _REQUIRED,
-    'mu': 0.4,
-}
-_INTEGERS = ('harmonic_order', 'step_index')
-
-
-def read_events_csv(path: Path) -> list[Event]:
-    """Read an events.csv written by `brake-bench analyze` (or `sim campaign`)."""
-    return [
-        Event(**_fields(row, path, line, _EVENT_TEXT, _EVENT_NUMBERS, positive=('frequency_hz',)))
-        for line, row in _read_csv(path, _EVENT_REQUIRED)
-    ]
-
-
-def read_runs_csv(path: Path) -> list[RecordedStep]:
-    """Read a runs.csv (one row per brake application, silent ones included)."""
-    return [
-        RecordedStep(**_fields(row, path, line, _RUN_TEXT, _RUN_NUMBERS)) for line, row in _read_csv(path, _RUN_FIXED)
-    ]
-
-
-def _fields(
-    row: dict[str, str],
-    path: Path,
-    line: int,
-    texts: Mapping[str, str | None],
-    numbers: Mapping[str, float | None],
-    positive: Sequence[str] = (),
-) -> dict[str, object]:
-    """One CSV row as dataclass keyword arguments: text fields (empty -> default) and checked numbers."""
-    out: dict[str, object] = {
-        name: (row[name] if default is None else row.get(name) or default) for name, default in texts.items()
-    }
-    for name, default in numbers.items():
-        value = _num(row, name, path, line, default=default, positive=name in positive)
-        out[name] = int(value) if name in _INTEGERS else value
-    return out
+def read_tables(runs_csv: Path, events_csv: Path | None) -> tuple[list[RecordedStep], list[EventRecord]]:
+    """One analysis's runs (every fixed column required) and events, by the detector's one strict reader."""
+    try:
+        runs = read_run_records(runs_csv, RecordedStep, texts=MODEL_RUN_TEXTS, numbers=MODEL_RUN_NUMBERS)
+        events = read_event_records(events_csv) if events_csv is not None else []
+    except DetectorError as exc:
+        raise GapError(str(exc)) from None
+    return runs, events
 
 
 def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, object]]) -> None:
@@ -259,7 +182,7 @@ def _write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, o
         w.writerows(rows)
 
 
-def write_events_csv(path: Path, events: Sequence[Event]) -> None:
+def write_events_csv(path: Path, events: Sequence[EventRecord]) -> None:
     """Write events in the events.csv schema of `brake-bench analyze` (the detector-only columns left empty)."""
     _write_csv(
         path,
@@ -319,7 +242,7 @@ def write_runs_csv(path: Path, campaign: MeasuredCampaign) -> None:
 def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> MeasuredCampaign:
     """Read one or more analysis directories (each with events.csv and runs.csv) or events.csv files."""
     runs: list[RecordedStep] = []
-    events: list[Event] = []
+    events: list[EventRecord] = []
     bands: list[tuple[float, float]] = []
     for raw in paths:
         p = Path(raw)
@@ -338,9 +261,9 @@ def read_campaign(paths: Sequence[Path], tolerance_rel: float) -> MeasuredCampai
                 'run `brake-bench analyze` on the recording first'
             )
             raise GapError(msg)
-        runs.extend(read_runs_csv(ru))
-        if ev.is_file():
-            events.extend(read_events_csv(ev))
+        ru_runs, ev_events = read_tables(ru, ev if ev.is_file() else None)
+        runs.extend(ru_runs)
+        events.extend(ev_events)
         band = read_band(ru.parent / 'summary.json')
         if band is not None:
             bands.append(band)
@@ -392,42 +315,3 @@ def read_band(summary_json: Path) -> tuple[float, float] | None:
         msg = f'{str(path)!r}: squeal band {lo}-{hi} Hz (squeal_f_min_hz, squeal_f_max_hz) is not a band'
         raise GapError(msg)
     return lo, hi
-
-
-def _read_csv(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:
-    path = Path(path)
-    try:
-        with path.open(newline='') as f:
-            reader = csv.DictReader(f)
-            header = reader.fieldnames or []
-            missing = [c for c in required if c not in header]
-            if missing:
-                msg = f'{str(path)!r} lacks column(s) {missing} (has {header})'
-                raise GapError(msg)
-            return [(i + 2, row) for i, row in enumerate(reader)]
-    except OSError as exc:
-        msg = f'cannot read {str(path)!r}: {exc}'
-        raise GapError(msg) from exc
-
-
-def _num(
-    row: dict[str, str], name: str, path: Path, line: int, *, default: float | None = None, positive: bool = False
-) -> float:
-    text = (row.get(name) or '').strip()
-    if not text:
-        if default is None:
-            msg = f'{str(path)!r} line {line}: field {name!r} is empty'
-            raise GapError(msg)
-        return default
-    try:
-        value = float(text)
-    except ValueError:
-        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} is not a number'
-        raise GapError(msg) from None
-    if default is None and not math.isfinite(value):
-        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} is not finite'
-        raise GapError(msg)
-    if positive and not value > 0:
-        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} must be > 0'
-        raise GapError(msg)
-    return value

@@ -96,8 +96,9 @@ def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
     import numpy as np
 
     from gap_diagnosis.guards import F1_LOSS
-    from gap_diagnosis.inputs import Event, RecordedStep, build_campaign
+    from gap_diagnosis.inputs import RecordedStep, build_campaign
     from gap_diagnosis.prediction import EffectInfo, UnstableModes
+    from squeal_detector.offline.tables import EventRecord
 
     def solve(point, effects):
         if effects.get('quiet', 0.0) > 0.0:
@@ -111,7 +112,9 @@ def test_a_fit_that_silences_the_brake_is_refused_by_the_final_guard():
         p, v = 2.0 + 0.5 * (k % 6), 30.0 + 10.0 * (k // 6)
         runs.append(RecordedStep('b', 'r', k, 10.0 * k, 10.0 * k + 5, p, v, 35.0))
         if rng.random() < 0.3:
-            events.append(Event('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1, 'r', k))
+            events.append(
+                EventRecord('b', 'audio', 10.0 * k + 1, 10.0 * k + 2, 3000.0 + rng.normal(0, 5), 90.0, 1, 'r', k)
+            )
     d = diagnose(build_campaign(runs, events, 0.05), solve, effects, CONFIG)
     assert d.ranked[0].penalised_share >= CONFIG.selection.min_share  # it would pass on the score alone
     assert d.comparison.after.f1 < d.comparison.before.f1

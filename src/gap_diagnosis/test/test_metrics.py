@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 
 from gap_diagnosis.comparison.metrics import evaluate, run_stats, score_of_sums
-from gap_diagnosis.inputs import Event, RecordedStep, build_campaign
+from gap_diagnosis.inputs import RecordedStep, build_campaign
 from gap_diagnosis.prediction import UnstableModes
+from squeal_detector.offline.tables import EventRecord
 
 
 def _campaign(tones_per_run):
     runs = [RecordedStep('bench', 'r', i, 10.0 * i, 10.0 * i + 8, 4.0, 45.0, 35.0) for i in range(len(tones_per_run))]
     events = [
-        Event('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
+        EventRecord('bench', 'audio', 10.0 * i + 1, 10.0 * i + 2, f, lv, 1, 'r', i)
         for i, tones in enumerate(tones_per_run)
         for f, lv in tones
     ]

@@ -3,8 +3,9 @@ from __future__ import annotations
 import pytest
 
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.inputs import Event, merge_tones, read_campaign, write_events_csv, write_runs_csv
+from gap_diagnosis.inputs import merge_tones, read_campaign, write_events_csv, write_runs_csv
 from gap_diagnosis.simulation.campaign import simulate_campaign
+from squeal_detector.offline.tables import EventRecord
 
 
 def test_campaign_tables_round_trip_through_csv(tmp_path, toy, toy_steps):
@@ -23,10 +24,10 @@ def test_campaign_tables_round_trip_through_csv(tmp_path, toy, toy_steps):
 def test_events_merge_into_tones_and_harmonics_are_set_apart():
     """Mic and accelerometer events of one tone merge; a 2nd harmonic is counted, not a tone."""
     evs = [
-        Event('b', 'audio', 0, 1, 3400.0, 90.0),
-        Event('b', 'vibration', 0, 1, 3410.0, 85.0),
-        Event('b', 'audio', 0, 1, 6800.0, 75.0, harmonic_order=2),
-        Event('b', 'audio', 2, 3, 2400.0, 70.0),
+        EventRecord('b', 'audio', 0, 1, 3400.0, 90.0),
+        EventRecord('b', 'vibration', 0, 1, 3410.0, 85.0),
+        EventRecord('b', 'audio', 0, 1, 6800.0, 75.0, harmonic_order=2),
+        EventRecord('b', 'audio', 2, 3, 2400.0, 70.0),
     ]
     tones, n_harm = merge_tones(evs, 0.05)
     assert [round(t.frequency_hz) for t in tones] == [2400, 3405]

@@ -7,11 +7,13 @@ what the bench measured, and the sim-to-real gap diagnosis of `gap_diagnosis` wh
 
 from __future__ import annotations
 
-import csv
 import importlib.util
 import math
 from collections.abc import Sequence
 from pathlib import Path
+
+from squeal_detector.errors import DetectorError
+from squeal_detector.offline.tables import EventRecord, RunRecord, read_event_records, read_run_records
 
 REPORT_NAMES = ('report.md', 'campaign_report.md', 'analysis.md')
 DISC_PARTICIPATION_MIN = 0.3  # a mode the disc radiates: the ones that can be heard as squeal [-]
@@ -31,36 +33,30 @@ def find_report(analysis: Path) -> Path:
     return path
 
 
-def _read_csv(path: Path) -> list[dict[str, str]]:
-    if not path.is_file():
-        return []
-    with path.open(newline='') as f:
-        return list(csv.DictReader(f))
+def read_tables(analysis: Path) -> tuple[list[RunRecord], list[EventRecord]]:
+    """The analysis's runs and events by the detector's one reader (no runs.csv: none); DetectorError if damaged.
+
+    A run's operating point may be empty (a recording without it); such runs are not predicted.
+    """
+    runs_csv, events_csv = analysis / 'runs.csv', analysis / 'events.csv'
+    if not runs_csv.is_file():
+        return [], []
+    runs = read_run_records(runs_csv, RunRecord, optional=('pressure_bar', 'speed_rpm', 'disc_temperature_c'))
+    return runs, read_event_records(events_csv) if events_csv.is_file() else []
 
 
-def _num(row: dict[str, str], key: str) -> float:
-    try:
-        return float(row.get(key, 'nan'))
-    except ValueError:
-        return math.nan
-
-
-def _key(row: dict[str, str]) -> tuple[str, str]:
-    return row.get('run_id', ''), row.get('step_index', '')
-
-
-def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], mu: float = 0.4) -> list[list[str]]:
+def cea_rows(runs: Sequence[RunRecord], events: Sequence[EventRecord], mu: float = 0.4) -> list[list[str]]:
     """One table row per brake application: operating point, measured tones, baseline CEA unstable modes."""
     from cea_predictor.conditions import OperatingConditions
     from cea_predictor.engine import solve
 
-    tones: dict[tuple[str, str], list[float]] = {}
+    tones: dict[tuple[str, int], list[float]] = {}
     for e in events:
-        if e.get('harmonic_order', '1') in ('', '1', '0'):
-            tones.setdefault(_key(e), []).append(_num(e, 'frequency_hz'))
+        if e.is_fundamental:
+            tones.setdefault((e.run_id, e.step_index), []).append(e.frequency_hz)
     rows = []
     for r in runs:
-        p, v, t = _num(r, 'pressure_bar'), _num(r, 'speed_rpm'), _num(r, 'disc_temperature_c')
+        p, v, t = r.pressure_bar, r.speed_rpm, r.disc_temperature_c
         if not (math.isfinite(p) and math.isfinite(v)):
             continue
         conditions = OperatingConditions(
@@ -69,10 +65,10 @@ def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], m
         result = solve(conditions)
         disc = [m for m in result.unstable if m.disc_participation >= DISC_PARTICIPATION_MIN]
         others = [m for m in result.unstable if m.disc_participation < DISC_PARTICIPATION_MIN]
-        measured = sorted({round(f) for f in tones.get(_key(r), []) if math.isfinite(f)})
+        measured = sorted({round(f) for f in tones.get((r.run_id, r.step_index), [])})
         rows.append(
             [
-                r.get('step_index', ''),
+                str(r.step_index),
                 f'{p:.2f}',
                 f'{v:.1f}',
                 f'{t:.1f}' if math.isfinite(t) else '-',
@@ -88,9 +84,14 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
     """Append the baseline CEA prediction next to the measurement, per brake application."""
     h = '#' * level
     lines = [f'\n{h} CEA prediction per brake application (matrix {matrix})\n']
-    runs = _read_csv(analysis / 'runs.csv')
-    events = _read_csv(analysis / 'events.csv')
-    if importlib.util.find_spec('cea_predictor.engine') is None:
+    try:
+        runs, events = read_tables(analysis)
+        unreadable = ''
+    except DetectorError as exc:  # the report says why instead of losing the rest of it
+        runs, events, unreadable = [], [], str(exc)
+    if unreadable:
+        lines.append(f'The analysis tables cannot be read: {unreadable}\n')
+    elif importlib.util.find_spec('cea_predictor.engine') is None:
         lines.append('The CEA engine (`cea_predictor.engine`) is not installed: no prediction.\n')
     elif not runs:
         lines.append(f'No runs.csv in {analysis}: no brake applications to predict.\n')

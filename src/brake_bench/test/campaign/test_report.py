@@ -108,3 +108,17 @@ def test_gap_section_is_appended(tmp_path: Path) -> None:
     after = report.read_text()
     assert after.startswith(before)
     assert 'gap' in after[len(before) :].lower()
+
+
+def test_cea_section_names_a_damaged_runs_csv_instead_of_guessing(tmp_path: Path) -> None:
+    """runs.csv is read by the detector's one strict reader: a non-numeric pressure is named, not taken as NaN."""
+    analysis = _analysis(tmp_path)
+    text = (analysis / 'runs.csv').read_text().splitlines()
+    cells = text[1].split(',')
+    cells[5] = 'four'
+    (analysis / 'runs.csv').write_text('\n'.join([text[0], ','.join(cells), *text[2:]]) + '\n')
+    report = find_report(analysis)
+    append_cea_section(report, analysis, 'demo')
+    section = report.read_text()
+    assert 'The analysis tables cannot be read: ' in section
+    assert "runs.csv' line 2: field 'pressure_bar' = 'four' is not a number" in section

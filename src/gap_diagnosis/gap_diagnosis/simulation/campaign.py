@@ -22,8 +22,9 @@ import numpy as np
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
-from gap_diagnosis.inputs import Event, MeasuredCampaign, RecordedStep, build_campaign
+from gap_diagnosis.inputs import MeasuredCampaign, RecordedStep, build_campaign
 from gap_diagnosis.prediction import J2521_BAND_HZ, EffectInfo, SolveFn
+from squeal_detector.offline.tables import EventRecord
 
 PAD_SCATTER = 'pad_scatter'
 
@@ -196,7 +197,7 @@ def simulate_campaign(
     scatter = scatter_info is not None
     scatter_centre = truth.get(PAD_SCATTER, scatter_info.default if scatter_info is not None else 0.0)
     runs: list[RecordedStep] = []
-    events: list[Event] = []
+    events: list[EventRecord] = []
     t_disc = bench.room_c + 10.0
     clock = 0.0
     k = 0
@@ -240,7 +241,9 @@ def simulate_campaign(
                 if not lo <= fundamental <= hi:
                     continue  # the detector reports no squeal outside its band (draws kept: same seeds)
                 events.append(
-                    Event(source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0, p_meas, v_meas, t_meas)
+                    EventRecord(
+                        source, 'audio', t0, t1, f, lv, order, run_id, k, lv + 3.0, lv - 55.0, p_meas, v_meas, t_meas
+                    )
                 )
             runs.append(
                 RecordedStep(source, run_id, k, start, end, round(p_meas, 3), round(v_meas, 2), round(t_meas, 2), mu)

@@ -13,8 +13,9 @@ from pathlib import Path
 import yaml
 
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
-from gap_diagnosis.inputs import Event, MeasuredCampaign, RecordedStep, build_campaign
+from gap_diagnosis.inputs import MeasuredCampaign, RecordedStep, build_campaign
 from gap_diagnosis.simulation.campaign import MatrixStep
+from squeal_detector.offline.tables import EventRecord
 
 
 def plant_campaign(
@@ -42,7 +43,7 @@ def plant_campaign(
     bench = SimulatedBench(seed=seed, truth=truth)  # type: ignore[arg-type]
     run_id = f'{source}-{seed}'
     runs: list[RecordedStep] = []
-    events: list[Event] = []
+    events: list[EventRecord] = []
     k = 0
     for step in steps:
         for _ in range(step.repeats):
@@ -54,7 +55,7 @@ def plant_campaign(
                 for tone in r.tones:
                     dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
                     events.append(
-                        Event(
+                        EventRecord(
                             source,
                             'audio',
                             tone.onset_s,
@@ -75,7 +76,7 @@ def plant_campaign(
                 pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
                 for e in detect_samples(pa, r.sample_rate_hz, channel='audio', unit='Pa', start_s=r.start_s).events:
                     events.append(
-                        Event(
+                        EventRecord(
                             source,
                             e.channel,
                             e.start_s,

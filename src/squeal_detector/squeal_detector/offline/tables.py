@@ -5,10 +5,12 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
+from squeal_detector.errors import DetectorError
 from squeal_detector.offline.analysis import RecordingAnalysis
 from squeal_detector.offline.occurrence import occurrence_summary
 from squeal_detector.offline.runs import EventRow, RunRow
@@ -198,4 +200,174 @@ def _clean(value: Any) -> Any:
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
         return None
+    return value
+
+
+# Reading the tables back: the one reader of events.csv and runs.csv, strict (every rule below is checked).
+
+
+@dataclass(frozen=True)
+class EventRecord:
+    """One row of events.csv, its fixed columns: a squeal event, its operating point and brake application."""
+
+    source: str
+    channel: str
+    start_s: float
+    end_s: float
+    frequency_hz: float
+    peak_spl_dba: float
+    harmonic_order: int = 1  # 1 (or 0): a fundamental; >= 2: a harmonic of another event's tone
+    run_id: str = ''
+    step_index: int = -1  # -1: not assigned to a brake application
+    peak_spl_db: float = math.nan
+    prominence_db: float = math.nan
+    pressure_bar: float = math.nan
+    speed_rpm: float = math.nan
+    disc_temperature_c: float = math.nan
+
+    @property
+    def is_fundamental(self) -> bool:
+        """A squeal tone of its own, not a harmonic (harmonic_order <= 1)."""
+        return self.harmonic_order <= 1
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """One row of runs.csv, its fixed columns: a brake application's identity, time span and operating point."""
+
+    source: str
+    run_id: str
+    step_index: int
+    start_s: float
+    end_s: float
+    pressure_bar: float
+    speed_rpm: float
+    disc_temperature_c: float
+
+
+RecordT = TypeVar('RecordT', bound=RunRecord)
+REQUIRED = None
+"""Default of a field that must be present, as a column and in every row."""
+EVENT_TEXTS: dict[str, str | None] = {'source': REQUIRED, 'channel': '', 'run_id': ''}
+EVENT_NUMBERS: dict[str, float | None] = {
+    'start_s': REQUIRED,
+    'end_s': REQUIRED,
+    'frequency_hz': REQUIRED,
+    'peak_spl_dba': REQUIRED,
+    'harmonic_order': 1.0,
+    'step_index': -1.0,
+    'peak_spl_db': math.nan,
+    'prominence_db': math.nan,
+    'pressure_bar': math.nan,
+    'speed_rpm': math.nan,
+    'disc_temperature_c': math.nan,
+}
+RUN_TEXTS: dict[str, str | None] = {'source': REQUIRED, 'run_id': REQUIRED}
+RUN_NUMBERS: dict[str, float | None] = {
+    'step_index': REQUIRED,
+    'start_s': REQUIRED,
+    'end_s': REQUIRED,
+    'pressure_bar': REQUIRED,
+    'speed_rpm': REQUIRED,
+    'disc_temperature_c': REQUIRED,
+}
+INTEGER_FIELDS = ('harmonic_order', 'step_index')
+RUN_RECORD_COLUMNS = RUN_COLUMNS[: RUN_COLUMNS.index('disc_temperature_c') + 1]
+"""A run's identity, span and operating point: the leading columns of runs.csv, the fields of RunRecord."""
+
+
+def read_event_records(path: Path) -> list[EventRecord]:
+    """The events of an events.csv (of `analyze` or `sim campaign`); DetectorError naming file, line and field.
+
+    Required: source, start_s, end_s, frequency_hz (> 0) and peak_spl_dba in every row; the other fixed
+    columns may be absent or empty (their defaults); every number given must parse.
+    """
+    required = [k for k, v in (*EVENT_TEXTS.items(), *EVENT_NUMBERS.items()) if v is REQUIRED]
+    return [
+        EventRecord(**_fields(row, path, line, EVENT_TEXTS, EVENT_NUMBERS, positive=('frequency_hz',)))
+        for line, row in _read_rows(path, required)
+    ]
+
+
+def read_run_records(
+    path: Path,
+    record: type[RecordT],
+    *,
+    texts: Mapping[str, str] | None = None,
+    numbers: Mapping[str, float] | None = None,
+    optional: Sequence[str] = (),
+) -> list[RecordT]:
+    """The brake applications of a runs.csv as `record`s (RunRecord, or a subclass with more columns).
+
+    The fixed columns (RUN_RECORD_COLUMNS) must all be present and filled, numbers finite, except the
+    `optional` ones, which may be empty (NaN). `texts` and `numbers` are the subclass's further columns
+    with their defaults (used where a column is absent or a cell empty). DetectorError names file, line, field.
+    """
+    optional_set = set(optional)
+    texts_all = {**RUN_TEXTS, **(texts or {})}
+    numbers_all: dict[str, float | None] = {
+        **{k: (math.nan if k in optional_set else v) for k, v in RUN_NUMBERS.items()},
+        **(numbers or {}),
+    }
+    return [
+        record(**_fields(row, path, line, texts_all, numbers_all)) for line, row in _read_rows(path, RUN_RECORD_COLUMNS)
+    ]
+
+
+def _fields(
+    row: Mapping[str, str],
+    path: Path,
+    line: int,
+    texts: Mapping[str, str | None],
+    numbers: Mapping[str, float | None],
+    positive: Sequence[str] = (),
+) -> dict[str, Any]:
+    """One CSV row as dataclass keyword arguments: text fields (empty -> default) and checked numbers."""
+    out: dict[str, Any] = {
+        name: (row[name] if default is None else row.get(name) or default) for name, default in texts.items()
+    }
+    for name, default in numbers.items():
+        value = _cell(row, name, path, line, default=default, positive=name in positive)
+        out[name] = int(value) if name in INTEGER_FIELDS else value
+    return out
+
+
+def _read_rows(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:
+    """The rows of a CSV file with their line numbers; every `required` column must be in its header."""
+    path = Path(path)
+    try:
+        with path.open(newline='') as f:
+            reader = csv.DictReader(f)
+            header = reader.fieldnames or []
+            missing = [c for c in required if c not in header]
+            if missing:
+                msg = f'{str(path)!r} lacks column(s) {missing} (has {header})'
+                raise DetectorError(msg)
+            return [(i + 2, row) for i, row in enumerate(reader)]
+    except OSError as exc:
+        msg = f'cannot read {str(path)!r}: {exc}'
+        raise DetectorError(msg) from exc
+
+
+def _cell(
+    row: Mapping[str, str], name: str, path: Path, line: int, *, default: float | None = None, positive: bool = False
+) -> float:
+    """A numeric cell: empty -> `default` (None: required), else a number (finite when required, > 0 if positive)."""
+    text = (row.get(name) or '').strip()
+    if not text:
+        if default is None:
+            msg = f'{str(path)!r} line {line}: field {name!r} is empty'
+            raise DetectorError(msg)
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} is not a number'
+        raise DetectorError(msg) from None
+    if default is None and not math.isfinite(value):
+        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} is not finite'
+        raise DetectorError(msg)
+    if positive and not value > 0:
+        msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} must be > 0'
+        raise DetectorError(msg)
     return value
