@@ -122,12 +122,12 @@ def diagnose(
     config = config or DiagnosisConfig()
     sel, tol = config.selection, config.tolerance_rel
     band, band_source = detector_band(campaign, config.band_hz)
-    solver = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
+    in_band = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
     names = candidate_names(effects, config.candidates)
-    campaign, excluded = askable_runs(campaign, solver)
-    out_of_band = out_of_band_modes(campaign, solver)
+    campaign, excluded = askable_runs(campaign, in_band)
+    out_of_band = out_of_band_modes(campaign, in_band)
 
-    base = model_gap(campaign, predictions(campaign, solver, {}), tol)
+    base = model_gap(campaign, predictions(campaign, in_band, {}), tol)
     repeatability = tone_repeatability_hz(campaign, tol)
     loc = localise(campaign, base.stats, base.pairs, base.unmatched, tol)
 
@@ -162,7 +162,7 @@ def diagnose(
             corrected_predictions=None if corrected is None else corrected.predictions,
             campaign=campaign,
             elapsed_s=time.perf_counter() - t0,
-            n_solves=solver.calls,
+            n_solves=in_band.calls,
             excluded_runs=excluded,
             band_hz=band,
             band_source=band_source,
@@ -178,7 +178,7 @@ def diagnose(
     weights = bootstrap_weights(cell_groups(campaign), config.bootstrap, np.random.default_rng(config.seed + 1))
     ranked = rank_candidates(
         campaign,
-        solver,
+        in_band,
         effects,
         names,
         base.stats,
@@ -199,7 +199,7 @@ def diagnose(
         others = [c.name for c in ranked if c.name != model.name][: config.forward_candidates]
         forward = forward_select(
             campaign,
-            solver,
+            in_band,
             effects,
             others,
             model,
@@ -217,7 +217,7 @@ def diagnose(
 
     shown = model or ranked[0]
     shown_preds = [
-        solver(r.point, shown.grid.effects_at(int(j))) for r, j in zip(campaign.runs, shown.oof_index, strict=True)
+        in_band(r.point, shown.grid.effects_at(int(j))) for r, j in zip(campaign.runs, shown.oof_index, strict=True)
     ]
     shifted_hz = sel.shifted_repeatabilities * repeatability
     comparison = compare(
@@ -237,11 +237,11 @@ def diagnose(
 
     corrected = None
     if model is not None:
-        corrected = model_gap(campaign, predictions(campaign, solver, model.grid.effects_at(model.full_index)), tol)
+        corrected = model_gap(campaign, predictions(campaign, in_band, model.grid.effects_at(model.full_index)), tol)
     separating: list[dict[str, object]] = []
     if len(decision.indistinguishable) > 1:
         by_name = {c.name: c for c in ranked}
-        separating = separating_points(solver, [by_name[n] for n in decision.indistinguishable], tol)
+        separating = separating_points(in_band, [by_name[n] for n in decision.indistinguishable], tol)
     return result(decision, ranked, model, forward, comparison, corrected, separating, splits)
 
 

@@ -36,7 +36,7 @@ def separating_points(
                     for j in range(i + 1, len(preds)):
                         (na, a), (nb, b) = preds[i], preds[j]
                         pi, mi = match(a.frequency_hz, b.frequency_hz, tolerance_rel)
-                        d = (a.n - pi.size) + (b.n - pi.size)
+                        d: float = (a.n - pi.size) + (b.n - pi.size)
                         if pi.size:
                             d += float(
                                 np.sum(
