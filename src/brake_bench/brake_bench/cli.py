@@ -15,6 +15,7 @@ COMMANDS: dict[str, str] = {
     'run': 'brake_bench.commands.run',
     'stop': 'brake_bench.commands.stop',
     'status': 'brake_bench.commands.status',
+    'monitor': 'brake_bench.commands.monitor',
     'demo': 'brake_bench.commands.demo',
     'analyze': 'brake_bench.commands.analyze',
     'record': 'brake_bench.commands.record',

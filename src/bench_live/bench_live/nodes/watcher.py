@@ -1,0 +1,53 @@
+"""The terminal monitor's ROS side: a node of its own that fills a BenchState from the bench's topics."""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from bench_live.nodes.feeds import VIEW_TYPES, state_updaters
+from bench_live.view import BenchState
+from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics
+
+
+class BenchWatcher:
+    """Subscribes to the view topics on a node of its own, spun in a background thread, until close()."""
+
+    def __init__(self, state: BenchState, name: str = 'bench_monitor') -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
+
+        from brake_bench.nodes.recorder import message_class
+
+        if not rclpy.ok():
+            rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        self.state = state
+        self.node = Node(name)
+        updaters = state_updaters(state)
+        for topic, type_name in VIEW_TYPES.items():
+            qos = QOS_STATE if topic == Topics.STATUS else QOS_EVENTS
+            self.node.create_subscription(message_class(type_name), topic, updaters[topic], qos)
+        self._executor = SingleThreadedExecutor()
+        self._executor.add_node(self.node)
+        self._running = True
+        self._thread = threading.Thread(target=self._spin, name='monitor-spin', daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        while self._running:
+            self._executor.spin_once(timeout_sec=0.05)
+
+    def close(self) -> None:
+        """Stop spinning and destroy the node (rclpy stays initialised for the caller)."""
+        self._running = False
+        self._thread.join(timeout=2.0)
+        self._executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+
+    def __enter__(self) -> BenchWatcher:
+        return self
+
+    def __exit__(self, *_exc: Any) -> None:
+        self.close()
