@@ -11,6 +11,8 @@ brake_bench_up:
       - "cea_predictor=cea_predictor.nodes.predictor"
       - "bench_controller=brake_bench.nodes.controller"
       - "bench_recorder=brake_bench.nodes.recorder"
+      # optional: the Foxglove live view (docs/live.md); or run it beside the graph (python -m bench_live.nodes.bridge)
+      # - "bench_live_bridge=bench_live.nodes.bridge"
     startup_timeout_s: 20.0     # how long a node may take to appear on the graph
     shutdown_timeout_s: 10.0    # SIGINT, then SIGTERM, then SIGKILL after this long
 
@@ -162,3 +164,34 @@ cea_predictor:
     table_path: ""                # CEA table file; "" = config/cea/tables/baseline.npz (brake-bench cea sweep)
     mu: .nan                      # friction coefficient of live predictions [-]; NaN = the table's default (0.4)
     publish_stale: false          # also predict for operating points flagged stale
+
+# Foxglove bridge (optional, docs/live.md): the bench topics read-only over a WebSocket (foxglove-sdk), plus a rolling
+# spectrogram, levels, operating point beside setpoints, CEA modes beside tones, controller. DDS stays on this PC.
+bench_live_bridge:
+  ros__parameters:
+    host: "127.0.0.1"             # this PC only; the bench PC's LAN address (e.g. "192.168.10.2") for a viewing laptop
+    port: 8765                    # Foxglove's default; 0 = any free port (logged)
+    topics:                       # relayed as they are (CDR + ros2msg schema)
+      - "/bench/audio=brake_bench_msgs/msg/SignalChunk"
+      - "/bench/vibration=brake_bench_msgs/msg/SignalChunk"
+      - "/bench/operating_point=brake_bench_msgs/msg/OperatingPoint"
+      - "/bench/pressure=sensor_msgs/msg/FluidPressure"
+      - "/bench/disc_temperature=sensor_msgs/msg/Temperature"
+      - "/bench/status=brake_bench_msgs/msg/BenchStatus"
+      - "/bench/squeal/peaks=brake_bench_msgs/msg/SpectrumPeaks"
+      - "/bench/squeal/events=brake_bench_msgs/msg/SquealEvent"
+      - "/bench/cea/prediction=brake_bench_msgs/msg/CeaPrediction"
+      - "/diagnostics=diagnostic_msgs/msg/DiagnosticArray"
+    spectrogram_topic: /bench/audio
+    window_length_s: 0.1          # STFT window of the spectrogram (10 Hz bins) [s]
+    hop_s: 0.05                   # one column every this much signal time [s]
+    f_min_hz: 0.0                 # drawn band [Hz] (top clipped to Nyquist)
+    f_max_hz: 10000.0
+    db_min: 20.0                  # fixed colour scale [dB re 20 uPa]: the same on every view and every day
+    db_max: 100.0
+    history_s: 10.0               # time span of the rolling image [s]
+    image_rows: 256               # image height [px]
+    image_period_s: 0.5           # a new image every this much signal time [s]
+    colormap: inferno             # inferno | viridis | magma | plasma | gray
+    match_tolerance: 0.05         # CEA mode and detected tone paired within 5 % of the mode's frequency
+    max_events: 10                # squeal events kept for the live tables

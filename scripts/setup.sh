@@ -20,8 +20,10 @@ if [ ! -f .venv/.requirements-"$req_hash" ]; then
   touch .venv/.requirements-"$req_hash"
 fi
 
-src_hash="$(find src -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py -o -name setup.cfg \
-  -o -name '*.msg' -o -name '*.srv' -o -name __init__.py \) -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
+# config/'s file names too: brake_bench installs config/ to its share directory (symlinks of each file).
+src_hash="$({ find src -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py -o -name setup.cfg \
+  -o -name '*.msg' -o -name '*.srv' -o -name __init__.py \) -print0 | sort -z | xargs -0 sha256sum
+  find config -type f | sort; } | sha256sum | cut -c1-16)"
 if [ ! -f install/.build-"$src_hash" ]; then
   echo "setup: colcon build (src/)"
   mkdir -p log

@@ -1,8 +1,24 @@
 """Build script of the brake_bench ament_python package."""
 
+import os
+
 from setuptools import find_packages, setup
 
 PACKAGE = 'brake_bench'
+CONFIG = os.path.join('..', '..', 'config')
+
+
+def config_files():
+    """config/ of the workspace into share/brake_bench/config/ (same tree), for system installs and ros2 launch."""
+    out = []
+    for folder, _dirs, files in sorted(os.walk(CONFIG)):
+        keep = sorted(os.path.join(folder, f) for f in files if not f.startswith('.'))
+        if keep:
+            out.append(
+                (os.path.normpath(os.path.join('share', PACKAGE, 'config', os.path.relpath(folder, CONFIG))), keep)
+            )
+    return out
+
 
 setup(
     name=PACKAGE,
@@ -11,6 +27,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/launch', ['launch/bench.launch.py']),
+        *config_files(),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

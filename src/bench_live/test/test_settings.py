@@ -47,3 +47,10 @@ def test_bad_values_are_refused_by_name(field: str, value: object, message: str)
 def test_unknown_settings_are_named_and_the_error_is_the_workspace_base() -> None:
     with pytest.raises(BenchError, match=r"unknown bridge setting\(s\) \['prot'\]"):
         BridgeSettings.from_mapping({'prot': 1})
+
+
+def test_the_bench_yaml_section_is_the_settings_defaults(repo_root) -> None:
+    import yaml
+
+    section = yaml.safe_load((repo_root / 'config' / 'bench.yaml').read_text())['bench_live_bridge']['ros__parameters']
+    assert BridgeSettings.from_parameters(section) == BridgeSettings()
