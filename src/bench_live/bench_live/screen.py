@@ -39,7 +39,9 @@ def controller_panel(view: BenchView) -> Panel:
     line = Text()
     line.append(c.state_name, style=STATE_STYLES.get(c.state_name, 'bold cyan'))
     line.append(f'  run {c.run_id or "-"}  matrix {c.matrix_name or "-"}  {c.step_label}  {100 * c.progress:.1f} %')
-    parts: list[RenderableType] = [line, ProgressBar(total=1.0, completed=max(0.0, min(c.progress, 1.0)), width=60)]
+    bar = Table.grid()
+    bar.add_row(ProgressBar(total=1.0, completed=max(0.0, min(c.progress, 1.0)), width=60))
+    parts: list[RenderableType] = [line, bar]
     if c.message:
         parts.append(Text(c.message, style='red' if c.state_name == 'FAULT' else 'dim'))
     return Panel(Group(*parts), title='Controller')

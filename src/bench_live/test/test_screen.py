@@ -20,6 +20,9 @@ def render(view: BenchView, *, styles: bool = False) -> str:
 def test_the_screen_shows_state_step_setpoints_tones_cea_diagnostics_and_events(view: BenchView) -> None:
     text = render(view)
     assert 'HOLDING  run live_demo  matrix demo  step 3/4  62.5 %' in text
+    bar = next(line for line in text.splitlines() if '━' in line)
+    drawn = bar.strip('│ ')
+    assert len(drawn) == 60 and drawn.index('╸') == 37  # 62.5 % of 60 characters: 37 and a half
     lines = text.splitlines()
     pressure = next(line for line in lines if 'pressure' in line and 'bar' in line)
     assert '3.79' in pressure and '3.80' in pressure

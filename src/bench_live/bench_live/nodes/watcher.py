@@ -35,6 +35,18 @@ class BenchWatcher:
         self._thread = threading.Thread(target=self._spin, name='monitor-spin', daemon=True)
         self._thread.start()
 
+    def unheard(self) -> list[str]:
+        """View topics that have a publisher on the graph but have not delivered a message yet (events aside)."""
+        view = self.state.snapshot()
+        parts = {
+            Topics.STATUS: view.controller,
+            Topics.OPERATING_POINT: view.operating_point,
+            Topics.PEAKS: view.levels or None,
+            Topics.CEA_PREDICTION: view.prediction,
+            Topics.DIAGNOSTICS: view.diagnostics or None,
+        }
+        return [t for t, part in parts.items() if part is None and self.node.count_publishers(t) > 0]
+
     def _spin(self) -> None:
         while self._running:
             self._executor.spin_once(timeout_sec=0.05)

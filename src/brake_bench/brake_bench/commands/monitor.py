@@ -19,7 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         '--once',
         action='store_true',
-        help='print one screen once the controller and the operating point have been heard (or --wait-s passed)',
+        help='print one screen once every bench topic with a publisher has been heard (or --wait-s passed)',
     )
     parser.add_argument(
         '--wait-s', type=float, default=10.0, help='with --once: wait at most this long [s] (default: %(default)g)'
@@ -51,12 +51,11 @@ def run(args: argparse.Namespace) -> int:
     state = BenchState()
     console = Console()
     try:
-        with BenchWatcher(state):
+        with BenchWatcher(state) as watcher:
             if args.once:
                 deadline = time.monotonic() + args.wait_s
                 while not stop.is_set() and time.monotonic() < deadline:
-                    view = state.snapshot()
-                    if view.controller is not None and view.operating_point is not None:
+                    if state.snapshot().controller is not None and not watcher.unheard():
                         break
                     stop.wait(0.1)
                 view = state.snapshot()

@@ -1,0 +1,62 @@
+"""`brake-bench monitor --once` and `brake-bench status --watch` on a running simulated bench, as processes."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from brake_bench.testing.bench import simulated_bench
+
+pytestmark = pytest.mark.dds
+
+NODES = ('bench_drivers', 'cea_predictor', 'bench_controller')
+CLI = [sys.executable, '-m', 'brake_bench.cli']
+
+
+def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: Path) -> None:
+    config = repo_root / 'config' / 'bench.yaml'
+    with simulated_bench(ros, tmp_path / 'bench', NODES, rate=2.0, config=config) as (_graph, session):
+        watcher = subprocess.Popen(
+            [*CLI, 'status', '--watch'], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(os.environ)
+        )
+        lines: list[str] = []
+        reader = threading.Thread(target=lambda: lines.extend(iter(watcher.stdout.readline, '')), daemon=True)
+        reader.start()
+        session.start('demo', 'watched')
+        deadline = time.monotonic() + 120.0
+        while not any('run watched' in line and 'step 2/4' in line for line in list(lines)):
+            assert time.monotonic() < deadline, f'status --watch never showed step 2/4: {lines[-5:]}'
+            assert watcher.poll() is None, watcher.stderr.read()
+            time.sleep(0.1)
+        monitor = subprocess.run(
+            [*CLI, 'monitor', '--once', '--wait-s', '60'],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env={**os.environ, 'COLUMNS': '140'},
+            check=False,
+        )
+        watcher.send_signal(signal.SIGINT)
+        _, err = watcher.communicate(timeout=30)
+        reader.join(timeout=5)
+        session.stop('monitor test done')
+
+    assert watcher.returncode == 0, err
+    watched = [line for line in lines if 'run watched' in line]
+    assert watched[0].split()[0] in ('IDLE', 'SETTLING_SPEED', 'APPLYING')
+    assert len(watched) == len(set(watched))  # a line only when something changed
+    assert any(line.startswith('HOLDING  run watched  matrix demo  step 1/4') for line in watched)
+    assert monitor.returncode == 0, monitor.stderr
+    out = monitor.stdout
+    assert 'run watched  matrix demo  step 2/4' in out or 'run watched  matrix demo  step 3/4' in out, out
+    assert 'Operating point' in out and 'pressure' in out and 'bar' in out
+    assert 'CEA at' in out or 'outside the CEA table' in out  # the predictor publishes: the screen waited for it
+    assert 'can_driver: bus' in out and 'daq_driver: audio' in out  # diagnostics listed by status name
+    assert 'waiting for /bench/squeal/peaks' in out  # no detector in this graph: said, not faked
