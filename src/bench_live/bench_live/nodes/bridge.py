@@ -15,7 +15,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
@@ -30,6 +29,7 @@ from bench_live.view import BenchState
 from brake_bench.bag.typestore import bench_typestore
 from brake_bench.nodes.recorder import message_class
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, QOS_STATE, Topics, run_node
+from brake_bench_ros.parameters import declare_settings
 from squeal_detector.levels import reference_for_unit
 
 QOS_BY_TOPIC: dict[str, QoSProfile] = {
@@ -40,21 +40,12 @@ QOS_BY_TOPIC: dict[str, QoSProfile] = {
 """QoS of the relayed topics that differ from QOS_EVENTS."""
 
 
-def declare_settings(node: Node) -> BridgeSettings:
-    """Declare every BridgeSettings field as a parameter of the same name and build the settings."""
-    loose = ParameterDescriptor(dynamic_typing=True)  # YAML may give 8765.0 for 8765
-    values: dict[str, Any] = {}
-    for name, default in BridgeSettings().to_mapping().items():
-        values[name] = node.declare_parameter(name, default, loose).value
-    return BridgeSettings.from_mapping(values)
-
-
 class BridgeNode(Node):
     """Relays the bench topics and the live view's derived topics to Foxglove clients."""
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_live_bridge', **kwargs)
-        self.settings = declare_settings(self)
+        self.settings = declare_settings(self, BridgeSettings)
         s = self.settings
         relayed = s.relayed()
         self.state = BenchState(s.max_events, s.match_tolerance)

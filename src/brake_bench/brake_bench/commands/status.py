@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 HELP = "Print the bench controller's state, run, step and progress (--watch: a line at each change)."
@@ -30,16 +29,12 @@ def run(args: argparse.Namespace) -> int:
     if args.watch:
         return watch()
     from brake_bench.campaign.session import BenchSession
-    from brake_bench.errors import BenchError
     from brake_bench_msgs.srv import GetBenchStatus
     from brake_bench_ros import Topics
 
     session = BenchSession()
     try:
         s = session.call(Topics.GET_STATUS, GetBenchStatus, GetBenchStatus.Request()).status
-    except BenchError as exc:
-        print(f'brake-bench status: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
     print(status_line(s))
