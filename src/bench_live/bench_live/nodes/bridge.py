@@ -15,11 +15,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 
-from bench_config.errors import BenchError
 from bench_live import channels, convert
 from bench_live.bridge import FoxgloveBridge
 from bench_live.nodes.feeds import state_updaters
@@ -29,7 +29,6 @@ from bench_live.view import BenchState
 from brake_bench.bag.typestore import bench_typestore
 from brake_bench.nodes.recorder import message_class
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, QOS_STATE, Topics, run_node
-from brake_bench_ros.parameters import declare_settings
 from squeal_detector.levels import reference_for_unit
 
 QOS_BY_TOPIC: dict[str, QoSProfile] = {
@@ -133,7 +132,7 @@ class BridgeNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the bridge until SIGINT/SIGTERM; a bad setting exits 2 naming it."""
-    return run_node(BridgeNode, args, name='bench_live_bridge', config_errors=(BenchError,))
+    return run_node(BridgeNode, args, name='bench_live_bridge')
 
 
 if __name__ == '__main__':
