@@ -115,8 +115,8 @@ class BridgeNode(Node):
         data = np.frombuffer(msg.data, dtype=np.float32) if len(msg.data) else np.empty(0, dtype=np.float32)
         stamp_s = convert.seconds(msg.header.stamp)
         self.spectrogram.feed(data, int(msg.first_sample_index), stamp_s)
-        if stamp_s < self._next_image_s:
-            return
+        if stamp_s < self._next_image_s or not self.bridge.wanted(channels.SPECTROGRAM):
+            return  # the history keeps filling, so a client that subscribes later sees it at once
         self._next_image_s = stamp_s + self.settings.image_period_s
         prediction = self.state.snapshot().prediction
         marks = [m.frequency_hz for m in prediction.modes] if prediction else []
