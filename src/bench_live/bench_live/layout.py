@@ -1,7 +1,10 @@
 """The shipped Foxglove layout of the live view, built with foxglove-sdk's typed layout model (foxglove.layouts).
 
-config/foxglove/bench_live.json is this layout's JSON (rewritten by `python -m bench_live.layout`), and a test keeps
-the two equal. Every panel reads a topic the bridge advertises (bench_live.channels or a relayed one).
+The SDK's model (generated from Foxglove's layout schema) writes a `version: 1` tree of splits and panels; the
+Foxglove app's *Import layout* reads the form its own export writes: panel configs by id (`Type!name`, the title
+as `foxglovePanelTitle`) and a binary split tree. config/foxglove/bench_live.json is the layout in the app's form
+(rewritten by `python -m bench_live.layout`), and a test keeps it equal to what the model builds. Every panel
+reads a topic the bridge advertises (bench_live.channels or a relayed one).
 """
 
 from __future__ import annotations
@@ -112,9 +115,50 @@ def build_layout() -> fl.Layout:
     )
 
 
+APP_PANEL_TYPES = {'DiagnosticsSummary': 'DiagnosticSummary', 'DiagnosticsDetail': 'DiagnosticStatusPanel'}
+"""SDK panel types whose id differs in the app's layout files."""
+
+
 def layout_json() -> dict[str, Any]:
-    """The layout as the JSON object Foxglove imports."""
+    """The layout in the SDK model's own JSON form (version 1: splits and panels)."""
     return json.loads(build_layout().to_json())
+
+
+def app_layout(sdk: dict[str, Any]) -> dict[str, Any]:
+    """The layout in the form the Foxglove app exports and imports: configById and a binary split tree."""
+    configs: dict[str, dict[str, Any]] = {}
+
+    def panel_id(panel: dict[str, Any]) -> str:
+        kind = APP_PANEL_TYPES.get(panel['panelType'], panel['panelType'])
+        words = ''.join(c if c.isalnum() else ' ' for c in panel['title'].lower()).split()
+        slug = '_'.join(words[:4])  # ids only need to be unique; the app shows the title
+        key = f'{kind}!{slug}'
+        configs[key] = {**panel['config'], 'foxglovePanelTitle': panel['title']}
+        return key
+
+    def tree(node: dict[str, Any]) -> str | dict[str, Any]:
+        if node['type'] == 'panel':
+            return panel_id(node)
+        items = node['items']
+        if len(items) == 1:
+            return tree(items[0]['content'])
+        total = sum(float(i['proportion']) for i in items)
+        rest = {'type': 'split', 'direction': node['direction'], 'items': items[1:]}
+        return {
+            'first': tree(items[0]['content']),
+            'second': tree(rest),
+            'direction': node['direction'],
+            'splitPercentage': round(100.0 * float(items[0]['proportion']) / total, 3),
+        }
+
+    layout = tree(sdk['content'])
+    return {
+        'configById': configs,
+        'globalVariables': sdk.get('variables') or {},
+        'userNodes': {},
+        'playbackConfig': {'speed': 1.0},
+        'layout': layout,
+    }
 
 
 def shipped_layout_path() -> Path:
@@ -125,16 +169,15 @@ def shipped_layout_path() -> Path:
 def write_layout(path: Path) -> Path:
     """Write the layout file (indented, so reviews can read its diff)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(layout_json(), indent=2) + '\n')
+    path.write_text(json.dumps(app_layout(layout_json()), indent=2) + '\n')
     return path
 
 
 def panels(node: dict[str, Any]) -> list[dict[str, Any]]:
-    """Every panel of a layout's content tree, depth first."""
+    """Every panel of an SDK-form layout's content tree, depth first."""
     if node.get('type') == 'panel':
         return [node]
-    children = node.get('items') or node.get('tabs') or []
-    return [p for child in children for p in panels(child.get('content', child))]
+    return [p for child in node.get('items', []) for p in panels(child['content'])]
 
 
 if __name__ == '__main__':
