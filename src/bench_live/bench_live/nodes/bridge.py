@@ -20,6 +20,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
 
+from bench_config.errors import BenchError
 from bench_live import channels, convert
 from bench_live.bridge import FoxgloveBridge
 from bench_live.nodes.feeds import state_updaters
@@ -51,6 +52,8 @@ class BridgeNode(Node):
         self.bridge = FoxgloveBridge(s.host, s.port, relayed, bench_typestore())
         self.spectrogram: RollingSpectrogram | None = None
         self._next_image_s = -np.inf
+        self.refused: dict[str, int] = {}
+        """Messages per topic that were relayed but could not be put into the view (bad values)."""
         updaters = state_updaters(self.state)
         after = {
             Topics.STATUS: self._publish_controller,
@@ -79,10 +82,15 @@ class BridgeNode(Node):
 
         def on_message(data: bytes) -> None:
             self.bridge.relay(topic, data, self._now_ns())
-            if views:
-                msg = deserialize_message(data, cls)
+            if not views:
+                return
+            msg = deserialize_message(data, cls)
+            try:
                 for view in views:
                     view(msg)
+            except (BenchError, ValueError) as exc:  # a message the view cannot use: relayed, not shown, counted
+                self.refused[topic] = self.refused.get(topic, 0) + 1
+                self.get_logger().warning(f'{topic}: not shown: {exc}', throttle_duration_sec=5.0)
 
         return on_message
 
