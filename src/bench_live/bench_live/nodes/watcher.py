@@ -35,6 +35,10 @@ class BenchWatcher:
         self._thread = threading.Thread(target=self._spin, name='monitor-spin', daemon=True)
         self._thread.start()
 
+    def published(self) -> set[str]:
+        """View topics with at least one publisher on the graph, as discovered so far."""
+        return {t for t in VIEW_TYPES if self.node.count_publishers(t) > 0}
+
     def unheard(self) -> list[str]:
         """View topics that have a publisher on the graph but have not delivered a message yet (events aside)."""
         view = self.state.snapshot()

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+SETTLE_S = 1.0
+"""--once: how long no new publisher may appear before the graph counts as discovered [s]."""
+
 HELP = (
     'Watch the running bench in the terminal: state, step, operating point and setpoints, tones, '
     'the CEA prediction beside them, diagnostics and the last squeal events.'
@@ -53,9 +56,18 @@ def run(args: argparse.Namespace) -> int:
     try:
         with BenchWatcher(state) as watcher:
             if args.once:
+                # Discovery finds the other processes' publishers one by one: a topic counts once it has one, and
+                # the screen is printed when every such topic has been heard and none was found for SETTLE_S.
                 deadline = time.monotonic() + args.wait_s
+                known: set[str] = set()
+                found_at = time.monotonic()
                 while not stop.is_set() and time.monotonic() < deadline:
-                    if state.snapshot().controller is not None and not watcher.unheard():
+                    published = watcher.published()
+                    if published - known:
+                        known |= published
+                        found_at = time.monotonic()
+                    settled = time.monotonic() - found_at >= SETTLE_S
+                    if settled and state.snapshot().controller is not None and not watcher.unheard():
                         break
                     stop.wait(0.1)
                 view = state.snapshot()

@@ -59,7 +59,9 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
     # started at step 2/4; a loaded machine may take a few bench seconds to start it: any later step will do
     assert re.search(r'run watched  matrix demo  step [234]/4', out), out
     assert 'Operating point' in out and 'pressure' in out and 'bar' in out
-    assert 'CEA at' in out or 'outside the CEA table' in out  # the predictor publishes: the screen waited for it
+    # The CEA section: the prediction, or (when discovery of the predictor's process is slower than the screen) a
+    # "waiting" line; never an old number. Its table itself is held by bench_live/test/test_screen.py.
+    assert 'CEA at' in out or 'waiting for /bench/cea/prediction' in out, out
     # Diagnostics listed by status name: the drivers' three nodes publish their arrays apart, any may come first.
     assert 'waiting for /diagnostics' not in out
     assert any(name in out for name in ('can_driver: ', 'daq_driver: ', 'bench_drivers')), out
