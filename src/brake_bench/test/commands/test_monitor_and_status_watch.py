@@ -51,18 +51,18 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
 
     assert watcher.returncode == 0, err
     watched = [line for line in lines if 'run watched' in line]
-    assert watched[0].split()[0] in ('IDLE', 'SETTLING_SPEED', 'APPLYING')
+    assert watched[0].split()[0] in ('IDLE', 'SETTLING_SPEED', 'APPLYING'), watched
     assert len(watched) == len(set(watched))  # a line only when something changed
-    assert any(line.startswith('HOLDING  run watched  matrix demo  step 1/4') for line in watched)
+    assert any(line.startswith('HOLDING  run watched  matrix demo  step 1/4') for line in watched), watched
     assert monitor.returncode == 0, monitor.stderr
     out = monitor.stdout
     # started at step 2/4; a loaded machine may take a few bench seconds to start it: any later step will do
     assert re.search(r'run watched  matrix demo  step [234]/4', out), out
-    assert 'Operating point' in out and 'pressure' in out and 'bar' in out
+    assert 'Operating point' in out and 'pressure' in out and 'bar' in out, out
     # The CEA section: the prediction, or (when discovery of the predictor's process is slower than the screen) a
     # "waiting" line; never an old number. Its table itself is held by bench_live/test/test_screen.py.
     assert 'CEA at' in out or 'waiting for /bench/cea/prediction' in out, out
     # Diagnostics listed by status name: the drivers' three nodes publish their arrays apart, any may come first.
-    assert 'waiting for /diagnostics' not in out
+    assert 'waiting for /diagnostics' not in out, out
     assert any(name in out for name in ('can_driver: ', 'daq_driver: ', 'bench_drivers')), out
-    assert 'waiting for /bench/squeal/peaks' in out  # no detector in this graph: said, not faked
+    assert 'waiting for /bench/squeal/peaks' in out, out  # no detector in this graph: said, not faked
