@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from brake_bench_ros.dds import apply_dds_profile
 
 from brake_bench.testing import NodeLauncher, RosProbe, claim_domain_id
 
@@ -15,6 +16,7 @@ from brake_bench.testing import NodeLauncher, RosProbe, claim_domain_id
 os.environ['ROS_DOMAIN_ID'] = str(claim_domain_id())
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_STATIC_PEERS', None)
+apply_dds_profile()  # the bench's Fast DDS profile, as every node applies it (shared memory and loopback only)
 
 REPO_ROOT = Path(__file__).resolve().parent
 _PROBES = itertools.count()

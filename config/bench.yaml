@@ -12,22 +12,26 @@ brake_bench_up:
       - "bench_controller=brake_bench.nodes.controller"
       - "bench_recorder=brake_bench.nodes.recorder"
     startup_timeout_s: 20.0     # how long a node may take to appear on the graph
-    shutdown_timeout_s: 10.0    # SIGINT, then SIGTERM, then SIGKILL after this long
+    shutdown_timeout_s: 10.0    # SIGINT, then SIGTERM, then SIGKILL after this long (per stage)
+    stop_first: ["bench_controller"]   # stopped first, waited for: the controller confirms the release
+    stop_last: ["bench_drivers", "can_driver", "daq_driver"]   # stopped last: the drivers report until the end
 
 # Bench controller (docs/controller.md): runs test matrices from config/matrices/ (thesis Fig. 5.1) through the
 # drivers' /bench/set_setpoints; step timing and staleness on the node clock (sim time in simulation).
+# Over-pressure, over-speed and over-temperature limits: config/limits.yaml (one set, the drivers enforce it too).
 bench_controller:
   ros__parameters:
-    matrices_dir: ""              # "" = $BRAKE_BENCH_ROOT/config/matrices
+    matrix_dirs: [""]             # folders a /bench/start_run matrix name is looked up in ("" = config/matrices)
+    max_steps: 5000               # bound on brake applications per matrix (SAE J2521 ~2,000; thesis campaign 63)
+    max_bench_time_s: 259200.0    # bound on a matrix's nominal bench time without cool-down (72 h) [s]
+    max_matrix_bytes: 262144      # bound on a matrix file's size [bytes]
+    shutdown_release_timeout_s: 5.0   # on exit: wait this long for the drivers to report the release [s]
     update_rate_hz: 20.0          # sequencing and interlock check rate (steady clock) [Hz]
     status_rate_hz: 4.0           # /bench/status at least this often, and on every change [Hz]
     stale_pressure_s: 0.5         # interlock: no /bench/pressure for this long [s]
     stale_speed_s: 0.5            # interlock: no /bench/operating_point (speed) for this long [s]
     stale_temperature_s: 2.0      # interlock: no /bench/disc_temperature for this long [s]
     clock_stale_s: 0.75           # interlock (sim time only): /clock not advancing for this long, wall time [s]
-    max_pressure_bar: 8.0         # interlock: over-pressure [bar] (Keller gauge range 16 bar; bench limit 10 bar)
-    max_speed_rpm: 400.0          # interlock: over-speed [rpm]
-    max_temperature_c: 150.0      # interlock: over-temperature [degC]
     setpoint_timeout_s: 1.0       # a /bench/set_setpoints call not answered by then is given up [s]
     setpoint_refresh_s: 0.5       # setpoints are re-sent at least this often while commanded [s]
     trip_on_stale_flag: false     # also trip on OperatingPoint.stale (the drivers' own, much shorter limits)
@@ -86,6 +90,7 @@ bench_drivers:
     inject_faults: [""]           # staged hardware faults "kind@plant_time_s" (tests), e.g. "nan_audio@2.0"
 
 # CAN driver: pressure, speed, disc temperature in; pressure and speed setpoints out (config/can/bench.dbc).
+# /bench/set_setpoints refuses anything above config/limits.yaml (the DBC allows 0-16 bar) from any caller.
 can_driver:
   ros__parameters:
     dbc_path: ""                  # "" = config/can/bench.dbc
@@ -99,10 +104,6 @@ can_driver:
     setpoint_period_s: 0.05       # setpoint frames are re-sent at this period (heartbeat)
     stale_cycles: 10.0            # an input is stale after this many of its DBC cycle times without a frame
     diagnostics_period_s: 1.0
-    pressure_min_bar: 0.0         # bench limits for /bench/set_setpoints (the DBC allows 0-16 bar)
-    pressure_max_bar: 10.0
-    speed_min_rpm: 0.0
-    speed_max_rpm: 400.0
     frame_id: brake_bench
 
 # DAQ driver: microphone (B&K 4189) and accelerometer (B&K 4506) -> /bench/audio [Pa], /bench/vibration [m/s^2].

@@ -50,8 +50,16 @@ BENCH_TOPICS = (
 def bench_graph(
     tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM, overrides: dict[str, dict[str, Any]] | None = None
 ) -> Iterator[tuple[Graph, BenchSession, Path]]:
-    """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end."""
+    """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end.
+
+    The controller looks matrix names up in tmp_path/matrices (the tests' own) and config/matrices.
+    """
     out = tmp_path / 'bench'
+    overrides = dict(overrides or {})
+    overrides['bench_controller'] = {
+        'matrix_dirs': [str(tmp_path / 'matrices'), ''],
+        **overrides.get('bench_controller', {}),
+    }
     with simulated_bench(ros, out, nodes, rate=RATE, overrides=overrides, config=REPO / 'config' / 'bench.yaml') as (
         graph,
         session,
@@ -64,7 +72,9 @@ def _process(graph: Graph, name: str) -> NodeProcess:
 
 
 def _long_hold_matrix(tmp_path: Path, hold_s: float = 300.0) -> str:
-    path = tmp_path / 'long_hold.yaml'
+    """Write long_hold.yaml into the tests' matrix folder; returns its name."""
+    (tmp_path / 'matrices').mkdir(exist_ok=True)
+    path = tmp_path / 'matrices' / 'long_hold.yaml'
     path.write_text(
         yaml.safe_dump(
             {
@@ -79,7 +89,7 @@ def _long_hold_matrix(tmp_path: Path, hold_s: float = 300.0) -> str:
             }
         )
     )
-    return str(path)
+    return 'long_hold'
 
 
 def _wait_state(session: BenchSession, run_id: str, state: str, timeout_s: float = 60.0) -> Any:
@@ -201,43 +211,65 @@ def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:  
             assert float(own.group(1)) < float(own.group(2)) + 1.0, fault.message
 
 
-def test_over_pressure_stops_the_run_and_releases(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    """A rogue 9 bar command (a stuck valve) overrides the hold: over-pressure FAULT, pressure released."""
+def _stamp_s(stamp: Any) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_foreign_commands_cannot_exceed_the_limits_and_fault_the_run(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """Rogue setpoints above the limits are refused idle and in a run; accepted foreign ones warn or fault.
+
+    9.5 bar / 390 rpm is refused by the drivers in every state; a foreign command they accept is warned about
+    outside a run and faults a run within 1 s of bench time, naming it. The plant never exceeds 8 bar.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+
     overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}  # the controller does not re-command
     pressure = ros.subscribe('/bench/pressure', FluidPressure)
+    diagnostics = ros.subscribe('/diagnostics', DiagnosticArray)
     with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, out):
-        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_over')
+        rogue = SetSetpoints.Request(pressure_bar=9.5, speed_rpm=390.0, caller='intruder')
+        idle = session.call('/bench/set_setpoints', SetSetpoints, rogue)
+        assert not idle.accepted and 'outside the bench limits [0, 8] bar' in idle.reason, idle.reason
+        harmless = SetSetpoints.Request(pressure_bar=0.0, speed_rpm=0.0, caller='intruder')
+        assert session.call('/bench/set_setpoints', SetSetpoints, harmless).accepted
+
+        def controller_warning(arrays: list[Any]) -> bool:
+            return any(
+                st.name == 'bench_controller: commands' and st.level == b'\x01' and 'from intruder' in st.message
+                for a in arrays
+                for st in a.status
+            )
+
+        diagnostics.wait_for(controller_warning, timeout=30.0)
+        run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_foreign')
         _wait_state(session, run_id, 'HOLDING')
-        reply = session.call(
-            '/bench/set_setpoints', SetSetpoints, SetSetpoints.Request(pressure_bar=9.5, speed_rpm=45.0)
-        )
-        assert reply.accepted, reply.reason
+        during = session.call('/bench/set_setpoints', SetSetpoints, rogue)
+        assert not during.accepted, during.reason
+        assert _wait_state(session, run_id, 'HOLDING').state_name == 'HOLDING'  # a refused command changes nothing
+        foreign = SetSetpoints.Request(pressure_bar=0.0, speed_rpm=45.0, caller='intruder')
+        assert session.call('/bench/set_setpoints', SetSetpoints, foreign).accepted
         fault = _wait_state(session, run_id, 'FAULT', timeout_s=30.0)
-        print(f'over-pressure -> {fault.message}')
-        assert re.search(r'over-pressure: ([0-9.]+) bar > limit 8 bar', fault.message), fault.message
-        measured = float(re.search(r'over-pressure: ([0-9.]+) bar', fault.message).group(1))
-        assert measured > 8.0
-        # Released: wait (bench time passes at its own pace on a loaded machine) until the gauge reads < 0.5 bar.
-        pressure.wait_for(lambda ms: bool(ms) and ms[-1].fluid_pressure < 0.5e5, timeout=30.0)
-        time.sleep(0.5)  # let the recorder take the last readings before the graph stops
-    recording = out / 'recording'
-    pressures = [
-        (m.timestamp_ns * 1e-9, m.msg.fluid_pressure / 1e5) for m in read_messages(recording, ['/bench/pressure'])
-    ]
-    first_over = next(t for t, p in pressures if p > 8.0)
-    fault_at = next(
-        m.timestamp_ns * 1e-9
-        for m in read_messages(recording, ['/bench/status'])
-        if m.msg.run_id == 'e2e_over' and m.msg.state_name == 'FAULT'
-    )
-    peak = max(p for _, p in pressures)
-    print(
-        f'over-pressure: first > 8 bar at bench t={first_over:.3f} s, FAULT at {fault_at:.3f} s '
-        f'({fault_at - first_over:.3f} s of bench time), peak {peak:.2f} bar'
-    )
-    assert fault_at - first_over < 1.0  # stopped within a second of bench time
-    assert peak < 9.5  # released before the rogue command's 9.5 bar was reached
-    assert pressures[-1][1] < 0.5  # released
+        assert 'accepted setpoints not commanded by the controller: 0 bar, 45 rpm from intruder' in fault.message
+
+        def accepted_report(arrays: list[Any]) -> Any:
+            for array in arrays:
+                for st in array.status:
+                    values = {kv.key: kv.value for kv in st.values}
+                    ours = (
+                        values.get('last_command_caller') == 'intruder' and values['last_command_speed_rpm'] == '45.0'
+                    )
+                    if st.name == 'can_driver: setpoints' and ours:
+                        return array
+            return None
+
+        report = accepted_report(diagnostics.wait_for(lambda m: accepted_report(m) is not None, timeout=30.0))
+        latency_s = _stamp_s(fault.header.stamp) - _stamp_s(report.header.stamp)
+        print(f'foreign command accepted -> FAULT after {latency_s:.3f} s of bench time: {fault.message}')
+        # the controller's sim clock follows /clock (every 20 ms of bench time), a tick behind the drivers' own
+        assert -0.05 < latency_s < 1.0
+        pressure.wait_for(lambda ms: bool(ms) and ms[-1].fluid_pressure < 0.3e5, timeout=30.0)
+    readings = [m.msg.fluid_pressure / 1e5 for m in read_messages(out / 'recording', ['/bench/pressure'])]
+    assert readings and max(readings) < 8.0  # never above the interlock limit, whoever commanded
 
 
 def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]

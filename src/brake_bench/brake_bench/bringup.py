@@ -3,6 +3,10 @@
 No `ros2 launch` exists in this install, so the graph is started here: the list of nodes comes from the
 `brake_bench_up` section of the ROS parameter file, each node runs as `python -m MODULE --ros-args ...`
 with the same parameter file, and the whole graph is shut down when any node dies or on SIGINT/SIGTERM.
+
+Shutdown is ordered, the same on Ctrl-C and when a node dies: the `stop_first` nodes (the controller) are stopped
+and waited for (the controller confirms the brake released, as the drivers report it, before it exits), then the
+other nodes, and the `stop_last` nodes (the drivers) only after them.
 """
 
 from __future__ import annotations
@@ -45,6 +49,15 @@ class BringupConfig:
     nodes: tuple[NodeSpec, ...]
     startup_timeout_s: float = 20.0
     shutdown_timeout_s: float = 10.0
+    stop_first: tuple[str, ...] = ('bench_controller',)
+    stop_last: tuple[str, ...] = ('bench_drivers', 'can_driver', 'daq_driver')
+
+    def stop_stages(self) -> list[tuple[NodeSpec, ...]]:
+        """The nodes in shutdown order: stop_first, then the others, then stop_last (empty stages left out)."""
+        first = tuple(n for n in self.nodes if n.name in self.stop_first)
+        last = tuple(n for n in self.nodes if n.name in self.stop_last and n not in first)
+        middle = tuple(n for n in reversed(self.nodes) if n not in first and n not in last)
+        return [stage for stage in (first, middle, last) if stage]
 
 
 def read_params_file(path: Path) -> dict[str, Any]:
@@ -74,6 +87,14 @@ def _positive_float(path: Path, params: dict[str, Any], key: str, default: float
         msg = f'{path}: key {where}: expected a positive number of seconds, got {value!r}'
         raise BenchError(msg)
     return float(value)
+
+
+def _names(path: Path, params: dict[str, Any], key: str, default: tuple[str, ...]) -> tuple[str, ...]:
+    value = params.get(key, list(default))
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        msg = f'{path}: key {BRINGUP_SECTION}.ros__parameters.{key}: expected a list of node names, got {value!r}'
+        raise BenchError(msg)
+    return tuple(v for v in value if v)
 
 
 def load_bringup(path: Path, only: Sequence[str] = (), exclude: Sequence[str] = ()) -> BringupConfig:
@@ -123,6 +144,8 @@ def load_bringup(path: Path, only: Sequence[str] = (), exclude: Sequence[str] = 
         nodes=selected,
         startup_timeout_s=_positive_float(path, params, 'startup_timeout_s', 20.0),
         shutdown_timeout_s=_positive_float(path, params, 'shutdown_timeout_s', 10.0),
+        stop_first=_names(path, params, 'stop_first', BringupConfig.stop_first),
+        stop_last=_names(path, params, 'stop_last', BringupConfig.stop_last),
     )
 
 
@@ -257,11 +280,23 @@ class Graph:
             time.sleep(0.1)
         return sorted(missing)
 
-    def stop(self) -> dict[str, int]:
-        """Stop all nodes (in reverse start order, in parallel); returns each node's exit code."""
-        for proc in reversed(self.processes):
-            proc.signal(signal.SIGINT)
-        return {p.spec.name: p.stop(self.config.shutdown_timeout_s, interrupted=True) for p in reversed(self.processes)}
+    def stop(self, after_stage: Callable[[list[NodeProcess]], None] | None = None) -> dict[str, int]:
+        """Stop the nodes stage by stage (config.stop_stages), each stage in parallel and waited for before the next.
+
+        `after_stage(stopped)` is called after each stage (`up` reports there what the controller confirmed).
+        Returns each node's exit code.
+        """
+        by_spec = {p.spec: p for p in self.processes}
+        codes: dict[str, int] = {}
+        for stage in self.config.stop_stages():
+            procs = [by_spec[spec] for spec in stage if spec in by_spec]
+            for proc in procs:
+                proc.signal(signal.SIGINT)
+            for proc in procs:
+                codes[proc.spec.name] = proc.stop(self.config.shutdown_timeout_s, interrupted=True)
+            if after_stage is not None and procs:
+                after_stage(procs)
+        return codes
 
     def supervise(self, stop_event: threading.Event, poll_s: float = 0.1) -> NodeProcess | None:
         """Block until a node dies (returned) or stop_event is set (None)."""

@@ -18,7 +18,10 @@ class Setpoints:
 
 @dataclass(frozen=True)
 class SetpointLimits:
-    """The bench's safe actuator span (narrower than the DBC's signal range)."""
+    """The bench's safe actuator span (narrower than the DBC's signal range).
+
+    The nodes set the maxima from bench_config.limits, the one set of interlock limits.
+    """
 
     pressure_min_bar: float = 0.0
     pressure_max_bar: float = 10.0

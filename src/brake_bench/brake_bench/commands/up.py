@@ -6,8 +6,9 @@ import argparse
 import signal
 import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 HELP = 'Bring up the bench node graph from config/bench.yaml (each node its own process); Ctrl-C stops all.'
 
@@ -43,7 +44,11 @@ def _split(text: str) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Start the graph, wait for every node, supervise; exit 0 on Ctrl-C/SIGTERM, 1 naming the node that died."""
+    """Start the graph, wait for every node, supervise; exit 0 on Ctrl-C/SIGTERM, 1 naming the node that died.
+
+    Either way the graph stops in order: the controller first (it exits once the drivers report the brake
+    released), the drivers last; what the controller confirmed is printed before the drivers are signalled.
+    """
     from brake_bench.bringup import Graph, load_bringup
     from brake_bench.errors import BenchError
 
@@ -65,9 +70,9 @@ def run(args: argparse.Namespace) -> int:
     names = ', '.join(n.name for n in config.nodes)
     print(f'brake-bench up: starting {len(config.nodes)} nodes ({names}); logs in {args.log_dir}/', flush=True)
     graph.start()
-    is_up, close_probe = _graph_probe()
+    probe = GraphProbe()
     try:
-        missing = graph.wait_ready(is_up, config.startup_timeout_s)
+        missing = graph.wait_ready(probe.nodes_up, config.startup_timeout_s)
         if missing and not graph.dead():
             print(
                 f'brake-bench up: node(s) {", ".join(missing)} did not appear on the ROS graph within '
@@ -81,36 +86,92 @@ def run(args: argparse.Namespace) -> int:
         if died is not None:
             print(
                 f'brake-bench up: node {died.spec.name!r} ({died.spec.module}) exited with code '
-                f'{died.returncode}; stopping the others (log: {died.log_path})',
+                f'{died.returncode}; stopping the others, the controller first (log: {died.log_path})',
                 file=sys.stderr,
             )
             return 1
-        print(f'brake-bench up: {signal.Signals(received[0]).name} received, stopping all nodes', flush=True)
+        print(f'brake-bench up: {signal.Signals(received[0]).name} received, stopping the controller first', flush=True)
         return 0
     finally:
-        close_probe()
-        codes = graph.stop()
+        codes = graph.stop(after_stage=lambda procs: _report_stage(procs, config.stop_first, probe))
+        probe.close()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
         print('brake-bench up: stopped (' + ', '.join(f'{n}: {c}' for n, c in codes.items()) + ')', flush=True)
 
 
-def _graph_probe() -> tuple[Callable[[set[str]], set[str]], Callable[[], None]]:
-    """A function telling which of the given node names are on the ROS graph, and one closing its rclpy node."""
-    import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
+def _report_stage(procs: Sequence[Any], controllers: Sequence[str], probe: GraphProbe) -> None:
+    """After the controller's stage: say whether it confirmed the release, and the pressure last reported."""
+    from brake_bench.nodes.controller import RELEASE_NOT_CONFIRMED
 
-    # Our own SIGINT/SIGTERM handlers stop the graph; rclpy's would shut this probe down first.
-    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-    probe = Node('brake_bench_up')
+    pressure = probe.last_pressure_bar()
+    seen = 'no pressure reported' if pressure is None else f'last pressure reported by the drivers {pressure:.3f} bar'
+    for proc in procs:
+        if proc.spec.name not in controllers:
+            continue
+        code = proc.returncode
+        if code == 0:
+            print(f'brake-bench up: {proc.spec.name} exited after confirming the release ({seen})', flush=True)
+        elif code == RELEASE_NOT_CONFIRMED:
+            print(
+                f'brake-bench up: {proc.spec.name} could NOT confirm the release ({seen}; see {proc.log_path})',
+                file=sys.stderr,
+            )
+        else:
+            print(
+                f'brake-bench up: {proc.spec.name} exited with code {code}; release not confirmed ({seen})',
+                file=sys.stderr,
+            )
 
-    def is_up(names: set[str]) -> set[str]:
-        rclpy.spin_once(probe, timeout_sec=0.05)
-        return names & set(probe.get_node_names())
 
-    def close() -> None:
-        probe.destroy_node()
+class GraphProbe:
+    """An rclpy node of `up`'s own, spun in a thread: which nodes are on the graph, the last /bench/pressure."""
+
+    def __init__(self) -> None:
+        import rclpy
+        from brake_bench_ros.dds import apply_dds_profile
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
+        from sensor_msgs.msg import FluidPressure
+
+        from brake_bench_ros import QOS_EVENTS, Topics
+
+        apply_dds_profile()
+        # Our own SIGINT/SIGTERM handlers stop the graph; rclpy's would shut this probe down first.
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        self._node = Node('brake_bench_up')
+        self._pressure_pa: float | None = None
+        self._node.create_subscription(FluidPressure, Topics.PRESSURE, self._on_pressure, QOS_EVENTS)
+        self._executor = SingleThreadedExecutor()
+        self._executor.add_node(self._node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, name='up-probe', daemon=True)
+        self._thread.start()
+
+    def _on_pressure(self, msg: Any) -> None:
+        self._pressure_pa = float(msg.fluid_pressure)
+
+    def _spin(self) -> None:
+        while not self._stop.is_set():
+            self._executor.spin_once(timeout_sec=0.05)
+
+    def nodes_up(self, names: set[str]) -> set[str]:
+        """Which of the names are nodes on the graph."""
+        return names & set(self._node.get_node_names())
+
+    def last_pressure_bar(self) -> float | None:
+        """The last brake-line pressure the drivers reported [bar], None before any."""
+        from bench_config.units import PA_PER_BAR
+
+        return None if self._pressure_pa is None else self._pressure_pa / PA_PER_BAR
+
+    def close(self) -> None:
+        """Stop spinning, destroy the node, shut rclpy down."""
+        import rclpy
+
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        self._executor.shutdown(timeout_sec=1.0)
+        self._node.destroy_node()
         rclpy.try_shutdown()
-
-    return is_up, close

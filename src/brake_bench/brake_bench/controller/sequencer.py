@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 from enum import IntEnum
 
-from brake_bench.controller.matrix import Step, TestMatrix
+from bench_config.matrix import MatrixStep, TestMatrix
 from brake_bench.errors import BenchError
 
 
@@ -103,7 +103,7 @@ class Sequencer:
         return self.phase in ACTIVE_PHASES
 
     @property
-    def step(self) -> Step:
+    def step(self) -> MatrixStep:
         """The current step (the last one once done)."""
         return self.matrix.steps[min(self.step_index, len(self.matrix.steps) - 1)]
 

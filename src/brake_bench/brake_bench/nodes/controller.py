@@ -4,44 +4,48 @@ Thin node over brake_bench.controller. Step timing and sensor staleness follow t
 use_sim_time), so the simulated bench runs a matrix faster than real time and a plant that lags behind on a busy
 machine is not mistaken for a dead sensor. The update loop runs on the steady wall clock, and with sim time a
 watchdog trips when /clock stops advancing (a simulator that died), so every interlock still fires.
+
+Matrices are named, never given as paths: found in the allowed folders only (`matrix_dirs`), read size-bounded and
+checked against the step and bench-time bounds before anything is expanded. The limits are the bench's one set
+(config/limits.yaml), the same the drivers enforce on every setpoint. The drivers' command reports on /diagnostics
+show every accepted command and its caller: one the controller did not send faults an active run at once and is
+warned about outside a run. On exit (`close()`, run by run_node) the controller sends 0 bar / 0 rpm and waits
+until the drivers report the pressure released; the exit code says whether that was confirmed.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import signal
-import threading
+import sys
 import time
 import uuid
 from pathlib import Path
 from typing import Any
 
-import rclpy
-from diagnostic_msgs.msg import DiagnosticArray
+from brake_bench_ros.commands import CommandReport, read_command_report
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import FluidPressure, Temperature
 
+from bench_config.limits import BenchLimits, load_limits
+from bench_config.matrix import MatrixBounds, TestMatrix, load_matrix
+from bench_config.paths import config_path
+from bench_config.units import PA_PER_BAR
+from brake_bench.controller.commands import CommandWatch
 from brake_bench.controller.interlocks import InterlockLimits, Interlocks
-from brake_bench.controller.matrix import TestMatrix, load_matrix
 from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
 from brake_bench.controller.squeals import is_microphone_squeal
 from brake_bench.errors import BenchError
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
-from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics
+from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics, run_node
 
-PA_PER_BAR = 1.0e5
 SETPOINT_SERVICE = Topics.SET_SETPOINTS
-
-
-def _default_matrices_dir() -> str:
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    return str((Path(root) if root else Path.cwd()) / 'config' / 'matrices')
+RELEASE_NOT_CONFIRMED = 3
+"""Exit code of a controller that could not confirm the release of the brake on exit."""
+DIAGNOSTICS_PERIOD_S = 1.0
 
 
 class BenchController(Node):
@@ -50,15 +54,25 @@ class BenchController(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_controller', **kwargs)
         p = self._declare_parameters()
-        self.matrices_dir = Path(p['matrices_dir'] or _default_matrices_dir())
+        self.matrix_dirs = [Path(d) if d else config_path('matrices') for d in p['matrix_dirs']]
+        self.bounds = MatrixBounds(
+            max_steps=p['max_steps'], max_bench_time_s=p['max_bench_time_s'], max_file_bytes=p['max_matrix_bytes']
+        )
+        self.bench_limits: BenchLimits = load_limits()
         self.limits = InterlockLimits(
             stale_pressure_s=p['stale_pressure_s'],
             stale_speed_s=p['stale_speed_s'],
             stale_temperature_s=p['stale_temperature_s'],
-            max_pressure_bar=p['max_pressure_bar'],
-            max_speed_rpm=p['max_speed_rpm'],
-            max_temperature_c=p['max_temperature_c'],
+            max_pressure_bar=self.bench_limits.max_pressure_bar,
+            max_speed_rpm=self.bench_limits.max_speed_rpm,
+            max_temperature_c=self.bench_limits.max_temperature_c,
         )
+        self.shutdown_release_timeout_s = p['shutdown_release_timeout_s']
+        self.commands = CommandWatch(self.get_fully_qualified_name())
+        self._commands_message = 'no foreign command seen'
+        self._commands_level = DiagnosticStatus.OK
+        self._pressure_arrivals = 0
+        self._commanded_anything = False
         self.watch_diagnostics = tuple(p['watch_diagnostics'])
         self.ignore_diagnostics = tuple(p['ignore_diagnostics'])
         self.setpoint_timeout_s = p['setpoint_timeout_s']
@@ -80,6 +94,7 @@ class BenchController(Node):
         self._wanted = SAFE
         self._sent: Setpoints | None = None
         self._sent_wall = 0.0
+        self._sent_confirmed: Setpoints | None = None
         self._in_flight_since: float | None = None
 
         self.create_subscription(FluidPressure, Topics.PRESSURE, self._on_pressure, QOS_EVENTS)
@@ -88,15 +103,19 @@ class BenchController(Node):
         self.create_subscription(DiagnosticArray, Topics.DIAGNOSTICS, self._on_diagnostics, QOS_EVENTS)
         self.create_subscription(SquealEvent, Topics.EVENTS, self._on_squeal, QOS_EVENTS)
         self.status_pub = self.create_publisher(BenchStatus, Topics.STATUS, QOS_STATE)
+        self.diag_pub = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.setpoint_client = self.create_client(SetSetpoints, SETPOINT_SERVICE)
         self.create_service(StartRun, Topics.START_RUN, self._on_start)
         self.create_service(StopRun, Topics.STOP_RUN, self._on_stop)
         self.create_service(GetBenchStatus, Topics.GET_STATUS, self._on_get_status)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / p['update_rate_hz'], self._tick, clock=steady)
+        self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics, clock=steady)
         self.status_period_s = 1.0 / p['status_rate_hz']
         self.get_logger().info(
-            f'bench controller ready: matrices in {self.matrices_dir}; limits {self.limits.max_pressure_bar:g} bar, '
+            f'bench controller ready: matrices in {", ".join(map(str, self.matrix_dirs))} (at most '
+            f'{self.bounds.max_steps} applications, {self.bounds.max_bench_time_s / 3600:g} h, '
+            f'{self.bounds.max_file_bytes} bytes); limits {self.limits.max_pressure_bar:g} bar, '
             f'{self.limits.max_speed_rpm:g} rpm, {self.limits.max_temperature_c:g} degC; stale after '
             f'{self.limits.stale_pressure_s:g}/{self.limits.stale_speed_s:g}/{self.limits.stale_temperature_s:g} s'
         )
@@ -108,12 +127,11 @@ class BenchController(Node):
             'stale_pressure_s': 0.5,
             'stale_speed_s': 0.5,
             'stale_temperature_s': 2.0,
-            'max_pressure_bar': 8.0,
-            'max_speed_rpm': 400.0,
-            'max_temperature_c': 150.0,
             'setpoint_timeout_s': 1.0,
             'setpoint_refresh_s': 0.5,
             'clock_stale_s': 0.75,
+            'max_bench_time_s': MatrixBounds.max_bench_time_s,
+            'shutdown_release_timeout_s': 5.0,
         }
         out: dict[str, Any] = {}
         for name, default in floats.items():
@@ -122,8 +140,18 @@ class BenchController(Node):
                 msg = f'parameter {name} must be a finite number > 0, got {value!r}'
                 raise BenchError(msg)
             out[name] = value
-        out['matrices_dir'] = str(self.declare_parameter('matrices_dir', '').value)
+        for name, default in (('max_steps', MatrixBounds.max_steps), ('max_matrix_bytes', MatrixBounds.max_file_bytes)):
+            value = self.declare_parameter(name, default).value
+            if not isinstance(value, int) or value <= 0:
+                msg = f'parameter {name} must be an integer > 0, got {value!r}'
+                raise BenchError(msg)
+            out[name] = value
         array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
+        out['matrix_dirs'] = [str(d) for d in self.declare_parameter('matrix_dirs', [''], array).value or ['']]
+        for d in out['matrix_dirs']:
+            if d and not Path(d).is_absolute():
+                msg = f'parameter matrix_dirs: {d!r} must be an absolute folder ("" = config/matrices)'
+                raise BenchError(msg)
         out['watch_diagnostics'] = list(self.declare_parameter('watch_diagnostics', [''], array).value or [])
         out['ignore_diagnostics'] = list(
             self.declare_parameter(
@@ -136,6 +164,7 @@ class BenchController(Node):
     # ----------------------------------------------------------------- inputs
     def _on_pressure(self, msg: FluidPressure) -> None:
         self.interlocks.note_pressure(self._now_s(), msg.fluid_pressure / PA_PER_BAR)
+        self._pressure_arrivals += 1
 
     def _on_operating_point(self, msg: OperatingPoint) -> None:
         self.interlocks.note_speed(self._now_s(), msg.speed_rpm)
@@ -148,6 +177,10 @@ class BenchController(Node):
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
             name = status.name
+            report = read_command_report(status)
+            if report is not None:
+                self._check_command(name, report)
+                continue
             if any(name.startswith(p) for p in self.ignore_diagnostics if p):
                 continue
             if any(name.startswith(p) for p in self.watch_diagnostics):
@@ -192,11 +225,50 @@ class BenchController(Node):
         self._deliver_setpoints(wall)
         self._publish_status(wall)
 
+    def _check_command(self, driver: str, report: CommandReport) -> None:
+        """Fault an active run on a command the controller did not send; outside a run, warn and report it."""
+        foreign = self.commands.check(driver, report)
+        if foreign is None:
+            return
+        text = foreign.describe()
+        seq = self.sequencer
+        if seq is not None and seq.active and not foreign.refused:
+            self._set_commands_status(DiagnosticStatus.ERROR, f'run {seq.run_id} faulted: {text}')
+            self._trip(text)
+        else:
+            where = f'during run {seq.run_id}' if seq is not None and seq.active else 'outside a run'
+            self.get_logger().warning(f'{where}: {text}')
+            self._set_commands_status(DiagnosticStatus.WARN, f'{where}: {text}')
+
+    def _set_commands_status(self, level: int, message: str) -> None:
+        self._commands_level, self._commands_message = level, message
+        self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        status = DiagnosticStatus(
+            level=self._commands_level,
+            name=f'{self.get_name()}: commands',
+            message=self._commands_message,
+            hardware_id='bench controller',
+        )
+        last = self.commands.last_foreign
+        if last is not None:
+            status.values = [KeyValue(key='foreign_driver', value=last.driver), *last.report.to_values()]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(array)
+
+    def on_callback_error(self, where: str, exc: Exception) -> None:
+        """Called by the callback guard: an internal error during a run faults it (the actuators go safe)."""
+        seq = self.sequencer
+        if seq is not None and seq.active:
+            self._trip(f'internal error in {where}: {type(exc).__name__}')
+
     def _trip(self, reason: str) -> None:
         seq = self.sequencer
         assert seq is not None
         self._wanted = seq.fault(self._now_s(), reason)
-        self.get_logger().error(f'run {seq.run_id}: {seq.message}; pressure released, motor stopped')
+        self.get_logger().error(f'run {seq.run_id}: {seq.message}; safe setpoints (0 bar, 0 rpm) requested')
         self._deliver_setpoints(time.monotonic(), force=True)
         self._publish_status(time.monotonic(), force=True)
 
@@ -225,10 +297,8 @@ class BenchController(Node):
             if seq is not None and seq.active:
                 self._trip(f'{SETPOINT_SERVICE} is not available (drivers down?)')
             return
-        request = SetSetpoints.Request(
-            pressure_bar=float(self._wanted.pressure_bar), speed_rpm=float(self._wanted.speed_rpm)
-        )
         sent = self._wanted
+        request = self._request(sent)
         self._in_flight_since = wall
         future = self.setpoint_client.call_async(request)
         future.add_done_callback(lambda f, sent=sent: self._on_setpoint_reply(f, sent))
@@ -240,6 +310,10 @@ class BenchController(Node):
             reply = future.result()
         except Exception as exc:  # a failed call is a fault during a run
             reply = SetSetpoints.Response(accepted=False, reason=f'call failed: {exc}')
+        if reply is not None and reply.accepted and sent == SAFE and self._sent_confirmed != SAFE:
+            self.get_logger().info('drivers accepted the safe setpoints (0 bar, 0 rpm)')
+        if reply is not None:
+            self._sent_confirmed = sent if reply.accepted else None
         if reply is not None and not reply.accepted:
             self.get_logger().error(
                 f'drivers refused setpoints {sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm: {reply.reason}'
@@ -249,6 +323,16 @@ class BenchController(Node):
                 self._trip(
                     f'drivers refused setpoints ({sent.pressure_bar:.2f} bar, {sent.speed_rpm:.1f} rpm): {reply.reason}'
                 )
+
+    def _request(self, setpoints: Setpoints) -> SetSetpoints.Request:
+        """A setpoint request signed with this node's name; remembered, so its report is known as ours."""
+        self.commands.note_sent(setpoints)
+        self._commanded_anything = True
+        return SetSetpoints.Request(
+            pressure_bar=float(setpoints.pressure_bar),
+            speed_rpm=float(setpoints.speed_rpm),
+            caller=self.commands.caller,
+        )
 
     # ----------------------------------------------------------------- status
     def status(self) -> BenchStatus:
@@ -299,10 +383,11 @@ class BenchController(Node):
             )
             return response
         try:
-            matrix = load_matrix(request.matrix, self.matrices_dir)
+            matrix = load_matrix(request.matrix, self.matrix_dirs, self.bounds)
             self._check_limits(matrix)
         except BenchError as exc:
             response.accepted, response.reason = False, str(exc)
+            self.get_logger().warning(f'start_run refused: {exc}')
             return response
         reason = self.interlocks.check(self._now_s())
         if reason:
@@ -339,6 +424,12 @@ class BenchController(Node):
                     f'over-speed limit {self.limits.max_speed_rpm:g} rpm'
                 )
                 raise BenchError(msg)
+            if step.disc_temperature_c is not None:
+                msg = (
+                    f'{matrix.source}: steps[{step.index}].disc_temperature_c {step.disc_temperature_c:g} degC: '
+                    'this controller cannot condition the disc to a temperature (a simulated campaign can)'
+                )
+                raise BenchError(msg)
             if step.timing.cool_below_c >= self.limits.max_temperature_c:
                 msg = (
                     f'{matrix.source}: steps[{step.index}].cool_below_c {step.timing.cool_below_c:g} degC is not '
@@ -350,8 +441,8 @@ class BenchController(Node):
         seq = self.sequencer
         response.accepted = True
         if seq is not None and seq.active:
-            self._wanted = seq.stop(self._now_s(), request.reason)
-            self.get_logger().warning(f'run {seq.run_id}: {seq.message}; pressure released, motor stopped')
+            self._wanted = seq.stop(self._now_s(), request.reason[:200])
+            self.get_logger().warning(f'run {seq.run_id}: {seq.message}; safe setpoints (0 bar, 0 rpm) requested')
             response.reason = f'run {seq.run_id!r} stopped at step {seq.step_index}'
         else:
             self._wanted = SAFE
@@ -366,41 +457,55 @@ class BenchController(Node):
         response.status = self.status()
         return response
 
-    def shutdown_safely(self, timeout_s: float = 1.0) -> None:
-        """On exit during a run: stop it and send safe setpoints, waiting up to timeout_s for the drivers' reply."""
+    def close(self) -> int:
+        """On exit: stop any run, send 0 bar / 0 rpm and wait until the drivers report the pressure released.
+
+        Returns 0 when the release was confirmed (or nothing was ever commanded and no drivers are up), else
+        RELEASE_NOT_CONFIRMED; each outcome is logged as what was confirmed, not what was meant.
+        """
         seq = self.sequencer
-        if seq is None or not seq.active:
-            return
-        self._wanted = seq.stop(self._now_s(), 'controller shutting down')
-        self.get_logger().warning(f'run {seq.run_id}: controller shutting down; releasing pressure, stopping motor')
-        if not self.setpoint_client.service_is_ready():
-            self.get_logger().error(f'{SETPOINT_SERVICE} unavailable: safe setpoints could not be sent')
-            return
-        future = self.setpoint_client.call_async(SetSetpoints.Request(pressure_bar=0.0, speed_rpm=0.0))
-        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout_s)
-        if not future.done():
-            self.get_logger().error(f'{SETPOINT_SERVICE} did not confirm the safe setpoints within {timeout_s:g} s')
+        if seq is not None and seq.active:
+            self._wanted = seq.stop(self._now_s(), 'controller shutting down')
+        self._wanted = SAFE
+        threshold = self.bench_limits.released_below_bar
+        log = self.get_logger()
+        if not self.setpoint_client.wait_for_service(timeout_sec=0.5):
+            if not self._commanded_anything:
+                log.info('shutting down: no drivers up and nothing commanded; nothing to release')
+                return 0
+            log.error(f'shutting down: release NOT confirmed: {SETPOINT_SERVICE} is not available (drivers down?)')
+            return RELEASE_NOT_CONFIRMED
+        deadline = time.monotonic() + self.shutdown_release_timeout_s
+        future = self.setpoint_client.call_async(self._request(SAFE))
+        executor = self.executor
+        while not future.done() and time.monotonic() < deadline and executor is not None:
+            executor.spin_once(timeout_sec=0.05)
+        reply = future.result() if future.done() else None
+        if reply is None or not reply.accepted:
+            why = 'no answer' if reply is None else f'refused: {reply.reason}'
+            log.error(f'shutting down: release NOT confirmed: the drivers did not accept 0 bar, 0 rpm ({why})')
+            return RELEASE_NOT_CONFIRMED
+        arrivals = self._pressure_arrivals
+        while time.monotonic() < deadline and executor is not None:
+            fresh = self._pressure_arrivals > arrivals
+            if fresh and self.interlocks.pressure_bar <= threshold:
+                log.info(
+                    f'shutting down: release confirmed: the drivers report {self.interlocks.pressure_bar:.3f} bar '
+                    f'(released below {threshold:g} bar), speed setpoint 0 rpm accepted'
+                )
+                return 0
+            executor.spin_once(timeout_sec=0.05)
+        log.error(
+            f'shutting down: release NOT confirmed within {self.shutdown_release_timeout_s:g} s: last pressure '
+            f'reported {self.interlocks.pressure_bar:.3f} bar (released below {threshold:g} bar)'
+        )
+        return RELEASE_NOT_CONFIRMED
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the bench controller until SIGINT/SIGTERM, then leave the bench safe (pressure 0, motor stopped)."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda _signum, _frame: stop.set())
-    node = None
-    try:
-        node = BenchController()
-        while rclpy.ok() and not stop.is_set():
-            rclpy.spin_once(node, timeout_sec=0.1)
-        node.shutdown_safely()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+def main(args: list[str] | None = None) -> int:
+    """Run the bench controller until SIGINT/SIGTERM, then leave the bench safe and say whether that was confirmed."""
+    return run_node(BenchController, args, name='bench_controller', config_errors=(BenchError,))
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

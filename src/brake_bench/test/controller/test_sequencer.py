@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from brake_bench.controller.matrix import parse_matrix
+from bench_config.matrix import parse_matrix
 from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
 from brake_bench.errors import BenchError
 

@@ -78,7 +78,8 @@ def plant(ros) -> Iterator[MiniPlant]:  # type: ignore[no-untyped-def]
     p.close()
 
 
-def _matrix(tmp_path: Path, **defaults: float) -> Path:
+def _matrix(tmp_path: Path, **defaults: float) -> str:
+    """Write quick.yaml into the controller's matrix folder (tmp_path); returns its name."""
     path = tmp_path / 'quick.yaml'
     path.write_text(
         yaml.safe_dump(
@@ -96,12 +97,13 @@ def _matrix(tmp_path: Path, **defaults: float) -> Path:
             }
         )
     )
-    return path
+    return 'quick'
 
 
 @pytest.fixture
-def controller(nodes, ros, plant):  # type: ignore[no-untyped-def]
-    proc = nodes.start('brake_bench.nodes.controller', 'bench_controller', params={'stale_pressure_s': 0.3})
+def controller(nodes, ros, plant, tmp_path: Path):  # type: ignore[no-untyped-def]
+    params = {'stale_pressure_s': 0.3, 'matrix_dirs': [str(tmp_path)]}
+    proc = nodes.start('brake_bench.nodes.controller', 'bench_controller', params=params)
     ros.wait_for_service('/bench/start_run', StartRun, timeout=30)
     ros.wait_for_topic('/bench/status', timeout=30)
     time.sleep(0.5)  # the controller has seen sensor data
@@ -120,7 +122,7 @@ def _final(status: Collector, states: set[int], timeout: float = 30.0) -> BenchS
 def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """A two-step matrix goes through every phase of both steps to DONE; setpoints end safe."""
     status = ros.subscribe('/bench/status', BenchStatus)
-    reply = _start(ros, str(_matrix(tmp_path)), run_id='t1')
+    reply = _start(ros, _matrix(tmp_path), run_id='t1')
     assert reply.accepted, reply.reason
     assert reply.run_id == 't1'
     done = _final(status, {BenchStatus.STATE_DONE, BenchStatus.STATE_FAULT})
@@ -142,9 +144,9 @@ def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_pa
 
 def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """While a run is active a second start is refused naming the run; stop releases and stops the motor."""
-    path = _matrix(tmp_path, hold_s=30.0)
-    assert _start(ros, str(path), run_id='a').accepted
-    second = _start(ros, str(path), run_id='b')
+    name = _matrix(tmp_path, hold_s=30.0)
+    assert _start(ros, name, run_id='a').accepted
+    second = _start(ros, name, run_id='b')
     assert not second.accepted
     assert "run 'a'" in second.reason and 'active' in second.reason
     reply = ros.call('/bench/stop_run', StopRun, StopRun.Request(reason='operator'))
@@ -179,7 +181,7 @@ def test_bad_matrix_refused_and_nothing_changes(
     before = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
     path = tmp_path / 'bad.yaml'
     path.write_text(yaml.safe_dump(content))
-    reply = _start(ros, str(path))
+    reply = _start(ros, 'bad')
     assert not reply.accepted
     assert needle in reply.reason
     after = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
@@ -190,7 +192,7 @@ def test_bad_matrix_refused_and_nothing_changes(
 
 def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:  # type: ignore[no-untyped-def]
     status = ros.subscribe('/bench/status', BenchStatus)
-    assert _start(ros, str(_matrix(tmp_path, hold_s=30.0)), run_id='f').accepted
+    assert _start(ros, _matrix(tmp_path, hold_s=30.0), run_id='f').accepted
     status.wait_for(lambda ms: any(m.state == BenchStatus.STATE_HOLDING for m in ms), timeout=30)
     inject()
     fault = _final(status, {BenchStatus.STATE_FAULT, BenchStatus.STATE_DONE, BenchStatus.STATE_STOPPED})
@@ -241,9 +243,48 @@ def test_driver_error_diagnostic_trips(ros, controller, plant, tmp_path: Path) -
 def test_sigint_during_a_run_leaves_the_bench_safe(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     """A controller stopped by SIGINT mid-run sends pressure 0 and speed 0 before it exits."""
     status = ros.subscribe('/bench/status', BenchStatus)
-    assert _start(ros, str(_matrix(tmp_path, hold_s=30.0)), run_id='s').accepted
+    assert _start(ros, _matrix(tmp_path, hold_s=30.0), run_id='s').accepted
     status.wait_for(lambda ms: any(m.state == BenchStatus.STATE_HOLDING for m in ms), timeout=30)
     assert plant.target[0] > 0.0
     controller.signal(signal.SIGINT)
     assert controller.popen.wait(timeout=20) == 0
     assert plant.target == (0.0, 0.0)
+
+
+def test_hostile_matrix_requests_are_refused_and_the_controller_lives(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """Huge names, paths, ~, .., binary files, leaky YAML and a 10^6-step grid: each refused, nothing echoed."""
+    secret = 'api_token_value_4f9a'
+    outside = tmp_path.parent / f'{tmp_path.name}_outside.yaml'
+    outside.write_text(f'api_token: {secret}\nname: x\nsteps: [{{speed_rpm: 45, pressure_bar: 2}}]\n')
+    (tmp_path / 'binary.yaml').write_bytes(b'name: x\n\xff\xfe' + secret.encode())
+    (tmp_path / 'leaky.yaml').write_text(f'api_token: {secret}\nname: x\nsteps: [{{speed_rpm: 45, pressure_bar: 2}}]\n')
+    (tmp_path / 'broken.yaml').write_text(f'password: {secret}\nname: [x\n')
+    (tmp_path / 'million.yaml').write_text(
+        yaml.safe_dump({'name': 'm', 'grid': {'pressures_bar': [1.0] * 1000, 'speeds_rpm': list(range(1000))}})
+    )
+    (tmp_path / 'warm.yaml').write_text(
+        yaml.safe_dump({'name': 'w', 'steps': [{'speed_rpm': 45, 'pressure_bar': 2, 'disc_temperature_c': 90}]})
+    )
+    cases = {
+        'x' * 5000: 'is not a matrix name',
+        str(outside): 'is not a matrix name',
+        '/proc/self/status': 'is not a matrix name',
+        '../' + outside.stem: 'is not a matrix name',
+        '~/.bashrc': 'is not a matrix name',
+        '': 'is not a matrix name',
+        'binary': 'binary.yaml: not UTF-8 text',
+        'leaky': "unknown key(s) 'api_token'",
+        'broken': 'broken.yaml: not valid YAML at line 3',
+        'million': '= 1000000 brake applications, more than the bound 5000',
+        'warm': 'cannot condition the disc to a temperature',
+    }
+    for name, needle in cases.items():
+        reply = _start(ros, name)
+        assert not reply.accepted, name[:40]
+        assert needle in reply.reason, (name[:40], reply.reason)
+        assert secret not in reply.reason and 'VmRSS' not in reply.reason
+        assert len(reply.reason) < 600
+        status = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
+        assert status.state == BenchStatus.STATE_IDLE
+    assert controller.popen.poll() is None
+    assert not plant.calls  # nothing was ever commanded

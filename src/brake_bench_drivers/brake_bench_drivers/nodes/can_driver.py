@@ -9,11 +9,15 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import can
-from diagnostic_msgs.msg import DiagnosticArray
+from brake_bench_ros.commands import REPORT_SUFFIX, UNNAMED_CALLER, CommandReport
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
 
+from bench_config.errors import BenchError
+from bench_config.limits import load_limits
+from bench_config.units import PA_PER_BAR
 from brake_bench_drivers.backends.can import CanBackendKind, CanLogPlayer, open_bus
 from brake_bench_drivers.can_inputs import CanInputs
 from brake_bench_drivers.codec import BenchCodec, Quantity
@@ -27,7 +31,7 @@ from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
 
-BAR_TO_PA = 1e5
+RELEASE_FRAMES = 3  # setpoint frame pairs of 0 bar, 0 rpm sent on close, so the ECU sees the release
 
 
 def default_dbc_path() -> Path:
@@ -87,11 +91,12 @@ class CanDriver(Node):
         setpoint_period_s = positive('setpoint_period_s', float(p('setpoint_period_s', 0.05).value))
         self.frame_id = str(p('frame_id', 'brake_bench').value)
         self.hardware_id = str(p('hardware_id', 'bench CAN').value)
+        try:  # the bench's one set of interlock limits (config/limits.yaml), the same the controller reads
+            bench_limits = load_limits()
+        except BenchError as exc:
+            raise DriverError(str(exc)) from exc
         self.limits = SetpointLimits(
-            pressure_min_bar=float(p('pressure_min_bar', 0.0).value),
-            pressure_max_bar=float(p('pressure_max_bar', 10.0).value),
-            speed_min_rpm=float(p('speed_min_rpm', 0.0).value),
-            speed_max_rpm=float(p('speed_max_rpm', 400.0).value),
+            pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm
         )
         self.codec = BenchCodec(dbc)
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
@@ -104,6 +109,7 @@ class CanDriver(Node):
         self.inputs = CanInputs(self.codec, stale_cycles)
         self._lock = threading.Lock()
         self.setpoints = Setpoints(0.0, 0.0)
+        self.last_command = CommandReport(0.0, 0.0, 'none (released at start)', 0, 0)
         self._setpoint_counter = 0
         self._send_errors = 0
         self._player: CanLogPlayer | None = None
@@ -177,20 +183,59 @@ class CanDriver(Node):
     def _on_set_setpoints(
         self, request: SetSetpoints.Request, response: SetSetpoints.Response
     ) -> SetSetpoints.Response:
+        """Accept setpoints within the bench limits from any caller; report every command at once."""
+        caller = str(request.caller).strip()[:80] or UNNAMED_CALLER
         requested = Setpoints(float(request.pressure_bar), float(request.speed_rpm))
+        last = self.last_command
         try:
             self.limits.check(requested)
         except DriverError as exc:
             response.accepted = False
             response.reason = str(exc)
-            self.get_logger().warning(f'setpoints refused: {exc}')
+            self.last_command = CommandReport(
+                last.pressure_bar,
+                last.speed_rpm,
+                last.caller,
+                last.accepted_total,
+                last.refused_total + 1,
+                f'{exc} (from {caller})',
+            )
+            self.get_logger().warning(f'setpoints from {caller} refused: {exc}')
+            self._publish_command_report()
             return response
         with self._lock:
             self.setpoints = requested
+        self.last_command = CommandReport(
+            requested.pressure_bar,
+            requested.speed_rpm,
+            caller,
+            last.accepted_total + 1,
+            last.refused_total,
+            last.last_refusal,
+        )
+        if caller != last.caller:
+            self.get_logger().info(f'setpoints now commanded by {caller}: {self.last_command.describe()}')
         self._send_setpoints()
+        self._publish_command_report()
         response.accepted = True
         response.reason = ''
         return response
+
+    def command_status(self) -> DiagnosticStatus:
+        """The last accepted command and its caller, as the `<node>: setpoints` status."""
+        status = DiagnosticStatus()
+        status.level = bytes([int(Level.OK)])
+        status.name = f'{self.get_name()}{REPORT_SUFFIX}'
+        status.message = f'last accepted: {self.last_command.describe()}'
+        status.hardware_id = self.hardware_id
+        status.values = self.last_command.to_values()
+        return status
+
+    def _publish_command_report(self) -> None:
+        array = DiagnosticArray()
+        array.header.stamp = self.get_clock().now().to_msg()
+        array.status = [self.command_status()]
+        self.pub_diag.publish(array)
 
     def _send_setpoints(self) -> None:
         with self._lock:
@@ -236,7 +281,7 @@ class CanDriver(Node):
             msg = FluidPressure()
             msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.PRESSURE] * 1e9)).to_msg()
             msg.header.frame_id = self.frame_id
-            msg.fluid_pressure = values[Quantity.PRESSURE] * BAR_TO_PA
+            msg.fluid_pressure = values[Quantity.PRESSURE] * PA_PER_BAR
             msg.variance = 0.0
             self.pub_pressure.publish(msg)
         if Quantity.TEMPERATURE in fresh:
@@ -278,15 +323,20 @@ class CanDriver(Node):
         return reports
 
     def _publish_diagnostics(self) -> None:
-        self.pub_diag.publish(
-            diagnostic_array(self.reports(), self.get_name(), self.hardware_id, self.get_clock().now())
-        )
+        array = diagnostic_array(self.reports(), self.get_name(), self.hardware_id, self.get_clock().now())
+        array.status.append(self.command_status())
+        self.pub_diag.publish(array)
 
     def close(self) -> None:
-        """Stop the Notifier and the replay, and shut the bus down if this node opened it (idempotent)."""
+        """Send release frames (0 bar, 0 rpm), stop the Notifier and the replay, shut an own bus down (idempotent)."""
         if self._closed:
             return
         self._closed = True
+        with self._lock:
+            self.setpoints = Setpoints(0.0, 0.0)
+        for _ in range(RELEASE_FRAMES):
+            self._send_setpoints()
+        self.get_logger().info(f'release frames sent on close: 0 bar, 0 rpm x {RELEASE_FRAMES}')
         if self._player is not None:
             self._player.stop()
             self._player.bus.shutdown()
