@@ -3,7 +3,9 @@
 rclpy lets an exception in a service, subscription or timer callback escape the executor, which ends the spin
 loop and the node with it (one malformed request then stops the bench). `guard_node` wraps each callback of a
 node once: a service answers with `accepted = False` and a reason naming the service and the exception (when its
-response has those fields; else the default response), a subscription or timer callback drops that call. Each
+response has those fields; else the default response), whatever it raised; a subscription or timer callback drops
+that call, except for a BenchError, which a node raises on purpose to end through run_node with its exit code (the
+player when a playback failed). Each
 failure is logged on one line (the first of a callback at once, later ones at most every 5 s, with a count). A
 node may define `on_callback_error(where, exc)` to react (the controller faults an active run).
 
@@ -19,6 +21,8 @@ from collections.abc import Callable
 from typing import Any
 
 from rclpy.node import Node
+
+from bench_config.errors import BenchError
 
 _GUARDED = '_brake_bench_guarded'
 REASON_CHARS = 200
@@ -81,13 +85,15 @@ def guard_service(node: Node, name: str, callback: Callable[[Any, Any], Any]) ->
 
 
 def guard_callback(node: Node, where: str, callback: Callable[..., Any]) -> Callable[..., Any]:
-    """Wrap a subscription or timer callback: an exception drops that one call."""
+    """Wrap a subscription or timer callback: an exception drops that one call (a BenchError ends the node)."""
     failures = _Failures()
 
     @functools.wraps(callback)
     def guarded(*args: Any) -> Any:
         try:
             return callback(*args)
+        except BenchError:
+            raise
         except Exception as exc:
             _report(node, where, exc, failures)
             return None

@@ -72,8 +72,12 @@ def run(args: argparse.Namespace) -> int:
     if args.rate < 0:
         print(f'brake-bench demo: --rate must be >= 0, got {args.rate}', file=sys.stderr)
         return 2
+    matrix, overrides = args.matrix, None
+    if Path(matrix).suffix in {'.yaml', '.yml'}:  # a file of the operator's: its folder joins the controller's
+        folder = Path(matrix).expanduser().resolve().parent
+        matrix, overrides = Path(matrix).stem, {'bench_controller': {'matrix_dirs': [str(folder), '']}}
     try:
-        params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed)
+        params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed, overrides=overrides)
         config = load_bringup(params)
     except BenchError as exc:
         print(f'brake-bench demo: {exc}', file=sys.stderr)
@@ -106,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
             )
             return 1
         final = session.run_matrix(
-            args.matrix,
+            matrix,
             run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
             timeout_s=args.timeout_s,
             stop=stop,

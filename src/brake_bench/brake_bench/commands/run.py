@@ -12,7 +12,9 @@ HELP = 'Start a test matrix on the running bench and follow it to its end (Ctrl-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of `run`."""
-    parser.add_argument('matrix', help='test matrix under config/matrices/ (name) or a YAML path')
+    parser.add_argument(
+        'matrix', help="name of a test matrix in the controller's matrix folders (config/matrices/ by default)"
+    )
     parser.add_argument('--run-id', default='', help='id of the run (default: <matrix>_<date>_<time>)')
     parser.add_argument(
         '--timeout-s',
