@@ -180,7 +180,7 @@ def main(args: list[str] | None = None) -> int:
     argv = sys.argv[1:] if args is None else args
     if argv[:1] == ['--publish']:
         return publish_from_pipe([tuple(t) for t in json.loads(argv[1])], sys.stdin.buffer)
-    return run_node(ViewerRelay, args, name='bench_viewer_relay', config_errors=(BenchError,))
+    return run_node(ViewerRelay, args, name='bench_viewer_relay')
 
 
 if __name__ == '__main__':

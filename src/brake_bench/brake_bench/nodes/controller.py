@@ -504,7 +504,7 @@ class BenchController(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the bench controller until SIGINT/SIGTERM, then leave the bench safe and say whether that was confirmed."""
-    return run_node(BenchController, args, name='bench_controller', config_errors=(BenchError,))
+    return run_node(BenchController, args, name='bench_controller')
 
 
 if __name__ == '__main__':

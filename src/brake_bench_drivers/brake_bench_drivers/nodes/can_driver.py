@@ -15,7 +15,7 @@ from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
 
-from bench_config.errors import BenchError
+from bench_config import config_path
 from bench_config.limits import load_limits
 from bench_config.units import PA_PER_BAR
 from brake_bench_drivers.backends.can import CanBackendKind, CanLogPlayer, open_bus
@@ -36,13 +36,7 @@ RELEASE_FRAMES = 3  # setpoint frame pairs of 0 bar, 0 rpm sent on close, so the
 
 def default_dbc_path() -> Path:
     """config/can/bench.dbc of the workspace."""
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    if root:
-        return Path(root) / 'config' / 'can' / 'bench.dbc'
-    for parent in Path(__file__).resolve().parents:
-        if (parent / 'config' / 'can' / 'bench.dbc').exists():
-            return parent / 'config' / 'can' / 'bench.dbc'
-    return Path('config/can/bench.dbc')
+    return config_path('can', 'bench.dbc')
 
 
 class _Listener(can.Listener):
@@ -91,10 +85,7 @@ class CanDriver(Node):
         setpoint_period_s = positive('setpoint_period_s', float(p('setpoint_period_s', 0.05).value))
         self.frame_id = str(p('frame_id', 'brake_bench').value)
         self.hardware_id = str(p('hardware_id', 'bench CAN').value)
-        try:  # the bench's one set of interlock limits (config/limits.yaml), the same the controller reads
-            bench_limits = load_limits()
-        except BenchError as exc:
-            raise DriverError(str(exc)) from exc
+        bench_limits = load_limits()  # the bench's one set of interlock limits, the same the controller reads
         self.limits = SetpointLimits(
             pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm
         )
@@ -347,7 +338,7 @@ class CanDriver(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the CAN driver alone (hardware bench or CAN log replay)."""
-    return run_node(CanDriver, args, name='can_driver', config_errors=(DriverError,))
+    return run_node(CanDriver, args, name='can_driver')
 
 
 if __name__ == '__main__':
