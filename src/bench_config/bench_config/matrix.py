@@ -266,10 +266,8 @@ def _unknown(values: Mapping[str, Any], allowed: set[str], where: str) -> None:
         raise BenchError(msg)
 
 
-def _number_list(values: Any, where: str, *, optional: bool = False) -> list[float | None]:
-    """A non-empty list of finite numbers (or [None] when optional and absent)."""
-    if values is None and optional:
-        return [None]
+def _number_list(values: Any, where: str) -> list[float]:
+    """A non-empty list of finite numbers."""
     if not isinstance(values, Sequence) or isinstance(values, str) or not values:
         msg = f'{where} must be a non-empty list, got {_show(values)}'
         raise BenchError(msg)
@@ -342,7 +340,9 @@ def _grid(grid: Any, defaults: StepTiming, repeats: int, bounds: MatrixBounds, w
     _unknown(grid, _GRID_KEYS, 'grid')
     pressures = _number_list(grid.get('pressures_bar'), 'grid.pressures_bar')
     speeds = _number_list(grid.get('speeds_rpm'), 'grid.speeds_rpm')
-    temperatures = _number_list(grid.get('temperatures_c'), 'grid.temperatures_c', optional=True)
+    temperatures: list[float | None] = [None]
+    if grid.get('temperatures_c') is not None:
+        temperatures = list(_number_list(grid['temperatures_c'], 'grid.temperatures_c'))
     reps = _count(grid.get('repeats', repeats), 'grid.repeats')
     count = len(pressures) * len(speeds) * len(temperatures) * reps
     if count > bounds.max_steps:
@@ -354,7 +354,7 @@ def _grid(grid: Any, defaults: StepTiming, repeats: int, bounds: MatrixBounds, w
     cells: list[_Cell] = []
     for t in temperatures:
         for p in pressures:
-            for v in sorted(speeds, reverse=True):  # type: ignore[type-var]  # numbers only: None is not in speeds
+            for v in sorted(speeds, reverse=True):
                 raw = {'pressure_bar': p, 'speed_rpm': v, 'disc_temperature_c': t}
                 cells.append(_step(raw, len(cells), defaults, reps, where))
     return cells

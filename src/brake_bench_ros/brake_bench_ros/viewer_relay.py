@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -113,18 +114,21 @@ class ViewerRelay(Node):
         self._writer = threading.Thread(target=self._write, args=(self._child.stdin,), name='viewer-pipe', daemon=True)
         self._writer.start()
         for index, (topic, type_name) in enumerate(topics):
-            self.create_subscription(
-                get_message(type_name), topic, lambda data, i=index: self._forward(i, data), QOS_EVENTS, raw=True
-            )
+            self.create_subscription(get_message(type_name), topic, self._forwarder(index), QOS_EVENTS, raw=True)
         self.get_logger().info(
             f'relaying {", ".join(t for t, _ in topics)} one way to domain {domain} on {address} (viewing only)'
         )
 
-    def _forward(self, index: int, data: bytes) -> None:
-        try:
-            self._queue.put_nowait(_FRAME.pack(index, len(data)) + data)
-        except queue.Full:
-            self.dropped += 1
+    def _forwarder(self, index: int) -> Callable[[bytes], None]:
+        """The raw subscription callback of topic `index`: frame the bytes, queue them for the pipe."""
+
+        def forward(data: bytes) -> None:
+            try:
+                self._queue.put_nowait(_FRAME.pack(index, len(data)) + data)
+            except queue.Full:
+                self.dropped += 1
+
+        return forward
 
     def _write(self, pipe: IO[bytes] | None) -> None:
         assert pipe is not None
@@ -179,7 +183,7 @@ def main(args: list[str] | None = None) -> int:
     """Run the relay node (bench side), or with --publish TOPICS_JSON the viewer side it starts."""
     argv = sys.argv[1:] if args is None else args
     if argv[:1] == ['--publish']:
-        return publish_from_pipe([tuple(t) for t in json.loads(argv[1])], sys.stdin.buffer)
+        return publish_from_pipe([(str(t), str(m)) for t, m in json.loads(argv[1])], sys.stdin.buffer)
     return run_node(ViewerRelay, args, name='bench_viewer_relay')
 
 

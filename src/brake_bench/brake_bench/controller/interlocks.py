@@ -108,12 +108,13 @@ class Interlocks:
                 return f'invalid {what}: measurement is {sample[1]!r}'
         if self._driver_stale:
             ages = {
-                what: now_s - sample[0]
-                for what, sample in (
+                what: now_s - arrived[0]
+                for what, arrived in (
                     ('pressure', self._pressure),
                     ('speed', self._speed),
                     ('disc temperature', self._temperature),
                 )
+                if arrived is not None  # always: a missing input returned above
             }
             oldest = max(ages, key=lambda k: ages[k])
             return f'stale sensor: {self._driver_stale} (oldest input: {oldest}, {ages[oldest]:.2f} s old)'

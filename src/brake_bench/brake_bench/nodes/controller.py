@@ -446,7 +446,7 @@ class BenchController(Node):
             response.reason = f'run {seq.run_id!r} stopped at step {seq.step_index}'
         else:
             self._wanted = SAFE
-            response.reason = 'no run active; safe setpoints sent'
+            response.reason = 'no run active; safe setpoints (0 bar, 0 rpm) requested'
         self._deliver_setpoints(time.monotonic(), force=True)
         self._publish_status(time.monotonic(), force=True)
         return response
