@@ -99,6 +99,7 @@ def test_up_releases_the_brake_before_the_drivers_stop(tmp_path: Path, ros: RosP
             up.communicate()
     assert up.returncode == (0 if trigger == 'sigint' else 1), err
     last_bar = pressure.messages[-1].fluid_pressure / 1e5
+    print(f'{trigger}: last pressure reported before the drivers exited {last_bar:.3f} bar')
     assert last_bar <= threshold, f'last reported pressure {last_bar:.3f} bar > {threshold} bar\n{out}\n{err}'
     confirmed = 'bench_controller exited after confirming the release (last pressure reported by the drivers'
     assert confirmed in out, out + err

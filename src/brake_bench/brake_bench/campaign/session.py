@@ -109,6 +109,9 @@ class BenchSession:
         self._own = node is None
         if self._own:
             if not rclpy.ok():
+                from brake_bench_ros.dds import apply_dds_profile
+
+                apply_dds_profile()  # the graph's own DDS settings: this client stays on the machine too
                 rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
             node = Node('brake_bench_session')
             self._executor = SingleThreadedExecutor()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-HELP = 'Stop the bench run in progress: pressure released, motor stopped (always accepted).'
+HELP = 'Stop the bench run in progress: the controller commands 0 bar and 0 rpm (always accepted).'
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
