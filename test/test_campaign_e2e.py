@@ -48,7 +48,11 @@ BENCH_TOPICS = (
 
 @contextmanager
 def bench_graph(
-    tmp_path: Path, ros: Any, nodes: Sequence[str] = SLIM, overrides: dict[str, dict[str, Any]] | None = None
+    tmp_path: Path,
+    ros: Any,
+    nodes: Sequence[str] = SLIM,
+    overrides: dict[str, dict[str, Any]] | None = None,
+    rate: float = RATE,
 ) -> Iterator[tuple[Graph, BenchSession, Path]]:
     """Bring up the named nodes of config/bench.yaml on the simulated bench; stop all at the end.
 
@@ -60,7 +64,7 @@ def bench_graph(
         'matrix_dirs': [str(tmp_path / 'matrices'), ''],
         **overrides.get('bench_controller', {}),
     }
-    with simulated_bench(ros, out, nodes, rate=RATE, overrides=overrides, config=REPO / 'config' / 'bench.yaml') as (
+    with simulated_bench(ros, out, nodes, rate=rate, overrides=overrides, config=REPO / 'config' / 'bench.yaml') as (
         graph,
         session,
     ):
@@ -226,7 +230,8 @@ def test_foreign_commands_cannot_exceed_the_limits_and_fault_the_run(ros, tmp_pa
     overrides = {'bench_controller': {'setpoint_refresh_s': 1000.0}}  # the controller does not re-command
     pressure = ros.subscribe('/bench/pressure', FluidPressure)
     diagnostics = ros.subscribe('/diagnostics', DiagnosticArray)
-    with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, out):
+    # real time: bench time is wall time, so "within 1 s" is the operator's second
+    with bench_graph(tmp_path, ros, overrides=overrides, rate=1.0) as (_graph, session, out):
         rogue = SetSetpoints.Request(pressure_bar=9.5, speed_rpm=390.0, caller='intruder')
         idle = session.call('/bench/set_setpoints', SetSetpoints, rogue)
         assert not idle.accepted and 'outside the bench limits [0, 8] bar' in idle.reason, idle.reason

@@ -174,7 +174,10 @@ class CanDriver(Node):
     def _on_set_setpoints(
         self, request: SetSetpoints.Request, response: SetSetpoints.Response
     ) -> SetSetpoints.Response:
-        """Accept setpoints within the bench limits from any caller; report every command at once."""
+        """Accept setpoints within the bench limits from any caller; report every command at once.
+
+        None is coalesced, so a caller that signs with the controller's name is still told apart by its values.
+        """
         caller = str(request.caller).strip()[:80] or UNNAMED_CALLER
         requested = Setpoints(float(request.pressure_bar), float(request.speed_rpm))
         last = self.last_command
