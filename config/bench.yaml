@@ -38,6 +38,21 @@ bench_controller:
     watch_diagnostics: [""]       # /diagnostics status name prefixes whose ERROR/STALE trips ("" = every status)
     ignore_diagnostics: ["bench_controller", "bench_recorder", "bench_player", "squeal_detector", "cea_predictor"]
 
+# Viewer relay (docs/controller.md, "Opening the bench to a second PC"): not started by default; add
+# "bench_viewer_relay=brake_bench_ros.viewer_relay" to brake_bench_up.nodes and set viewer_address to let a second
+# PC view these topics on viewer_domain_id. One way: nothing on that domain can command the bench.
+bench_viewer_relay:
+  ros__parameters:
+    viewer_address: ""            # IPv4 address of the bench's LAN interface the viewers reach ("" = refuse to start)
+    viewer_domain_id: 101         # the viewers' ROS_DOMAIN_ID (never the bench's own)
+    topics:
+      - "/bench/status=brake_bench_msgs/msg/BenchStatus"
+      - "/bench/operating_point=brake_bench_msgs/msg/OperatingPoint"
+      - "/bench/pressure=sensor_msgs/msg/FluidPressure"
+      - "/bench/disc_temperature=sensor_msgs/msg/Temperature"
+      - "/bench/squeal/events=brake_bench_msgs/msg/SquealEvent"
+      - "/diagnostics=diagnostic_msgs/msg/DiagnosticArray"
+
 # Recorder (docs/recorder.md): every bench topic to split rosbag2 MCAP bags; a hard kill loses at most split_s.
 bench_recorder:
   ros__parameters:

@@ -26,3 +26,23 @@ def test_an_explicit_operator_setting_wins() -> None:
     env = {PROFILE_ENV: '/etc/bench/viewer.xml', RANGE_ENV: 'SUBNET'}
     assert apply_dds_profile(env) == '/etc/bench/viewer.xml'
     assert env == {PROFILE_ENV: '/etc/bench/viewer.xml', RANGE_ENV: 'SUBNET'}
+
+
+def test_viewer_profile_opens_one_lan_address_only(tmp_path: Path) -> None:
+    """The viewer side's profile whitelists the given LAN address; loopback, 0.0.0.0 and non-addresses are refused."""
+    import pytest
+    from brake_bench_ros.viewer_relay import parse_topics, viewer_profile
+
+    from bench_config.errors import BenchError
+
+    text = viewer_profile('192.168.10.5', tmp_path).read_text()
+    assert '<address>192.168.10.5</address>' in text
+    assert 'SHM' not in text.split('-->')[-1] and '127.0.0.1' not in text
+    for bad in ('', '127.0.0.1', '0.0.0.0', 'eth0', '239.255.0.1'):
+        with pytest.raises(BenchError, match='parameter viewer_address'):
+            viewer_profile(bad, tmp_path)
+    assert parse_topics(['/diagnostics=diagnostic_msgs/msg/DiagnosticArray']) == [
+        ('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray')
+    ]
+    with pytest.raises(BenchError, match='is not installed'):
+        parse_topics(['/x=no_such_pkg/msg/Nothing'])
