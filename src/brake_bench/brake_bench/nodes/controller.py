@@ -46,6 +46,8 @@ SETPOINT_SERVICE = Topics.SET_SETPOINTS
 RELEASE_NOT_CONFIRMED = 3
 """Exit code of a controller that could not confirm the release of the brake on exit."""
 DIAGNOSTICS_PERIOD_S = 1.0
+STARVED_TICK_S = 0.25
+"""A tick this long (or three periods) after the previous one finds its inputs still queued: it defers the check [s]."""
 
 
 class BenchController(Node):
@@ -82,6 +84,7 @@ class BenchController(Node):
         self.use_sim_time = bool(self.get_parameter('use_sim_time').value)
         self._clock_seen = -1.0
         self._clock_seen_wall = time.monotonic()
+        self._last_tick_wall = time.monotonic()
         self.interlocks = Interlocks(self.limits)
         self.sequencer: Sequencer | None = None
         self._idle_message = 'idle: no run started'
@@ -110,6 +113,7 @@ class BenchController(Node):
         self.create_service(GetBenchStatus, Topics.GET_STATUS, self._on_get_status)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(1.0 / p['update_rate_hz'], self._tick, clock=steady)
+        self._starved_after_s = max(STARVED_TICK_S, 3.0 / p['update_rate_hz'])
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics, clock=steady)
         self.status_period_s = 1.0 / p['status_rate_hz']
         self.get_logger().info(
@@ -206,7 +210,11 @@ class BenchController(Node):
         clock_now = self._now_s()
         if clock_now != self._clock_seen:
             self._clock_seen, self._clock_seen_wall = clock_now, wall
-        if seq is not None and seq.active:
+        # After this process was held off the CPU, the executor runs this timer before the messages that queued
+        # meanwhile: judge the inputs one tick later, once they are read, not as stale.
+        starved = wall - self._last_tick_wall > self._starved_after_s
+        self._last_tick_wall = wall
+        if seq is not None and seq.active and not starved:
             reason = self.interlocks.check(clock_now)
             stopped_s = wall - self._clock_seen_wall
             if not reason and self.use_sim_time and stopped_s > self.clock_stale_s:
