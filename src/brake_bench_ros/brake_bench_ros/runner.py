@@ -2,7 +2,10 @@
 
 rclpy's own signal handlers shut the context down and raise KeyboardInterrupt wherever the process happens
 to be (even in an import or a finally clause), so a node interrupted early dies by the signal. Here the signals
-only set a flag; the spin loop sees it, the node's `close()` (if it has one) runs, e.g. to close a bag.
+only set a flag; the spin loop sees it, the node's `close()` (if it has one) runs, e.g. to close a bag; a close()
+that returns a non-zero int makes it the exit code (the controller's when it could not confirm the release).
+Every callback runs under the guard (brake_bench_ros.guard): an unexpected exception refuses that call and the
+node lives. DDS starts with the bench's profile (brake_bench_ros.dds): shared memory and loopback only.
 A node that refuses its configuration (a BenchError, the workspace's one error base, while it is built or
 spun) exits with the error's code (2 bad input, 1 a failure of the bench) and one line on stderr, the same way
 for every node, instead of a traceback.
@@ -21,6 +24,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from bench_config.errors import BenchError
+from brake_bench_ros.dds import apply_dds_profile
+from brake_bench_ros.guard import guard_node
 
 
 def run_node(
@@ -30,7 +35,9 @@ def run_node(
     name: str = '',
     until: Callable[[Sequence[Node]], bool] | None = None,
 ) -> int:
-    """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down; returns 0.
+    """Init rclpy, build the node(s), spin until SIGINT/SIGTERM, call close() on each node, shut down.
+
+    Returns 0, or the first non-zero int a node's close() returned.
 
     A BenchError raised by `factory` or out of a callback is bad configuration or a failure of the bench: its
     message (which names the field and the value) is printed as `name: message` on stderr and its exit_code
@@ -48,6 +55,7 @@ def run_node(
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, on_signal)
+    apply_dds_profile()  # before rclpy.init: every way of starting a node keeps DDS on this machine
     try:
         rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     except RuntimeError as exc:  # rclpy's RCLError: e.g. a --params-file rcl cannot parse (rcl logs the detail)
@@ -62,11 +70,14 @@ def run_node(
     nodes = [made] if isinstance(made, Node) else list(made)
     executor = SingleThreadedExecutor()
     for node in nodes:
+        guard_node(node)
         executor.add_node(node)
     code = 0
     try:
         while not stop.is_set() and rclpy.ok() and not (until is not None and until(nodes)):
             executor.spin_once(timeout_sec=0.1)
+            for node in nodes:
+                guard_node(node)
     except ExternalShutdownException:
         pass
     except BenchError as exc:
@@ -76,7 +87,9 @@ def run_node(
         for node in nodes:
             close = getattr(node, 'close', None)
             if callable(close):
-                close()
+                result = close()
+                if isinstance(result, int) and not isinstance(result, bool) and result and not code:
+                    code = result
         executor.shutdown(timeout_sec=2.0)
         for node in nodes:
             node.destroy_node()
