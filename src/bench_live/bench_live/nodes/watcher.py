@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+from collections.abc import Iterable
 from typing import Any
 
 from bench_live.nodes.feeds import VIEW_TYPES, state_updaters
@@ -39,8 +40,8 @@ class BenchWatcher:
         """View topics with at least one publisher on the graph, as discovered so far."""
         return {t for t in VIEW_TYPES if self.node.count_publishers(t) > 0}
 
-    def unheard(self) -> list[str]:
-        """View topics that have a publisher on the graph but have not delivered a message yet (events aside)."""
+    def unheard(self, expected: Iterable[str] = ()) -> list[str]:
+        """View topics not heard yet that have a publisher on the graph, or are `expected` (events aside)."""
         view = self.state.snapshot()
         parts = {
             Topics.STATUS: view.controller,
@@ -49,7 +50,8 @@ class BenchWatcher:
             Topics.CEA_PREDICTION: view.prediction,
             Topics.DIAGNOSTICS: view.diagnostics or None,
         }
-        return [t for t, part in parts.items() if part is None and self.node.count_publishers(t) > 0]
+        wanted = set(expected)
+        return [t for t, part in parts.items() if part is None and (t in wanted or self.node.count_publishers(t) > 0)]
 
     def _spin(self) -> None:
         while self._running:

@@ -27,6 +27,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         '--wait-s', type=float, default=10.0, help='with --once: wait at most this long [s] (default: %(default)g)'
     )
+    parser.add_argument(
+        '--expect',
+        action='append',
+        default=[],
+        metavar='TOPIC',
+        help='with --once: also wait for this topic (e.g. /bench/cea/prediction) even before its publisher is found',
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -67,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
                         known |= published
                         found_at = time.monotonic()
                     settled = time.monotonic() - found_at >= SETTLE_S
-                    if settled and state.snapshot().controller is not None and not watcher.unheard():
+                    if settled and state.snapshot().controller is not None and not watcher.unheard(args.expect):
                         break
                     stop.wait(0.1)
                 view = state.snapshot()

@@ -37,7 +37,7 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
             assert watcher.poll() is None, watcher.stderr.read()
             time.sleep(0.1)
         monitor = subprocess.run(
-            [*CLI, 'monitor', '--once', '--wait-s', '60'],
+            [*CLI, 'monitor', '--once', '--wait-s', '60', '--expect', '/bench/cea/prediction'],
             capture_output=True,
             text=True,
             timeout=120,
@@ -59,9 +59,8 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
     # started at step 2/4; a loaded machine may take a few bench seconds to start it: any later step will do
     assert re.search(r'run watched  matrix demo  step [234]/4', out), out
     assert 'Operating point' in out and 'pressure' in out and 'bar' in out, out
-    # The CEA section: the prediction, or (when discovery of the predictor's process is slower than the screen) a
-    # "waiting" line; never an old number. Its table itself is held by bench_live/test/test_screen.py.
-    assert 'CEA at' in out or 'waiting for /bench/cea/prediction' in out, out
+    # The CEA section: the predictor runs in this graph and --expect waits for it, so its prediction is shown.
+    assert 'CEA at' in out, out
     # Diagnostics listed by status name: the drivers' three nodes publish their arrays apart, any may come first.
     assert 'waiting for /diagnostics' not in out, out
     assert any(name in out for name in ('can_driver: ', 'daq_driver: ', 'bench_drivers')), out
