@@ -71,6 +71,10 @@ class RecordingAnalysis:
     elapsed_s: float = 0.0
     """Wall time the analysis took [s]."""
     metadata: dict[str, str] = field(default_factory=dict)
+    stop_numbers: tuple[NDArray[np.float64], NDArray[np.float64]] = field(
+        default_factory=lambda: (np.zeros(0), np.zeros(0))
+    )
+    """(times [s], the dyno's stop number) when the CAN map has one; empty otherwise."""
 
     @property
     def sound_events(self) -> list[SquealEvent]:
@@ -104,6 +108,7 @@ class RecordingAnalyzer:
         self._op: list[tuple[float, float, float, float]] = []
         self._line_t: list[float] = []
         self._line: list[float] = []
+        self._stops: list[tuple[float, float]] = []
         self._started = time.perf_counter()
         self.metadata: dict[str, str] = {}
 
@@ -152,6 +157,10 @@ class RecordingAnalyzer:
         self._line_t.append(time_s)
         self._line.append(pressure_bar)
 
+    def stop_number(self, time_s: float, number: float) -> None:
+        """Record the dyno's stop number at time_s (applications are cut from it when no steps were recorded)."""
+        self._stops.append((time_s, number))
+
     def finish(self, steps: Sequence[Step] = ()) -> RecordingAnalysis:
         """End the live events and return the analysis."""
         self.events.extend(u.event for u in self.detector.finish() if u.state is EventState.ENDED)
@@ -175,4 +184,8 @@ class RecordingAnalyzer:
             steps=list(steps),
             elapsed_s=time.perf_counter() - self._started,
             metadata=dict(self.metadata),
+            stop_numbers=(
+                np.asarray([t for t, _ in self._stops], dtype=np.float64),
+                np.asarray([n for _, n in self._stops], dtype=np.float64),
+            ),
         )

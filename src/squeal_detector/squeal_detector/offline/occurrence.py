@@ -76,13 +76,18 @@ def occurrence_summary(
     pressure_bin_bar: float = 0.5,
     speed_bin_rpm: float = 10.0,
     temperature_bin_c: float = 10.0,
+    include_aborted: bool = False,
 ) -> dict[str, Any]:
     """Share of brake applications with squeal: overall, per band, per level class and per operating condition.
 
     Bands are one-third octaves of 1.25-16 kHz; conditions are the steps' pressure and speed setpoints (bins of
     the measured values when setpoints are unknown) and bins of disc temperature.
-    Each share is (applications with squeal) / (applications) of its group.
+    Each share is (applications with squeal) / (applications) of its group. Aborted applications (STOPPED,
+    FAULT, CUT_SHORT) are left out unless include_aborted, and listed apart under 'aborted'.
     """
+    aborted = [r for r in runs if r.aborted]
+    if not include_aborted:
+        runs = [r for r in runs if not r.aborted]
     total = len(runs)
     squealing = [r for r in runs if r.squeal]
     out: dict[str, Any] = {
@@ -111,4 +116,17 @@ def occurrence_summary(
         out[key] = _by_condition(runs, attr, setpoint, width)
     freqs = [f for r in runs for f in r.squeal_frequencies_hz]
     out['squeal_frequencies_hz'] = {'count': len(freqs), 'median': float(np.median(freqs)) if freqs else None}
+    out['aborted_included'] = include_aborted
+    out['aborted'] = [
+        {
+            'source': r.source,
+            'run_id': r.run_id,
+            'step_index': r.step_index,
+            'start_s': r.start_s,
+            'end_s': r.end_s,
+            'squeal': r.squeal,
+            'outcome': r.outcome,
+        }
+        for r in aborted
+    ]
     return out

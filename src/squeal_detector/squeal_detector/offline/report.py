@@ -204,6 +204,14 @@ def analysis_sections(
         f'{occ["applications_with_squeal"]} of {occ["applications"]} brake applications squealed '
         f'({_pct(occ["share_with_squeal"])}); one row per application in `runs.csv`.\n\n'
     )
+    if occ.get('aborted'):
+        body += (
+            f'{len(occ["aborted"])} aborted applications (STOPPED, FAULT, cut short) are '
+            + ('counted' if occ.get('aborted_included') else 'left out')
+            + ': '
+            + '; '.join(f'{a["source"]} {a["run_id"]}/{a["step_index"]} {a["outcome"]}' for a in occ['aborted'])
+            + '.\n\n'
+        )
     bands = [
         [b['band_centre_hz'], b['applications_with_squeal'], _pct(b['share'])]
         for b in occ['by_band']

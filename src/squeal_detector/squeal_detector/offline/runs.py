@@ -9,6 +9,12 @@ import numpy as np
 
 from squeal_detector.events import SquealEvent
 from squeal_detector.offline.analysis import RecordingAnalysis, Step
+from squeal_detector.offline.applications import (
+    ApplicationSegmentation,
+    is_aborted,
+    segment_pressure,
+    segment_stop_number,
+)
 
 _APPLIED_SHARE = 0.5
 """Operating point of a step: the median over the samples with pressure >= this share of the step's maximum."""
@@ -55,11 +61,18 @@ class RunRow:
     squeal_frequencies_hz: tuple[float, ...] = ()
     pressure_setpoint_bar: float = math.nan
     speed_setpoint_rpm: float = math.nan
+    outcome: str = ''
+    """How the application ended when it did not run its course (STOPPED, FAULT, CUT_SHORT: why); else empty."""
 
     @property
     def squeal(self) -> bool:
         """Whether the application squealed (SAE J2521: a tone >= the onset level)."""
         return self.n_events > 0
+
+    @property
+    def aborted(self) -> bool:
+        """Whether it was stopped, faulted or cut short (left out of the occurrence statistics by default)."""
+        return is_aborted(self.outcome)
 
 
 def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
@@ -70,11 +83,27 @@ def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
     return None
 
 
-def event_rows(analysis: RecordingAnalysis) -> list[EventRow]:
+def applications(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[Step]:
+    """The recording's brake applications: its controller steps, else from the stop number or pressure trace.
+
+    A recording with none of these (an audio file) is one application.
+    """
+    if analysis.steps:
+        return analysis.steps
+    t, n = analysis.stop_numbers
+    found = segment_stop_number(t, n) if len(t) else []
+    if not found:
+        t, p = analysis.pressure
+        found = segment_pressure(t, p, segmentation) if len(t) else []
+    return found or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+
+
+def event_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[EventRow]:
     """Every event of a recording with its run step (by the time of its peak)."""
     rows = []
+    steps = applications(analysis, segmentation)
     for e in analysis.events:
-        s = _step_of(e, analysis.steps)
+        s = _step_of(e, steps)
         rows.append(EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1))
     return rows
 
@@ -97,10 +126,10 @@ def _operating_point(analysis: RecordingAnalysis, start: float, end: float) -> t
     return med(p), med(v), med(temp)
 
 
-def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
-    """One row per brake application; a recording without run steps is one application."""
+def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[RunRow]:
+    """One row per brake application (see `applications`), aborted ones with their outcome."""
     sound_ids = {id(e) for e in analysis.sound_events}
-    steps = analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+    steps = applications(analysis, segmentation)
     rows = []
     for s in steps:
         inside = [
@@ -126,6 +155,7 @@ def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
                 squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
                 pressure_setpoint_bar=s.pressure_setpoint_bar,
                 speed_setpoint_rpm=s.speed_setpoint_rpm,
+                outcome=s.outcome if is_aborted(s.outcome) else '',
             )
         )
     return rows

@@ -53,8 +53,10 @@ RUN_COLUMNS = (
     'squeal_frequencies_hz',
     'pressure_setpoint_bar',
     'speed_setpoint_rpm',
+    'outcome',
 )
-"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated) and the step's setpoints."""
+"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated), the step's setpoints and the
+outcome of an aborted application (STOPPED, FAULT, CUT_SHORT and why; empty when it ran its course)."""
 
 
 def _num(value: float, digits: int) -> str:
@@ -123,6 +125,7 @@ def write_runs_csv(path: Path, rows: Sequence[RunRow]) -> Path:
                     ';'.join(f'{f:.1f}' for f in r.squeal_frequencies_hz),
                     _num(r.pressure_setpoint_bar, 3),
                     _num(r.speed_setpoint_rpm, 2),
+                    r.outcome,
                 ]
             )
     return path
@@ -148,8 +151,9 @@ def recording_summary(analysis: RecordingAnalysis, runs: Sequence[RunRow]) -> di
         'harmonics': sum(1 for e in sound if not e.is_squeal),
         'confirmed': sum(1 for e in sound if e.confirmed),
         'vibration_events': len(analysis.vibration_events),
-        'applications': len(runs),
-        'applications_with_squeal': sum(1 for r in runs if r.squeal),
+        'applications': sum(1 for r in runs if not r.aborted),
+        'applications_with_squeal': sum(1 for r in runs if r.squeal and not r.aborted),
+        'aborted_applications': sum(1 for r in runs if r.aborted),
         'metadata': analysis.metadata,
     }
 
