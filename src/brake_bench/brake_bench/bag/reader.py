@@ -25,11 +25,19 @@ class BagMessage:
 
 
 def bag_paths(path: Path) -> list[Path]:
-    """The bags that make up a recording: the path itself if it is a bag, else the bags below it, in name order."""
+    """The bags that make up a recording: the path itself if it is a bag, else the bags below it, in name order.
+
+    A recording in rosbag2's split layout is one bag (its metadata.yaml lists every split file); the earlier
+    layout (a bag per `split_NNNNN/` folder) is the bags below. Hidden folders (a split being written) are no bags.
+    """
     if (path / 'metadata.yaml').is_file() or path.suffix in {'.mcap', '.db3'}:
         return [path]
     if path.is_dir():
-        found = sorted(p.parent for p in path.rglob('metadata.yaml'))
+        found = sorted(
+            p.parent
+            for p in path.rglob('metadata.yaml')
+            if not any(part.startswith('.') for part in p.relative_to(path).parts)
+        )
         if found:
             return found
     msg = f'{path}: not a rosbag2 recording (no metadata.yaml in it or below it)'

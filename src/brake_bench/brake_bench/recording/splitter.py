@@ -1,30 +1,42 @@
-"""A recording as a folder of split rosbag2 bags, written by one thread fed through a queue.
+"""A recording as one rosbag2 bag in rosbag2's own split layout, written by one thread fed through a queue.
 
-Each split is a complete bag (MCAP + metadata.yaml) once closed; MCAP's summary and metadata.yaml are written
-only at close, so a process killed hard loses only the split it was writing: at most `split_s` seconds of
-data (plus whatever was still queued). The callbacks that receive messages only enqueue bytes, so DDS is never
-held up by disk I/O, and nothing is dropped: the queue is unbounded and its peak depth is reported.
+The recording folder is the bag: its `metadata.yaml` lists every closed split file (`<name>_<i>.mcap`), as
+`ros2 bag record --max-bag-duration` writes it, so ros2 bag, Foxglove and rosbags open the whole recording as
+one bag. A split is written as a bag of its own in a hidden `.writing_<i>/` folder; at close (MCAP summary
+written) its file moves into the recording folder and `metadata.yaml` is rewritten atomically. A process killed
+hard therefore loses only the split it was writing: at most `split_s` seconds of data (plus whatever was still
+queued). The callbacks that receive messages only enqueue bytes, so DDS is never held up by disk I/O, and
+nothing is dropped: the queue is unbounded and its peak depth is reported.
 """
 
 from __future__ import annotations
 
 import contextlib
+import os
 import queue
+import shutil
 import threading
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
+
+import yaml
 
 from brake_bench.bag import BagWriter
 from brake_bench.errors import BenchError
 
 SPLIT_PREFIX = 'split_'
+"""Folders of the earlier layout (each split a bag of its own, `split_00000/`); the readers still accept it."""
+WRITING_PREFIX = '.writing_'
+"""Hidden folder of the split being written; what a hard kill leaves behind (not part of the bag)."""
+METADATA_FILE = 'metadata.yaml'
 
 
 @dataclass(frozen=True)
 class SplitInfo:
-    """One closed split: its bag folder, time span of its messages [ns] and size."""
+    """One closed split: its file in the recording folder, time span of its messages [ns] and size."""
 
     path: Path
     index: int
@@ -93,6 +105,7 @@ class SplitRecorder:
         self._queue: queue.SimpleQueue[object] = queue.SimpleQueue()
         self._closed = False
         self._lock = threading.Lock()
+        self._bag_info: dict[str, Any] | None = None
         self._thread = threading.Thread(target=self._run, name='bag-writer', daemon=False)
         self._thread.start()
 
@@ -150,8 +163,7 @@ class SplitRecorder:
                 topic, msgtype, timestamp_ns, data = item  # type: ignore[misc]
                 if writer is None:
                     index = len(self.splits)
-                    path = self.out_dir / f'{SPLIT_PREFIX}{index:05d}'
-                    writer = BagWriter(path, metadata={**self.metadata, 'brake_bench.split_index': str(index)})
+                    writer = BagWriter(self.out_dir / f'{WRITING_PREFIX}{index:05d}', metadata=self.metadata)
                     opened_at = self._clock()
                     first_ns, count, size = timestamp_ns, 0, 0
                 writer.add_topic(topic, msgtype)
@@ -173,10 +185,55 @@ class SplitRecorder:
 
     def _close_split(self, writer: BagWriter, first_ns: int, last_ns: int, count: int, size: int) -> None:
         writer.close()
-        info = SplitInfo(
-            path=writer.path, index=len(self.splits), first_ns=first_ns, last_ns=last_ns, messages=count, bytes=size
-        )
+        index = len(self.splits)
+        part = writer.path
+        split_info = yaml.safe_load((part / METADATA_FILE).read_text())['rosbag2_bagfile_information']
+        (source,) = split_info['relative_file_paths']
+        dest = self.out_dir / f'{self.out_dir.name}_{index}{Path(source).suffix}'
+        os.replace(part / source, dest)
+        self._bag_info = merge_split(self._bag_info, split_info, dest.name)
+        write_bag_metadata(self.out_dir, self._bag_info)
+        shutil.rmtree(part)
+        info = SplitInfo(path=dest, index=index, first_ns=first_ns, last_ns=last_ns, messages=count, bytes=size)
         self.splits.append(info)
         self.stats.splits_closed += 1
         if self._on_split is not None:
             self._on_split(info)
+
+
+def merge_split(bag: dict[str, Any] | None, split: dict[str, Any], file_name: str) -> dict[str, Any]:
+    """The bag's rosbag2_bagfile_information with one more split file (its own metadata, renamed file_name)."""
+    (entry,) = split['files']
+    entry = {**entry, 'path': file_name}
+    if bag is None:
+        return {**split, 'relative_file_paths': [file_name], 'files': [entry]}
+    start = min(bag['starting_time']['nanoseconds_since_epoch'], entry['starting_time']['nanoseconds_since_epoch'])
+    end = max(
+        bag['starting_time']['nanoseconds_since_epoch'] + bag['duration']['nanoseconds'],
+        entry['starting_time']['nanoseconds_since_epoch'] + entry['duration']['nanoseconds'],
+    )
+    topics = {t['topic_metadata']['name']: dict(t) for t in bag['topics_with_message_count']}
+    for t in split['topics_with_message_count']:
+        name = t['topic_metadata']['name']
+        if name in topics:
+            topics[name]['message_count'] += t['message_count']
+        else:
+            topics[name] = dict(t)
+    return {
+        **bag,
+        'relative_file_paths': [*bag['relative_file_paths'], file_name],
+        'files': [*bag['files'], entry],
+        'starting_time': {'nanoseconds_since_epoch': start},
+        'duration': {'nanoseconds': end - start},
+        'message_count': bag['message_count'] + split['message_count'],
+        'topics_with_message_count': list(topics.values()),
+    }
+
+
+def write_bag_metadata(out_dir: Path, info: dict[str, Any]) -> Path:
+    """Write the bag's metadata.yaml atomically (temp file + rename): a hard kill leaves the previous one whole."""
+    path = out_dir / METADATA_FILE
+    tmp = out_dir / f'.{METADATA_FILE}.tmp'
+    tmp.write_text(yaml.safe_dump({'rosbag2_bagfile_information': info}, sort_keys=False))
+    os.replace(tmp, path)
+    return path

@@ -57,7 +57,8 @@ def test_every_message_is_written_in_order_across_splits(tmp_path: Path) -> None
     assert seen == splits
     assert sum(s.messages for s in splits) == 300
     assert rec.stats.written == rec.stats.received == 300
-    assert bag_paths(tmp_path / 'rec') == [s.path for s in splits]
+    assert bag_paths(tmp_path / 'rec') == [tmp_path / 'rec']  # the recording is one bag
+    assert [s.path for s in splits] == [tmp_path / 'rec' / f'rec_{i}.mcap' for i in range(len(splits))]
     indices = [m.msg.first_sample_index for m in read_messages(tmp_path / 'rec')]
     assert indices == [1000 * i for i in range(300)]
     # split spans are contiguous and ordered
@@ -76,8 +77,8 @@ def test_split_by_size(tmp_path: Path) -> None:
     assert sum(s.messages for s in splits) == 20
 
 
-def test_metadata_lands_in_each_split(tmp_path: Path) -> None:
-    """custom_data of every split carries the recording's metadata and the split's index."""
+def test_metadata_lists_every_split(tmp_path: Path) -> None:
+    """The bag's metadata.yaml lists every split file with its span and count, and carries the custom_data."""
     import yaml
 
     clock = FakeClock()
@@ -89,10 +90,19 @@ def test_metadata_lands_in_each_split(tmp_path: Path) -> None:
     rec.put('/bench/audio', CHUNK, 2, _chunk(1000))
     splits = rec.close()
     assert len(splits) == 2
-    for s in splits:
-        meta = yaml.safe_load((s.path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-        assert meta['custom_data']['brake_bench.recording'] == 'x'
-        assert meta['custom_data']['brake_bench.split_index'] == str(s.index)
+    meta = yaml.safe_load((tmp_path / 'rec' / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['custom_data']['brake_bench.recording'] == 'x'
+    assert meta['relative_file_paths'] == ['rec_0.mcap', 'rec_1.mcap']
+    assert [(f['path'], f['message_count'], f['starting_time']['nanoseconds_since_epoch']) for f in meta['files']] == [
+        ('rec_0.mcap', 1, 1),
+        ('rec_1.mcap', 1, 2),
+    ]
+    assert meta['message_count'] == 2
+    assert meta['starting_time']['nanoseconds_since_epoch'] == 1
+    assert meta['duration']['nanoseconds'] == 1
+    (topic,) = meta['topics_with_message_count']
+    assert (topic['topic_metadata']['name'], topic['message_count']) == ('/bench/audio', 2)
+    assert sorted(p.name for p in (tmp_path / 'rec').iterdir()) == ['metadata.yaml', 'rec_0.mcap', 'rec_1.mcap']
 
 
 def test_refusals(tmp_path: Path) -> None:
@@ -143,8 +153,59 @@ def test_hard_kill_leaves_closed_splits_readable(tmp_path: Path) -> None:
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-    paths = bag_paths(out)
-    assert len(paths) >= 3
+    import yaml
+
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert len(meta['relative_file_paths']) >= 3
+    assert bag_paths(out) == [out]
     indices = [m.msg.first_sample_index for m in read_messages(out)]
     assert indices[0] == 0
     assert np.all(np.diff(indices) == 2000)
+
+
+def test_independent_reader_sees_one_bag(tmp_path: Path) -> None:
+    """Rosbags' AnyReader opens the recording folder as one bag: every split's messages in order, format version 9."""
+    from rosbags.highlevel import AnyReader
+
+    from brake_bench.bag import BagWriter, bench_typestore
+
+    clock = FakeClock()
+    rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock)
+    for i in range(90):
+        rec.put('/bench/audio', CHUNK, 1_000_000 * (i + 1), _chunk(1000 * i))
+        if i % 30 == 29:
+            while rec.queue_depth:
+                time.sleep(0.01)
+            clock.t += 1.5
+    splits = rec.close()
+    assert len(splits) == 3
+    import yaml
+
+    meta = yaml.safe_load((tmp_path / 'rec' / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    with BagWriter(tmp_path / 'single') as single:  # the format a single bag of the bench has
+        single.add_topic('/bench/audio', CHUNK)
+    single_meta = yaml.safe_load((tmp_path / 'single' / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert (meta['version'], meta['storage_identifier']) == (single_meta['version'], 'mcap') == (9, 'mcap')
+    assert meta['relative_file_paths'] == [s.path.name for s in splits]
+    with AnyReader([tmp_path / 'rec'], default_typestore=bench_typestore()) as reader:
+        assert len(reader.readers) == 1
+        assert reader.message_count == 90
+        assert reader.start_time == 1_000_000
+        assert reader.end_time == 90_000_000 + 1
+        got = [reader.deserialize(raw, c.msgtype).first_sample_index for c, _, raw in reader.messages()]
+    assert got == [1000 * i for i in range(90)]
+
+
+def test_earlier_layout_still_reads(tmp_path: Path) -> None:
+    """A recording of split_NNNNN/ bags (the earlier layout) still reads as one recording, in split order."""
+    from brake_bench.bag import BagWriter
+
+    out = tmp_path / 'old'
+    out.mkdir()
+    for k in range(3):
+        with BagWriter(out / f'split_{k:05d}') as bag:
+            bag.add_topic('/bench/audio', CHUNK)
+            for i in range(5):
+                bag.write('/bench/audio', 1_000 * (5 * k + i + 1), _chunk(1000 * (5 * k + i)))
+    assert bag_paths(out) == [out / f'split_{k:05d}' for k in range(3)]
+    assert [m.msg.first_sample_index for m in read_messages(out)] == [1000 * i for i in range(15)]
