@@ -88,7 +88,9 @@ bench_drivers:
 # CAN driver: pressure, speed, disc temperature in; pressure and speed setpoints out (config/can/bench.dbc).
 can_driver:
   ros__parameters:
-    dbc_path: ""                  # "" = config/can/bench.dbc
+    can_map: ""                   # CAN signal map (config/can/*.yaml: DBC, messages/signals per quantity, counters,
+                                  # CRCs, timeouts); "" = config/can/bench_map.yaml with dbc_path
+    dbc_path: ""                  # "" = the map's DBC (config/can/bench.dbc)
     backend: hardware             # hardware (python-can `interface`/`channel`) | replay (CAN log) | sim (bench_drivers)
     interface: socketcan          # any python-can interface: socketcan, pcan, kvaser, vector, virtual ...
     channel: can0

@@ -74,7 +74,8 @@ class CanDriver(Node):
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
         p = self.declare_parameter
-        dbc = str(p('dbc_path', '').value) or str(default_dbc_path())
+        dbc = str(p('dbc_path', '').value)
+        can_map = str(p('can_map', '').value)
         backend = str(p('backend', 'hardware').value)
         interface = str(p('interface', 'socketcan').value)
         channel = str(p('channel', 'can0').value)
@@ -93,7 +94,7 @@ class CanDriver(Node):
             speed_min_rpm=float(p('speed_min_rpm', 0.0).value),
             speed_max_rpm=float(p('speed_max_rpm', 400.0).value),
         )
-        self.codec = BenchCodec(dbc)
+        self.codec = BenchCodec(can_map, dbc or None) if can_map else BenchCodec(dbc or default_dbc_path())
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
         if (
             self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum
@@ -197,8 +198,8 @@ class CanDriver(Node):
             setpoints = self.setpoints
             counter = self._setpoint_counter
             self._setpoint_counter += 1
-        for quantity, value in ((Quantity.PRESSURE, setpoints.pressure_bar), (Quantity.SPEED, setpoints.speed_rpm)):
-            frame_id, data = self.codec.encode(quantity, value, counter, setpoint=True)
+        values = {Quantity.PRESSURE: setpoints.pressure_bar, Quantity.SPEED: setpoints.speed_rpm}
+        for frame_id, data in self.codec.encode_setpoints(values, counter):
             try:
                 self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False), timeout=0.01)
             except can.CanError as exc:
@@ -258,7 +259,7 @@ class CanDriver(Node):
         """Health of the three sensor streams and of the bus."""
         now_s = self._now_s()
         with self._lock:
-            reports = [self.inputs.health[q].report(now_s) for q in Quantity]
+            reports = [health.report(now_s) for health in self.inputs.health.values()]
             bus = self.inputs.bus_health.report(now_s)
             log = self.inputs.log
             values = dict(bus.values)

@@ -61,7 +61,7 @@ def test_sensor_frames_at_dbc_cycle_times(codec: BenchCodec, buses: tuple[can.Bu
         peer.emit_due()
         frames += _drain(driver)
     decoded = [(codec.decode(m.arbitration_id, bytes(m.data)), m.timestamp) for m in frames]
-    counts = {q: sum(1 for f, _ in decoded if f.quantity is q) for q in Quantity}
+    counts = {q: sum(1 for f, _ in decoded if f.quantity is q) for q in codec.inputs}
     assert counts == {Quantity.PRESSURE: 101, Quantity.SPEED: 51, Quantity.TEMPERATURE: 11}  # t = 0 ... 1 s
     stamps = [t for f, t in decoded if f.quantity is Quantity.PRESSURE]
     np.testing.assert_allclose(np.diff(stamps), 0.01, atol=1e-9)
