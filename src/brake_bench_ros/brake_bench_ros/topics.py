@@ -13,6 +13,8 @@ class Topics:
     OPERATING_POINT = '/bench/operating_point'
     PRESSURE = '/bench/pressure'
     DISC_TEMPERATURE = '/bench/disc_temperature'
+    STOP_NUMBER = '/bench/stop_number'
+    """The dyno's stop number (std_msgs/UInt32), when the CAN map has one: brake applications are cut from it."""
     DIAGNOSTICS = '/diagnostics'
     CLOCK = '/clock'
     SET_SETPOINTS = '/bench/set_setpoints'

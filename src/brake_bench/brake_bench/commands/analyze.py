@@ -23,6 +23,8 @@ SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
 BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
 FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+STOP_NUMBER = 'std_msgs/msg/UInt32'
+STOP_NUMBER_TOPIC = '/bench/stop_number'
 _PROGRESS_PERIOD_S = 2.0
 
 
@@ -179,7 +181,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
             msg = f'{path}: no SignalChunk topic recorded (topics: {sorted(topics)})'
             raise BenchError(msg)
         wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
-        conns = [c for c in reader.connections if c.msgtype in wanted]
+        conns = [c for c in reader.connections if c.msgtype in wanted or c.topic == STOP_NUMBER_TOPIC]
         start_ns, end_ns = reader.start_time, reader.end_time
         analyzer = RecordingAnalyzer(path.name, str(path), settings)
         analyzer.metadata['topics'] = ', '.join(sorted(c.topic for c in conns))
@@ -207,6 +209,8 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
                 )
             elif msgtype == FLUID_PRESSURE:
                 analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+            elif conn.topic == STOP_NUMBER_TOPIC and msgtype == STOP_NUMBER:
+                analyzer.stop_number(timestamp_ns * 1e-9, float(msg.data))
             elif msgtype == BENCH_STATUS:
                 stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
                 runlog.update(

@@ -40,14 +40,21 @@ def _stamp(msg: object, t: float) -> None:
 
 
 def write_plant_recording(
-    path: Path, procedure: Sequence[Application], *, seed: int = 0, with_status: bool = False
+    path: Path,
+    procedure: Sequence[Application],
+    *,
+    seed: int = 0,
+    with_status: bool = False,
+    with_stop_number: bool = False,
 ) -> list[bool]:
     """Run the procedure on a fresh plant and write a bag (microphone chunks, pressure, operating point).
 
-    /bench/status (run 'r1', one step per application) only with_status. Returns whether each application
+    /bench/status (run 'r1', one step per application) only with_status; the dyno's stop number
+    (/bench/stop_number, the plant's application count) only with_stop_number. Returns whether each application
     squealed (the plant's ground truth).
     """
     from sensor_msgs.msg import FluidPressure
+    from std_msgs.msg import UInt32
 
     from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SignalChunk
 
@@ -60,6 +67,8 @@ def write_plant_recording(
         bag.add_topic('/bench/operating_point', 'brake_bench_msgs/msg/OperatingPoint')
         if with_status:
             bag.add_topic('/bench/status', 'brake_bench_msgs/msg/BenchStatus')
+        if with_stop_number:
+            bag.add_topic('/bench/stop_number', 'std_msgs/msg/UInt32')
         last_ns = 0
 
         def write(topic: str, t: float, msg: object) -> None:
@@ -94,6 +103,8 @@ def write_plant_recording(
                 )
                 _stamp(op, t_end)
                 write('/bench/operating_point', t_end, op)
+                if with_stop_number:
+                    write('/bench/stop_number', t_end, UInt32(data=bench.application_index))
                 heard = heard or bool(block.state.tones)
             return heard
 

@@ -84,3 +84,17 @@ def test_stopped_step_is_listed_apart(tmp_path: Path) -> None:
     report = (tmp_path / 'analysis' / 'report.md').read_text()
     assert '1 of 2 brake applications squealed' in report
     assert '1 aborted applications' in report
+
+
+def test_applications_from_the_stop_number(tmp_path: Path) -> None:
+    """With the dyno's stop number recorded, each stop is one application, numbered by the dyno."""
+    bag = tmp_path / 'procedure'
+    write_plant_recording(bag, PROCEDURE, with_stop_number=True)
+    runs, summary = _analyze(bag, tmp_path / 'analysis')
+    assert [(r['run_id'], r['step_index'], r['squeal']) for r in runs] == [
+        ('stop_number', '1', '1'),
+        ('stop_number', '2', '0'),
+        ('stop_number', '3', '1'),
+        ('stop_number', '4', '1'),
+    ]
+    assert (summary['occurrence']['applications'], summary['occurrence']['applications_with_squeal']) == (4, 3)

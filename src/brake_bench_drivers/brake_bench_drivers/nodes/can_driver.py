@@ -13,6 +13,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
+from std_msgs.msg import UInt32
 
 from brake_bench_drivers.backends.can import CanBackendKind, CanLogPlayer, open_bus
 from brake_bench_drivers.can_inputs import CanInputs
@@ -135,6 +136,11 @@ class CanDriver(Node):
         self.pub_pressure = self.create_publisher(FluidPressure, Topics.PRESSURE, QOS_EVENTS)
         self.pub_temperature = self.create_publisher(Temperature, Topics.DISC_TEMPERATURE, QOS_EVENTS)
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
+        self.pub_stop = (
+            self.create_publisher(UInt32, Topics.STOP_NUMBER, QOS_EVENTS)
+            if Quantity.STOP_NUMBER in self.codec.inputs
+            else None
+        )
         self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
         self._publish_period_s = 1.0 / publish_rate_hz
         self.create_timer(self._publish_period_s, self._watchdog)
@@ -240,6 +246,8 @@ class CanDriver(Node):
             msg.fluid_pressure = values[Quantity.PRESSURE] * BAR_TO_PA
             msg.variance = 0.0
             self.pub_pressure.publish(msg)
+        if self.pub_stop is not None and Quantity.STOP_NUMBER in fresh:
+            self.pub_stop.publish(UInt32(data=max(0, round(values[Quantity.STOP_NUMBER]))))
         if Quantity.TEMPERATURE in fresh:
             msg = Temperature()
             msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
