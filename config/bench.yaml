@@ -120,7 +120,13 @@ daq_driver:
     diagnostics_period_s: 1.0
     qos_depth: 100
     device: ""                    # sounddevice input device (name or index; "" = default)
-    input_channels: [0, 1]        # device/file columns of the microphone and the accelerometer
+    input_channels: [0, 1]        # device/file columns of the channels, in channel order ([-1] = in order)
+    # N channels (docs/drivers.md): parallel lists, one entry per channel; [""] = the two channels above
+    channel_names: [""]           # e.g. [mic_front, mic_rear, accel_caliper]
+    channel_kinds: [""]           # microphone (-> /bench/audio) | accelerometer (/bench/vibration) | force | other
+    channel_sensitivities: [0.0]  # V per channel unit, e.g. 0.050 (50 mV/Pa), 0.100 (100 mV/g)
+    channel_units: [""]           # Pa | g or m/s^2 | N | any (other)
+    channel_sim_gains_db: [0.0]   # simulated bench only: each sensor's level against the plant's reference
     volts_per_full_scale: 10.0    # hardware: volts at the DAQ input for a full-scale sample
     replay_path: ""               # 2-channel WAV/FLAC holding volts (audio, vibration)
     replay_realtime: true

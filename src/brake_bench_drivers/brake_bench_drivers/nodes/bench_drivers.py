@@ -10,6 +10,7 @@ import threading
 import time
 from collections.abc import Sequence
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.time import Time
@@ -18,6 +19,8 @@ from rosgraph_msgs.msg import Clock
 
 from brake_bench_drivers.backends.can import open_bus
 from brake_bench_drivers.backends.daq_sim import SimDaqBackend
+from brake_bench_drivers.calibration import STANDARD_GRAVITY_M_S2
+from brake_bench_drivers.channels import sim_volts
 from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.can_driver import CanDriver
@@ -97,6 +100,7 @@ class BenchSimulation(Node):
         self.daq_backend = SimDaqBackend(0.0, 2)
         self.daq = DaqDriver(backend=self.daq_backend, cli_args=driver_args, use_global_arguments=False)
         self.daq_backend.sample_rate_hz = self.daq.sample_rate_hz
+        self.daq_backend.n_channels = len(self.daq.channels)
         self._time_source: TimeSource | None = None
         if self.publish_clock:
             self._time_source = TimeSource()
@@ -113,11 +117,12 @@ class BenchSimulation(Node):
         truth = load_truth(truth_path or config.truth_path or None, truth_model or None)
         self.bench = SimulatedBench(config, seed=self.seed, truth=truth)
         self.time_offset_s = float(int(time.time()))
+        self._channel_rng = np.random.default_rng(np.random.SeedSequence(self.seed).spawn(4)[3])
         self.peer = PlantCanPeer(self.bench, self.can.codec, self.plant_bus, self.time_offset_s)
         self.runner = SimRunner(
             self.bench,
             self.peer,
-            self.daq_backend.push,
+            self._push_channels if self.daq.custom_channels else self.daq_backend.push,
             self.daq.chunk_samples,
             time_offset_s=self.time_offset_s,
             faults=faults,
@@ -135,6 +140,15 @@ class BenchSimulation(Node):
         self._plant_lock = threading.Lock()
         self.done = threading.Event()
         self._thread = threading.Thread(target=self._loop, name='plant', daemon=True)
+
+    def _push_channels(self, first_sample_index: int, start_time_s: float, volts: np.ndarray) -> None:
+        """The plant's two reference sensors heard by the configured channels (N microphones, accelerometers...)."""
+        a = self.bench.config.acoustics
+        pa = volts[:, 0] / a.microphone_v_per_pa
+        ms2 = volts[:, 1] / a.accelerometer_v_per_g * STANDARD_GRAVITY_M_S2
+        self.daq_backend.push(
+            first_sample_index, start_time_s, sim_volts(self.daq.channels, pa, ms2, self._channel_rng)
+        )
 
     def start(self) -> None:
         """Start the plant loop thread."""

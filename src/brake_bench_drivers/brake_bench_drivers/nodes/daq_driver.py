@@ -1,4 +1,4 @@
-"""DAQ driver node: microphone and accelerometer blocks in volts -> calibrated SignalChunks (Pa, m/s^2)."""
+"""DAQ driver node: blocks of N channels in volts -> calibrated SignalChunks, one topic per channel kind."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 
 from brake_bench_drivers.backends.daq import DaqBackend, DaqBackendKind, make_daq_backend
-from brake_bench_drivers.calibration import accelerometer, microphone
+from brake_bench_drivers.channels import channels_from_parameters, default_channels
 from brake_bench_drivers.daq import ChunkProcessor, DaqBlock
 from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealth
 from brake_bench_drivers.errors import DriverError
@@ -68,17 +68,34 @@ class DaqDriver(Node):
             msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
             raise DriverError(msg)
         self.chunk_samples = max(16, round(self.sample_rate_hz * chunk_duration_s))
-        self.calibrations = (
-            microphone(audio_v_per_pa, input_range_v, 'audio'),
-            accelerometer(vibration_v_per_g, input_range_v, 'vibration'),
-        )
-        self.topics = (Topics.AUDIO, Topics.VIBRATION)
+        # device (or file) columns of the channels, in channel order ([-1] = in order); the backend opens max + 1
+        columns = [int(c) for c in p('input_channels', [-1]).value]
+        names = [str(n) for n in p('channel_names', ['']).value if str(n)]
+        gains = [float(g) for g in p('channel_sim_gains_db', [0.0]).value]
+        self.custom_channels = bool(names)
+        if names:
+            if columns == [-1]:
+                columns = list(range(len(names)))
+            self.channels = channels_from_parameters(
+                names,
+                [str(k) for k in p('channel_kinds', ['']).value],
+                [float(x) for x in p('channel_sensitivities', [0.0]).value],
+                [str(u) for u in p('channel_units', ['']).value],
+                columns,
+                input_range_v,
+                [] if gains == [0.0] else gains,
+            )
+        else:
+            if columns == [-1]:
+                columns = [0, 1]
+            if len(columns) != 2 or min(columns) < 0:
+                msg = f'parameter input_channels = {columns} must give 2 columns >= 0'
+                raise DriverError(msg)
+            self.channels = default_channels(audio_v_per_pa, vibration_v_per_g, input_range_v, columns)
+        self.calibrations = tuple(c.calibration() for c in self.channels)
+        self.topics = tuple(c.topic for c in self.channels)
         self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)
-        # device (or file) columns holding audio and vibration; the backend opens max + 1 channels
-        self.input_channels = [int(c) for c in p('input_channels', [0, 1]).value]
-        if len(self.input_channels) != len(self.calibrations) or min(self.input_channels) < 0:
-            msg = f'parameter input_channels = {self.input_channels} must give {len(self.calibrations)} columns >= 0'
-            raise DriverError(msg)
+        self.input_channels = [c.column for c in self.channels]
         chunk_rate = self.sample_rate_hz / self.chunk_samples
         self.health = [
             StreamHealth(c.channel, self.stale_after_s, chunk_rate, unit='chunks') for c in self.calibrations
@@ -92,14 +109,20 @@ class DaqDriver(Node):
             kind = 'given (simulated bench)'
         self.backend = backend
         qos = QoSProfile(depth=max(depth, 50), reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-        self.publishers_ = [self.create_publisher(SignalChunk, t, qos) for t in self.topics]
+        per_topic = {t: self.topics.count(t) for t in self.topics}
+        by_topic = {
+            t: self.create_publisher(SignalChunk, t, QoSProfile(depth=qos.depth * n, reliability=qos.reliability))
+            for t, n in per_topic.items()
+        }
+        self.publishers_ = [by_topic[t] for t in self.topics]
+        self._topic_publishers = list(by_topic.values())
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
         self.create_timer(diagnostics_period_s, self._publish_diagnostics)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name='daq-reader', daemon=True)
         self.get_logger().info(
             f'DAQ backend {kind} at {self.sample_rate_hz:g} Hz, {self.chunk_samples} samples '
-            f'per chunk, channels {[c.channel for c in self.calibrations]}'
+            f'per chunk, channels {[f"{c.name} ({c.kind.value}, {c.topic})" for c in self.channels]}'
         )
         self._thread.start()
 
@@ -153,7 +176,7 @@ class DaqDriver(Node):
         while (
             time.monotonic() < deadline
             and not self._stop.is_set()
-            and any(pub.get_subscription_count() == 0 for pub in self.publishers_)
+            and any(pub.get_subscription_count() == 0 for pub in self._topic_publishers)
         ):
             time.sleep(0.05)
         try:

@@ -55,7 +55,8 @@ class RunRow:
     speed_rpm: float
     disc_temperature_c: float
     n_events: int
-    """Squeals (fundamentals) in the application; harmonics are not counted."""
+    """Squeals (fundamentals) in the application; harmonics are not counted, nor the same squeal twice when
+    several microphones heard it (see `squeals_across_channels`)."""
     max_spl_dba: float
     """Loudest squeal [dB(A)]; NaN when silent."""
     squeal_frequencies_hz: tuple[float, ...] = ()
@@ -73,6 +74,31 @@ class RunRow:
     def aborted(self) -> bool:
         """Whether it was stopped, faulted or cut short (left out of the occurrence statistics by default)."""
         return is_aborted(self.outcome)
+
+
+_SAME_SQUEAL_TOLERANCE = 0.02
+"""Events of different microphones within this relative frequency and overlapping in time are one squeal."""
+
+
+def squeals_across_channels(events: list[SquealEvent]) -> list[list[SquealEvent]]:
+    """Group the events of several microphones into squeals: same tone (2 %), overlapping spans, other channels.
+
+    Each group is one squeal heard on as many channels as it has events; one microphone gives one event a group.
+    """
+    groups: list[list[SquealEvent]] = []
+    for e in sorted(events, key=lambda x: (x.start_s, x.channel)):
+        for g in groups:
+            if any(o.channel == e.channel for o in g):
+                continue
+            f = g[0].frequency_hz
+            if abs(e.frequency_hz - f) <= _SAME_SQUEAL_TOLERANCE * f and any(
+                e.start_s <= o.end_s and o.start_s <= e.end_s for o in g
+            ):
+                g.append(e)
+                break
+        else:
+            groups.append([e])
+    return groups
 
 
 def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
@@ -135,6 +161,7 @@ def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation 
         inside = [
             e for e in analysis.events if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s
         ]
+        squeals = [max(g, key=lambda e: e.peak_spl_dba) for g in squeals_across_channels(inside)]
         p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
         if math.isnan(p):
             p = s.pressure_setpoint_bar
@@ -150,9 +177,9 @@ def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation 
                 pressure_bar=p,
                 speed_rpm=v,
                 disc_temperature_c=temp,
-                n_events=len(inside),
+                n_events=len(squeals),
                 max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
-                squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
+                squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in squeals)),
                 pressure_setpoint_bar=s.pressure_setpoint_bar,
                 speed_setpoint_rpm=s.speed_setpoint_rpm,
                 outcome=s.outcome if is_aborted(s.outcome) else '',
