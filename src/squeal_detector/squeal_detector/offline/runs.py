@@ -64,6 +64,8 @@ class RunRow:
     speed_setpoint_rpm: float = math.nan
     outcome: str = ''
     """How the application ended when it did not run its course (STOPPED, FAULT, CUT_SHORT: why); else empty."""
+    data_lost_s: float = 0.0
+    """Seconds of the application lost to damaged data (a gap: neither silent nor squealing)."""
 
     @property
     def squeal(self) -> bool:
@@ -183,6 +185,11 @@ def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation 
                 pressure_setpoint_bar=s.pressure_setpoint_bar,
                 speed_setpoint_rpm=s.speed_setpoint_rpm,
                 outcome=s.outcome if is_aborted(s.outcome) else '',
+                data_lost_s=sum(
+                    max(0.0, min(d.end_s, s.end_s) - max(d.start_s, s.start_s))
+                    for d in analysis.damage
+                    if d.lost and math.isfinite(d.start_s) and math.isfinite(d.end_s)
+                ),
             )
         )
     return rows

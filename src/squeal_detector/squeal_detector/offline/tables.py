@@ -54,9 +54,11 @@ RUN_COLUMNS = (
     'pressure_setpoint_bar',
     'speed_setpoint_rpm',
     'outcome',
+    'data_lost_s',
 )
-"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated), the step's setpoints and the
-outcome of an aborted application (STOPPED, FAULT, CUT_SHORT and why; empty when it ran its course)."""
+"""runs.csv columns: the fixed ones, then the squeal frequencies (';'-separated), the step's setpoints, the
+outcome of an aborted application (STOPPED, FAULT, CUT_SHORT and why; empty when it ran its course) and the
+seconds of it lost to damaged data (0: all of it was analysed)."""
 
 
 def _num(value: float, digits: int) -> str:
@@ -126,6 +128,7 @@ def write_runs_csv(path: Path, rows: Sequence[RunRow]) -> Path:
                     _num(r.pressure_setpoint_bar, 3),
                     _num(r.speed_setpoint_rpm, 2),
                     r.outcome,
+                    _num(r.data_lost_s, 3),
                 ]
             )
     return path
@@ -155,6 +158,7 @@ def recording_summary(analysis: RecordingAnalysis, runs: Sequence[RunRow]) -> di
         'applications_with_squeal': sum(1 for r in runs if r.squeal and not r.aborted),
         'aborted_applications': sum(1 for r in runs if r.aborted),
         'metadata': analysis.metadata,
+        'damage': [vars(d) for d in analysis.damage],
     }
 
 
