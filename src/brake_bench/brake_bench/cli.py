@@ -18,6 +18,7 @@ COMMANDS: dict[str, str] = {
     'status': 'brake_bench.commands.status',
     'demo': 'brake_bench.commands.demo',
     'analyze': 'brake_bench.commands.analyze',
+    'export': 'brake_bench.commands.export',
     'record': 'brake_bench.commands.record',
     'play': 'brake_bench.commands.play',
     'cea': 'brake_bench.commands.cea',

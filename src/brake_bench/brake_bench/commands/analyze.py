@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         nargs='+',
         type=Path,
         metavar='INPUT',
-        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
+        help='rosbag2 recordings (bag or folder of split bags), MDF4 files (.mf4) and WAV/FLAC files',
     )
     parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
@@ -305,6 +305,7 @@ def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
     from brake_bench.errors import BenchError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+    from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
     from squeal_detector.offline.outputs import write_outputs
 
     settings = _settings(args.config)
@@ -336,6 +337,8 @@ def run(args: argparse.Namespace) -> int:
                     sensitivity_mv_per_g=args.sensitivity_mv_per_g,
                     progress=progress,
                 )
+            elif is_mdf4_file(path):
+                analysis = analyze_mdf4(path, settings, progress)
             elif _is_bag(path):
                 analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
             else:
