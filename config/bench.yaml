@@ -110,7 +110,7 @@ can_driver:
 # DAQ driver: microphone (B&K 4189) and accelerometer (B&K 4506) -> /bench/audio [Pa], /bench/vibration [m/s^2].
 daq_driver:
   ros__parameters:
-    backend: hardware             # hardware (sounddevice) | replay (WAV/FLAC via soundfile) | sim (bench_drivers)
+    backend: hardware             # hardware (sounddevice) | nidaqmx (NI-DAQmx) | replay (WAV/FLAC, MDF4) | sim
     sample_rate_hz: 20000.0       # thesis Dewe-43: 20 kHz; up to 51200
     chunk_duration_s: 0.05        # samples per SignalChunk = rate x this
     audio_sensitivity_v_per_pa: 0.050     # B&K 4189: 50 mV/Pa
@@ -120,6 +120,8 @@ daq_driver:
     diagnostics_period_s: 1.0
     qos_depth: 100
     device: ""                    # sounddevice input device (name or index; "" = default)
+    nidaqmx_device: Dev1          # nidaqmx: device whose ai0..aiN are the input_channels
+    iepe_current_ma: 0.0          # nidaqmx: IEPE excitation (e.g. 4 mA for B&K 4189/4506) with AC coupling; 0 = off
     input_channels: [0, 1]        # device/file columns of the channels, in channel order ([-1] = in order)
     # N channels (docs/drivers.md): parallel lists, one entry per channel; [""] = the two channels above
     channel_names: [""]           # e.g. [mic_front, mic_rear, accel_caliper]

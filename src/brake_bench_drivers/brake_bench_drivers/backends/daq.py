@@ -1,4 +1,4 @@
-"""The DAQ backend protocol and its registry (hardware via sounddevice, file replay via soundfile, simulated bench)."""
+"""The DAQ backend protocol and its registry (sounddevice, NI-DAQmx, file replay of WAV/FLAC and MDF4, simulated)."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ class DaqBackendKind(StrEnum):
     """Where DAQ samples come from."""
 
     HARDWARE = 'hardware'
+    NIDAQMX = 'nidaqmx'
     REPLAY = 'replay'
     SIM = 'sim'
 
@@ -56,6 +57,10 @@ def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
         from brake_bench_drivers.backends.daq_replay import ReplayDaqBackend
 
         return ReplayDaqBackend(**options)
+    if kind is DaqBackendKind.NIDAQMX:
+        from brake_bench_drivers.backends.daq_nidaqmx import NiDaqmxBackend
+
+        return NiDaqmxBackend(**options)
     from brake_bench_drivers.backends.daq_hardware import SoundDeviceDaqBackend
 
     return SoundDeviceDaqBackend(**options)

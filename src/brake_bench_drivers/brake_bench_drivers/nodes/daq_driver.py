@@ -63,6 +63,8 @@ class DaqDriver(Node):
             'replay_volts_per_unit_sample': float(p('replay_volts_per_unit_sample', 1.0).value),
             'device': str(p('device', '').value),
             'volts_per_full_scale': float(p('volts_per_full_scale', 10.0).value),
+            'nidaqmx_device': str(p('nidaqmx_device', 'Dev1').value),
+            'iepe_current_ma': float(p('iepe_current_ma', 0.0).value),
         }
         if not 1000.0 <= self.sample_rate_hz <= MAX_SAMPLE_RATE_HZ:
             msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
@@ -142,6 +144,16 @@ class DaqDriver(Node):
                     chunk_samples=self.chunk_samples,
                     realtime=options['replay_realtime'],
                     volts_per_unit_sample=options['replay_volts_per_unit_sample'],
+                )
+            if k is DaqBackendKind.NIDAQMX:
+                return make_daq_backend(
+                    k,
+                    sample_rate_hz=self.sample_rate_hz,
+                    n_channels=n,
+                    chunk_samples=self.chunk_samples,
+                    device=options['nidaqmx_device'],
+                    input_range_v=self.calibrations[0].input_range_v,
+                    iepe_current_a=options['iepe_current_ma'] * 1e-3,
                 )
             return make_daq_backend(
                 k,
