@@ -16,6 +16,7 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>cea_predictor</exec_depend>
+  <exec_depend>squeal_detector</exec_depend>  <!-- MDF4 replay: the one MDF4 reader -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
@@ -23,6 +24,8 @@
   <exec_depend>python3-cantools</exec_depend>
   <exec_depend>python3-soundfile</exec_depend>
   <exec_depend>python3-sounddevice</exec_depend>
+  <exec_depend>python3-nidaqmx</exec_depend>
+  <exec_depend>python3-asammdf</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -54,6 +54,17 @@ def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
 
         return SimDaqBackend(**options)
     if kind is DaqBackendKind.REPLAY:
+        calibrations = options.pop('calibrations', ())
+        if str(options.get('path', '')).lower().endswith(('.mf4', '.mdf')):
+            from brake_bench_drivers.backends.daq_replay_mdf4 import Mdf4ReplayBackend
+
+            return Mdf4ReplayBackend(
+                options['path'],
+                options['sample_rate_hz'],
+                calibrations,
+                options.get('chunk_samples', 1024),
+                options.get('realtime', True),
+            )
         from brake_bench_drivers.backends.daq_replay import ReplayDaqBackend
 
         return ReplayDaqBackend(**options)

@@ -144,6 +144,7 @@ class DaqDriver(Node):
                     chunk_samples=self.chunk_samples,
                     realtime=options['replay_realtime'],
                     volts_per_unit_sample=options['replay_volts_per_unit_sample'],
+                    calibrations=self.calibrations,
                 )
             if k is DaqBackendKind.NIDAQMX:
                 return make_daq_backend(
