@@ -136,11 +136,8 @@ def _signals(section: Any, setpoint: bool, path: Path) -> dict[Quantity, SignalM
     out = {}
     for key, entry in section.items():
         where = f'{path}: {name}.{key}'
-        try:
-            q = Quantity(key)
-        except ValueError:
-            q = None
-        if q not in allowed:
+        q = next((a for a in allowed if a.value == key), None)
+        if q is None:
             msg = f'{where}: unknown quantity {key!r} (known: {", ".join(a.value for a in allowed)})'
             raise DriverError(msg)
         if not isinstance(entry, dict):

@@ -152,9 +152,9 @@ class BenchCodec:
         where = f'{self.map.path.name}: messages.{name}'
         message = self._message(name, where)
         names = {s.name for s in message.signals}
-        for role, signal in (('counter', checks.counter), ('crc', checks.crc)):
-            if signal and signal not in names:
-                msg = f'DBC {self.path} frame {name} lacks signal {signal} ({where}.{role})'
+        for role, signal_name in (('counter', checks.counter), ('crc', checks.crc)):
+            if signal_name and signal_name not in names:
+                msg = f'DBC {self.path} frame {name} lacks signal {signal_name} ({where}.{role})'
                 raise DriverError(msg)
         if checks.crc:
             signal = message.get_signal_by_name(checks.crc)
@@ -256,7 +256,7 @@ class BenchCodec:
                 )
                 raise DriverError(msg)
         try:
-            decoded = message.decode(bytes(data), decode_choices=False, scaling=True)
+            decoded: dict[str, Any] = dict(message.decode(bytes(data), decode_choices=False, scaling=True))  # type: ignore[arg-type]
         except Exception as exc:  # cantools raises several types for bad payloads
             msg = f'malformed CAN frame {name} (0x{arbitration_id:03X}): {exc}'
             raise DriverError(msg) from exc

@@ -7,6 +7,7 @@ the line pressure, the dyno's stop number and the controller's steps; the layout
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -97,7 +98,7 @@ def export_mdf4(recording: Path, out: Path) -> Path:
         for s in spans
     ]
 
-    def arrays(rows: list[tuple[float, ...]], width: int) -> tuple[np.ndarray, ...]:
+    def arrays(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, ...]:
         a = np.asarray(rows, dtype=np.float64).reshape(-1, width)
         return tuple(a[:, k] for k in range(width))
 

@@ -160,7 +160,8 @@ def read_mdf4(path: Path) -> Mdf4Recording:
         for index, block in enumerate(mdf.attachments):
             if str(getattr(block, 'file_name', '')).endswith(STEPS_ATTACHMENT):
                 data, _, _ = mdf.extract_attachment(index)
-                rec.steps = [Step(**s) for s in yaml.safe_load(bytes(data)) or []]
+                text = data if isinstance(data, str) else bytes(data).decode()
+                rec.steps = [Step(**s) for s in yaml.safe_load(text) or []]
     finally:
         mdf.close()
     if not rec.channels:
