@@ -42,3 +42,17 @@ def test_callback_scales_to_volts_and_leaves_gaps_on_overflow() -> None:
     np.testing.assert_allclose(first.volts, 5.0)
     assert second.first_sample_index == 8  # 4 samples lost in the overflow
     assert backend.overflows == 1
+
+
+def test_callback_takes_n_channels() -> None:
+    """Eight device columns come through as eight columns of volts, each scaled on its own."""
+
+    class Status:
+        input_overflow = False
+
+    backend = SoundDeviceDaqBackend(sample_rate_hz=51200.0, n_channels=8, chunk_samples=4, volts_per_full_scale=10.0)
+    frames = np.tile(np.linspace(-0.8, 0.8, 8, dtype=np.float32), (4, 1))
+    backend._callback(frames, 4, None, Status())
+    block = backend.read(0.1)
+    assert block.volts.shape == (4, 8)
+    np.testing.assert_allclose(block.volts[0], 10.0 * np.linspace(-0.8, 0.8, 8), rtol=1e-6)
