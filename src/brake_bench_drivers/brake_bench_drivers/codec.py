@@ -115,6 +115,10 @@ class BenchCodec:
             self._by_id.setdefault(mapped.message.frame_id, []).append(mapped)
         for name, checks in self.map.messages.items():
             self._check_message(name, checks)
+        self._ranges = {
+            (q, sp): self._range(q, sp) for sp, table in ((False, self._inputs), (True, self._setpoints)) for q in table
+        }
+        self._templates: dict[str, dict[str, Any]] = {}
 
     # -- set-up ---------------------------------------------------------------------------------------
     def _message(self, name: str, where: str) -> Message:
@@ -212,6 +216,10 @@ class BenchCodec:
 
     def signal_range(self, quantity: Quantity, *, setpoint: bool = False) -> SignalRange:
         """The DBC range of a quantity's sensor (or setpoint) signal, in the bench unit."""
+        found = self._ranges.get((quantity, setpoint))
+        return found if found is not None else self._range(quantity, setpoint)
+
+    def _range(self, quantity: Quantity, setpoint: bool) -> SignalRange:
         mapped = self._get(quantity, setpoint)
         signal = mapped.message.get_signal_by_name(mapped.map.signal)
         lo = -math.inf if signal.minimum is None else mapped.to_bench(float(signal.minimum))
@@ -296,20 +304,10 @@ class BenchCodec:
             msg = f'quantities {", ".join(q.value for q in values)} travel in different frames ({sorted(keys)})'
             raise DriverError(msg)
         message = mapped[0].message
-        mux = mapped[0].mux
-        signals: dict[str, Any] = {}
-        for signal in message.signals:
-            if signal.multiplexer_ids and (mux is None or mux not in signal.multiplexer_ids):
-                continue
-            if signal.is_multiplexer:
-                signals[signal.name] = mux if mux is not None else 0
-                continue
-            rest = 0.0
-            if signal.minimum is not None and rest < signal.minimum:
-                rest = float(signal.minimum)
-            if signal.maximum is not None and rest > signal.maximum:
-                rest = float(signal.maximum)
-            signals[signal.name] = rest
+        template = self._templates.get(mapped[0].key)
+        if template is None:
+            template = self._templates[mapped[0].key] = self._at_rest(message, mapped[0].mux)
+        signals = dict(template)
         checks = self.map.messages.get(message.name, MessageChecks())
         if checks.counter:
             signals[checks.counter] = counter % 2 ** message.get_signal_by_name(checks.counter).length
@@ -328,6 +326,24 @@ class BenchCodec:
             byte = self._crc_byte[message.name]
             data[byte] = crc8_sae_j1850(bytes(data[:byte]) + bytes(data[byte + 1 :]))
         return int(message.frame_id), bytes(data)
+
+    @staticmethod
+    def _at_rest(message: Message, mux: int | None) -> dict[str, Any]:
+        """Every signal of one message page at rest (0 within its range), the page's selector set."""
+        signals: dict[str, Any] = {}
+        for signal in message.signals:
+            if signal.multiplexer_ids and (mux is None or mux not in signal.multiplexer_ids):
+                continue
+            if signal.is_multiplexer:
+                signals[signal.name] = mux if mux is not None else 0
+                continue
+            rest = 0.0
+            if signal.minimum is not None and rest < signal.minimum:
+                rest = float(signal.minimum)
+            if signal.maximum is not None and rest > signal.maximum:
+                rest = float(signal.maximum)
+            signals[signal.name] = rest
+        return signals
 
     def sensor_groups(self) -> list[tuple[Quantity, ...]]:
         """Input quantities grouped by the frame that carries them (one group = one frame to send)."""
