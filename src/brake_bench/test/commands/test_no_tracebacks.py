@@ -182,6 +182,17 @@ CASES: dict[str, Case] = {
         2,
         lambda f: "axis pressure_bar = '2:1:0.5'",
     ),
+    'export of no recording': (
+        lambda f: ['export', str(f['new']), '--mdf4', str(f['new'].parent / 'x.mf4')],
+        2,
+        lambda f: f'{f["new"]}: no such recording',
+    ),
+    'export --mdf4 under a file': (
+        lambda f: ['export', str(f['recording']), '--mdf4', str(f['a_file'] / 'x.mf4')],
+        2,
+        lambda f: f'{f["a_file"]} is a file, not a folder',
+    ),
+    'export without a format': (lambda f: ['export', str(f['wav'])], 2, lambda f: 'say what to write (--mdf4 FILE)'),
     'stop without a bench': (lambda f: ['stop'], 1, lambda f: 'service /bench/stop_run not available within'),
     'status without a bench': (lambda f: ['status'], 1, lambda f: 'not available within'),
 }
