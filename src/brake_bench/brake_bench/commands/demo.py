@@ -76,7 +76,11 @@ def run(args: argparse.Namespace) -> int:
     if not (0 < args.timeout_s < math.inf):
         msg = f'--timeout-s must be a finite number of seconds > 0, got {args.timeout_s}'
         raise BenchError(msg)
-    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed)
+    matrix, overrides = args.matrix, None
+    if Path(matrix).suffix in {'.yaml', '.yml'}:  # a file of the operator's: its folder joins the controller's
+        folder = Path(matrix).expanduser().resolve().parent
+        matrix, overrides = Path(matrix).stem, {'bench_controller': {'matrix_dirs': [str(folder), '']}}
+    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed, overrides=overrides)
     config = load_bringup(params)
     for name, module in skipped:
         print(f'brake-bench demo: node {name} ({module}) is not installed: running without it')
@@ -103,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
             msg = f'graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}'
             raise BenchFailedError(msg)
         final = session.run_matrix(
-            args.matrix,
+            matrix,
             run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
             timeout_s=args.timeout_s,
             stop=stop,
