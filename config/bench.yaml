@@ -110,7 +110,9 @@ bench_drivers:
 # /bench/set_setpoints refuses anything above config/limits.yaml (the DBC allows 0-16 bar) from any caller.
 can_driver:
   ros__parameters:
-    dbc_path: ""                  # "" = config/can/bench.dbc
+    can_map: ""                   # CAN signal map (config/can/*.yaml: DBC, messages/signals per quantity, counters,
+                                  # CRCs, timeouts); "" = config/can/bench_map.yaml with dbc_path
+    dbc_path: ""                  # "" = the map's DBC (config/can/bench.dbc)
     backend: hardware             # hardware (python-can `interface`/`channel`) | replay (CAN log) | sim (bench_drivers)
     interface: socketcan          # any python-can interface: socketcan, pcan, kvaser, vector, virtual ...
     channel: can0
@@ -126,7 +128,7 @@ can_driver:
 # DAQ driver: microphone (B&K 4189) and accelerometer (B&K 4506) -> /bench/audio [Pa], /bench/vibration [m/s^2].
 daq_driver:
   ros__parameters:
-    backend: hardware             # hardware (sounddevice) | replay (WAV/FLAC via soundfile) | sim (bench_drivers)
+    backend: hardware             # hardware (sounddevice) | nidaqmx (NI-DAQmx) | replay (WAV/FLAC, MDF4) | sim
     sample_rate_hz: 20000.0       # thesis Dewe-43: 20 kHz; up to 51200
     chunk_duration_s: 0.05        # samples per SignalChunk = rate x this
     audio_sensitivity_v_per_pa: 0.050     # B&K 4189: 50 mV/Pa
@@ -136,7 +138,15 @@ daq_driver:
     diagnostics_period_s: 1.0
     qos_depth: 100
     device: ""                    # sounddevice input device (name or index; "" = default)
-    input_channels: [0, 1]        # device/file columns of the microphone and the accelerometer
+    nidaqmx_device: Dev1          # nidaqmx: device whose ai0..aiN are the input_channels
+    iepe_current_ma: 0.0          # nidaqmx: IEPE excitation (e.g. 4 mA for B&K 4189/4506) with AC coupling; 0 = off
+    input_channels: [0, 1]        # device/file columns of the channels, in channel order ([-1] = in order)
+    # N channels (docs/drivers.md): parallel lists, one entry per channel; [""] = the two channels above
+    channel_names: [""]           # e.g. [mic_front, mic_rear, accel_caliper]
+    channel_kinds: [""]           # microphone (-> /bench/audio) | accelerometer (/bench/vibration) | force | other
+    channel_sensitivities: [0.0]  # V per channel unit, e.g. 0.050 (50 mV/Pa), 0.100 (100 mV/g)
+    channel_units: [""]           # Pa | g or m/s^2 | N | any (other)
+    channel_sim_gains_db: [0.0]   # simulated bench only: each sensor's level against the plant's reference
     volts_per_full_scale: 10.0    # hardware: volts at the DAQ input for a full-scale sample
     replay_path: ""               # 2-channel WAV/FLAC holding volts (audio, vibration)
     replay_realtime: true

@@ -14,6 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import FluidPressure, Temperature
+from std_msgs.msg import UInt32
 
 from bench_config import config_path
 from bench_config.limits import load_limits
@@ -72,7 +73,8 @@ class CanDriver(Node):
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
         p = self.declare_parameter
-        dbc = str(p('dbc_path', '').value) or str(default_dbc_path())
+        dbc = str(p('dbc_path', '').value)
+        can_map = str(p('can_map', '').value)
         backend = str(p('backend', 'hardware').value)
         interface = str(p('interface', 'socketcan').value)
         channel = str(p('channel', 'can0').value)
@@ -89,7 +91,7 @@ class CanDriver(Node):
         self.limits = SetpointLimits(
             pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm
         )
-        self.codec = BenchCodec(dbc)
+        self.codec = BenchCodec(can_map, dbc or None) if can_map else BenchCodec(dbc or default_dbc_path())
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
         if (
             self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum
@@ -131,6 +133,11 @@ class CanDriver(Node):
         self.pub_pressure = self.create_publisher(FluidPressure, Topics.PRESSURE, QOS_EVENTS)
         self.pub_temperature = self.create_publisher(Temperature, Topics.DISC_TEMPERATURE, QOS_EVENTS)
         self.pub_diag = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QOS_EVENTS)
+        self.pub_stop = (
+            self.create_publisher(UInt32, Topics.STOP_NUMBER, QOS_EVENTS)
+            if Quantity.STOP_NUMBER in self.codec.inputs
+            else None
+        )
         self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
         self._publish_period_s = 1.0 / publish_rate_hz
         self.create_timer(self._publish_period_s, self._watchdog)
@@ -236,8 +243,8 @@ class CanDriver(Node):
             setpoints = self.setpoints
             counter = self._setpoint_counter
             self._setpoint_counter += 1
-        for quantity, value in ((Quantity.PRESSURE, setpoints.pressure_bar), (Quantity.SPEED, setpoints.speed_rpm)):
-            frame_id, data = self.codec.encode(quantity, value, counter, setpoint=True)
+        values = {Quantity.PRESSURE: setpoints.pressure_bar, Quantity.SPEED: setpoints.speed_rpm}
+        for frame_id, data in self.codec.encode_setpoints(values, counter):
             try:
                 self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False), timeout=0.01)
             except can.CanError as exc:
@@ -278,6 +285,8 @@ class CanDriver(Node):
             msg.fluid_pressure = values[Quantity.PRESSURE] * PA_PER_BAR
             msg.variance = 0.0
             self.pub_pressure.publish(msg)
+        if self.pub_stop is not None and Quantity.STOP_NUMBER in fresh:
+            self.pub_stop.publish(UInt32(data=max(0, round(values[Quantity.STOP_NUMBER]))))
         if Quantity.TEMPERATURE in fresh:
             msg = Temperature()
             msg.header.stamp = Time(nanoseconds=round(stamps[Quantity.TEMPERATURE] * 1e9)).to_msg()
@@ -297,7 +306,7 @@ class CanDriver(Node):
         """Health of the three sensor streams and of the bus."""
         now_s = self._now_s()
         with self._lock:
-            reports = [self.inputs.health[q].report(now_s) for q in Quantity]
+            reports = [health.report(now_s) for health in self.inputs.health.values()]
             bus = self.inputs.bus_health.report(now_s)
             log = self.inputs.log
             values = dict(bus.values)
