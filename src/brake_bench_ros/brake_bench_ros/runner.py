@@ -48,7 +48,11 @@ def run_node(
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, on_signal)
-    rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=list(args) if args is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    except RuntimeError as exc:  # rclpy's RCLError: e.g. a --params-file rcl cannot parse (rcl logs the detail)
+        print(f'{name or "node"}: cannot start: {exc}', file=sys.stderr)
+        return 2
     try:
         made = factory()
     except BenchError as exc:

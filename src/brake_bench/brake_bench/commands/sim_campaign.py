@@ -9,7 +9,6 @@ Registered by `brake_bench.commands.sim` as its `campaign` action: `add_argument
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 HELP = 'Simulate a campaign at event level: truth = CEA + effects, noise, pad scatter -> events.csv, runs.csv'
@@ -78,24 +77,16 @@ def run(args: argparse.Namespace) -> int:
     """Simulate and write the tables; 2 on bad input."""
     import json
 
-    from cea_predictor.errors import CeaError
+    from brake_bench.commands.analyze import check_out_dir
     from gap_diagnosis.inputs import write_events_csv, write_runs_csv
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.simulation.levels import simulate_at_level, with_repeats
 
-    try:
-        steps = with_repeats(load_matrix(args.matrix), args.repeats)
-        sim = simulate_at_level(
-            steps,
-            args.level,
-            parse_effects(args.effects),
-            truth_file=args.truth,
-            seed=args.seed,
-            hold_s=args.hold_s,
-        )
-    except CeaError as exc:
-        print(f'brake-bench sim campaign: {exc}', file=sys.stderr)
-        return 2
+    check_out_dir(args.out)
+    steps = with_repeats(load_matrix(args.matrix), args.repeats)
+    sim = simulate_at_level(
+        steps, args.level, parse_effects(args.effects), truth_file=args.truth, seed=args.seed, hold_s=args.hold_s
+    )
     campaign, truth, mu = sim.campaign, sim.truth_effects, sim.mu
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)

@@ -41,7 +41,7 @@ def simulate_at_level(
     seed: int = 0,
     hold_s: float = 5.0,
 ) -> SimulatedCampaign:
-    """Simulate the matrix at `level` with the truth effects (or the truth file's); GapError on bad input."""
+    """Simulate the matrix at `level` with the truth effects (or the truth file's); a BenchError names bad input."""
     from gap_diagnosis.prediction import engine_solver
 
     if level not in LEVELS:
@@ -54,20 +54,16 @@ def simulate_at_level(
         if truth_file is not None:
             truth, bench, mu = truth_from_file(truth_file, bench)
         return SimulatedCampaign(simulate_campaign(steps, truth, solve, infos, bench, seed=seed, mu=mu), truth, mu)
-    from brake_bench_drivers.errors import DriverError
     from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
 
-    try:
-        if truth:
-            from cea_predictor.effects import check_effects
+    if truth:
+        from cea_predictor.effects import check_effects
 
-            check_effects(truth)
-        model = cea_truth(truth, truth_file) if truth else None
-        if model is None and truth_file is not None:
-            from brake_bench_drivers.plant.truth import load_truth
+        check_effects(truth)
+    model = cea_truth(truth, truth_file) if truth else None
+    if model is None and truth_file is not None:
+        from brake_bench_drivers.plant.truth import load_truth
 
-            model = load_truth(truth_file)
-        campaign = plant_campaign(steps, seed=seed, truth=model, level=level, hold_s=hold_s)
-    except DriverError as exc:
-        raise GapError(str(exc)) from exc
+        model = load_truth(truth_file)
+    campaign = plant_campaign(steps, seed=seed, truth=model, level=level, hold_s=hold_s)
     return SimulatedCampaign(campaign, truth, 0.4)
