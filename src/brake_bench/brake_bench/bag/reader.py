@@ -56,11 +56,19 @@ class SplitListing:
 
 
 def bag_paths(path: Path) -> list[Path]:
-    """The bag folders of a recording that have a metadata.yaml (or the path itself if it is one MCAP file)."""
+    """The bag folders of a recording that have a metadata.yaml (or the path itself if it is one MCAP file).
+
+    A recording in rosbag2's split layout is one bag (its metadata.yaml lists every split file); the earlier
+    layout (a bag per `split_NNNNN/` folder) is the bags below. Hidden folders (a split being written) are no bags.
+    """
     if (path / METADATA).is_file() or path.suffix in {'.mcap', '.db3'}:
         return [path]
     if path.is_dir():
-        found = sorted(p.parent for p in path.rglob(METADATA))
+        found = sorted(
+            p.parent
+            for p in path.rglob(METADATA)
+            if not any(part.startswith('.') for part in p.relative_to(path).parts)
+        )
         if found:
             return found
     msg = f'{path}: not a rosbag2 recording (no metadata.yaml in it or below it)'
