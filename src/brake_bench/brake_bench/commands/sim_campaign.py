@@ -85,12 +85,7 @@ def run(args: argparse.Namespace) -> int:
     check_out_dir(args.out)
     steps = with_repeats(load_matrix(args.matrix), args.repeats)
     sim = simulate_at_level(
-        steps,
-        args.level,
-        parse_effects(args.effects),
-        truth_file=args.truth,
-        seed=args.seed,
-        hold_s=args.hold_s,
+        steps, args.level, parse_effects(args.effects), truth_file=args.truth, seed=args.seed, hold_s=args.hold_s
     )
     campaign, truth, mu = sim.campaign, sim.truth_effects, sim.mu
     out: Path = args.out
