@@ -19,6 +19,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-soundfile</exec_depend>
+  <exec_depend>python3-jinja2</exec_depend>
+  <exec_depend>python3-markdown-it</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

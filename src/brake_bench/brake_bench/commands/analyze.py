@@ -16,7 +16,7 @@ from typing import Any
 
 HELP = (
     'Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
-    'spectrograms, campaign plots and report.md'
+    'spectrograms, campaign plots, report.md and a self-contained report.html'
 )
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
@@ -61,6 +61,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         '--channels',
         default='audio,vibration',
         help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--spectrogram-db',
+        default='0,100',
+        metavar='MIN,MAX',
+        help='fixed colour range of microphone spectrograms [dB per bin re 20 uPa; accelerometers 40 dB lower] '
+        '(default: %(default)s)',
+    )
+    parser.add_argument(
+        '--header',
+        action='append',
+        default=[],
+        metavar='KEY=VALUE',
+        help='a test-header value for the report (pad_set, brake_model, ambient_temperature_c, '
+        'ambient_humidity_percent, ...); repeatable',
     )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
@@ -247,6 +262,47 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
     return analyzer.finish(steps)
 
 
+def _spectrogram_settings(text: str) -> Any:
+    from squeal_detector.offline.spectrogram_plots import SpectrogramSettings
+
+    try:
+        lo, hi = (float(x) for x in text.split(','))
+    except ValueError:
+        msg = f'--spectrogram-db {text!r}: expected MIN,MAX in dB, e.g. 0,100'
+        raise ValueError(msg) from None
+    if not lo < hi:
+        msg = f'--spectrogram-db {text!r}: MIN must be below MAX'
+        raise ValueError(msg)
+    return SpectrogramSettings((lo, hi))
+
+
+def _header(analyses: list[Any], args: argparse.Namespace) -> Any:
+    """The report's test header: matrix, bench file, dates and revision from the inputs, the rest from --header."""
+    from bench_config.paths import config_path
+    from brake_bench.bringup import default_config_path
+    from squeal_detector.offline.header import (
+        TestHeader,
+        parse_header_items,
+        recording_date,
+        software_revision,
+        utc_date,
+    )
+
+    matrices = sorted({s.matrix for a in analyses for s in a.steps if s.matrix})
+    model = config_path('cea', 'brake_model.yaml')
+    bench = args.config or default_config_path()
+    values = {
+        'brake_model': str(model) if model.is_file() else 'not recorded',
+        'matrix': ', '.join(matrices) or 'not recorded',
+        'bench': str(bench) if Path(bench).is_file() else 'not recorded',
+        'recorded': '; '.join(recording_date(a.t0_s, Path(a.path)) for a in analyses),
+        'analysed': utc_date(time.time()),
+        'software_revision': software_revision(),
+    }
+    values.update(parse_header_items(args.header))
+    return TestHeader(**values)
+
+
 def _is_bag(path: Path) -> bool:
     return path.is_dir() or path.suffix in {'.mcap', '.db3'}
 
@@ -300,16 +356,25 @@ def run(args: argparse.Namespace) -> int:
         analyses.append(analysis)
         if not args.quiet:
             speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
+            from squeal_detector.offline.plots import plural
+
             squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
+            applications = len(analysis.steps) or 1  # without run steps the recording is one application
             print(
                 f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                f'{squeals} squeals, {len(analysis.steps)} brake applications',
+                f'{plural(squeals, "squeal")}, {plural(applications, "brake application")}',
                 file=sys.stderr,
                 flush=True,
             )
     if not analyses:
         print('brake-bench analyze: nothing could be analysed', file=sys.stderr)
         return 2
-    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
+    try:
+        header = _header(analyses, args)
+        spectrogram = _spectrogram_settings(args.spectrogram_db)
+    except ValueError as exc:
+        print(f'brake-bench analyze: {exc}', file=sys.stderr)
+        return 2
+    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots, header=header, spectrogram=spectrogram)
     print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
     return 1 if failures else 0

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from squeal_detector.detector import Chunk, Detector
 from squeal_detector.events import EventState, SquealEvent
 from squeal_detector.levels import ChannelKind
-from squeal_detector.offline.spectrogram import ReducedSpectrogram
+from squeal_detector.offline.spectrogram import ANALYSIS_COLUMNS, ReducedSpectrogram
 from squeal_detector.operating_point import OperatingPoint
 from squeal_detector.settings import DetectorSettings
 from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_NAN
@@ -134,7 +134,9 @@ class RecordingAnalyzer:
         if self._spectrogram and len(q):
             spec = self.spectrograms.get(chunk.channel)
             if spec is None or len(spec.frequencies_hz) * spec.row_group > result.frames.power.shape[1]:
-                spec = ReducedSpectrogram.for_band(result.reference, result.plan.frequencies_hz)
+                spec = ReducedSpectrogram.for_band(
+                    result.reference, result.plan.frequencies_hz, max_columns=ANALYSIS_COLUMNS
+                )
                 self.spectrograms[chunk.channel] = spec
             spec.add(result.times_s, result.frames.power)
         self.events.extend(u.event for u in result.updates if u.state is EventState.ENDED)

@@ -35,10 +35,14 @@ def analyze_audio_file(
 ) -> RecordingAnalysis:
     """Analyse a WAV/FLAC file; its channels are named in order by `channels` (extra ones are skipped).
 
-    Without a sensitivity, samples are taken as calibrated (Pa, m/s^2); with one, as volts. PCM files
-    clip at full scale, which flags the frames concerned. progress(share) is called after each block.
+    Without a sensitivity, samples are taken as calibrated (Pa, m/s^2) unless the file states one (written by
+    `brake-bench export`); with one, as volts. PCM files clip at full scale, which flags the frames concerned.
+    progress(share) is called after each block.
     """
     import soundfile
+
+    if sensitivity_mv_per_pa is None:
+        sensitivity_mv_per_pa = file_sensitivity_mv_per_pa(path)
 
     try:
         info = soundfile.info(str(path))
@@ -102,8 +106,64 @@ def is_audio_file(path: Path) -> bool:
     return path.suffix.lower() in AUDIO_SUFFIXES
 
 
-def write_audio_file(path: Path, samples: np.ndarray, sample_rate_hz: float, subtype: str = 'FLOAT') -> None:
-    """Write samples (frames x channels, or 1-D) as WAV/FLAC (used by tests and demos)."""
+METADATA_TAG = 'brake-bench'
+"""The comment of a WAV/FLAC written here starts with this, then KEY=VALUE items (unit, sensitivity_mv_per_pa ...)."""
+
+
+def format_metadata(values: dict[str, str | float]) -> str:
+    """The comment text of a written file: 'brake-bench unit=Pa sensitivity_mv_per_pa=1000 ...'."""
+    return ' '.join([METADATA_TAG, *(f'{k}={v:g}' if isinstance(v, float) else f'{k}={v}' for k, v in values.items())])
+
+
+def read_metadata(path: Path) -> dict[str, str]:
+    """The KEY=VALUE items of a file's brake-bench comment ({} when it has none)."""
     import soundfile
 
-    soundfile.write(str(path), samples, int(sample_rate_hz), subtype=subtype)
+    try:
+        with soundfile.SoundFile(str(path)) as f:
+            comment = f.comment or ''
+    except Exception:
+        return {}
+    words = comment.split()
+    if not words or words[0] != METADATA_TAG:
+        return {}
+    return dict(w.split('=', 1) for w in words[1:] if '=' in w)
+
+
+def file_sensitivity_mv_per_pa(path: Path) -> float | None:
+    """The microphone sensitivity a written file states (samples x 1000 / it = Pa), or None."""
+    text = read_metadata(path).get('sensitivity_mv_per_pa')
+    try:
+        value = float(text) if text is not None else math.nan
+    except ValueError:
+        return None
+    return value if math.isfinite(value) and value > 0.0 else None
+
+
+def is_integer_pcm(path: Path) -> bool:
+    """Whether a WAV/FLAC holds integer samples (their unit is unknown without a sensitivity)."""
+    import soundfile
+
+    try:
+        return soundfile.info(str(path)).subtype.startswith('PCM')
+    except Exception:
+        return False
+
+
+def write_audio_file(
+    path: Path,
+    samples: np.ndarray,
+    sample_rate_hz: float,
+    subtype: str = 'FLOAT',
+    metadata: dict[str, str | float] | None = None,
+) -> None:
+    """Write samples (frames x channels, or 1-D) as WAV/FLAC, with a brake-bench comment when metadata is given."""
+    import soundfile
+
+    with soundfile.SoundFile(
+        str(path), 'w', int(sample_rate_hz), 1 if samples.ndim == 1 else samples.shape[1], subtype=subtype
+    ) as f:
+        if metadata:
+            f.comment = format_metadata(metadata)
+            f.software = 'brake-bench'
+        f.write(samples)

@@ -17,6 +17,8 @@ from squeal_detector.offline.analysis import RecordingAnalysis
 from squeal_detector.offline.runs import EventRow, RunRow
 
 REPORT_FILE = 'report.md'
+DETECTOR_SECTIONS = ('Detection settings', 'Recordings', 'Squeals', 'Squeal occurrence')
+"""Titles (prefixes) of the sections analysis_sections writes; report.html draws these from the tables itself."""
 
 
 @dataclass(frozen=True)
@@ -153,9 +155,9 @@ def analysis_sections(
             r.event.peak_spl_dba,
             r.event.prominence_db,
             'yes' if r.event.confirmed else '',
-            r.event.operating_point.pressure_bar,
-            r.event.operating_point.speed_rpm,
-            r.event.operating_point.disc_temperature_c,
+            r.point.pressure_bar,
+            r.point.speed_rpm,
+            r.point.disc_temperature_c,
             len(
                 [
                     h

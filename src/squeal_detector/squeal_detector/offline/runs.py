@@ -9,6 +9,8 @@ import numpy as np
 
 from squeal_detector.events import SquealEvent
 from squeal_detector.offline.analysis import RecordingAnalysis, Step
+from squeal_detector.offline.hold import Hold, event_point, find_hold, median_point
+from squeal_detector.operating_point import OperatingPoint
 
 _APPLIED_SHARE = 0.5
 """Operating point of a step: the median over the samples with pressure >= this share of the step's maximum."""
@@ -23,6 +25,13 @@ class EventRow:
     t0_s: float
     run_id: str = ''
     step_index: int = -1
+    operating_point: OperatingPoint | None = None
+    """Median over the event's time inside its application's hold; None: the one at the peak (event's)."""
+
+    @property
+    def point(self) -> OperatingPoint:
+        """The event's operating point: in the hold (median) when known, else at its peak."""
+        return self.operating_point if self.operating_point is not None else self.event.operating_point
 
     @property
     def start_s(self) -> float:
@@ -70,12 +79,28 @@ def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
     return None
 
 
+def _steps(analysis: RecordingAnalysis) -> list[Step]:
+    return analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+
+
+def holds(analysis: RecordingAnalysis) -> dict[tuple[str, int], Hold | None]:
+    """The hold of each brake application (by run_id, step_index), from the recorded pressure trace."""
+    t, p = analysis.pressure
+    return {(s.run_id, s.step_index): find_hold(t, p, s.start_s, s.end_s) for s in _steps(analysis)}
+
+
 def event_rows(analysis: RecordingAnalysis) -> list[EventRow]:
-    """Every event of a recording with its run step (by the time of its peak)."""
+    """Every event of a recording with its run step (by the time of its peak) and its operating point in the hold."""
     rows = []
+    steps = _steps(analysis)
+    by_step = holds(analysis)
     for e in analysis.events:
-        s = _step_of(e, analysis.steps)
-        rows.append(EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1))
+        s = _step_of(e, steps)
+        hold = by_step.get((s.run_id, s.step_index)) if s else None
+        point = event_point(analysis.operating_points, hold, e.start_s, e.end_s, e.operating_point)
+        run_id = s.run_id if s and analysis.steps else ''
+        index = s.step_index if s and analysis.steps else -1
+        rows.append(EventRow(analysis.source, e, analysis.t0_s, run_id, index, point))
     return rows
 
 
@@ -100,13 +125,19 @@ def _operating_point(analysis: RecordingAnalysis, start: float, end: float) -> t
 def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
     """One row per brake application; a recording without run steps is one application."""
     sound_ids = {id(e) for e in analysis.sound_events}
-    steps = analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+    steps = _steps(analysis)
+    by_step = holds(analysis)
     rows = []
     for s in steps:
         inside = [
             e for e in analysis.events if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s
         ]
-        p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
+        hold = by_step[(s.run_id, s.step_index)]
+        point = median_point(analysis.operating_points, hold.start_s, hold.end_s) if hold is not None else None
+        if point is not None:
+            p, v, temp = point.pressure_bar, point.speed_rpm, point.disc_temperature_c
+        else:
+            p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
         if math.isnan(p):
             p = s.pressure_setpoint_bar
         if math.isnan(v):

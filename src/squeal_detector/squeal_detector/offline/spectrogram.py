@@ -11,11 +11,14 @@ from squeal_detector.levels import LevelReference
 
 _MAX_COLUMNS = 1600
 _MAX_ROWS = 500
+ANALYSIS_COLUMNS = 24000
+"""Columns the offline analysis keeps (about 50 MB per channel at most): at a 21-minute campaign one column per
+~50 ms, fine enough for a thumbnail of each brake application; overviews pool it down to 1600 (downsample)."""
 
 
 @dataclass
 class ReducedSpectrogram:
-    """Per-bin levels [dB re the channel reference] of a channel, max-pooled to at most ~1600 x 500 cells.
+    """Per-bin levels [dB re the channel reference] of a channel, max-pooled to at most max_columns x 500 cells.
 
     Time pooling doubles whenever the columns exceed the limit, so memory stays bounded for any length.
     """
@@ -27,6 +30,7 @@ class ReducedSpectrogram:
     """STFT bins per row."""
     pool: int = 1
     """Frames per column."""
+    max_columns: int = _MAX_COLUMNS
     _cols: list[NDArray[np.float32]] = field(default_factory=list)
     _times: list[NDArray[np.float64]] = field(default_factory=list)
     _pending: NDArray[np.float32] | None = None
@@ -34,12 +38,14 @@ class ReducedSpectrogram:
     _n_cols: int = 0
 
     @classmethod
-    def for_band(cls, reference: LevelReference, band_frequencies_hz: NDArray[np.float64]) -> ReducedSpectrogram:
+    def for_band(
+        cls, reference: LevelReference, band_frequencies_hz: NDArray[np.float64], max_columns: int = _MAX_COLUMNS
+    ) -> ReducedSpectrogram:
         """An empty spectrogram for a band of STFT bins."""
         group = max(1, -(-len(band_frequencies_hz) // _MAX_ROWS))
         n_rows = len(band_frequencies_hz) // group
         freqs = band_frequencies_hz[: n_rows * group].reshape(n_rows, group).mean(axis=1)
-        return cls(reference, freqs, group)
+        return cls(reference, freqs, group, max_columns=max_columns)
 
     def add(self, times_s: NDArray[np.float64], power: NDArray[np.float64]) -> None:
         """Add frames (their times and per-bin powers)."""
@@ -64,7 +70,7 @@ class ReducedSpectrogram:
             self._n_cols += len(cols)
         self._pending = pooled[full:] if full < len(times) else None
         self._pending_t = times[full:] if full < len(times) else None
-        if self._n_cols > _MAX_COLUMNS:
+        if self._n_cols > self.max_columns:
             self._halve()
 
     def _halve(self) -> None:
@@ -90,6 +96,33 @@ class ReducedSpectrogram:
         if not cols:
             return np.empty(0), self.frequencies_hz, np.empty((len(self.frequencies_hz), 0), dtype=np.float32)
         return np.concatenate(times), self.frequencies_hz, np.concatenate(cols).T
+
+
+def window(
+    matrix: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]], start_s: float, end_s: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]]:
+    """The columns of a matrix() between start_s and end_s."""
+    times, freqs, levels = matrix
+    sel = (times >= start_s) & (times <= end_s)
+    return times[sel], freqs, levels[:, sel]
+
+
+def downsample(
+    matrix: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]], max_columns: int = _MAX_COLUMNS
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float32]]:
+    """A matrix() max-pooled in time to at most max_columns columns (a tone of one column survives)."""
+    times, freqs, levels = matrix
+    n = len(times)
+    if n <= max_columns:
+        return matrix
+    k = -(-n // max_columns)
+    m = n // k * k
+    pooled = levels[:, :m].reshape(len(freqs), m // k, k).max(axis=2)
+    t = times[:m:k]
+    if m < n:
+        pooled = np.concatenate((pooled, levels[:, m:].max(axis=1, keepdims=True)), axis=1)
+        t = np.concatenate((t, times[m : m + 1]))
+    return t, freqs, pooled
 
 
 def _db(power: NDArray[np.float32], reference: float) -> NDArray[np.float32]:

@@ -9,7 +9,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from squeal_detector.errors import DetectorError
 from squeal_detector.offline.analysis import RecordingAnalysis
+from squeal_detector.offline.header import TestHeader
+from squeal_detector.offline.matrices import Tone
 from squeal_detector.offline.occurrence import occurrence_summary
 from squeal_detector.offline.runs import EventRow, RunRow
 
@@ -36,8 +39,14 @@ EVENT_COLUMNS = (
     'confirmed',
     'clipped',
     'event_id',
+    'pressure_at_peak_bar',
+    'speed_at_peak_rpm',
+    'disc_temperature_at_peak_c',
 )
-"""events.csv columns: the fixed ones first (shared with the gap diagnosis), then the detector's extras."""
+"""events.csv columns: the fixed ones first (shared with the gap diagnosis), then the detector's extras.
+
+pressure_bar, speed_rpm and disc_temperature_c are the medians over the event's time inside its application's
+hold; the *_at_peak_* columns are the instantaneous values at the event's peak level."""
 RUN_COLUMNS = (
     'source',
     'run_id',
@@ -65,7 +74,8 @@ def _num(value: float, digits: int) -> str:
 def event_cells(row: EventRow) -> list[str]:
     """The cells of one events.csv row."""
     e = row.event
-    op = e.operating_point
+    op = row.point
+    peak = e.operating_point
     return [
         row.source,
         e.channel,
@@ -88,6 +98,9 @@ def event_cells(row: EventRow) -> list[str]:
         str(int(e.confirmed)),
         str(int(e.clipped)),
         str(e.event_id),
+        _num(peak.pressure_bar, 3),
+        _num(peak.speed_rpm, 2),
+        _num(peak.disc_temperature_c, 2),
     ]
 
 
@@ -160,14 +173,19 @@ def write_summary_json(
     runs: Sequence[RunRow],
     failures: Sequence[tuple[str, str]],
     files: Sequence[str],
+    *,
+    header: TestHeader | None = None,
+    spectrogram_db_range: tuple[float, float] | None = None,
 ) -> dict[str, Any]:
-    """Write summary.json: settings, per-recording summaries, the occurrence summary, failures and files."""
+    """Write summary.json: header, settings, per-recording summaries, the occurrence summary, failures and files."""
     per_source: dict[str, list[RunRow]] = {}
     for r in runs:
         per_source.setdefault(r.source, []).append(r)
     settings = analyses[0].settings.to_mapping() if analyses else {}
     data = {
         'format': 'brake_bench analysis 1',
+        'header': (header or TestHeader()).to_dict(),
+        'spectrogram_db_range': list(spectrogram_db_range) if spectrogram_db_range else None,
         'level_references': {
             'sound': '20 uPa (dB), dB(A) IEC 61672',
             'vibration': (f'{settings.get("vibration_reference_m_s2", 1.0):g} m/s^2'),
@@ -195,3 +213,90 @@ def _clean(value: Any) -> Any:
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def _cell_number(path: Path, line: int, row: dict[str, str], key: str) -> float:
+    """A numeric cell; empty or missing is NaN, anything else unreadable is an error naming file, line and field."""
+    text = (row.get(key) or '').strip()
+    if not text:
+        return math.nan
+    try:
+        return float(text)
+    except ValueError:
+        msg = f'{path}: line {line}: {key} = {text!r} is not a number'
+        raise DetectorError(msg) from None
+
+
+def _csv_rows(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:
+    try:
+        with path.open(newline='') as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in required if c not in (reader.fieldnames or ())]
+            if missing:
+                msg = f'{path}: no column {", ".join(missing)} (not a table of `brake-bench analyze`)'
+                raise DetectorError(msg)
+            return [(i + 2, row) for i, row in enumerate(reader)]
+    except OSError as exc:
+        msg = f'{path}: cannot read: {exc.strerror or exc}'
+        raise DetectorError(msg) from None
+
+
+def read_runs_csv(path: Path) -> list[RunRow]:
+    """The brake applications of a runs.csv (of `analyze` or `sim campaign`)."""
+    out = []
+    for line, row in _csv_rows(path, ('run_id', 'step_index', 'pressure_bar', 'speed_rpm')):
+
+        def num(key: str, line: int = line, row: dict[str, str] = row) -> float:
+            return _cell_number(path, line, row, key)
+
+        freqs = tuple(float(f) for f in (row.get('squeal_frequencies_hz') or '').split(';') if f.strip())
+        n = num('n_events')
+        out.append(
+            RunRow(
+                source=row.get('source', ''),
+                run_id=row.get('run_id', ''),
+                step_index=int(num('step_index')) if math.isfinite(num('step_index')) else -1,
+                start_s=num('start_s'),
+                end_s=num('end_s'),
+                pressure_bar=num('pressure_bar'),
+                speed_rpm=num('speed_rpm'),
+                disc_temperature_c=num('disc_temperature_c'),
+                n_events=int(n) if math.isfinite(n) else len(freqs),
+                max_spl_dba=num('max_spl_dba'),
+                squeal_frequencies_hz=freqs,
+                pressure_setpoint_bar=num('pressure_setpoint_bar'),
+                speed_setpoint_rpm=num('speed_setpoint_rpm'),
+            )
+        )
+    return out
+
+
+def read_squeals_csv(path: Path) -> list[Tone]:
+    """The squeals (fundamentals with a level) of an events.csv (of `analyze` or `sim campaign`)."""
+    out = []
+    for line, row in _csv_rows(path, ('frequency_hz', 'peak_spl_dba')):
+
+        def num(key: str, line: int = line, row: dict[str, str] = row) -> float:
+            return _cell_number(path, line, row, key)
+
+        order = num('harmonic_order')
+        level = num('peak_spl_dba')
+        if (math.isfinite(order) and order > 1) or not math.isfinite(level):
+            continue
+        step = num('step_index')
+        out.append(
+            Tone(
+                row.get('source', ''),
+                row.get('run_id', ''),
+                int(step) if math.isfinite(step) else -1,
+                num('frequency_hz'),
+                level,
+                num('start_s'),
+                num('end_s'),
+                num('pressure_bar'),
+                num('speed_rpm'),
+                num('disc_temperature_c'),
+                row.get('confirmed', '') == '1',
+            )
+        )
+    return out
