@@ -22,6 +22,8 @@ COMMANDS: dict[str, str] = {
     'cea': 'brake_bench.commands.cea',
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
+    'export': 'brake_bench.commands.export',
+    'calibrate-mic': 'brake_bench.commands.calibrate_mic',
 }
 
 

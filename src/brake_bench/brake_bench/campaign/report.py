@@ -117,6 +117,18 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
         f.write('\n'.join(lines) + '\n')
 
 
+def write_html(analysis: Path) -> Path | None:
+    """report.html of the analysis folder written again, with the sections appended to its Markdown report."""
+    from squeal_detector.errors import DetectorError
+    from squeal_detector.offline.html_report import write_html_report
+
+    try:
+        return write_html_report(analysis)
+    except DetectorError as exc:  # the Markdown report stands; say why the HTML one does not
+        print(f'report.html not written: {exc}')
+        return None
+
+
 def append_gap_section(report: Path, analysis: Path, level: int = 2) -> None:
     """Append the sim-to-real gap diagnosis (cea_predictor.gap) of the analysed campaign."""
     h = '#' * level

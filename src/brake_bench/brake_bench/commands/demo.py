@@ -148,7 +148,7 @@ def run(args: argparse.Namespace) -> int:
     print(f'  recording : {recording}   (play: brake-bench play {recording})')
     print(f'  analysis  : {out / "analysis"}')
     if report is not None:
-        print(f'  report    : {report}')
+        print(f'  report    : {report}  (and {report.with_name("report.html")}: one page to hand on)')
     print(f'  node logs : {out / "logs"}')
     code = 0 if ok and report is not None else 1
     return code
@@ -159,7 +159,7 @@ def _analyse(recording: Path, out: Path, args: argparse.Namespace, final: object
     import importlib.util
     import sys
 
-    from brake_bench.campaign.report import append_cea_section, append_gap_section, find_report
+    from brake_bench.campaign.report import append_cea_section, append_gap_section, find_report, write_html
 
     analysis = out / 'analysis'
     if importlib.util.find_spec('brake_bench.commands.analyze') is None:
@@ -175,4 +175,5 @@ def _analyse(recording: Path, out: Path, args: argparse.Namespace, final: object
     report = find_report(analysis)
     append_cea_section(report, analysis, args.matrix)
     append_gap_section(report, analysis)
+    write_html(analysis)
     return report
