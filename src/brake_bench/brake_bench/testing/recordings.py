@@ -37,8 +37,9 @@ def write_campaign_bag(
     first_sample_index: int = 0,
     ramp_s: float = 0.5,
 ) -> None:
-    """A bag of one run: audio [Pa] in 50-ms chunks, operating points at 20 Hz (pressure ramps up and down over
-    ramp_s at each application's ends), controller status at 4 Hz.
+    """A bag of one run: audio [Pa] in 50-ms chunks, operating points at 20 Hz, controller status at 4 Hz.
+
+    The pressure ramps up and down over ramp_s at each application's ends.
     """
     from rclpy.serialization import serialize_message
 

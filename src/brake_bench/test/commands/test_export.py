@@ -35,8 +35,9 @@ def _rows(path: Path) -> list[dict[str, str]]:
 
 @pytest.mark.parametrize('flac', [False, True])
 def test_exported_cuts_analyse_to_the_same_events(campaign: tuple[Path, Path], tmp_path: Path, flac: bool) -> None:
-    """Each event file and each application file gives the recording's events: frequency within 0.01 %,
-    level within 0.1 dB; files are named by run, step and frequency and state unit and sensitivity.
+    """Each event and application file gives the recording's events: frequency within 0.01 %, level 0.1 dB.
+
+    Files are named by run, step and frequency and state their unit and sensitivity.
     """
     bag, analysis = campaign
     out = tmp_path / 'cuts'
