@@ -79,7 +79,7 @@ EFFECTS: dict[str, EffectSpec] = {
         EffectSpec(
             'material_damping',
             'disc_damping_ratio',
-            '-',
+            '1',
             0.0,
             0.001,
             0.0,
@@ -113,7 +113,7 @@ EFFECTS: dict[str, EffectSpec] = {
         EffectSpec(
             'clip_preload',
             'clip_stiffness_change',
-            '-',
+            '1',
             -0.3,
             0.3,
             0.0,
@@ -124,7 +124,7 @@ EFFECTS: dict[str, EffectSpec] = {
         EffectSpec(
             'disc_gyroscopic',
             'gyroscopic_share',
-            '-',
+            '1',
             0.0,
             1.0,
             0.0,
@@ -155,7 +155,8 @@ def check_effects(effects: Mapping[str, float | None] | None) -> dict[str, float
             msg = f'effect {name}: {spec.parameter} must be a finite number, got {value!r}'
             raise CeaError(msg)
         if not spec.low <= value <= spec.high:
-            msg = f'effect {name}: {spec.parameter} = {value} {spec.unit} is outside [{spec.low}, {spec.high}]'
+            unit = '' if spec.unit == '1' else f' {spec.unit}'  # '1': dimensionless (SI), no '-' read as a minus
+            msg = f'effect {name}: {spec.parameter} = {value}{unit} is outside [{spec.low}, {spec.high}]'
             raise CeaError(msg)
         if value != spec.default:
             active[name] = float(value)

@@ -11,12 +11,13 @@ from __future__ import annotations
 import argparse
 import math
 import re
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from bench_config.errors import BenchError
 
 HELP = 'Microphone sensitivity from a sound-calibrator recording, stored in the bench configuration with the date'
 
@@ -33,7 +34,7 @@ KEY = 'audio_sensitivity_v_per_pa'
 DATE_KEY = 'audio_calibration'
 
 
-class CalibrationError(ValueError):
+class CalibrationError(BenchError):
     """The recording cannot calibrate the microphone (wrong tone, unsteady, too short, unreadable)."""
 
 
@@ -168,45 +169,39 @@ def store(config: Path, cal: Calibration, note: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Calibrate; 2 with one line saying why when the recording cannot calibrate."""
+    """Calibrate and store; a recording that cannot calibrate raises CalibrationError (one line, exit 2)."""
     import soundfile
 
     path: Path = args.file
+    if not path.is_file():
+        msg = f'{path}: no such file'
+        raise CalibrationError(msg)
+    if not (math.isfinite(args.level_db) and math.isfinite(args.frequency_hz) and args.frequency_hz > 0):
+        msg = f'--level-db {args.level_db} / --frequency-hz {args.frequency_hz}: not a calibrator'
+        raise CalibrationError(msg)
     try:
-        if not path.is_file():
-            msg = f'{path}: no such file'
-            raise CalibrationError(msg)
-        if not (math.isfinite(args.level_db) and math.isfinite(args.frequency_hz) and args.frequency_hz > 0):
-            msg = f'--level-db {args.level_db} / --frequency-hz {args.frequency_hz}: not a calibrator'
-            raise CalibrationError(msg)
-        try:
-            data, fs = soundfile.read(str(path), dtype='float64', always_2d=True)
-        except Exception as exc:
-            msg = f'cannot read as WAV/FLAC: {exc}'
-            raise CalibrationError(msg) from None
-        if not 0 <= args.column < data.shape[1]:
-            msg = f'--column {args.column}: the file has {data.shape[1]} channel(s)'
-            raise CalibrationError(msg)
+        data, fs = soundfile.read(str(path), dtype='float64', always_2d=True)
+    except Exception as exc:
+        msg = f'{path}: cannot read as WAV/FLAC: {exc}'
+        raise CalibrationError(msg) from None
+    if not 0 <= args.column < data.shape[1]:
+        msg = f'--column {args.column}: {path} has {data.shape[1]} channel(s)'
+        raise CalibrationError(msg)
+    try:
         cal = calibrate(data[:, args.column] * args.volts_per_unit, float(fs), args.level_db, args.frequency_hz)
-        note = (
-            f'{time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())} UTC, {args.level_db:g} dB at '
-            f'{args.frequency_hz:g} Hz, tone {cal.frequency_hz:.1f} Hz steady within {cal.level_spread_db:.2f} dB, '
-            f'file {path.name}'
-        )
-        print(
-            f'{path}: sensitivity {cal.sensitivity_mv_per_pa:.3f} mV/Pa '
-            f'({20 * math.log10(cal.sensitivity_v_per_pa):.2f} dB re 1 V/Pa), tone {cal.frequency_hz:.1f} Hz, '
-            f'{cal.tone_rms_v * 1000:.3f} mV RMS, '
-            f'steady within {cal.level_spread_db:.2f} dB over {cal.duration_s:.1f} s'
-        )
-        if not args.no_store:
-            store(args.config, cal, note)
-            print(f'stored in {args.config} ({SECTION}.{KEY}, {DATE_KEY})')
     except CalibrationError as exc:
-        text = str(exc) if str(path) in str(exc) or str(args.config) in str(exc) else f'{path}: {exc}'
-        print(f'brake-bench calibrate-mic: {text}', file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f'brake-bench calibrate-mic: {args.config}: {exc.strerror or exc}', file=sys.stderr)
-        return 2
+        raise CalibrationError(f'{path}: {exc}') from None
+    note = (
+        f'{time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())} UTC, {args.level_db:g} dB at '
+        f'{args.frequency_hz:g} Hz, tone {cal.frequency_hz:.1f} Hz steady within {cal.level_spread_db:.2f} dB, '
+        f'file {path.name}'
+    )
+    print(
+        f'{path}: sensitivity {cal.sensitivity_mv_per_pa:.3f} mV/Pa '
+        f'({20 * math.log10(cal.sensitivity_v_per_pa):.2f} dB re 1 V/Pa), tone {cal.frequency_hz:.1f} Hz, '
+        f'{cal.tone_rms_v * 1000:.3f} mV RMS, steady within {cal.level_spread_db:.2f} dB over {cal.duration_s:.1f} s'
+    )
+    if not args.no_store:
+        store(args.config, cal, note)
+        print(f'stored in {args.config} ({SECTION}.{KEY}, {DATE_KEY})')
     return 0

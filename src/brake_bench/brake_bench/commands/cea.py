@@ -38,7 +38,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sw.add_argument('--pad-set', default='A', choices=['A', 'B', 'C', 'D'])
     sw.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
     sw.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... applied at every point')
-    sw.add_argument('--out', type=Path, default=None, help='table file (default config/cea/tables/baseline.npz)')
+    sw.add_argument(
+        '--out',
+        type=Path,
+        default=Path('cea_sweep.npz'),
+        help="NPZ table file to write (default: %(default)s; the predictor's config/cea/tables/baseline.npz "
+        'is replaced only when named here)',
+    )
     q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
     q.add_argument('--pressure-bar', type=float, required=True)
     q.add_argument('--speed-rpm', type=float, required=True)
@@ -71,18 +77,23 @@ def _mode_dict(m) -> dict[str, float | str]:
 
 def _print_modes(modes, header: str) -> None:
     print(header)
-    print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping [-]":>12s}  {"disc share":>10s}  label')
+    print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping ratio":>13s}  {"disc share":>10s}  label')
     for m in modes:
+        damping = m.damping_ratio + 0.0  # -0.0 prints as '-0.00e+00'
         print(
-            f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
+            f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {damping:13.2e}  '
             f'{m.disc_participation:10.2f}  {m.label}'
         )
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from cea_predictor.grid import DEFAULT_AXES, default_table_path, parse_axis
+    from cea_predictor.errors import CeaError
+    from cea_predictor.grid import DEFAULT_AXES, parse_axis
     from cea_predictor.table import sweep
 
+    if args.out.suffix != '.npz':
+        msg = f'--out {args.out}: a CEA table is an NPZ archive; name it *.npz'
+        raise CeaError(msg)
     axes = dict(DEFAULT_AXES)
     for name, text in (
         ('pressure_bar', args.pressure_bar),
@@ -91,7 +102,11 @@ def _sweep(args: argparse.Namespace) -> int:
         ('disc_temperature_c', args.temperature_c),
     ):
         if text is not None:
-            axes[name] = parse_axis(text)
+            try:
+                axes[name] = parse_axis(text)
+            except ValueError as exc:
+                msg = f'axis {name} = {text!r}: {exc}'
+                raise CeaError(msg) from exc
     total = 1
     for v in axes.values():
         total *= len(v)
@@ -108,7 +123,7 @@ def _sweep(args: argparse.Namespace) -> int:
         )
 
     table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
-    path = table.save(args.out or default_table_path())
+    path = table.save(args.out)
     print(
         f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
         f'in {time.perf_counter() - start:.1f} s'
@@ -180,25 +195,19 @@ def _query(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen action; 2 on bad input (the message names the field)."""
-    from cea_predictor.errors import CeaError
+    if args.cea_action == 'sweep':
+        return _sweep(args)
+    if args.cea_action == 'query':
+        return _query(args)
+    if args.cea_action == 'import':
+        from cea_predictor.abaqus import import_manifest
 
-    try:
-        if args.cea_action == 'sweep':
-            return _sweep(args)
-        if args.cea_action == 'query':
-            return _query(args)
-        if args.cea_action == 'import':
-            from cea_predictor.abaqus import import_manifest
-
-            table = import_manifest(args.manifest)
-            path = table.save(args.out)
-            print(f'wrote {path}: {table.shape[:4]} grid from Abaqus, id {table.table_id}')
-            return 0
-        from cea_predictor.plots import thesis_figures
-
-        for p in thesis_figures(args.out):
-            print(p)
+        table = import_manifest(args.manifest)
+        path = table.save(args.out)
+        print(f'wrote {path}: {table.shape[:4]} grid from Abaqus, id {table.table_id}')
         return 0
-    except (CeaError, ValueError) as exc:
-        print(f'brake-bench cea {args.cea_action}: {exc}', file=sys.stderr)
-        return 2
+    from cea_predictor.plots import thesis_figures
+
+    for p in thesis_figures(args.out):
+        print(p)
+    return 0

@@ -12,7 +12,6 @@ import argparse
 import csv
 import dataclasses
 import math
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -197,38 +196,32 @@ def write_index(path: Path, cuts: list[Cut], out: Path) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Export the chosen kind of files; 2 on bad input."""
+    """Export the chosen kind of files; bad input raises BenchError (one line, exit 2)."""
     from brake_bench.commands.analyze import _is_bag, _settings, analyze_bag
     from brake_bench.errors import BenchError
-    from squeal_detector.errors import DetectorError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
 
     if not args.wav:
-        print('brake-bench export: choose what to export (--wav)', file=sys.stderr)
-        return 2
+        msg = 'choose what to export (--wav)'
+        raise BenchError(msg)
     path: Path = args.input
-    try:
-        if not path.exists():
-            msg = f'{path}: no such file or folder'
-            raise BenchError(msg)
-        settings = _settings(args.config)
-        if is_audio_file(path):
-            analysis = analyze_audio_file(
-                path, settings, channels=(args.channel,), sensitivity_mv_per_pa=args.sensitivity_mv_per_pa
-            )
-            signal = audio_signal(path, 0, args.sensitivity_mv_per_pa)
-        elif _is_bag(path):
-            analysis = analyze_bag(path, settings)
-            signal = bag_signal(path, args.channel)
-        else:
-            msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
-            raise BenchError(msg)
-        signal = dataclasses.replace(signal, first_stamp_s=signal.first_stamp_s - analysis.t0_s)
-        cuts = export_wav(analysis, signal, args.out, args.channel, args.flac)
-    except (BenchError, DetectorError, OSError, ValueError) as exc:
-        text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
-        print(f'brake-bench export: {text}', file=sys.stderr)
-        return 2
+    if not path.exists():
+        msg = f'{path}: no such file or folder'
+        raise BenchError(msg)
+    settings = _settings(args.config)
+    if is_audio_file(path):
+        analysis = analyze_audio_file(
+            path, settings, channels=(args.channel,), sensitivity_mv_per_pa=args.sensitivity_mv_per_pa
+        )
+        signal = audio_signal(path, 0, args.sensitivity_mv_per_pa)
+    elif _is_bag(path):
+        analysis = analyze_bag(path, settings, quiet=True)
+        signal = bag_signal(path, args.channel)
+    else:
+        msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
+        raise BenchError(msg)
+    signal = dataclasses.replace(signal, first_stamp_s=signal.first_stamp_s - analysis.t0_s)
+    cuts = export_wav(analysis, signal, args.out, args.channel, args.flac)
     index = write_index(args.out / 'export.csv', cuts, args.out)
     n_app = sum(1 for c in cuts if c.kind == 'application')
     note = f' ({signal.missing_samples} missing samples written as silence)' if signal.missing_samples else ''

@@ -36,12 +36,15 @@ def write_campaign_bag(
     run_id: str = 'r1',
     first_sample_index: int = 0,
     ramp_s: float = 0.5,
+    extra_topics: Sequence[str] = (),
 ) -> None:
     """A bag of one run: audio [Pa] in 50-ms chunks, operating points at 20 Hz, controller status at 4 Hz.
 
-    The pressure ramps up and down over ramp_s at each application's ends.
+    The pressure ramps up and down over ramp_s at each application's ends; extra_topics get one
+    std_msgs/String each (topics the analysis does not read).
     """
     from rclpy.serialization import serialize_message
+    from std_msgs.msg import String
 
     from brake_bench.bag import BagWriter
     from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SignalChunk
@@ -66,6 +69,9 @@ def write_campaign_bag(
         bag.add_topic('/bench/operating_point', 'brake_bench_msgs/msg/OperatingPoint')
         bag.add_topic('/bench/status', 'brake_bench_msgs/msg/BenchStatus')
         records = []
+        for topic in extra_topics:
+            bag.add_topic(topic, 'std_msgs/msg/String')
+            records.append((t0_s, topic, String(data='extra')))
         n = round(0.05 * fs)
         for i in range(0, len(audio), n):
             t = t0_s + i / fs

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -46,8 +47,7 @@ def plural(n: int, word: str, words: str | None = None) -> str:
     return f'{n} {word if n == 1 else (words or word + "s")}'
 
 
-def _scatter(
-    path: Path,
+def scatter_figure(
     x: Sequence[float],
     y: Sequence[float],
     c: Sequence[float],
@@ -55,7 +55,7 @@ def _scatter(
     title: str,
     clabel: str = 'peak level [dB(A)]',
     missing: str = 'operating point',
-) -> Path:
+) -> Any:
     """Squeal frequency against x; says so on the axes when there is no squeal or no x was recorded."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 5), constrained_layout=True)
@@ -79,6 +79,11 @@ def _scatter(
     ax.set_ylabel('squeal frequency [kHz]')
     ax.set_title(title)
     ax.grid(alpha=0.3)
+    return fig
+
+
+def _save(fig: Any, path: Path) -> Path:
+    plt = _pyplot()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -108,14 +113,16 @@ def plot_campaign(events: Sequence[EventRow], runs: Sequence[RunRow], out_dir: P
         ('disc_temperature_c', 'disc temperature (median in the hold) [degC]', 'temperature', ''),
     )
     paths = [
-        _scatter(
+        _save(
+            scatter_figure(
+                [getattr(r.point, attr) for r in rows],
+                f,
+                spl,
+                label,
+                f'Squeal frequency vs {name} ({n}{fig})',
+                missing=name,
+            ),
             out_dir / f'squeal_frequency_vs_{name}.png',
-            [getattr(r.point, attr) for r in rows],
-            f,
-            spl,
-            label,
-            f'Squeal frequency vs {name} ({n}{fig})',
-            missing=name,
         )
         for attr, label, name, fig in views
     ]
