@@ -1,5 +1,6 @@
-"""`brake-bench cea`: a sweep never overwrites the predictor's table unasked nor writes NPZ under another name;
-dimensionless quantities print without a '-' that reads as a minus.
+"""`brake-bench cea`: sweeps write NPZ where asked, and dimensionless numbers print without a '-' unit.
+
+A sweep never overwrites the predictor's table unasked nor writes an NPZ under another name.
 """
 
 from __future__ import annotations
