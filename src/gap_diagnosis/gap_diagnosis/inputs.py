@@ -282,12 +282,18 @@ def write_events_csv(path: Path, events: Sequence[Event]) -> None:
     )
 
 
-def write_runs_csv(path: Path, campaign: Campaign) -> None:
-    """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot."""
+def write_runs_csv(path: Path, campaign: Campaign, setpoints: Sequence[tuple[float, float]] | None = None) -> None:
+    """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot.
 
-    def cells(r: Run, tones: list[Tone]) -> dict[str, object]:
+    setpoints: (pressure [bar], speed [rpm]) the matrix asked of each run, when known (a simulated campaign).
+    """
+    asked = list(setpoints) if setpoints is not None else [(math.nan, math.nan)] * len(campaign.runs)
+
+    def cells(r: Run, tones: list[Tone], setpoint: tuple[float, float]) -> dict[str, object]:
         levels = [t.level_dba for t in tones]
         return {
+            'pressure_setpoint_bar': '' if math.isnan(setpoint[0]) else f'{setpoint[0]:.3f}',
+            'speed_setpoint_rpm': '' if math.isnan(setpoint[1]) else f'{setpoint[1]:.2f}',
             'source': r.source,
             'run_id': r.run_id,
             'step_index': r.step_index,
@@ -308,7 +314,7 @@ def write_runs_csv(path: Path, campaign: Campaign) -> None:
     _write_csv(
         path,
         (*RUN_COLUMNS, *MODEL_RUN_COLUMNS),
-        (cells(r, tones) for r, tones in zip(campaign.runs, campaign.tones, strict=True)),
+        (cells(r, tones, sp) for r, tones, sp in zip(campaign.runs, campaign.tones, asked, strict=True)),
     )
 
 

@@ -224,7 +224,7 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     write_events_csv(out / 'events.csv', campaign.events)
-    write_runs_csv(out / 'runs.csv', campaign)
+    write_runs_csv(out / 'runs.csv', campaign, [(s.pressure_bar, s.speed_rpm) for s in steps for _ in range(s.repeats)])
     meta = {
         'matrix': str(args.matrix),
         'seed': args.seed,
@@ -238,8 +238,11 @@ def run(args: argparse.Namespace) -> int:
         'note': 'the truth is for scoring only; the diagnosis never reads this file',
     }
     (out / 'campaign.json').write_text(json.dumps(meta, indent=2) + '\n')
+    from squeal_detector.offline.html_report import write_html_report
+
+    write_html_report(out, title=f'Simulated campaign: {Path(args.matrix).stem} ({args.level} level, seed {args.seed})')
     print(
         f'{len(campaign)} brake applications, {meta["n_squeal_runs"]} with squeal, {len(campaign.events)} events '
-        f'-> {out}/events.csv, runs.csv'
+        f'-> {out}/events.csv, runs.csv, report.html'
     )
     return 0
