@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from bench_config.text import plural
 from gap_diagnosis.comparison.metrics import FN, FP, STATS, TP, Pair, Unmatched, metrics_of_sums
 from gap_diagnosis.inputs import Campaign
 from gap_diagnosis.jsonsafe import json_safe
@@ -332,6 +333,7 @@ def findings(loc: Localisation, stats: np.ndarray, pair_err: np.ndarray) -> list
             out.append(
                 f'the gap concentrates at {var} {worst.low:.3g}-{worst.high:.3g} {VARIABLES[var]} '
                 f'(score {worst.score:.2f} vs {overall.score:.2f} overall; '
-                f'{worst.false_alarms} false alarms, {worst.misses} misses in {worst.n_runs} runs)'
+                f'{plural(worst.false_alarms, "false alarm")}, {plural(worst.misses, "miss", "misses")} in '
+                f'{plural(worst.n_runs, "run")})'
             )
     return out

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import copy
 import importlib.util
+import os
+import re
 import threading
 import time
 from collections.abc import Callable
@@ -94,6 +96,11 @@ def recording_summary(recording: Path) -> str:
     )
 
 
+def step_message(message: str) -> str:
+    """A controller message without its leading 'step N: ' (0-based) on a progress line that counts from 1."""
+    return re.sub(r'^step \d+: ', '', message)
+
+
 class BenchSession:
     """An rclpy node of its own (or the caller's) that drives and watches the controller."""
 
@@ -162,12 +169,20 @@ class BenchSession:
 
         deadline = time.monotonic() + ready_timeout_s
         while True:
-            reply = self.call(
-                '/bench/start_run',
-                StartRun,
-                StartRun.Request(matrix=matrix, run_id=run_id),
-                timeout_s=max(5.0, ready_timeout_s),
-            )
+            try:
+                reply = self.call(
+                    '/bench/start_run',
+                    StartRun,
+                    StartRun.Request(matrix=matrix, run_id=run_id),
+                    timeout_s=max(5.0, ready_timeout_s),
+                )
+            except BenchFailedError as exc:
+                domain = os.environ.get('ROS_DOMAIN_ID', '0')
+                msg = (
+                    f'{exc}: no bench controller answers on ROS domain {domain}; is `brake-bench up` running '
+                    'there (same ROS_DOMAIN_ID, same machine or network)?'
+                )
+                raise BenchFailedError(msg) from exc
             if reply.accepted:
                 return str(reply.run_id)
             if not reply.reason.startswith('bench not ready') or time.monotonic() > deadline:
@@ -217,7 +232,7 @@ class BenchSession:
                         f'[{100 * status.progress:5.1f} %] step {status.step_index + 1}/{status.step_count}  '
                         f'{status.speed_setpoint_rpm:5.1f} rpm  {status.pressure_setpoint_bar:4.2f} bar  '
                         f'{status.state_name:<15} squeals so far: {squeals:3d}  '
-                        f'(wall {elapsed:5.1f} s{eta})  {status.message}'
+                        f'(wall {elapsed:5.1f} s{eta})  {step_message(status.message)}'
                     )
                     last_key, last_line = key, now
                 if status.state_name in FINAL_STATES:

@@ -415,7 +415,7 @@ def run(args: argparse.Namespace) -> int:
         analyses.append(analysis)
         if not args.quiet:
             speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
-            from squeal_detector.offline.plots import plural
+            from bench_config.text import plural
 
             squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
             applications = len(analysis.steps) or 1  # without run steps the recording is one application

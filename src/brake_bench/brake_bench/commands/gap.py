@@ -72,7 +72,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument('--candidates', default='', help='comma-separated candidate effects (default: all candidates)')
     p.add_argument(
-        '--grid-size', type=int, default=None, help='parameter values fitted over per candidate (default: 13)'
+        '--grid-size', type=int, default=None, help='parameter values fitted over per candidate (default: 5)'
     )
     p.add_argument('--bootstrap', type=int, default=None, help='bootstrap resamples (default: 300)')
     p.add_argument('--no-forward', action='store_true', help='do not try a second effect')
@@ -146,11 +146,16 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
+    from bench_config.errors import BenchError
     from gap_diagnosis.diagnosis import diagnose
     from gap_diagnosis.inputs import read_campaign
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.report import diagnosis_report as report
 
+    missing = [p for p in args.measured if not p.exists()]
+    if missing:
+        msg = f'--measured {", ".join(map(str, missing))}: no such file or folder'
+        raise BenchError(msg)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     measured: list[Path] = []

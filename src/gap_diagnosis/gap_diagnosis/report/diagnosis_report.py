@@ -219,28 +219,37 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
-    """Write the report's plots as PNG into out_dir; returns name -> file name."""
+PRESSURE_JITTER_BAR = 0.02
+"""Per-run gap scores are drawn this much (standard deviation) to the side in pressure, so repeats show; the
+axis label says so."""
+
+
+def _pyplot():
     import matplotlib
 
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
-    out_dir.mkdir(parents=True, exist_ok=True)
+    return plt
+
+
+def residual_figure(d: Diagnosis):
+    """Per-run gap score over pressure x speed, and the matched pairs' frequency error, baseline (and corrected)."""
+    from gap_diagnosis.comparison.metrics import evaluate
+
+    plt = _pyplot()
     camp = d.campaign
     tol = d.config.tolerance_rel
-    files: dict[str, str] = {}
     p, v, t = camp.column('pressure_bar'), camp.column('speed_rpm'), camp.column('disc_temperature_c')
-
     base_score = score_of_sums(run_stats(camp, d.baseline_predictions, tol))
     panels = [('baseline CEA', base_score)]
     if d.corrected_predictions is not None:
         panels.append(('corrected model', score_of_sums(run_stats(camp, d.corrected_predictions, tol))))
-    fig, axes = plt.subplots(2, len(panels), figsize=(5.5 * len(panels), 8), squeeze=False)
+    fig, axes = plt.subplots(2, len(panels), figsize=(6.0 * len(panels), 8), squeeze=False, layout='constrained')
     for j, (title, sc) in enumerate(panels):
         ax = axes[0, j]
         im = ax.scatter(
-            p + np.random.default_rng(0).normal(0, 0.02, p.size),
+            p + np.random.default_rng(0).normal(0, PRESSURE_JITTER_BAR, p.size),
             v,
             c=sc,
             s=20 + 0.3 * (t - t.min()),
@@ -250,28 +259,32 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
             edgecolors='k',
             linewidths=0.3,
         )
-        ax.set(xlabel='pressure [bar]', ylabel='speed [rpm]', title=f'per-run gap score, {title}')
-        fig.colorbar(im, ax=ax, label='gap score [-] (marker size: temperature)')
+        ax.set(
+            xlabel=f'pressure [bar] (points jittered by {PRESSURE_JITTER_BAR:g} bar so repeats show)',
+            ylabel='speed [rpm]',
+        )
+        ax.set_title(f'per-run gap score, {title}', fontsize=10)
+        fig.colorbar(im, ax=ax, label='gap score, 0 = agrees (marker size: disc temperature)')
         ax = axes[1, j]
         preds = d.baseline_predictions if j == 0 else d.corrected_predictions
-        from gap_diagnosis.comparison.metrics import evaluate
-
         _, pairs, _ = evaluate(camp, preds, tol)
         if pairs:
+            runs = [q.run for q in pairs]
             err = np.array([q.measured_hz - q.predicted_hz for q in pairs])
-            ax.scatter(p[[q.run for q in pairs]], err, c=t[[q.run for q in pairs]], cmap='coolwarm', s=12)
+            im = ax.scatter(p[runs], err, c=t[runs], cmap='coolwarm', s=12)
+            fig.colorbar(im, ax=ax, label='disc temperature [degC]')
         ax.axhline(0, color='k', lw=0.8)
-        ax.set(
-            xlabel='pressure [bar]',
-            ylabel='measured - predicted [Hz]',
-            title=f'frequency error of matched pairs, {title} (colour: temperature)',
-        )
-    fig.tight_layout()
-    files['residual_maps'] = f'{prefix}gap_residual_maps.png'
-    fig.savefig(out_dir / files['residual_maps'], dpi=110)
-    plt.close(fig)
+        ax.set(xlabel='pressure [bar]', ylabel='measured - predicted [Hz]')
+        ax.set_title(f'frequency error of matched pairs,\n{title}', fontsize=10)
+    return fig
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+
+def frequency_figure(d: Diagnosis):
+    """Measured squeal tones and predicted unstable modes over pressure, each at its run's pressure."""
+    plt = _pyplot()
+    camp = d.campaign
+    p = camp.column('pressure_bar')
+    fig, ax = plt.subplots(figsize=(7, 4.5), layout='constrained')
     for i, tones in enumerate(camp.tones):
         if tones:
             ax.scatter(
@@ -290,10 +303,22 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
             continue
         xs = np.concatenate([[p[i]] * q.n for i, q in enumerate(preds)] or [[]])
         ys = np.concatenate([q.frequency_hz for q in preds] or [[]])
-        ax.scatter(xs + (0.03 if marker == '+' else -0.03), ys, marker=marker, c=colour, s=18, label=name)
+        ax.scatter(xs, ys, marker=marker, c=colour, s=22, label=name, gid=name)
     ax.set(xlabel='pressure [bar]', ylabel='frequency [Hz]', title='squeal tones vs predicted unstable modes')
     ax.legend(fontsize=8)
-    fig.tight_layout()
+    return fig
+
+
+def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
+    """Write the report's plots as PNG into out_dir; returns name -> file name."""
+    plt = _pyplot()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files: dict[str, str] = {}
+    fig = residual_figure(d)
+    files['residual_maps'] = f'{prefix}gap_residual_maps.png'
+    fig.savefig(out_dir / files['residual_maps'], dpi=110)
+    plt.close(fig)
+    fig = frequency_figure(d)
     files['frequency_map'] = f'{prefix}gap_frequency_map.png'
     fig.savefig(out_dir / files['frequency_map'], dpi=110)
     plt.close(fig)
@@ -307,7 +332,7 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
         ax.barh(names, sh, xerr=[sh - lo, hi - sh], color='tab:blue', capsize=3)
         ax.axvline(d.config.selection.min_share, color='tab:red', ls='--', label='identification threshold')
         ax.axvline(0, color='k', lw=0.8)
-        ax.set(xlabel='share of the baseline gap explained on held-out runs [-]', title='candidate ranking')
+        ax.set(xlabel='share of the baseline gap explained on held-out runs', title='candidate ranking')
         ax.legend(fontsize=8)
         fig.tight_layout()
         files['ranking'] = f'{prefix}gap_ranking.png'
@@ -318,7 +343,10 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
         cmp_ = d.comparison
         fig, axes = plt.subplots(1, 3, figsize=(11, 3.5))
         for ax, key, label in zip(
-            axes, ('f1', 'mean_abs_error_hz', 'score'), ('F1 [-]', 'mean |error| [Hz]', 'gap score [-]'), strict=True
+            axes,
+            ('f1', 'mean_abs_error_hz', 'score'),
+            ('F1 (0-1)', 'mean |error| [Hz]', 'gap score (0-1)'),
+            strict=True,
         ):
             b, a = cmp_.intervals[key]
             vals = [b.value, a.value]

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from bench_config.text import plural
 from squeal_detector.errors import DetectorError
 from squeal_detector.offline.header import TestHeader
 from squeal_detector.offline.matrices import (
@@ -26,7 +27,7 @@ from squeal_detector.offline.matrices import (
     band_level_matrix,
     squeal_matrix,
 )
-from squeal_detector.offline.plots import CAMPAIGN_PLOTS, plural
+from squeal_detector.offline.plots import CAMPAIGN_PLOTS
 from squeal_detector.offline.report import DETECTOR_SECTIONS, REPORT_FILE
 from squeal_detector.offline.spectrogram_plots import APPLICATION_FOLDER, DEFAULT_DB_RANGE
 from squeal_detector.offline.tables import read_runs_csv, read_squeals_csv

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from bench_config.text import plural
 from squeal_detector.offline.runs import EventRow, RunRow
 
 
@@ -40,11 +41,6 @@ def smooth_pressure(
     n = round(window_s / dt) if dt > 0 else 5
     n = max(5, min(n if n % 2 else n + 1, len(p) if len(p) % 2 else len(p) - 1))
     return savgol_filter(p, n, 2)
-
-
-def plural(n: int, word: str, words: str | None = None) -> str:
-    """'1 squeal', '2 squeals': a count with its noun in the right number."""
-    return f'{n} {word if n == 1 else (words or word + "s")}'
 
 
 def scatter_figure(
