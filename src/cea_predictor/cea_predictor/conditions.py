@@ -18,6 +18,23 @@ LIMITS: dict[str, tuple[float, float]] = {
     'disc_temperature_c': (-40.0, 800.0),
 }
 
+CALIBRATED: dict[str, tuple[float, float]] = {
+    'pressure_bar': (2.0, 6.0),
+    'mu': (0.2, 0.6),
+}
+"""Ranges the model is calibrated over (thesis 4-bar baseline, the chapter-6 pressure trends 2-6 bar and the
+friction sweep 0.2-0.6): inside LIMITS but outside these an answer is an extrapolation."""
+
+
+def outside_calibration(values: dict[str, float]) -> list[str]:
+    """'pressure_bar = 40 is outside the calibrated 2-6' for each value outside CALIBRATED (in that order)."""
+    out = []
+    for name, (low, high) in CALIBRATED.items():
+        value = values.get(name)
+        if value is not None and math.isfinite(value) and not low <= value <= high:
+            out.append(f'{name} = {value:g} is outside the calibrated {low:g}-{high:g}')
+    return out
+
 
 @dataclass(frozen=True)
 class OperatingConditions:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -131,6 +132,22 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _warn_extrapolation(reasons: list[str], pressure_bar: float) -> None:
+    """One stderr line when a query lies outside the calibration or above the bench's pressure limit."""
+    from brake_bench.bringup import default_config_path, read_params_file
+
+    limit = math.inf
+    try:
+        params = read_params_file(default_config_path()).get('can_driver', {}).get('ros__parameters', {})
+        limit = float(params.get('pressure_max_bar', math.inf))
+    except Exception:  # no bench configuration: the calibration alone is checked
+        limit = math.inf
+    if pressure_bar > limit:
+        reasons = [*reasons, f"above the bench's {limit:g} bar limit (can_driver.pressure_max_bar)"]
+    if reasons:
+        print(f'brake-bench cea query: warning: {"; ".join(reasons)}: the answer is an extrapolation', file=sys.stderr)
+
+
 def _query(args: argparse.Namespace) -> int:
     if args.table is not None:
         from cea_predictor.table import CeaTable
@@ -162,8 +179,10 @@ def _query(args: argparse.Namespace) -> int:
             )
             _print_modes(modes, f'{pred.table_id}: {flag}; {len(pred.unstable)} unstable')
         return 0
-    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.conditions import OperatingConditions, outside_calibration
     from cea_predictor.engine import default_model, solve
+
+    _warn_extrapolation(outside_calibration({'pressure_bar': args.pressure_bar, 'mu': args.mu}), args.pressure_bar)
 
     default_model()  # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)

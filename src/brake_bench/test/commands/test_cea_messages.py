@@ -54,3 +54,13 @@ def test_a_dimensionless_effect_out_of_range_names_no_minus_unit() -> None:
     """material_damping out of range: '= 9.0 is outside', not '= 9.0 - is outside'."""
     with pytest.raises(CeaError, match=r'= 9\.0 is outside'):
         check_effects({'material_damping': 9.0})
+
+
+def test_query_outside_the_calibration_says_it_extrapolates(capsys: pytest.CaptureFixture[str]) -> None:
+    """40 bar: one warning naming the calibrated 2-6 bar and the bench's 10 bar; 4 bar: none."""
+    assert main(['cea', 'query', '--pressure-bar', '40', '--speed-rpm', '45']) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert 'calibrated 2-6' in err[0] and "bench's 10 bar limit" in err[0] and 'extrapolation' in err[0]
+    assert main(['cea', 'query', '--pressure-bar', '4', '--speed-rpm', '45']) == 0
+    assert capsys.readouterr().err == ''

@@ -81,6 +81,9 @@ class PredictorNode(Node):
             f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, {self.table.shape[4]} modes per point'
         )
         self.stale_skipped = 0
+        self.released_skipped = 0
+        """Operating points below the model's lowest pressure (brake released) skipped without a warning."""
+        self._warned_field = ''
         self.pub = self.create_publisher(CeaPrediction, Topics.CEA_PREDICTION, QOS_EVENTS)
         self.create_subscription(OperatingPoint, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
         self.create_service(QueryCea, Topics.CEA_QUERY, self._on_query)
@@ -99,10 +102,17 @@ class PredictorNode(Node):
         if msg.stale and not self.publish_stale:
             self.stale_skipped += 1
             return
+        if math.isfinite(msg.pressure_bar) and msg.pressure_bar < LIMITS['pressure_bar'][0]:
+            self.released_skipped += 1  # a released brake (the bench idling) has no squeal to predict: no warning
+            return
         reason = check_query(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, self.mu)
         if reason:
-            self.get_logger().warning(f'operating point not predicted: {reason}', throttle_duration_sec=5.0)
+            field = reason.split(' ', 1)[0]
+            if field != self._warned_field:  # once per kind of problem, not every few seconds while it lasts
+                self.get_logger().warning(f'operating point not predicted: {reason}')
+                self._warned_field = field
             return
+        self._warned_field = ''
         pred = self.table.lookup(msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c, self.mu, unstable_only=True)
         self.pub.publish(to_msg(pred, msg.header.stamp))
 

@@ -103,3 +103,23 @@ def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
     assert proc.returncode == 2, proc.stderr
     assert f'cea_predictor: table_path {missing} does not exist' in proc.stderr
     assert 'Traceback' not in proc.stderr
+
+
+def test_an_idle_bench_is_not_warned_about_and_a_problem_once(ros, nodes, table_file: Path) -> None:
+    """20 operating points at 0 bar (brake released): no warning; 5 with NaN speed: one warning, not five."""
+    from brake_bench_ros.topics import QOS_EVENTS, Topics
+
+    from brake_bench_msgs.msg import CeaPrediction, OperatingPoint
+
+    proc = nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'table_path': str(table_file)})
+    ros.wait_for_subscriber(Topics.OPERATING_POINT, timeout=30.0)
+    preds = ros.subscribe(Topics.CEA_PREDICTION, CeaPrediction, QOS_EVENTS)
+    ros.wait_for_topic(Topics.CEA_PREDICTION)
+    for p, s in [(0.0, 45.0)] * 20 + [(4.0, math.nan)] * 5 + [(4.0, 45.0)]:
+        msg = OperatingPoint()
+        msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c = p, s, 35.0
+        ros.publish(Topics.OPERATING_POINT, msg, QOS_EVENTS)
+    assert len(preds.wait_for(1, timeout=30.0)) == 1  # the last point: everything before it was handled
+    log = proc.log_text()
+    assert 'pressure_bar' not in log
+    assert log.count('operating point not predicted: speed_rpm') == 1
