@@ -12,6 +12,7 @@ import argparse
 import csv
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -129,7 +130,7 @@ def cut(signal: Signal, start_s: float, end_s: float, hop_samples: int) -> tuple
     return signal.samples[lo:hi], t_first + lo / fs, t_first + hi / fs
 
 
-def _write(path: Path, samples: Any, fs: float, flac: bool, info: dict[str, str | float]) -> Path:
+def _write(path: Path, samples: Any, fs: float, flac: bool, info: Mapping[str, str | float]) -> Path:
     from squeal_detector.offline.audiofile import write_audio_file
 
     if flac:

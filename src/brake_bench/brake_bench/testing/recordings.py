@@ -6,6 +6,7 @@ import array
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -22,7 +23,7 @@ class Application:
     """(frequency [Hz], level [dB SPL], start [s], end [s]) of each squeal."""
 
 
-def _stamp(msg: object, t: float) -> None:
+def _stamp(msg: Any, t: float) -> None:
     msg.header.stamp.sec = int(t)
     msg.header.stamp.nanosec = round((t - int(t)) * 1e9)
 

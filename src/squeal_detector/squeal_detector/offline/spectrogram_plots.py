@@ -203,10 +203,10 @@ def overview_figure(
             last = x
     ax.set_xlabel('time [s]')
     ax.set_ylabel('frequency [kHz]')
-    s = analysis.settings
+    st = analysis.settings
     ax.set_title(
-        f'{analysis.source}: {channel}, whole recording (numbers: brake applications; {s.window} '
-        f'{s.window_length_s:g} s, {100 * s.overlap:g} % overlap)',
+        f'{analysis.source}: {channel}, whole recording (numbers: brake applications; {st.window} '
+        f'{st.window_length_s:g} s, {100 * st.overlap:g} % overlap)',
         pad=14,
     )
     _pressure(ax, analysis, -math.inf, math.inf, legend=True)
