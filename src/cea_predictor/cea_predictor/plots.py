@@ -123,7 +123,7 @@ def thesis_figures(out: Path) -> list[Path]:
         unstable_vs(
             solve_many([OperatingConditions(4.0, 45.0, u) for u in mus]),
             mus,
-            'friction coefficient mu [-]',
+            'friction coefficient mu',
             'Unstable modes vs mu (4 bar, 45 rpm)',
             out / 'fig5_9_unstable_vs_mu.png',
         )

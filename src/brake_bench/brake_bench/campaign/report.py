@@ -75,7 +75,7 @@ def cea_rows(runs: Sequence[dict[str, str]], events: Sequence[dict[str, str]], m
                 r.get('step_index', ''),
                 f'{p:.2f}',
                 f'{v:.1f}',
-                f'{t:.1f}' if math.isfinite(t) else '-',
+                f'{t:.1f}' if math.isfinite(t) else 'not recorded',
                 ', '.join(f'{f:d}' for f in measured) or 'silent',
                 ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
                 ', '.join(f'{m.frequency_hz:.0f} {m.label}' for m in others) or 'none',

@@ -28,12 +28,13 @@ from squeal_detector.offline.matrices import (
     squeal_matrix,
 )
 from squeal_detector.offline.plots import CAMPAIGN_PLOTS
-from squeal_detector.offline.report import DETECTOR_SECTIONS, REPORT_FILE
+from squeal_detector.offline.report import DRAWN_SECTIONS, LEAD_SECTIONS, REPORT_FILE
 from squeal_detector.offline.spectrogram_plots import APPLICATION_FOLDER, DEFAULT_DB_RANGE
 from squeal_detector.offline.tables import read_runs_csv, read_squeals_csv
 
 HTML_FILE = 'report.html'
 _IMAGE = re.compile(r'(<img\b[^>]*?\bsrc=")([^"]+)(")')
+_IMAGE_MD = re.compile(r'^!\[[^\]]*\]\([^)]*\)\s*$', re.MULTILINE)
 
 
 @dataclass(frozen=True)
@@ -136,7 +137,13 @@ def write_html_report(out_dir: Path, title: str = 'Brake squeal report') -> Path
     campaign = [_figure(out_dir / name) for name in CAMPAIGN_PLOTS if (out_dir / name).is_file()]
     overview = [_figure(p) for p in sorted(out_dir.glob('spectrogram_*.png'))]
     thumbs = [_figure(p) for p in sorted((out_dir / APPLICATION_FOLDER).glob('*.png'))]
-    extra = [markdown_to_html(md, out_dir) for _, md in markdown_sections(out_dir / REPORT_FILE, DETECTOR_SECTIONS)]
+    sections = markdown_sections(out_dir / REPORT_FILE, DRAWN_SECTIONS)
+    lead = [
+        markdown_to_html(_IMAGE_MD.sub('', md), out_dir)  # the spectrograms come in their own section
+        for title, md in sections
+        if title.startswith(LEAD_SECTIONS)
+    ]
+    extra = [markdown_to_html(md, out_dir) for title, md in sections if not title.startswith(LEAD_SECTIONS)]
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(files('squeal_detector') / 'templates')),
         autoescape=jinja2.select_autoescape(['html', 'j2']),
@@ -153,6 +160,7 @@ def write_html_report(out_dir: Path, title: str = 'Brake squeal report') -> Path
         overview_figures=overview,
         thumbnails=thumbs,
         db_range=_db_range(out_dir),
+        lead_sections=[jinja2.utils.markupsafe.Markup(x) for x in lead],
         extra_sections=[jinja2.utils.markupsafe.Markup(x) for x in extra],
     )
     path = out_dir / HTML_FILE

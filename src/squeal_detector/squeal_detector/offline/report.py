@@ -17,8 +17,10 @@ from squeal_detector.offline.analysis import RecordingAnalysis, damage_line
 from squeal_detector.offline.runs import EventRow, RunRow
 
 REPORT_FILE = 'report.md'
-DETECTOR_SECTIONS = ('Detection settings', 'Recordings', 'Squeals', 'Squeal occurrence')
-"""Titles (prefixes) of the sections analysis_sections writes; report.html draws these from the tables itself."""
+DRAWN_SECTIONS = ('Squeals', 'Squeal occurrence')
+"""Titles (prefixes) of analysis_sections' sections that report.html draws from the tables itself."""
+LEAD_SECTIONS = ('Detection settings', 'Recordings')
+"""Titles (prefixes) of analysis_sections' sections that report.html shows after its header, without their images."""
 
 
 @dataclass(frozen=True)
