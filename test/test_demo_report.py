@@ -75,7 +75,7 @@ def demo(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The analysis folder of one demo run (its own process, on this session's DDS domain)."""
     out = tmp_path_factory.mktemp('demo') / 'out'
     done = subprocess.run(
-        [sys.executable, '-m', 'brake_bench.cli', 'demo', '--out', str(out), '--rate', '4'],
+        [sys.executable, '-m', 'brake_bench.cli', 'demo', '--out', str(out)],  # the default rate: 2x
         capture_output=True,
         text=True,
         timeout=900,
