@@ -99,7 +99,7 @@ def _page(analysis: Path) -> Page:
 def test_event_pressures_are_their_holds_setpoints(demo: Path) -> None:
     """Every squeal's pressure lies within 0.1 bar of its application's setpoint (the peak's may not)."""
     runs = {r['step_index']: r for r in _rows(demo / 'runs.csv')}
-    events = _rows(demo / 'events.csv')
+    events = [e for e in _rows(demo / 'events.csv') if e['step_index']]  # an event between applications has none
     assert len(events) >= 3
     for e in events:
         setpoint = float(runs[e['step_index']]['pressure_setpoint_bar'])
@@ -128,8 +128,8 @@ def test_band_level_matrix_counts_the_demo_applications(demo: Path) -> None:
     loudest: dict[tuple[str, int], float] = defaultdict(lambda: -math.inf)
     for e in _rows(demo / 'events.csv'):
         f, level = float(e['frequency_hz']), float(e['peak_spl_dba'])
-        if e['harmonic_order'] != '1' or level < 70.0:
-            continue
+        if e['harmonic_order'] != '1' or level < 70.0 or not e['step_index']:
+            continue  # J2521 counts applications: an event between them belongs to none
         band = next(c for c, (lo, hi) in THIRD_OCTAVE_EDGES.items() if lo <= f < hi)
         loudest[(e['step_index'], band)] = max(loudest[(e['step_index'], band)], level)
     for (_, band), level in loudest.items():
