@@ -182,6 +182,22 @@ CASES: dict[str, Case] = {
         2,
         lambda f: "axis pressure_bar = '2:1:0.5'",
     ),
+    'export of a recording that does not exist': (
+        lambda f: ['export', str(f['a_file'].with_name('none.mcap')), '--wav', *_out(f)],
+        2,
+        lambda f: 'none.mcap: no such file or folder',
+    ),
+    'export without a kind': (lambda f: ['export', str(f['wav']), *_out(f)], 2, lambda f: '(--wav)'),
+    'calibrate-mic of a file that is no audio': (
+        lambda f: ['calibrate-mic', str(f['binary']), '--no-store'],
+        2,
+        lambda f: 'cannot read as WAV/FLAC',
+    ),
+    'calibrate-mic of a recording without the tone': (
+        lambda f: ['calibrate-mic', str(f['wav']), '--no-store'],
+        2,
+        lambda f: "not within 2 % of the calibrator's 1000 Hz",
+    ),
     'stop without a bench': (lambda f: ['stop'], 1, lambda f: 'service /bench/stop_run not available within'),
     'status without a bench': (lambda f: ['status'], 1, lambda f: 'not available within'),
 }
