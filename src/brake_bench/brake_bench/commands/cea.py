@@ -134,16 +134,14 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _warn_extrapolation(reasons: list[str], pressure_bar: float) -> None:
     """One stderr line when a query lies outside the calibration or above the bench's pressure limit."""
-    from brake_bench.bringup import default_config_path, read_params_file
+    from bench_config.limits import load_limits
 
-    limit = math.inf
     try:
-        params = read_params_file(default_config_path()).get('can_driver', {}).get('ros__parameters', {})
-        limit = float(params.get('pressure_max_bar', math.inf))
-    except Exception:  # no bench configuration: the calibration alone is checked
+        limit = load_limits().max_pressure_bar
+    except Exception:  # no limits file: the calibration alone is checked
         limit = math.inf
     if pressure_bar > limit:
-        reasons = [*reasons, f"above the bench's {limit:g} bar limit (can_driver.pressure_max_bar)"]
+        reasons = [*reasons, f"above the bench's {limit:g} bar limit (config/limits.yaml max_pressure_bar)"]
     if reasons:
         print(f'brake-bench cea query: warning: {"; ".join(reasons)}: the answer is an extrapolation', file=sys.stderr)
 

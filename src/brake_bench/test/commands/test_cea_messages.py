@@ -57,10 +57,13 @@ def test_a_dimensionless_effect_out_of_range_names_no_minus_unit() -> None:
 
 
 def test_query_outside_the_calibration_says_it_extrapolates(capsys: pytest.CaptureFixture[str]) -> None:
-    """40 bar: one warning naming the calibrated 2-6 bar and the bench's 10 bar; 4 bar: none."""
+    """40 bar: one warning naming the calibrated 2-6 bar and the bench's pressure limit; 4 bar: none."""
+    from bench_config.limits import load_limits
+
     assert main(['cea', 'query', '--pressure-bar', '40', '--speed-rpm', '45']) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert 'calibrated 2-6' in err[0] and "bench's 10 bar limit" in err[0] and 'extrapolation' in err[0]
+    limit = f"bench's {load_limits().max_pressure_bar:g} bar limit"
+    assert 'calibrated 2-6' in err[0] and limit in err[0] and 'extrapolation' in err[0]
     assert main(['cea', 'query', '--pressure-bar', '4', '--speed-rpm', '45']) == 0
     assert capsys.readouterr().err == ''
