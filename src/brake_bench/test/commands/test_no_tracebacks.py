@@ -185,14 +185,33 @@ CASES: dict[str, Case] = {
     'export of no recording': (
         lambda f: ['export', str(f['new']), '--mdf4', str(f['new'].parent / 'x.mf4')],
         2,
-        lambda f: f'{f["new"]}: no such recording',
+        lambda f: f'{f["new"]}: no such file or folder',
     ),
     'export --mdf4 under a file': (
         lambda f: ['export', str(f['recording']), '--mdf4', str(f['a_file'] / 'x.mf4')],
         2,
         lambda f: f'{f["a_file"]} is a file, not a folder',
     ),
-    'export without a format': (lambda f: ['export', str(f['wav'])], 2, lambda f: 'say what to write (--mdf4 FILE)'),
+    'export of a recording that does not exist': (
+        lambda f: ['export', str(f['a_file'].with_name('none.mcap')), '--wav', *_out(f)],
+        2,
+        lambda f: 'none.mcap: no such file or folder',
+    ),
+    'export without a kind': (
+        lambda f: ['export', str(f['wav']), *_out(f)],
+        2,
+        lambda f: 'choose what to export: --wav (with --out DIR) or --mdf4 FILE',
+    ),
+    'calibrate-mic of a file that is no audio': (
+        lambda f: ['calibrate-mic', str(f['binary']), '--no-store'],
+        2,
+        lambda f: 'cannot read as WAV/FLAC',
+    ),
+    'calibrate-mic of a recording without the tone': (
+        lambda f: ['calibrate-mic', str(f['wav']), '--no-store'],
+        2,
+        lambda f: "not within 2 % of the calibrator's 1000 Hz",
+    ),
     'stop without a bench': (lambda f: ['stop'], 1, lambda f: 'service /bench/stop_run not available within'),
     'status without a bench': (lambda f: ['status'], 1, lambda f: 'not available within'),
 }

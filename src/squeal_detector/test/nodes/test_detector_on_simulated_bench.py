@@ -61,5 +61,5 @@ def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: 
         assert float(r['end_s']) == pytest.approx(_stamp(m.end) - t0, abs=0.0015)
         assert float(r['peak_spl_dba']) == pytest.approx(m.peak_spl_dba, abs=0.006)
         assert r['confirmed'] == str(int(m.confirmed))
-        if math.isfinite(m.operating_point.pressure_bar):
-            assert float(r['pressure_bar']) == pytest.approx(m.operating_point.pressure_bar, abs=0.0006)
+        if math.isfinite(m.operating_point.pressure_bar):  # the live event's point is the one at its peak
+            assert float(r['pressure_at_peak_bar']) == pytest.approx(m.operating_point.pressure_bar, abs=0.0006)
