@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +23,6 @@ SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
 BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
 FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
-_PROGRESS_PERIOD_S = 2.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar='INPUT',
         help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
     )
-    parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
+    parser.add_argument('--out', type=Path, default=None, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
         '--config',
         type=Path,
@@ -64,6 +63,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
+    from brake_bench.batch import add_batch_arguments
+    from brake_bench.dataset.options import add_dataset_arguments
+
+    add_batch_arguments(parser)
+    add_dataset_arguments(parser)
 
 
 def _settings(config: Path | None) -> Any:
@@ -78,29 +82,6 @@ def _settings(config: Path | None) -> Any:
         return DetectorSettings()
     params = read_params_file(path).get('squeal_detector', {}).get('ros__parameters', {})
     return DetectorSettings.from_parameters(params)
-
-
-class _Progress:
-    """Prints 'name: 42 %' to stderr at most every 2 s, for inputs that take long."""
-
-    def __init__(self, name: str, quiet: bool) -> None:
-        self.name = name
-        self.quiet = quiet
-        self.started = time.monotonic()
-        self.last = self.started
-
-    def __call__(self, share: float) -> None:
-        now = time.monotonic()
-        if self.quiet or now - self.last < _PROGRESS_PERIOD_S:
-            return
-        self.last = now
-        elapsed = now - self.started
-        eta = elapsed * (1.0 - share) / share if share > 0 else math.nan
-        print(
-            f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)',
-            file=sys.stderr,
-            flush=True,
-        )
 
 
 def _stamp_s(stamp: Any) -> float:
@@ -162,7 +143,7 @@ class ChunkMerger:
             self._flush(channel)
 
 
-def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) -> Any:
+def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | None = None) -> Any:
     """Analyse one bench recording: every SignalChunk through the detector in recorded order, split by step."""
     import numpy as np
 
@@ -247,15 +228,40 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None) ->
     return analyzer.finish(steps)
 
 
-def _is_bag(path: Path) -> bool:
-    return path.is_dir() or path.suffix in {'.mcap', '.db3'}
+def _analyse(jobs: list[Any], options: Any, quiet: bool) -> list[Any]:
+    """Every job's outcome in input order, on the batch the options say, with a progress bar."""
+    from brake_bench.batch import Batch
+    from brake_bench.batch.analysis import analyse_all
+    from brake_bench.progress import Progress
+
+    with Progress('analyze', len(jobs), 'recording', quiet=quiet) as bar, Batch(options) as batch:
+        bar.say(f'analysing {len(jobs)} inputs in {options.describe()}')
+
+        def done(i: int, outcome: Any) -> None:
+            if options.in_process:
+                bar.set(i + 1.0)
+            else:
+                bar.advance()
+            a = outcome.analysis
+            if a is None:
+                bar.say(f'brake-bench analyze: {outcome.error}')
+                return
+            speed = a.duration_s / a.elapsed_s if a.elapsed_s > 0 else math.inf
+            squeals = sum(1 for e in a.sound_events if e.is_squeal)
+            bar.say(
+                f'  {outcome.path}: {a.duration_s:.1f} s in {a.elapsed_s:.2f} s ({speed:.0f}x real time): '
+                f'{squeals} squeals, {len(a.steps)} brake applications'
+            )
+
+        return analyse_all(jobs, batch, done, lambda i, share: bar.set(i + share))
 
 
 def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is reported by name and skipped); 0 if all were analysed."""
+    from brake_bench.batch import batch_options
+    from brake_bench.batch.analysis import AnalysisJob
     from brake_bench.errors import BenchError
     from squeal_detector.errors import DetectorError
-    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
     from squeal_detector.offline.outputs import write_outputs
 
     try:
@@ -263,50 +269,44 @@ def run(args: argparse.Namespace) -> int:
     except (BenchError, DetectorError) as exc:
         print(f'brake-bench analyze: bad detector settings: {exc}', file=sys.stderr)
         return 2
-    channels = [c.strip() for c in args.channels.split(',') if c.strip()]
+    if args.out is None and args.dataset is None:
+        print('brake-bench analyze: give --out DIR, --dataset DIR or both', file=sys.stderr)
+        return 2
+    channels = tuple(c.strip() for c in args.channels.split(',') if c.strip())
+    jobs = [
+        AnalysisJob(path, settings, channels, args.sensitivity_mv_per_pa, args.sensitivity_mv_per_g)
+        for path in args.inputs
+    ]
+    try:
+        archive = None
+        if args.dataset is not None:
+            from brake_bench.dataset.writer import DatasetWriter
+
+            archive = DatasetWriter(args.dataset, campaign=args.campaign, pad_set=args.pad_set, date=args.date)
+            jobs, skipped = archive.new_jobs(jobs)
+            if skipped and not args.quiet:
+                print(f'{skipped} recordings already in {args.dataset} with these settings: skipped', file=sys.stderr)
+        outcomes = _analyse(jobs, batch_options(args).for_tasks(len(jobs)), args.quiet) if jobs else []
+    except BenchError as exc:
+        print(f'brake-bench analyze: {exc}', file=sys.stderr)
+        return 2
     analyses, failures = [], []
     seen: dict[str, int] = {}
-    for path in args.inputs:
-        progress = _Progress(path.name, args.quiet)
-        if not args.quiet:
-            print(f'analysing {path} ...', file=sys.stderr, flush=True)
-        try:
-            if not path.exists():
-                msg = f'{path}: no such file or folder'
-                raise BenchError(msg)
-            if is_audio_file(path):
-                analysis = analyze_audio_file(
-                    path,
-                    settings,
-                    channels=channels,
-                    sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
-                    sensitivity_mv_per_g=args.sensitivity_mv_per_g,
-                    progress=progress,
-                )
-            elif _is_bag(path):
-                analysis = analyze_bag(path, settings, progress)
-            else:
-                msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
-                raise BenchError(msg)
-        except (BenchError, DetectorError, OSError, ValueError, KeyError) as exc:
-            text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
-            print(f'brake-bench analyze: {text}', file=sys.stderr, flush=True)
-            failures.append((str(path), text))
+    for outcome in outcomes:
+        if outcome.analysis is None:
+            failures.append((str(outcome.path), outcome.error))
             continue
+        analysis = outcome.analysis
         n = seen.get(analysis.source, 0)
         seen[analysis.source] = n + 1
         if n:
             analysis.source = f'{analysis.source}#{n + 1}'
         analyses.append(analysis)
-        if not args.quiet:
-            speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
-            squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
-            print(
-                f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                f'{squeals} squeals, {len(analysis.steps)} brake applications',
-                file=sys.stderr,
-                flush=True,
-            )
+    if archive is not None:
+        written = archive.append(outcomes, jobs)
+        print(f'added {written} recordings to the dataset {args.dataset}')
+    if args.out is None or (archive is not None and not analyses and not failures):
+        return 1 if failures else 0
     if not analyses:
         print('brake-bench analyze: nothing could be analysed', file=sys.stderr)
         return 2
