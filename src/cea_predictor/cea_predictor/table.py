@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import bisect
 import datetime as dt
+import functools
 import hashlib
 import io
 import itertools
@@ -45,6 +46,8 @@ AXES: tuple[tuple[str, str], ...] = (
     ('disc_temperature_c', 'degC'),
 )
 FIELDS = ('frequency_hz', 'real_part_per_s', 'damping_ratio', 'disc_participation')
+SWEEP_CHUNK = 64
+"""Points per stacked solve of a sweep (and per task when a batch runs it)."""
 GRID_TOLERANCE = 1e-9  # relative slack at the grid edges (a query on the last grid line is inside)
 
 
@@ -295,6 +298,26 @@ def table_from_results(
     return CeaTable(axes, {**data, 'label_index': label_index}, list(labels), meta)
 
 
+ChunkSolve = Callable[[Sequence[OperatingConditions]], list[CeaResult]]
+ChunkMap = Callable[
+    [ChunkSolve, Sequence[Sequence[OperatingConditions]], Callable[[int, list[CeaResult]], None]],
+    list[list[CeaResult]],
+]
+"""How a sweep solves its chunks: (solve, chunks, on_chunk) -> the results of each chunk, in order."""
+
+
+def _in_turn(
+    solve: ChunkSolve,
+    chunks: Sequence[Sequence[OperatingConditions]],
+    on_chunk: Callable[[int, list[CeaResult]], None],
+) -> list[list[CeaResult]]:
+    parts = []
+    for i, points in enumerate(chunks):
+        parts.append(solve(points))
+        on_chunk(i, parts[-1])
+    return parts
+
+
 def sweep(
     axes: Mapping[str, Sequence[float]],
     pad_set: str = 'A',
@@ -302,7 +325,8 @@ def sweep(
     effects: Mapping[str, float] | None = None,
     model: BrakeModel | None = None,
     progress: Callable[[int, int], None] | None = None,
-    chunk: int = 64,
+    chunk: int = SWEEP_CHUNK,
+    map_chunks: ChunkMap | None = None,
 ) -> CeaTable:
     """Solve the engine over the Cartesian grid of the axes and return the table (with full metadata).
 
@@ -314,6 +338,9 @@ def sweep(
         model: the model (default: config/cea/brake_model.yaml).
         progress: called with (points done, points total) after each chunk.
         chunk: points per stacked solve.
+        map_chunks: runs the solve over the chunks, map_chunks(solve, chunks, on_chunk) -> results per chunk in
+            order, calling on_chunk(index, results) as each ends (a batch's map: chunks solved in parallel);
+            default: one after the other here. The chunks are the same either way, so the table is too.
     """
     model = model or default_model()
     grid = [np.asarray(axes[n], dtype=float) for n, _ in AXES]
@@ -321,11 +348,17 @@ def sweep(
         OperatingConditions(float(p), float(s), float(u), float(t), pad_set, slot)
         for p, s, u, t in itertools.product(*grid)
     ]
-    results: list[CeaResult] = []
-    for start in range(0, len(points), chunk):
-        results.extend(solve_many(points[start : start + chunk], effects, model=model))
+    chunks = [points[start : start + chunk] for start in range(0, len(points), chunk)]
+    done = [0]
+
+    def on_chunk(_: int, part: list[CeaResult]) -> None:
+        done[0] += len(part)
         if progress is not None:
-            progress(len(results), len(points))
+            progress(done[0], len(points))
+
+    solve_chunk = functools.partial(solve_many, effects=effects, model=model)
+    parts = (map_chunks or _in_turn)(solve_chunk, chunks, on_chunk)
+    results = [r for part in parts for r in part]
     source = getattr(model, 'source', '<dict>')
     try:
         sha = hashlib.sha256(Path(source).read_bytes()).hexdigest()

@@ -39,6 +39,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sw.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
     sw.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... applied at every point')
     sw.add_argument('--out', type=Path, default=None, help='table file (default config/cea/tables/baseline.npz)')
+    sw.add_argument('--quiet', action='store_true', help='no progress bar')
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(sw)
     q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
     q.add_argument('--pressure-bar', type=float, required=True)
     q.add_argument('--speed-rpm', type=float, required=True)
@@ -80,8 +84,10 @@ def _print_modes(modes, header: str) -> None:
 
 
 def _sweep(args: argparse.Namespace) -> int:
+    from brake_bench.batch import Batch, batch_options
+    from brake_bench.progress import Progress
     from cea_predictor.grid import DEFAULT_AXES, default_table_path, parse_axis
-    from cea_predictor.table import sweep
+    from cea_predictor.table import SWEEP_CHUNK, sweep
 
     axes = dict(DEFAULT_AXES)
     for name, text in (
@@ -96,18 +102,17 @@ def _sweep(args: argparse.Namespace) -> int:
     for v in axes.values():
         total *= len(v)
     start = time.perf_counter()
-
-    def progress(done: int, n: int) -> None:
-        el = time.perf_counter() - start
-        eta = el / done * (n - done) if done else 0.0
-        print(
-            f'\rsweep {done}/{n} points ({100.0 * done / n:5.1f} %), {el:6.1f} s, eta {eta:5.1f} s',
-            end='' if done < n else '\n',
-            file=sys.stderr,
-            flush=True,
+    options = batch_options(args).for_tasks(-(-total // SWEEP_CHUNK))
+    with Progress('sweep', total, 'point', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'sweep of {total} points in {options.describe()}')
+        table = sweep(
+            axes,
+            args.pad_set,
+            args.slot,
+            args.effects or None,
+            progress=bar.set,
+            map_chunks=batch.map,
         )
-
-    table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
     path = table.save(args.out or default_table_path())
     print(
         f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
@@ -180,7 +185,7 @@ def _query(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the chosen action; 2 on bad input (the message names the field)."""
-    from cea_predictor.errors import CeaError
+    from brake_bench.errors import BenchError
 
     try:
         if args.cea_action == 'sweep':
@@ -199,6 +204,6 @@ def run(args: argparse.Namespace) -> int:
         for p in thesis_figures(args.out):
             print(p)
         return 0
-    except (CeaError, ValueError) as exc:
+    except (BenchError, ValueError) as exc:  # CeaError is a BenchError
         print(f'brake-bench cea {args.cea_action}: {exc}', file=sys.stderr)
         return 2
