@@ -27,6 +27,8 @@ class AnalysisJob:
     channels: tuple[str, ...] = ('audio', 'vibration')
     sensitivity_mv_per_pa: float | None = None
     sensitivity_mv_per_g: float | None = None
+    quiet: bool = False
+    """No damage lines on stderr (they are in the analysis either way)."""
 
     def detector_options(self) -> dict[str, object]:
         """Everything that decides the analysis's result (what a dataset keys its re-run check on)."""
@@ -51,7 +53,6 @@ def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = N
     """Analyse one input (the batch task); progress(share) within it when run in this process."""
     from brake_bench.commands.analyze import analyze_bag
     from brake_bench.errors import BenchError
-    from squeal_detector.errors import DetectorError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
 
     path = job.path
@@ -69,11 +70,11 @@ def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = N
                 progress=progress,
             )
         elif path.is_dir() or path.suffix in {'.mcap', '.db3'}:
-            analysis = analyze_bag(path, job.settings, progress)
+            analysis = analyze_bag(path, job.settings, progress, quiet=job.quiet)
         else:
             msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
             raise BenchError(msg)
-    except (BenchError, DetectorError, OSError, ValueError, KeyError) as exc:
+    except (BenchError, OSError) as exc:
         text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
         return AnalysisOutcome(path, error=text)
     return AnalysisOutcome(path, analysis)
