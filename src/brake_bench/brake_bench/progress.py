@@ -38,6 +38,11 @@ class Progress:
         """Units of work finished so far."""
         return float(self._bar.n)
 
+    @property
+    def total(self) -> float:
+        """Units of work expected."""
+        return float(self._bar.total or 0)
+
     def advance(self, n: float = 1.0) -> None:
         """Count n more units as finished."""
         self._bar.update(n)

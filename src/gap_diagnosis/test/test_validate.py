@@ -45,12 +45,24 @@ def test_blind_validation_on_the_toy_scores_identification_and_controls(toy, toy
     assert not math.isnan(s['median_parameter_error_rel'])
 
 
-def test_trials_in_two_processes_give_the_same_results(toy, toy_steps):
-    """Parallel trials are the same trials: identical outcomes and confusion matrix."""
+def _reversed_map(task, specs, on_result):
+    """A batch's map that runs the trials last first (tasks end out of order elsewhere), results in order."""
+    out = [None] * len(specs)
+    for i in reversed(range(len(specs))):
+        out[i] = task(specs[i])
+        on_result(i, out[i])
+    return out
+
+
+def test_trials_as_separate_tasks_give_the_same_results(toy, toy_steps):
+    """Trials as tasks of their own (fresh solver cache each, any order) are the same trials: identical outcomes."""
     solve, effects = toy
     config = DiagnosisConfig(bootstrap=50, forward_selection=False)
     one = validate(3, 5, toy_steps[::2], solve, effects, config)
-    two = validate(3, 5, toy_steps[::2], solve, effects, config, workers=2)
+    seen = []
+    two = validate(3, 5, toy_steps[::2], solve, effects, config, progress=seen.append, map_trials=_reversed_map)
+    assert [r.spec.index for r in seen] == [2, 1, 0]
+    assert [t.spec.index for t in two.trials] == [0, 1, 2]
     assert [t.top1 for t in one.trials] == [t.top1 for t in two.trials]
     np.testing.assert_array_equal([t.recovered_value for t in one.trials], [t.recovered_value for t in two.trials])
     assert (one.confusion == two.confusion).all()

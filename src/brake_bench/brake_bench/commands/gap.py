@@ -8,10 +8,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from brake_bench.batch import BatchOptions
     from gap_diagnosis.diagnosis import DiagnosisConfig
+    from gap_diagnosis.inputs import Campaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
     from gap_diagnosis.simulation.campaign import Step
-    from gap_diagnosis.validation.validate import TrialResult, Validation
+    from gap_diagnosis.validation.validate import TrialResult, TrialSpec, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
 
@@ -33,10 +35,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         required=True,
         help='analysis directories (events.csv + runs.csv from `brake-bench analyze`), events.csv '
-        'files, or bags (analysed first)',
+        'files, bags (analysed first), or campaign datasets (`analyze --dataset`; see --campaign, --date, --pad-set)',
     )
     d.add_argument('--out', type=Path, required=True, help='output directory')
     _common(d)
+    from brake_bench.dataset.options import add_filter_arguments
+
+    add_filter_arguments(d)
     v = sub.add_parser(
         'validate',
         help='blind validation on simulated campaigns: accuracy, false attributions',
@@ -51,7 +56,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=DEFAULT_VALIDATION_MATRIX,
         help='campaign matrix of every trial (default: %(default)s)',
     )
-    v.add_argument('--workers', type=int, default=1, help='trials run in this many processes (default: 1)')
     v.add_argument(
         '--signal-trials',
         type=int,
@@ -60,6 +64,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         'the microphone, the squeal detector finds the events (default: %(default)s)',
     )
     _common(v)
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(v)
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -146,8 +153,8 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
+    from brake_bench.progress import Progress
     from gap_diagnosis.diagnosis import diagnose
-    from gap_diagnosis.inputs import read_campaign
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.report import diagnosis_report as report
 
@@ -168,10 +175,21 @@ def _diagnose(args: argparse.Namespace) -> int:
         else:
             measured.append(p)
     config = _config(args)
-    campaign = read_campaign(measured, config.tolerance_rel)
+    campaign = _measured_campaign(args, measured, config.tolerance_rel)
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
     solve, effects = engine_solver()
-    d = diagnose(campaign, solve, effects, config, progress=None if args.quiet else _progress)
+    names = config.candidates or [k for k, e in effects.items() if e.candidate]
+    with Progress('diagnose', len(names) * config.grid_size, 'fit', quiet=args.quiet) as bar:
+
+        def progress(what: str, done: int, total: int) -> None:
+            if done == 0:
+                bar.say(f'  {what}')
+                return
+            if bar.done + 1 > bar.total:
+                bar.set(bar.done, bar.done + total - done + 1)  # refinements and a second effect: more fits
+            bar.advance()
+
+        d = diagnose(campaign, solve, effects, config, progress=progress)
     files = report.write(d, out, [str(p) for p in args.measured])
     dec = d.decision
     verdict = ' + '.join(dec.identified) if dec.identified else 'none of the candidates'
@@ -186,9 +204,51 @@ def _diagnose(args: argparse.Namespace) -> int:
     return 0
 
 
+def _measured_campaign(args: argparse.Namespace, measured: list[Path], tolerance_rel: float) -> Campaign:
+    """The measured campaign: from analysis folders / events.csv files, or from campaign datasets (filtered)."""
+    from brake_bench.dataset.reader import is_dataset
+    from brake_bench.errors import BenchError
+    from gap_diagnosis.inputs import build_campaign, read_campaign
+
+    datasets = [p for p in measured if is_dataset(p)]
+    if not datasets:
+        return read_campaign(measured, tolerance_rel)
+    if len(datasets) != len(measured):
+        msg = '--measured: give campaign datasets or analysis folders, not both'
+        raise BenchError(msg)
+    from brake_bench.dataset.campaign import campaign_from_dataset
+
+    filters = {
+        'campaign': _choice(args.campaign),
+        'date': _dates(args.date),
+        'pad_set': _choice(args.pad_set),
+    }
+    parts = [campaign_from_dataset(p, tolerance_rel, **filters) for p in datasets]
+    if len(parts) == 1:
+        return parts[0]
+    whole = build_campaign([r for c in parts for r in c.runs], [e for c in parts for e in c.events], tolerance_rel)
+    bands = [c.band_hz for c in parts if c.band_hz is not None]
+    whole.band_hz = (max(b[0] for b in bands), min(b[1] for b in bands)) if bands else None
+    return whole
+
+
+def _choice(text: str | None) -> list[str] | None:
+    return None if text is None else [x.strip() for x in text.split(',') if x.strip()]
+
+
+def _dates(text: str | None) -> str | tuple[str, str] | None:
+    """'YYYY-MM-DD' or 'FROM:TO' (inclusive)."""
+    if text is None:
+        return None
+    first, sep, last = text.partition(':')
+    return (first.strip(), last.strip()) if sep else text.strip()
+
+
 def _validate(args: argparse.Namespace) -> int:
     import json
 
+    from brake_bench.batch import Batch, batch_options
+    from brake_bench.progress import Progress
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.validation.report import write_validation
@@ -201,21 +261,29 @@ def _validate(args: argparse.Namespace) -> int:
     solve, effects = engine_solver()
     n_runs = sum(s.repeats for s in steps)
     _say(args, f'{args.trials} blind trials of {n_runs} brake applications each ({args.matrix})')
-    done = [0]
+    config = _config(args)
+    options = batch_options(args).for_tasks(args.trials)
+    with Progress('validate', args.trials, 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'trials in {options.describe()}')
 
-    def on_trial(r: TrialResult) -> None:
-        done[0] += 1
-        if not args.quiet:
+        def on_trial(r: TrialResult) -> None:
+            bar.advance()
             mark = 'ok ' if r.correct else 'BAD'
-            print(
-                f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
-                f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)',
-                file=sys.stderr,
-                flush=True,
+            bar.say(
+                f'  [{bar.done:3.0f}/{args.trials}] {mark} trial {r.spec.index}: true {r.spec.effect} = '
+                f'{r.spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
             )
 
-    config = _config(args)
-    v = validate(args.trials, args.seed, steps, solve, effects, config, progress=on_trial, workers=args.workers)
+        v = validate(
+            args.trials,
+            args.seed,
+            steps,
+            solve,
+            effects,
+            config,
+            progress=on_trial,
+            map_trials=None if options.in_process else batch.map,
+        )
     meta: dict[str, object] = {
         'matrix': str(args.matrix),
         'seed': args.seed,
@@ -227,7 +295,7 @@ def _validate(args: argparse.Namespace) -> int:
     print(json.dumps(s, indent=2))
     print(f'wrote {files["json"]} and {files["report"]}')
     if args.signal_trials > 0:
-        sv = _signal_trials(args, v, steps, solve, effects, config)
+        sv = _signal_trials(args, v, steps, solve, effects, config, options)
         sfiles = write_validation(sv, args.out / 'signal', effects, {**meta, 'level': 'signal'})
         print(json.dumps(sv.summary, indent=2))
         print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
@@ -241,33 +309,49 @@ def _signal_trials(
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
+    options: BatchOptions,
 ) -> Validation:
     """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
+    import functools
     from dataclasses import replace
 
-    from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
-    from gap_diagnosis.validation.validate import run_trial, summarise
+    from brake_bench.batch import Batch
+    from brake_bench.progress import Progress
+    from gap_diagnosis.validation.validate import summarise
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
     specs = [t.spec for t in v.trials if t.spec.kind == 'candidate'][: args.signal_trials]
-    results = []
-    for i, spec in enumerate(specs, 1):
-        _say(args, f'  signal-level trial {i}/{len(specs)}: rendering {len(plant_steps)} steps and detecting')
-        campaign = plant_campaign(
-            plant_steps,
-            seed=spec.seed,
-            truth=cea_truth({spec.effect: spec.value}),
-            level='signal',
-            source=f'signal{spec.index}',
-        )
-        r, _ = run_trial(spec, plant_steps, solve, effects, config, campaign=campaign)
-        results.append(r)
-        _say(
-            args,
-            f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
-            f'{r.elapsed_s:.1f} s)',
-        )
+    task = functools.partial(signal_trial, steps=plant_steps, solve=solve, effects=effects, config=config)
+    options = options.for_tasks(len(specs))
+    with Progress('signal trials', len(specs), 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'  {len(specs)} signal-level trials (rendering {len(plant_steps)} steps and detecting each)')
+
+        def ended(_: int, r: TrialResult) -> None:
+            bar.advance()
+            bar.say(
+                f'    trial {r.spec.index}: true {r.spec.effect} = {r.spec.value:.4g} -> {r.top1} '
+                f'(oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
+            )
+
+        results = batch.map(task, specs, ended)
     return summarise(results, effects)
+
+
+def signal_trial(
+    spec: TrialSpec, steps: list[Step], solve: SolveFn, effects: dict[str, EffectInfo], config: DiagnosisConfig
+) -> TrialResult:
+    """One signal-level trial (a batch task): the plant renders the campaign, the detector hears it, diagnosed."""
+    from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
+    from gap_diagnosis.validation.validate import run_trial
+
+    campaign = plant_campaign(
+        steps,
+        seed=spec.seed,
+        truth=cea_truth({spec.effect: spec.value}),
+        level='signal',
+        source=f'signal{spec.index}',
+    )
+    return run_trial(spec, steps, solve, effects, config, campaign=campaign)[0]
 
 
 def _revision() -> str:
@@ -293,8 +377,3 @@ def _revision() -> str:
 def _say(args: argparse.Namespace, text: str) -> None:
     if not args.quiet:
         print(text, file=sys.stderr, flush=True)
-
-
-def _progress(what: str, done: int, total: int) -> None:
-    if done == 0:
-        print(f'  {what}', file=sys.stderr, flush=True)

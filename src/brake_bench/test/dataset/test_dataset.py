@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -115,3 +116,25 @@ def test_bad_dataset_inputs_are_one_line_errors(tmp_path: Path, recordings: list
         dataset.applications(tmp_path)
     assert _analyze(str(recordings[0]), '--dataset', str(tmp_path / 'd'), '--campaign', 'a b') == 2
     assert _analyze(str(recordings[0]), '--dataset', str(tmp_path / 'd'), '--date', '2026-13-01') == 2
+
+
+def test_gap_diagnose_reads_a_dataset_filtered(recordings: list[Path], tmp_path: Path) -> None:
+    data, out = tmp_path / 'data', tmp_path / 'out'
+    a, b, c, d = map(str, recordings)
+    assert _analyze(a, b, c, '--dataset', str(data), '--campaign', 'c1', '--out', str(out)) == 0
+    assert _analyze(d, '--dataset', str(data), '--campaign', 'c2', '--pad-set', 'B') == 0
+    small = ['--candidates', 'pad_compressibility,material_damping', '--grid-size', '3', '--bootstrap', '20']
+    docs = {}
+    for name, measured in (('csv', [str(out)]), ('dataset', [str(data), '--campaign', 'c1'])):
+        argv = ['gap', 'diagnose', '--measured', *measured, '--out', str(tmp_path / name), *small]
+        assert main([*argv, '--no-forward', '--quiet']) == 0
+        docs[name] = json.loads((tmp_path / name / 'gap.json').read_text())
+    csv_doc, data_doc = docs['csv'], docs['dataset']
+    assert data_doc['campaign']['n_runs'] == csv_doc['campaign']['n_runs'] == 6  # c1 only: 3 recordings x 2
+    assert data_doc['campaign']['n_squeal_runs'] == csv_doc['campaign']['n_squeal_runs']
+    numbers = {k: v for k, v in csv_doc['baseline'].items() if isinstance(v, float)}
+    assert numbers  # the baseline's F1, errors and score
+    assert {k: data_doc['baseline'][k] for k in numbers} == pytest.approx(numbers, rel=1e-3)
+    assert data_doc['decision']['identified'] == csv_doc['decision']['identified']
+    argv = ['gap', 'diagnose', '--measured', str(data), '--campaign', 'c3', '--out', str(tmp_path / 'none')]
+    assert main([*argv, *small, '--quiet']) == 2  # nothing matches: one line naming the filter

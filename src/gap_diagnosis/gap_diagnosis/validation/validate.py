@@ -10,6 +10,7 @@ baseline's gap on the trial's runs: below that the effect leaves no footprint th
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -209,6 +210,13 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
     return Validation(list(trials), labels, conf, summary)
 
 
+TrialMap = Callable[
+    [Callable[[TrialSpec], TrialResult], Sequence[TrialSpec], Callable[[int, TrialResult], None]],
+    list[TrialResult],
+]
+"""How trials run elsewhere: (task, specs, on_result) -> the results in the specs' order (a batch's map)."""
+
+
 def validate(
     n: int,
     seed: int,
@@ -218,34 +226,35 @@ def validate(
     config: DiagnosisConfig | None = None,
     bench: BenchModel | None = None,
     progress: Callable[[TrialResult], None] | None = None,
-    workers: int = 1,
+    map_trials: TrialMap | None = None,
 ) -> Validation:
-    """Run n blind trials, in `workers` processes when > 1 (then `solve` must be picklable)."""
+    """Run n blind trials: here one after the other (one solver cache), or through map_trials (e.g. on Dask).
+
+    With map_trials each trial is a task of its own (picklable: `solve` must be) with a fresh solver cache;
+    the cache holds exact solves, so the trials' results are the same either way. progress(result) is called
+    as each trial ends, in the order they end.
+    """
     config = config or DiagnosisConfig()
     specs = draw_trials(n, effects, seed)
-    results: list[TrialResult] = []
-    if workers <= 1:
+    if map_trials is None:
+        results: list[TrialResult] = []
         solver = CachedSolver(solve, min_disc_participation=config.min_disc_participation)
         for spec in specs:
             r, _ = run_trial(spec, steps, solve, effects, config, bench, solver)
             results.append(r)
             if progress is not None:
                 progress(r)
-    else:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        return summarise(results, effects)
 
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(_trial_only, spec, steps, solve, effects, config, bench) for spec in specs]
-            for f in as_completed(futures):
-                r = f.result()
-                results.append(r)
-                if progress is not None:
-                    progress(r)
-        results.sort(key=lambda r: r.spec.index)
-    return summarise(results, effects)
+    def ended(_: int, result: TrialResult) -> None:
+        if progress is not None:
+            progress(result)
+
+    task = functools.partial(trial_only, steps=steps, solve=solve, effects=effects, config=config, bench=bench)
+    return summarise(map_trials(task, specs, ended), effects)
 
 
-def _trial_only(
+def trial_only(
     spec: TrialSpec,
     steps: Sequence[Step],
     solve: SolveFn,
@@ -253,4 +262,5 @@ def _trial_only(
     config: DiagnosisConfig,
     bench: BenchModel | None,
 ) -> TrialResult:
+    """One trial with its own solver cache, its result alone (the task a batch runs per trial)."""
     return run_trial(spec, steps, solve, effects, config, bench)[0]
