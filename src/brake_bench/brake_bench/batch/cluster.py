@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
 from types import TracebackType
 from typing import Any, TypeVar
@@ -172,3 +172,17 @@ class Batch:
         finally:
             self._client.cancel([f for f in futures if not f.done()])
         return results
+
+    def map_stream(self, task: Callable[[T], R], items: Iterable[T]) -> list[R]:
+        """task(item) for items made one by one (e.g. rendered): each is sent as it comes, results in order.
+
+        The caller's loop making the next item runs while the workers work on the last ones; in process,
+        each item's task runs as soon as it is made.
+        """
+        if self._client is None:
+            return [task(item) for item in items]
+        futures = [self._client.submit(task, item, pure=False) for item in items]
+        try:
+            return list(self._client.gather(futures))
+        finally:
+            self._client.cancel([f for f in futures if not f.done()])

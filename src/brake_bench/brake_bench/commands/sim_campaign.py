@@ -10,12 +10,17 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from gap_diagnosis.inputs import Campaign
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from brake_bench.batch import Batch
+    from gap_diagnosis.inputs import Campaign, Event
     from gap_diagnosis.simulation.campaign import Step
 
 HELP = 'Simulate a campaign at event level: truth = CEA + effects, noise, pad scatter -> events.csv, runs.csv'
@@ -58,6 +63,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=5.0,
         help='pressure hold per application at plant/signal level (default: %(default)s)',
     )
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(parser)  # signal level: each application's detection is a task
 
 
 def parse_effects(text: str) -> dict[str, float]:
@@ -88,18 +96,20 @@ def plant_campaign(
     level: str = 'plant',
     hold_s: float = 5.0,
     source: str = 'plant',
+    batch: Batch | None = None,
 ) -> Campaign:
     """A campaign on the simulated bench plant: ground-truth tones (plant) or detector events (signal).
 
     Steps run in order on one plant (its disc heats and cools as on the bench); a step's
     disc_temperature_c is not imposed (the plant's thermal model decides). truth: a
     brake_bench_drivers TruthModel (default: the plant's configured truth, config/sim/truth.yaml).
+    At signal level each application's detection is a task of `batch` (default: here, in turn), sent
+    while the plant renders the next application; events keep the applications' order either way.
     """
     from brake_bench_drivers.plant import SimulatedBench, run_application
     from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
     from gap_diagnosis.inputs import Event, Run, build_campaign
     from squeal_detector.aweighting import a_weighting_db
-    from squeal_detector.detector import detect_samples
 
     if level not in ('plant', 'signal'):
         msg = f"level = {level!r} is not 'plant' or 'signal'"
@@ -108,57 +118,92 @@ def plant_campaign(
     run_id = f'{source}-{seed}'
     runs: list[Run] = []
     events: list[Event] = []
-    k = 0
-    for step in steps:
-        for _ in range(step.repeats):
-            r = run_application(bench, step.pressure_bar, step.speed_rpm, hold_s, render=level == 'signal')
-            t_meas = bench.read_disc_temperature_c()
-            p_meas, v_meas = r.pressure_bar, r.speed_rpm
-            runs.append(Run(source, run_id, k, r.start_s, r.end_s, p_meas, v_meas, t_meas))
-            if level == 'plant':
-                for tone in r.tones:
-                    dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
-                    events.append(
-                        Event(
-                            source,
-                            'audio',
-                            tone.onset_s,
-                            tone.end_s,
-                            tone.frequency_hz,
-                            dba,
-                            1,
-                            run_id,
-                            k,
-                            tone.peak_spl_db,
-                            float('nan'),
-                            p_meas,
-                            v_meas,
-                            t_meas,
+
+    def rendered() -> Iterator[HeardApplication]:
+        """The applications in order on the one plant: runs (and plant-level tones) noted, signals yielded."""
+        k = 0
+        for step in steps:
+            for _ in range(step.repeats):
+                r = run_application(bench, step.pressure_bar, step.speed_rpm, hold_s, render=level == 'signal')
+                t_meas = bench.read_disc_temperature_c()
+                p_meas, v_meas = r.pressure_bar, r.speed_rpm
+                runs.append(Run(source, run_id, k, r.start_s, r.end_s, p_meas, v_meas, t_meas))
+                if level == 'plant':
+                    for tone in r.tones:
+                        dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
+                        events.append(
+                            Event(
+                                source,
+                                'audio',
+                                tone.onset_s,
+                                tone.end_s,
+                                tone.frequency_hz,
+                                dba,
+                                1,
+                                run_id,
+                                k,
+                                tone.peak_spl_db,
+                                float('nan'),
+                                p_meas,
+                                v_meas,
+                                t_meas,
+                            )
                         )
-                    )
-            else:
-                pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
-                for e in detect_samples(pa, r.sample_rate_hz, channel='audio', unit='Pa', start_s=r.start_s).events:
-                    events.append(
-                        Event(
-                            source,
-                            e.channel,
-                            e.start_s,
-                            e.end_s,
-                            e.frequency_hz,
-                            e.peak_spl_dba,
-                            e.harmonic_order,
-                            run_id,
-                            k,
-                            e.peak_spl_db,
-                            e.prominence_db,
-                            p_meas,
-                            v_meas,
-                            t_meas,
-                        )
-                    )
-            k += 1
+                else:
+                    pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
+                    yield HeardApplication(pa, r.sample_rate_hz, r.start_s, source, run_id, k, p_meas, v_meas, t_meas)
+                k += 1
+
+    if level == 'plant':
+        for _ in rendered():
+            pass
+    else:
+        detect = batch.map_stream if batch is not None else lambda task, items: [task(i) for i in items]
+        for heard in detect(detect_application, rendered()):
+            events.extend(heard)
     return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
+
+
+@dataclass(frozen=True)
+class HeardApplication:
+    """One rendered application's microphone signal [Pa] and where its events belong (a detection task)."""
+
+    pressure_pa: NDArray[np.float64]
+    sample_rate_hz: float
+    start_s: float
+    source: str
+    run_id: str
+    step_index: int
+    pressure_bar: float
+    speed_rpm: float
+    disc_temperature_c: float
+
+
+def detect_application(heard: HeardApplication) -> list[Event]:
+    """The squeal detector's events of one rendered application, as the gap diagnosis's events."""
+    from gap_diagnosis.inputs import Event
+    from squeal_detector.detector import detect_samples
+
+    found = detect_samples(heard.pressure_pa, heard.sample_rate_hz, channel='audio', unit='Pa', start_s=heard.start_s)
+    return [
+        Event(
+            heard.source,
+            e.channel,
+            e.start_s,
+            e.end_s,
+            e.frequency_hz,
+            e.peak_spl_dba,
+            e.harmonic_order,
+            heard.run_id,
+            heard.step_index,
+            e.peak_spl_db,
+            e.prominence_db,
+            heard.pressure_bar,
+            heard.speed_rpm,
+            heard.disc_temperature_c,
+        )
+        for e in found.events
+    ]
 
 
 def cea_truth(effects: Mapping[str, float], truth_path: Path | None = None) -> object:
@@ -215,7 +260,13 @@ def run(args: argparse.Namespace) -> int:
                     from brake_bench_drivers.plant.truth import load_truth
 
                     model = load_truth(args.truth)
-                campaign = plant_campaign(steps, seed=args.seed, truth=model, level=args.level, hold_s=args.hold_s)
+                from brake_bench.batch import Batch, batch_options
+
+                options = batch_options(args).for_tasks(sum(s.repeats for s in steps) if args.level == 'signal' else 1)
+                with Batch(options) as batch:
+                    campaign = plant_campaign(
+                        steps, seed=args.seed, truth=model, level=args.level, hold_s=args.hold_s, batch=batch
+                    )
             except DriverError as exc:
                 raise CeaError(str(exc)) from exc
     except CeaError as exc:
