@@ -29,6 +29,8 @@ class AnalysisJob:
     sensitivity_mv_per_g: float | None = None
     quiet: bool = False
     """No damage lines on stderr (they are in the analysis either way)."""
+    spectrograms: bool = True
+    """Send the spectrograms back (only plots draw them; without, a result is a fraction of the bytes)."""
 
     def detector_options(self) -> dict[str, object]:
         """Everything that decides the analysis's result (what a dataset keys its re-run check on)."""
@@ -77,6 +79,8 @@ def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = N
     except (BenchError, OSError) as exc:
         text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
         return AnalysisOutcome(path, error=text)
+    if not job.spectrograms:
+        analysis.spectrograms = {}
     return AnalysisOutcome(path, analysis)
 
 

@@ -335,7 +335,15 @@ def run(args: argparse.Namespace) -> int:
         check_out_dir(args.out)
     channels = tuple(c.strip() for c in args.channels.split(',') if c.strip())
     jobs = [
-        AnalysisJob(path, settings, channels, args.sensitivity_mv_per_pa, args.sensitivity_mv_per_g, args.quiet)
+        AnalysisJob(
+            path,
+            settings,
+            channels,
+            args.sensitivity_mv_per_pa,
+            args.sensitivity_mv_per_g,
+            args.quiet,
+            spectrograms=args.out is not None and not args.no_plots,
+        )
         for path in args.inputs
     ]
     archive = None
