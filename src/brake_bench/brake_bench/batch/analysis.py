@@ -6,6 +6,7 @@ does not stop an archive's analysis (its intact neighbours are kept).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -94,7 +95,7 @@ def analyse_all(
     if batch.options.in_process and on_share is not None:
         outcomes = []
         for i, job in enumerate(jobs):
-            outcomes.append(analyse_input(job, lambda share, i=i: on_share(i, share)))
+            outcomes.append(analyse_input(job, functools.partial(on_share, i)))
             if on_result is not None:
                 on_result(i, outcomes[-1])
         return outcomes

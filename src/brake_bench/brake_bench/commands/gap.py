@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from brake_bench.batch import BatchOptions
@@ -217,7 +217,7 @@ def _measured_campaign(args: argparse.Namespace, measured: list[Path], tolerance
         raise BenchError(msg)
     from brake_bench.dataset.campaign import campaign_from_dataset
 
-    filters = {
+    filters: dict[str, Any] = {
         'campaign': _choice(args.campaign),
         'date': _dates(args.date),
         'pad_set': _choice(args.pad_set),

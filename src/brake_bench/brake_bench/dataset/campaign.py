@@ -54,7 +54,7 @@ def campaign_from_dataset(
     """The filtered applications (runs, each with its pad set) and sound events of a dataset, as a Campaign."""
     from gap_diagnosis.inputs import Event, Run, build_campaign
 
-    filters = {'campaign': campaign, 'date': date, 'pad_set': pad_set}
+    filters: dict[str, Any] = {'campaign': campaign, 'date': date, 'pad_set': pad_set}
     apps = load_table(root, 'applications', **filters)
     if apps.empty:
         chosen = ', '.join(f'{k} {v}' for k, v in filters.items() if v is not None) or 'no filter'

@@ -69,7 +69,8 @@ def audio_signals(path: Path, options: dict[str, object]) -> dict[str, Signal]:
     except Exception as exc:
         msg = f'{path}: cannot read as WAV/FLAC: {exc}'
         raise BenchError(msg) from exc
-    names = [str(c) for c in options.get('channels') or ['audio', 'vibration']][: samples.shape[1]]
+    listed = options.get('channels')
+    names = [str(c) for c in (listed if isinstance(listed, list) else ['audio', 'vibration'])][: samples.shape[1]]
     times = np.arange(samples.shape[0]) / float(rate)
     out = {}
     for c, name in enumerate(names):
