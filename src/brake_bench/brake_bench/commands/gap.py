@@ -10,9 +10,9 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from brake_bench.batch import BatchOptions
     from gap_diagnosis.diagnosis import DiagnosisConfig
-    from gap_diagnosis.inputs import Campaign
+    from gap_diagnosis.inputs import MeasuredCampaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
-    from gap_diagnosis.simulation.campaign import Step
+    from gap_diagnosis.simulation.campaign import MatrixStep
     from gap_diagnosis.validation.validate import TrialResult, TrialSpec, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
@@ -203,7 +203,7 @@ def _diagnose(args: argparse.Namespace) -> int:
     return 0
 
 
-def _measured_campaign(args: argparse.Namespace, measured: list[Path], tolerance_rel: float) -> Campaign:
+def _measured_campaign(args: argparse.Namespace, measured: list[Path], tolerance_rel: float) -> MeasuredCampaign:
     """The measured campaign: from analysis folders / events.csv files, or from campaign datasets (filtered)."""
     from brake_bench.dataset.reader import is_dataset
     from brake_bench.errors import BenchError
@@ -305,7 +305,7 @@ def _validate(args: argparse.Namespace) -> int:
 def _signal_trials(
     args: argparse.Namespace,
     v: Validation,
-    steps: list[Step],
+    steps: list[MatrixStep],
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
@@ -338,10 +338,10 @@ def _signal_trials(
 
 
 def signal_trial(
-    spec: TrialSpec, steps: list[Step], solve: SolveFn, effects: dict[str, EffectInfo], config: DiagnosisConfig
+    spec: TrialSpec, steps: list[MatrixStep], solve: SolveFn, effects: dict[str, EffectInfo], config: DiagnosisConfig
 ) -> TrialResult:
     """One signal-level trial (a batch task): the plant renders the campaign, the detector hears it, diagnosed."""
-    from brake_bench.commands.sim_campaign import cea_truth, plant_campaign
+    from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
     from gap_diagnosis.validation.validate import run_trial
 
     campaign = plant_campaign(

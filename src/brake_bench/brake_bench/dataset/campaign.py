@@ -11,7 +11,7 @@ from brake_bench.dataset.reader import Choice, load_table
 from brake_bench.errors import BenchError
 
 if TYPE_CHECKING:
-    from gap_diagnosis.inputs import Campaign
+    from gap_diagnosis.inputs import MeasuredCampaign
 
 _RUN_REQUIRED = ('start_s', 'end_s', 'pressure_bar', 'speed_rpm', 'disc_temperature_c')
 
@@ -50,9 +50,10 @@ def campaign_from_dataset(
     campaign: Choice = None,
     date: str | tuple[str, str] | None = None,
     pad_set: Choice = None,
-) -> Campaign:
-    """The filtered applications (runs, each with its pad set) and sound events of a dataset, as a Campaign."""
-    from gap_diagnosis.inputs import Event, Run, build_campaign
+) -> MeasuredCampaign:
+    """The filtered applications (runs, each with its pad set) and sound events of a dataset, as a MeasuredCampaign."""
+    from gap_diagnosis.inputs import RecordedStep, build_campaign
+    from squeal_detector.offline.tables import EventRecord
 
     filters: dict[str, Any] = {'campaign': campaign, 'date': date, 'pad_set': pad_set}
     apps = load_table(root, 'applications', **filters)
@@ -69,7 +70,7 @@ def campaign_from_dataset(
                 msg = f'{root}: recording {row.source} application {row.step_index}: {field} is unknown (NaN)'
                 raise BenchError(msg)
         runs.append(
-            Run(
+            RecordedStep(
                 source=names[(row.source, row.recording_hash)],
                 run_id=row.run_id,
                 step_index=int(row.step_index),
@@ -84,7 +85,7 @@ def campaign_from_dataset(
     ev = load_table(root, 'events', **filters)
     ev = ev[ev['kind'] == 'sound']
     events = [
-        Event(
+        EventRecord(
             source=names.get((e.source, e.recording_hash), e.source),
             channel=e.channel,
             start_s=float(e.start_s),
