@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar='INPUT',
         help='rosbag2 recordings (bag or folder of split bags), MDF4 files (.mf4) and WAV/FLAC files',
     )
-    parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
+    parser.add_argument('--out', type=Path, default=None, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
         '--config',
         type=Path,
@@ -81,6 +81,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
+    from brake_bench.batch import add_batch_arguments
+    from brake_bench.dataset.options import add_dataset_arguments
+
+    add_batch_arguments(parser)
+    add_dataset_arguments(parser)
 
 
 def _settings(config: Path | None) -> Any:
@@ -95,29 +100,6 @@ def _settings(config: Path | None) -> Any:
         return DetectorSettings()
     params = read_params_file(path).get('squeal_detector', {}).get('ros__parameters', {})
     return DetectorSettings.from_parameters(params)
-
-
-class _Progress:
-    """Prints 'name: 42 %' to stderr at most every 2 s, for inputs that take long."""
-
-    def __init__(self, name: str, quiet: bool) -> None:
-        self.name = name
-        self.quiet = quiet
-        self.started = time.monotonic()
-        self.last = self.started
-
-    def __call__(self, share: float) -> None:
-        now = time.monotonic()
-        if self.quiet or now - self.last < _PROGRESS_PERIOD_S:
-            return
-        self.last = now
-        elapsed = now - self.started
-        eta = elapsed * (1.0 - share) / share if share > 0 else math.nan
-        print(
-            f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)',
-            file=sys.stderr,
-            flush=True,
-        )
 
 
 def _stamp_s(stamp: Any) -> float:
@@ -179,7 +161,7 @@ class ChunkMerger:
             self._flush(channel)
 
 
-def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, quiet: bool = False) -> Any:
+def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | None = None, quiet: bool = False) -> Any:
     """Analyse one bench recording split by split: every intact SignalChunk through the detector, split by step.
 
     A damaged split or chunk is named on stderr (one line each) and in the analysis (its span a gap); the steps
@@ -369,11 +351,42 @@ def check_out_dir(out: Path) -> None:
         raise BenchError(msg)
 
 
+def _analyse(jobs: list[Any], options: Any, quiet: bool) -> list[Any]:
+    """Every job's outcome in input order, on the batch the options say, with a progress bar."""
+    from bench_config.text import plural
+    from brake_bench.batch import Batch
+    from brake_bench.batch.analysis import analyse_all
+    from brake_bench.progress import Progress
+
+    with Progress('analyze', len(jobs), 'recording', quiet=quiet) as bar, Batch(options) as batch:
+        bar.say(f'analysing {len(jobs)} inputs in {options.describe()}')
+
+        def done(i: int, outcome: Any) -> None:
+            if options.in_process:
+                bar.set(i + 1.0)
+            else:
+                bar.advance()
+            a = outcome.analysis
+            if a is None:
+                bar.say(f'brake-bench analyze: {outcome.error}')
+                return
+            speed = a.duration_s / a.elapsed_s if a.elapsed_s > 0 else math.inf
+            squeals = sum(1 for e in a.sound_events if e.is_squeal)
+            applications = len(a.steps) or 1  # without run steps the recording is one application
+            bar.say(
+                f'  {outcome.path}: {a.duration_s:.1f} s in {a.elapsed_s:.2f} s ({speed:.0f}x real time): '
+                f'{plural(squeals, "squeal")}, {plural(applications, "brake application")}'
+            )
+
+        return analyse_all(jobs, batch, done, lambda i, share: bar.set(i + share))
+
+
 def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
+    from brake_bench.batch import batch_options
+    from brake_bench.batch.analysis import AnalysisJob
     from brake_bench.errors import BenchError
-    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file, uncalibrated_pcm
-    from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
+    from squeal_detector.offline.audiofile import uncalibrated_pcm
     from squeal_detector.offline.outputs import write_outputs
 
     settings = _settings(args.config)
@@ -384,7 +397,11 @@ def run(args: argparse.Namespace) -> int:
         if value is not None and not (0 < value < math.inf):
             msg = f'{option} = {value!r}: the sensitivity must be a positive, finite number of mV'
             raise BenchError(msg)
-    check_out_dir(args.out)
+    if args.out is None and args.dataset is None:
+        msg = 'give --out DIR, --dataset DIR or both'
+        raise BenchError(msg)
+    if args.out is not None:
+        check_out_dir(args.out)
     unscaled = uncalibrated_pcm(args.inputs, args.sensitivity_mv_per_pa)
     if unscaled:
         print(
@@ -394,66 +411,57 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
             flush=True,
         )
-    channels = [c.strip() for c in args.channels.split(',') if c.strip()]
+    channels = tuple(c.strip() for c in args.channels.split(',') if c.strip())
+    jobs = [
+        AnalysisJob(
+            path,
+            settings,
+            channels,
+            args.sensitivity_mv_per_pa,
+            args.sensitivity_mv_per_g,
+            args.quiet,
+            spectrograms=args.out is not None and not args.no_plots,
+        )
+        for path in args.inputs
+    ]
+    archive = None
+    if args.dataset is not None:
+        from brake_bench.dataset.writer import DatasetWriter
+
+        archive = DatasetWriter(args.dataset, campaign=args.campaign, pad_set=args.pad_set, date=args.date)
+        jobs, skipped = archive.new_jobs(jobs)
+        if skipped and not args.quiet:
+            print(f'{skipped} recordings already in {args.dataset} with these settings: skipped', file=sys.stderr)
+    outcomes = _analyse(jobs, batch_options(args).for_tasks(len(jobs)), args.quiet) if jobs else []
     analyses, failures = [], []
     seen: dict[str, int] = {}
-    for path in args.inputs:
-        progress = _Progress(path.name, args.quiet)
-        if not args.quiet:
-            print(f'analysing {path} ...', file=sys.stderr, flush=True)
-        try:
-            if not path.exists():
-                msg = f'{path}: no such file or folder'
-                raise BenchError(msg)
-            if is_audio_file(path):
-                analysis = analyze_audio_file(
-                    path,
-                    settings,
-                    channels=channels,
-                    sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
-                    sensitivity_mv_per_g=args.sensitivity_mv_per_g,
-                    progress=progress,
-                )
-            elif is_mdf4_file(path):
-                analysis = analyze_mdf4(path, settings, progress)
-            elif _is_bag(path):
-                analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
-            else:
-                msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
-                raise BenchError(msg)
-        except (BenchError, OSError) as exc:
-            text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
-            print(f'brake-bench analyze: {text}', file=sys.stderr, flush=True)
-            failures.append((str(path), text))
+    for outcome in outcomes:
+        if outcome.analysis is None:
+            failures.append((str(outcome.path), outcome.error))
             continue
+        analysis = outcome.analysis
         n = seen.get(analysis.source, 0)
         seen[analysis.source] = n + 1
         if n:
             analysis.source = f'{analysis.source}#{n + 1}'
         analyses.append(analysis)
-        if not args.quiet:
-            speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
-            from bench_config.text import plural
-
-            squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
-            applications = len(analysis.steps) or 1  # without run steps the recording is one application
-            print(
-                f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                f'{plural(squeals, "squeal")}, {plural(applications, "brake application")}',
-                file=sys.stderr,
-                flush=True,
-            )
-    if not analyses:
-        msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
-        raise BenchError(msg)
-    try:
-        header = _header(analyses, args)
-        spectrogram = _spectrogram_settings(args.spectrogram_db)
-    except ValueError as exc:
-        raise BenchError(str(exc)) from None
-    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots, header=header, spectrogram=spectrogram)
-    print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
+    if archive is not None:
+        written = archive.append(outcomes, jobs)
+        print(f'added {written} recordings to the dataset {args.dataset}')
     damaged = [a.source for a in analyses if any(d.lost for d in a.damage)]
+    if args.out is not None and (analyses or archive is None or failures):
+        if not analyses:
+            msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
+            raise BenchError(msg)
+        try:
+            header = _header(analyses, args)
+            spectrogram = _spectrogram_settings(args.spectrogram_db)
+        except ValueError as exc:
+            raise BenchError(str(exc)) from None
+        files = write_outputs(
+            analyses, args.out, failures, plots=not args.no_plots, header=header, spectrogram=spectrogram
+        )
+        print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
     if damaged:
         print(
             f'brake-bench analyze: data lost in {", ".join(damaged)}: the damage is named above and in the report',
