@@ -22,6 +22,7 @@ COMMANDS: dict[str, str] = {
     'cea': 'brake_bench.commands.cea',
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
+    'ema': 'brake_bench.commands.ema',
 }
 
 
