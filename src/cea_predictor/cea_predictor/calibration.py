@@ -1,6 +1,6 @@
 """Calibration of the model's contact and caliper parameters on the thesis (2-bar assembly test, baseline CEA).
 
-`python -m cea_predictor.calibration` searches the parameters marked [cal] in config/cea/brake_model.yaml
+`python -m cea_predictor.calibration` searches the parameters marked [cal] in config/brakes/thesis_lcv.yaml
 (bounded, derivative-free) and prints the calibrated values and the residual of each target, to be copied into the
 model file. The objective also holds the trends of thesis chapter 6 (pressure window, pad sets, slots) as soft
 constraints; which targets are calibrated and which are then predictions is documented in docs/cea.md.
@@ -153,7 +153,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the calibration and print the values and residuals."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--model', type=Path, default=default_model_path())
-    parser.add_argument('--thesis', type=Path, default=default_model_path().with_name('thesis.yaml'))
+    parser.add_argument('--thesis', type=Path, default=default_model_path().parents[1] / 'cea' / 'thesis.yaml')
     parser.add_argument('--maxiter', type=int, default=30)
     parser.add_argument('--popsize', type=int, default=8)
     parser.add_argument('--seed', type=int, default=1)

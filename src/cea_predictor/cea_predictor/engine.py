@@ -68,7 +68,7 @@ class CeaResult:
 
 @lru_cache(maxsize=4)
 def default_model() -> BrakeModel:
-    """The repository's model (config/cea/brake_model.yaml), loaded once."""
+    """The repository's model (config/brakes/thesis_lcv.yaml), loaded once."""
     return BrakeModel.load()
 
 
@@ -171,7 +171,7 @@ def solve(
     Args:
         conditions: the operating point and pad design.
         effects: effect name -> physical parameter value (see effects.EFFECTS); None/absent = baseline.
-        model: the model (default: config/cea/brake_model.yaml).
+        model: the model (default: config/brakes/thesis_lcv.yaml).
         method: 'auto' (default: the eigenproblem of K when there is no damping, which is then exact, else the
             state-space form), 'exact' (always the state-space form) or 'modal' (K's eigenbasis with damping
             coupled within frequency clusters: faster with damping, error second order in the damping coupling).

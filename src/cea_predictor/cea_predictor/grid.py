@@ -19,7 +19,7 @@ DEFAULT_AXES: dict[str, list[float]] = {
 
 def default_table_path() -> Path:
     """config/cea/tables/baseline.npz: the table the predictor node loads by default."""
-    return default_model_path().parent / 'tables' / 'baseline.npz'
+    return default_model_path().parents[1] / 'cea' / 'tables' / 'baseline.npz'
 
 
 def parse_axis(text: str) -> list[float]:

@@ -2,7 +2,7 @@
 
 Coordinates are mass-normalised component modes (unit modal mass), so the model is M = I,
 C(speed) q' and K(pressure, mu, temperature, pad set, slot) q with a non-symmetric friction part. The derivation is
-in docs/cea.md; every parameter comes from config/cea/brake_model.yaml.
+in docs/cea.md; every parameter comes from a brake model file (config/brakes/*.yaml).
 """
 
 from __future__ import annotations
@@ -30,14 +30,17 @@ RPM_TO_RAD_S = TWO_PI / 60.0
 SIDES = {'outer': 1.0, 'inner': -1.0}  # outer pad on the +z (outboard) disc face, inner pad on the -z face
 
 
+DEFAULT_BRAKE = 'thesis_lcv.yaml'  # the brake of config/brakes/ used when no --model is given
+
+
 def default_model_path() -> Path:
-    """The model parameter file of this repository (config/cea/brake_model.yaml)."""
+    """The default brake model file of this repository (config/brakes/thesis_lcv.yaml)."""
     here = Path(__file__).resolve()
     for parent in here.parents:
-        candidate = parent / 'config' / 'cea' / 'brake_model.yaml'
+        candidate = parent / 'config' / 'brakes' / DEFAULT_BRAKE
         if candidate.is_file():
             return candidate
-    msg = f'config/cea/brake_model.yaml not found above {here}'
+    msg = f'config/brakes/{DEFAULT_BRAKE} not found above {here}'
     raise CeaError(msg)
 
 
@@ -83,7 +86,7 @@ class BrakeModel:
         """Build the geometry-dependent (condition-independent) parts of the model.
 
         Args:
-            params: the parsed model file (config/cea/brake_model.yaml).
+            params: the parsed brake model file (config/brakes/*.yaml).
             max_frequency_hz: keep component modes up to this frequency (default: the file's max_frequency_hz).
             extra_nodal_diameters: add this many ND doublets above the measured ones (frequencies from the
                 file's nd_law_exponent), for convergence studies.
@@ -102,14 +105,21 @@ class BrakeModel:
 
     @classmethod
     def load(cls, path: str | Path | None = None, **kwargs: Any) -> BrakeModel:
-        """Load the model from its YAML file (default: config/cea/brake_model.yaml)."""
+        """Load the model from its YAML file (default: config/brakes/thesis_lcv.yaml)."""
         path = Path(path) if path is not None else default_model_path()
         try:
             params = yaml.safe_load(path.read_text())
         except (OSError, yaml.YAMLError) as exc:
             msg = f'cannot read model file {path}: {exc}'
             raise CeaError(msg) from exc
-        model = cls(params, **kwargs)
+        if not isinstance(params, dict):
+            msg = f'{path}: not a brake model file (a YAML mapping)'
+            raise CeaError(msg)
+        try:
+            model = cls(params, **kwargs)
+        except (KeyError, TypeError, ValueError) as exc:
+            msg = f'{path}: missing or malformed field {exc}'
+            raise CeaError(msg) from exc
         model.source = str(path)
         return model
 

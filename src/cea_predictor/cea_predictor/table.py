@@ -311,7 +311,7 @@ def sweep(
         pad_set: friction-material set of the whole table ('A'..'D').
         slot: pad slot design of the whole table ('none', 'center', 'double').
         effects: effects applied at every point (None = the baseline, as the predictor uses).
-        model: the model (default: config/cea/brake_model.yaml).
+        model: the model (default: config/brakes/thesis_lcv.yaml).
         progress: called with (points done, points total) after each chunk.
         chunk: points per stacked solve.
     """

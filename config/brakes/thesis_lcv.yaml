@@ -1,9 +1,11 @@
-# Reduced-order model of the thesis's brake (light commercial vehicle, sliding caliper, grey cast iron disc).
-# Read by cea_predictor.model.BrakeModel; derivation and meaning in docs/cea.md.
+# Brake model file of the thesis's brake (light commercial vehicle, sliding caliper, grey cast iron disc): one file
+# per brake (config/brakes/), read by cea_predictor.model.BrakeModel; derivation and meaning in docs/cea.md, how to
+# build one for another brake from its EMA (`brake-bench model calibrate`) in docs/ema.md.
 # Every value says where it comes from: [EMA] thesis chapter 3 tables, [T4.1] thesis Table 4.1,
 # [geom] estimated geometry of an LCV brake (not in the thesis), [cal] calibrated (docs/cea.md, section Calibration).
 format: brake-bench-cea-model
 version: 1
+name: thesis LCV brake (sliding caliper, grey cast iron disc)
 reference: {pressure_bar: 4.0, speed_rpm: 45.0, mu: 0.4, disc_temperature_c: 35.0}   # thesis baseline CEA
 max_frequency_hz: 10000.0         # component modes kept in the subspace (the thesis's CEA range)
 piston_area_m2: 2.29e-3           # [geom] 54 mm piston: clamp force = pressure x area
