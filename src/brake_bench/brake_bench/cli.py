@@ -23,6 +23,7 @@ COMMANDS: dict[str, str] = {
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
     'ema': 'brake_bench.commands.ema',
+    'model': 'brake_bench.commands.model',
 }
 
 

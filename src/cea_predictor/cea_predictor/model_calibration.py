@@ -125,6 +125,15 @@ def match_component(component: str, test: EmaModes, model: list[ComponentMode]) 
     return pairs
 
 
+def _label(path: str) -> str:
+    """'caliper mode 4' for caliper.modes_hz.3, 'disc other mode 1' for disc.other_modes_hz.0, 'pad torsion'."""
+    parts = path.split('.')
+    if parts[-1].isdigit():
+        kind = 'other mode' if parts[1] == 'other_modes_hz' else 'mode'
+        return f'{parts[0]} {kind} {int(parts[-1]) + 1}'
+    return f'{parts[0]} {parts[-1]}'
+
+
 def _component_step(params: dict[str, Any], tests: Mapping[str, EmaModes], rows: list[CorrelationRow]) -> None:
     damping = params.setdefault('damping_ratios', {})
     for component in COMPONENTS:
@@ -138,7 +147,7 @@ def _component_step(params: dict[str, Any], tests: Mapping[str, EmaModes], rows:
             z = float(test.damping_ratios[i])
             if math.isfinite(z):
                 damping[m.path] = z
-            label = f'disc {m.nodal_diameters}ND' if m.nodal_diameters else m.path.replace('.modes_hz.', ' mode ')
+            label = f'disc {m.nodal_diameters}ND' if m.nodal_diameters else _label(m.path)
             rows.append(CorrelationRow('component', label, f, f, None, m.path))
 
 

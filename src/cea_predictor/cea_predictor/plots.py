@@ -7,6 +7,7 @@ from pathlib import Path
 
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.engine import CeaResult, solve_many
+from cea_predictor.model import BrakeModel
 
 SQUEAL_WINDOW_HZ = (3300.0, 3800.0)
 
@@ -112,16 +113,16 @@ def comparison(results: Sequence[CeaResult], names: Sequence[str], title: str, p
     return path
 
 
-def thesis_figures(out: Path) -> list[Path]:
-    """The five thesis figures from the engine, written as PNG files into out."""
+def thesis_figures(out: Path, model: BrakeModel | None = None) -> list[Path]:
+    """The five thesis figures from the engine (on model, default the thesis brake), written as PNG files into out."""
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    base = solve_many([OperatingConditions(4.0, 45.0, 0.4)])[0]
+    base = solve_many([OperatingConditions(4.0, 45.0, 0.4)], model=model)[0]
     paths.append(complex_plane(base, out / 'fig5_8_complex_plane.png'))
     mus = [0.2, 0.3, 0.4, 0.5, 0.6]
     paths.append(
         unstable_vs(
-            solve_many([OperatingConditions(4.0, 45.0, u) for u in mus]),
+            solve_many([OperatingConditions(4.0, 45.0, u) for u in mus], model=model),
             mus,
             'friction coefficient mu [-]',
             'Unstable modes vs mu (4 bar, 45 rpm)',
@@ -131,7 +132,7 @@ def thesis_figures(out: Path) -> list[Path]:
     ps = [2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0]
     paths.append(
         unstable_vs(
-            solve_many([OperatingConditions(p, 45.0, 0.4) for p in ps]),
+            solve_many([OperatingConditions(p, 45.0, 0.4) for p in ps], model=model),
             ps,
             'brake-line pressure [bar]',
             'Unstable modes vs pressure (mu 0.4, 45 rpm)',
@@ -141,7 +142,7 @@ def thesis_figures(out: Path) -> list[Path]:
     sets = ['A', 'B', 'C', 'D']
     paths.append(
         comparison(
-            solve_many([OperatingConditions(4.0, 45.0, 0.4, pad_set=s) for s in sets]),
+            solve_many([OperatingConditions(4.0, 45.0, 0.4, pad_set=s) for s in sets], model=model),
             [f'set {s}' for s in sets],
             'Friction-material parameter sets (4 bar, 45 rpm, mu 0.4)',
             out / 'fig6_2_pad_sets.png',
@@ -150,7 +151,7 @@ def thesis_figures(out: Path) -> list[Path]:
     slots = ['none', 'center', 'double']
     paths.append(
         comparison(
-            solve_many([OperatingConditions(4.0, 80.0, 0.6, slot=s) for s in slots]),
+            solve_many([OperatingConditions(4.0, 80.0, 0.6, slot=s) for s in slots], model=model),
             ['baseline', 'centre slot', 'double slot'],
             'Pad slots (4 bar, 80 rpm, mu 0.6)',
             out / 'fig6_4_slots.png',

@@ -39,6 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sw.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
     sw.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... applied at every point')
     sw.add_argument('--out', type=Path, default=None, help='table file (default config/cea/tables/baseline.npz)')
+    sw.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
     q.add_argument('--pressure-bar', type=float, required=True)
     q.add_argument('--speed-rpm', type=float, required=True)
@@ -50,6 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     q.add_argument('--table', type=Path, default=None, help='look up this table instead of solving')
     q.add_argument('--all', action='store_true', help='list every mode, not only the unstable ones')
     q.add_argument('--json', action='store_true', help='print JSON')
+    q.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     im = sub.add_parser('import', help='build a table from Abaqus .dat complex eigenvalue output (manifest CSV)')
     im.add_argument(
         '--manifest', type=Path, required=True, help='CSV: file,pressure_bar,speed_rpm,mu,disc_temperature_c'
@@ -57,6 +59,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     im.add_argument('--out', type=Path, required=True, help='table file to write')
     pl = sub.add_parser('plot', help='the thesis figures 5.8, 5.9, 6.1, 6.2, 6.4 from the engine, as PNG')
     pl.add_argument('--out', type=Path, required=True, help='output directory')
+    pl.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
 
 
 def _mode_dict(m) -> dict[str, float | str]:
@@ -77,6 +80,13 @@ def _print_modes(modes, header: str) -> None:
             f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
             f'{m.disc_participation:10.2f}  {m.label}'
         )
+
+
+def _model(args: argparse.Namespace):
+    """The --model brake file loaded, or None for the default brake."""
+    from cea_predictor.model import BrakeModel
+
+    return BrakeModel.load(args.model) if getattr(args, 'model', None) is not None else None
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -107,7 +117,8 @@ def _sweep(args: argparse.Namespace) -> int:
             flush=True,
         )
 
-    table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
+    model = _model(args)
+    table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress, model=model)
     path = table.save(args.out or default_table_path())
     print(
         f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
@@ -150,10 +161,10 @@ def _query(args: argparse.Namespace) -> int:
     from cea_predictor.conditions import OperatingConditions
     from cea_predictor.engine import default_model, solve
 
-    default_model()  # load the model first: solve_ms is the solve alone
+    model = _model(args) or default_model()  # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)
     t0 = time.perf_counter()
-    result = solve(c, args.effects or None)
+    result = solve(c, args.effects or None, model=model)
     ms = (time.perf_counter() - t0) * 1e3
     modes = result.modes if args.all else result.unstable
     if args.json:
@@ -196,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
             return 0
         from cea_predictor.plots import thesis_figures
 
-        for p in thesis_figures(args.out):
+        for p in thesis_figures(args.out, _model(args)):
             print(p)
         return 0
     except (CeaError, ValueError) as exc:

@@ -9,7 +9,7 @@ HELP = 'Experimental modal analysis: FRFs from hammer hits (UFF 58, WAV/FLAC, CS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Register analyze."""
+    """Register analyze and simulate."""
     sub = parser.add_subparsers(dest='ema_action', metavar='ACTION', required=True)
     a = sub.add_parser('analyze', help='FRFs and modes of hammer-test files -> modes.csv, frf.npz, plots, report.md')
     a.add_argument('inputs', nargs='+', type=Path, metavar='INPUT', help='.uff/.unv (58), .wav/.flac, .csv')
@@ -20,13 +20,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     a.add_argument('--estimator', choices=['H1', 'H2'], default='H1')
     a.add_argument('--pretrigger-s', type=float, default=0.005, help='kept before the trigger [s]')
     a.add_argument('--exponential-end', type=float, default=0.01, help='exponential window at record end (1 = off)')
+    s = sub.add_parser('simulate', help='simulated hammer tests of a brake model file (UFF 58 + WAV per test)')
+    s.add_argument('--model', type=Path, default=None, help='brake model file (default: the thesis brake)')
+    s.add_argument('--pressure-bar', type=float, default=2.0, help='brake pressure of the assembly test')
+    s.add_argument('--out', type=Path, required=True, help='output directory (one folder per test)')
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the analysis and write its files."""
     from brake_bench.cli import exit_code
 
-    return exit_code('ema', lambda: _analyze(args))
+    return exit_code('ema', lambda: _analyze(args) if args.ema_action == 'analyze' else _simulate(args))
+
+
+def _simulate(args: argparse.Namespace) -> None:
+    from cea_predictor.hammer_campaign import write_tests
+    from cea_predictor.model import BrakeModel
+
+    model = BrakeModel.load(args.model)
+    for name, path in write_tests(model.params, args.out, args.pressure_bar).items():
+        print(f'{name}: {path} (and .wav with its .channels.yaml)')
 
 
 def _analyze(args: argparse.Namespace) -> None:
@@ -43,6 +56,11 @@ def _analyze(args: argparse.Namespace) -> None:
     st = StabilitySettings(lower_hz=args.lower_hz, upper_hz=args.upper_hz, max_order=args.max_order)
     result = analyze(args.inputs, fs, st)
     write_all(result, args.out)
+    points = args.inputs[0].with_name('points.yaml')
+    if points.is_file():  # the disc angles of the points travel with the modes (read by `model calibrate`)
+        import shutil
+
+        shutil.copy(points, args.out / 'points.yaml')
     f = result.frfs
     print(f'{len(f.hits_used)} hits averaged, {len(f.rejected)} rejected')
     for r in f.rejected:
