@@ -8,7 +8,6 @@ with the same parameter file, and the whole graph is shut down when any node die
 from __future__ import annotations
 
 import importlib.util
-import os
 import re
 import signal
 import subprocess
@@ -22,6 +21,8 @@ from typing import IO, Any
 
 import yaml
 
+from bench_config import config_path
+from bench_config.files import read_text
 from brake_bench.errors import BenchError
 
 BRINGUP_SECTION = 'brake_bench_up'
@@ -53,7 +54,7 @@ def read_params_file(path: Path) -> dict[str, Any]:
         msg = f'{path}: config file not found'
         raise BenchError(msg)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(read_text(path, 'parameter file'))
     except yaml.YAMLError as exc:
         msg = f'{path}: not valid YAML: {exc}'
         raise BenchError(msg) from exc
@@ -274,6 +275,5 @@ class Graph:
 
 
 def default_config_path() -> Path:
-    """config/bench.yaml of the workspace (BRAKE_BENCH_ROOT set by scripts/env.sh), else of the working directory."""
-    root = os.environ.get('BRAKE_BENCH_ROOT')
-    return (Path(root) if root else Path.cwd()) / 'config' / 'bench.yaml'
+    """config/bench.yaml of the workspace (bench_config.config_dir's resolution order)."""
+    return config_path('bench.yaml')

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from bench_config import config_path
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.engine import CeaResult, Mode, solve
 from cea_predictor.model import BrakeModel, default_model_path
@@ -153,7 +154,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the calibration and print the values and residuals."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--model', type=Path, default=default_model_path())
-    parser.add_argument('--thesis', type=Path, default=default_model_path().parents[1] / 'cea' / 'thesis.yaml')
+    parser.add_argument('--thesis', type=Path, default=config_path('cea', 'thesis.yaml'))
     parser.add_argument('--maxiter', type=int, default=30)
     parser.add_argument('--popsize', type=int, default=8)
     parser.add_argument('--seed', type=int, default=1)

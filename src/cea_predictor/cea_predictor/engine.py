@@ -72,6 +72,12 @@ def default_model() -> BrakeModel:
     return BrakeModel.load()
 
 
+@lru_cache(maxsize=8)
+def model_from_file(path: str) -> BrakeModel:
+    """A brake model file (`--model PATH`) loaded once per process."""
+    return BrakeModel.load(path)
+
+
 def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float]) -> Scalars:
     """The per-condition numbers of the model after applying the pad set, the temperature and the active effects."""
     pad = model.params['pad']

@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
+from bench_config import config_path
 from cea_predictor import shapes
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.errors import CeaError
@@ -35,13 +36,7 @@ DEFAULT_BRAKE = 'thesis_lcv.yaml'  # the brake of config/brakes/ used when no --
 
 def default_model_path() -> Path:
     """The default brake model file of this repository (config/brakes/thesis_lcv.yaml)."""
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        candidate = parent / 'config' / 'brakes' / DEFAULT_BRAKE
-        if candidate.is_file():
-            return candidate
-    msg = f'config/brakes/{DEFAULT_BRAKE} not found above {here}'
-    raise CeaError(msg)
+    return config_path('brakes', DEFAULT_BRAKE)
 
 
 @dataclass(frozen=True)

@@ -13,16 +13,17 @@ import numpy as np
 import pytest
 import yaml
 
+from bench_config import config_path
 from cea_predictor.brake_modes import component_modes
 from cea_predictor.calibration import get_path, set_path
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.engine import solve
 from cea_predictor.errors import CeaError
-from cea_predictor.model import BrakeModel, default_model_path
+from cea_predictor.model import BrakeModel
 from cea_predictor.model_calibration import EmaModes, calibrate
 
 DATA = Path(__file__).parent / 'data'
-THESIS = yaml.safe_load((default_model_path().parents[1] / 'cea' / 'thesis.yaml').read_text())
+THESIS = yaml.safe_load(config_path('cea', 'thesis.yaml').read_text())
 BASELINE = OperatingConditions(4.0, 45.0, 0.4)
 
 

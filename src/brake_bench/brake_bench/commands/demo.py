@@ -9,6 +9,7 @@ the sim-to-real gap diagnosis to the report, and prints where everything is.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from pathlib import Path
 
@@ -50,8 +51,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=900.0,
         help='give up (stop the run) after this much wall time [s] (default: %(default)s)',
     )
+    parser.add_argument(
+        '--model',
+        type=Path,
+        default=None,
+        help='brake model file of the simulated bench and the predictor (default: thesis)',
+    )
     parser.add_argument('--no-analysis', action='store_true', help='record only; skip analysis and report')
     parser.add_argument('--verbose', action='store_true', help="copy every node's output to the console")
+
+
+def _model_overrides(model: Path, out: Path) -> dict[str, dict[str, str]]:
+    """Node parameters that put the simulated bench's truth and the predictor on another brake model file."""
+    import yaml
+
+    from brake_bench_drivers.plant.truth import default_truth_path
+    from cea_predictor.model import BrakeModel
+
+    path = model.expanduser().resolve()
+    BrakeModel.load(path)  # refuse a bad file before any node starts
+    truth = yaml.safe_load(default_truth_path().read_text())
+    truth['model'] = 'cea_engine'
+    truth.setdefault('cea_engine', {})['brake_model'] = str(path)
+    out.mkdir(parents=True, exist_ok=True)
+    truth_file = out / 'truth.yaml'
+    truth_file.write_text(yaml.safe_dump(truth, sort_keys=False))
+    return {'bench_drivers': {'truth_path': str(truth_file)}, 'cea_predictor': {'model_path': str(path)}}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,22 +87,22 @@ def run(args: argparse.Namespace) -> int:
 
     from brake_bench.bringup import Graph, load_bringup
     from brake_bench.campaign.session import BenchSession, prepare_params, recording_summary
-    from brake_bench.errors import BenchError
+    from brake_bench.errors import BenchError, BenchFailedError
 
     wall0 = time.monotonic()
     out: Path = args.out.expanduser().resolve()
-    if out.exists() and any(out.iterdir()):
-        print(f'brake-bench demo: {out} exists and is not empty; choose a new --out', file=sys.stderr)
-        return 2
-    if args.rate < 0:
-        print(f'brake-bench demo: --rate must be >= 0, got {args.rate}', file=sys.stderr)
-        return 2
-    try:
-        params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed)
-        config = load_bringup(params)
-    except BenchError as exc:
-        print(f'brake-bench demo: {exc}', file=sys.stderr)
-        return 2
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        msg = f'{out} exists and is not an empty folder; choose a new --out'
+        raise BenchError(msg)
+    if not (0 <= args.rate < math.inf):
+        msg = f'--rate must be a finite number >= 0, got {args.rate}'
+        raise BenchError(msg)
+    if not (0 < args.timeout_s < math.inf):
+        msg = f'--timeout-s must be a finite number of seconds > 0, got {args.timeout_s}'
+        raise BenchError(msg)
+    overrides = _model_overrides(args.model, out) if args.model is not None else None
+    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed, overrides=overrides)
+    config = load_bringup(params)
     for name, module in skipped:
         print(f'brake-bench demo: node {name} ({module}) is not installed: running without it')
 
@@ -100,11 +125,8 @@ def run(args: argparse.Namespace) -> int:
         missing = graph.wait_ready(session.nodes_up, config.startup_timeout_s + 20.0)
         if missing or graph.dead():
             dead = ', '.join(f'{p.spec.name} (exit {p.returncode}, log {p.log_path})' for p in graph.dead())
-            print(
-                f'brake-bench demo: graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}',
-                file=sys.stderr,
-            )
-            return 1
+            msg = f'graph did not come up: missing {", ".join(missing) or "-"}; dead {dead or "-"}'
+            raise BenchFailedError(msg)
         final = session.run_matrix(
             args.matrix,
             run_id=f'demo_{time.strftime("%Y%m%d_%H%M%S")}',
@@ -114,9 +136,6 @@ def run(args: argparse.Namespace) -> int:
             log=lambda line: print(line, flush=True),
         )
         time.sleep(1.0)  # the recorder receives the last messages
-    except BenchError as exc:
-        print(f'brake-bench demo: {exc}', file=sys.stderr)
-        return 1
     finally:
         session.close()
         codes = graph.stop()

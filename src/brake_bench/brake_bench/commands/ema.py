@@ -27,10 +27,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the analysis and write its files."""
-    from brake_bench.cli import exit_code
-
-    return exit_code('ema', lambda: _analyze(args) if args.ema_action == 'analyze' else _simulate(args))
+    """Run the chosen action (errors become one line and exit 2 in the CLI's main)."""
+    if args.ema_action == 'analyze':
+        _analyze(args)
+    else:
+        _simulate(args)
+    return 0
 
 
 def _simulate(args: argparse.Namespace) -> None:

@@ -25,10 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the calibration."""
-    from brake_bench.cli import exit_code
-
-    return exit_code('model', lambda: _calibrate(args))
+    """Run the calibration (errors become one line and exit 2 in the CLI's main)."""
+    _calibrate(args)
+    return 0
 
 
 def _calibrate(args: argparse.Namespace) -> None:

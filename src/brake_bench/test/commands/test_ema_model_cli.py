@@ -7,12 +7,12 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from bench_config import config_path
 from brake_bench.cli import main
-from cea_predictor.model import default_model_path
 from modal_analysis import uff
 from modal_analysis.sim import HammerSettings, ModalSystem, hammer_test
 
-THESIS = yaml.safe_load((default_model_path().parents[1] / 'cea' / 'thesis.yaml').read_text())
+THESIS = yaml.safe_load(config_path('cea', 'thesis.yaml').read_text())
 
 
 def test_ema_analyze_writes_modes_and_plots(tmp_path: Path, capsys) -> None:

@@ -2,6 +2,7 @@
 
 Parameters (config/bench.yaml, section cea_predictor):
   table_path (str): CEA table file; '' = config/cea/tables/baseline.npz (swept at start-up if it is missing).
+  model_path (str): brake model file; '' = the thesis brake. With no table_path, the default grid is swept on it.
   mu (float): friction coefficient of the live predictions; NaN = the table's default (0.4).
   publish_stale (bool): also predict for operating points flagged stale (default false: they are skipped).
 """
@@ -72,11 +73,14 @@ class PredictorNode(Node):
     def __init__(self) -> None:
         super().__init__('cea_predictor')
         self.declare_parameter('table_path', '')
+        self.declare_parameter('model_path', '')
         self.declare_parameter('mu', math.nan)
         self.declare_parameter('publish_stale', False)
         self.mu = float(self.get_parameter('mu').value)
         self.publish_stale = bool(self.get_parameter('publish_stale').value)
-        self.table = self._load(str(self.get_parameter('table_path').value))
+        self.table = self._load(
+            str(self.get_parameter('table_path').value), str(self.get_parameter('model_path').value)
+        )
         self.get_logger().info(
             f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, {self.table.shape[4]} modes per point'
         )
@@ -85,7 +89,12 @@ class PredictorNode(Node):
         self.create_subscription(OperatingPoint, Topics.OPERATING_POINT, self._on_operating_point, QOS_EVENTS)
         self.create_service(QueryCea, Topics.CEA_QUERY, self._on_query)
 
-    def _load(self, path_text: str) -> CeaTable:
+    def _load(self, path_text: str, model_text: str = '') -> CeaTable:
+        if model_text and not path_text:
+            from cea_predictor.model import BrakeModel
+
+            self.get_logger().info(f'sweeping the default grid on the brake model {model_text}')
+            return sweep(DEFAULT_AXES, model=BrakeModel.load(model_text))
         path = Path(path_text) if path_text else default_table_path()
         if path.is_file():
             return CeaTable.load(path)
@@ -123,7 +132,7 @@ class PredictorNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run the predictor node until SIGINT/SIGTERM."""
-    return run_node(PredictorNode, args, name='cea_predictor', config_errors=(CeaError,))
+    return run_node(PredictorNode, args, name='cea_predictor')
 
 
 if __name__ == '__main__':
