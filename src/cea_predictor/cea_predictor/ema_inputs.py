@@ -53,8 +53,9 @@ def read_test_modes(where: Path) -> EmaModes:
 
 
 def read_components(folder: Path) -> dict[str, EmaModes]:
-    """Component EMAs under a folder: <component>/modes.csv or <component>.csv for disc, pad, caliper, carrier."""
+    """Component modes under a folder: <component>/modes.csv, <component>.csv, or FE <component>.dat / .f06."""
     from cea_predictor.brake_modes import COMPONENTS
+    from cea_predictor.fe_modes import read_fe_frequencies
 
     out = {}
     for c in COMPONENTS:
@@ -62,8 +63,17 @@ def read_components(folder: Path) -> dict[str, EmaModes]:
             if (cand / 'modes.csv').is_file() or cand.is_file():
                 out[c] = read_test_modes(cand)
                 break
+        else:
+            for fe in (folder / f'{c}.dat', folder / f'{c}.f06', folder / f'{c}.op2'):
+                if fe.is_file():  # FE modal results: frequencies only
+                    f = read_fe_frequencies(fe)
+                    out[c] = EmaModes(f, np.full(f.size, np.nan), str(fe))
+                    break
     if not out:
-        msg = f'{folder}: no component modes (expected disc/modes.csv, pad/modes.csv, ... or disc.csv, ...)'
+        msg = (
+            f'{folder}: no component modes (expected disc/modes.csv, pad/modes.csv, ..., disc.csv, '
+            'or FE results disc.dat / disc.f06)'
+        )
         raise CeaError(msg)
     return out
 
