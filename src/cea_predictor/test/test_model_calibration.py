@@ -157,3 +157,7 @@ def test_second_brake_baseline_unstable_modes(second_brake_run: dict) -> None:
     got = unstable_hz(second_brake_run['cal'].params)
     assert got.size == want.size
     np.testing.assert_allclose(got, want, rtol=0.01)
+    # the second brake's disc 5ND mode is stable at the baseline: its frequency is checked as well
+    truth = solve(BASELINE, model=BrakeModel(second_brake_run['truth'])).nearest(3600.0, 'disc 5ND')
+    model = solve(BASELINE, model=BrakeModel(second_brake_run['cal'].params)).nearest(3600.0, 'disc 5ND')
+    assert model.frequency_hz == pytest.approx(truth.frequency_hz, rel=0.01)

@@ -72,7 +72,9 @@ def _model_overrides(model: Path, out: Path) -> dict[str, dict[str, str]]:
     BrakeModel.load(path)  # refuse a bad file before any node starts
     truth = yaml.safe_load(default_truth_path().read_text())
     truth['model'] = 'cea_engine'
-    truth.setdefault('cea_engine', {})['brake_model'] = str(path)
+    engine = truth.setdefault('cea_engine', {})
+    engine['brake_model'] = str(path)
+    engine.pop('occasional', None)  # a tone placed in a band of the thesis brake's spectrum: not another brake's
     out.mkdir(parents=True, exist_ok=True)
     truth_file = out / 'truth.yaml'
     truth_file.write_text(yaml.safe_dump(truth, sort_keys=False))

@@ -65,8 +65,27 @@ def _calibrate(args: argparse.Namespace) -> None:
         lines.append(f'{r.stage},{r.item},{r.test_hz:.2f},{r.model_hz:.2f},{r.error_pct:.3f},{mac},{r.parameter}')
         print(f'{r.stage:13s} {r.item:24s} {r.test_hz:10.1f} {r.model_hz:10.1f} {r.error_pct:9.2f} {mac:>5s}')
     table.write_text('\n'.join(lines) + '\n')
+    if assembly is not None and assembly.shapes is not None:
+        _plot_mac(params, assembly, args.assembly_pressure_bar, args.out.with_suffix('.mac.png'))
     for p, (a, b) in cal.fitted.items():
         print(f'fitted {p}: {a:.4g} -> {b:.4g} ({100 * (b / a - 1):+.1f} %)')
     for n in cal.notes:
         print(n)
     print(f'wrote {args.out} and {table}')
+
+
+def _plot_mac(params: dict, assembly, pressure_bar: float, path: Path) -> None:
+    """MAC of the assembly test modes against the calibrated model's modes at the measured points (PNG)."""
+    from cea_predictor.brake_modes import assembly_modes
+    from cea_predictor.model import BrakeModel
+    from modal_analysis.mac import mac_matrix
+    from modal_analysis.outputs import plot_mac
+
+    top = 1.1 * float(assembly.frequencies_hz.max())
+    modes = assembly_modes(BrakeModel(params), pressure_bar, assembly.angles_rad, top)
+    seen = modes.disc_participation >= 0.3
+    mac = mac_matrix(assembly.shapes, modes.shapes[:, seen])
+    rows = [f'test {f:.0f} Hz' for f in assembly.frequencies_hz]
+    cols = [f'model {f:.0f} Hz' for f in modes.frequencies_hz[seen]]
+    plot_mac(mac, path, rows, cols, 'MAC: assembly test modes vs calibrated model (disc rim points)')
+    print(f'wrote {path}')
