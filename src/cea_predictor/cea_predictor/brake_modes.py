@@ -53,7 +53,7 @@ def component_modes(params: Mapping[str, Any], component: str) -> list[Component
     return sorted(out, key=lambda m: m.frequency_hz)
 
 
-def disc_rows(model: BrakeModel, angles_rad: Sequence[float]) -> Array:
+def disc_rows(model: BrakeModel, angles_rad: Sequence[float] | np.ndarray) -> Array:
     """(points, dof): out-of-plane disc displacement at the friction radius, outer face, at the given angles."""
     theta = np.asarray(angles_rad, dtype=float)
     R = np.zeros((theta.size, model.ndof))
@@ -75,7 +75,10 @@ class AssemblyModes:
 
 
 def assembly_modes(
-    model: BrakeModel, pressure_bar: float, angles_rad: Sequence[float] | None = None, max_hz: float | None = None
+    model: BrakeModel,
+    pressure_bar: float,
+    angles_rad: Sequence[float] | np.ndarray | None = None,
+    max_hz: float | None = None,
 ) -> AssemblyModes:
     """The assembly's modes at a pressure, mu = 0 (an impact test on the stopped, clamped brake)."""
     ref = model.reference

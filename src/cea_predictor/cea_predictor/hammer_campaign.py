@@ -72,6 +72,7 @@ def assembly_system(model: BrakeModel, pressure_bar: float, max_hz: float = 9000
     a = assembly_modes(model, pressure_bar, disc_angles(), max_hz)
     keep = a.frequencies_hz >= 300.0
     f = a.frequencies_hz[keep]
+    assert a.shapes is not None  # angles were given
     S = a.shapes[:, keep]
     return ModalSystem(f, np.full(f.size, ASSEMBLY_DAMPING), S, tuple(f'{i + 1}+Z' for i in range(S.shape[0])), 0)
 

@@ -155,7 +155,7 @@ def _pair(test: EmaModes, modes: AssemblyModes) -> list[tuple[int, int, float | 
     """(test index, model index, MAC) for each test mode that has a model partner."""
     from modal_analysis.mac import mac_matrix
 
-    out = []
+    out: list[tuple[int, int, float | None]] = []
     mac = mac_matrix(test.shapes, modes.shapes) if test.shapes is not None and modes.shapes is not None else None
     for i, f in enumerate(test.frequencies_hz):
         rel = np.abs(modes.frequencies_hz - f) / f
@@ -242,6 +242,11 @@ def _assembly_step(
     return fitted
 
 
+def _nearest(values: Sequence[float], f: float) -> float:
+    """The value closest to f."""
+    return min(values, key=lambda v: abs(v - f))
+
+
 def _baseline_step(params: dict[str, Any], unstable_hz: Sequence[float], rows: list[CorrelationRow]) -> None:
     ref = OperatingConditions(**params['reference'])
     target = sorted(float(f) for f in unstable_hz)
@@ -252,7 +257,7 @@ def _baseline_step(params: dict[str, Any], unstable_hz: Sequence[float], rows: l
         left = list(target)
         for m in other:
             if left:
-                left.remove(min(left, key=lambda f, m=m: abs(f - m.frequency_hz)))
+                left.remove(_nearest(left, m.frequency_hz))
         if len(left) != len(clip):
             msg = (
                 f"baseline CEA lists {len(left)} unstable modes besides the model's non-clip ones, the model has "
@@ -261,11 +266,11 @@ def _baseline_step(params: dict[str, Any], unstable_hz: Sequence[float], rows: l
             raise CeaError(msg)
         cells = params['clips']['cells']
         for m, f in zip(clip, left, strict=True):
-            cell = min(cells, key=lambda c, m=m: abs(float(c['frequency_hz']) - m.frequency_hz))
+            cell = cells[int(np.argmin([abs(float(c['frequency_hz']) - m.frequency_hz) for c in cells]))]
             cell['frequency_hz'] = float(f'{float(cell["frequency_hz"]) * f / m.frequency_hz:.6g}')
     res = solve(ref, model=BrakeModel(params))
     for m in res.unstable:
-        f = min(target, key=lambda t, m=m: abs(t - m.frequency_hz))
+        f = _nearest(target, m.frequency_hz)
         path = 'clips.cells' if m.label == 'clip' else ''
         rows.append(CorrelationRow('baseline CEA', f'unstable {m.label}', f, m.frequency_hz, None, path))
 

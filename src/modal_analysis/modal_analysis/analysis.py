@@ -45,13 +45,13 @@ def join(sets: Sequence[FrfSet]) -> FrfSet:
             raise EmaError(msg)
     if len(sets) == 1:
         return first
-    coh = [s.coherence for s in sets]
+    coh = [s.coherence for s in sets if s.coherence is not None]
     return FrfSet(
         frequency_hz=first.frequency_hz,
         frf=np.concatenate([s.frf for s in sets]),
         points=tuple(p for s in sets for p in s.points),
         driving_point=first.driving_point,
-        coherence=np.concatenate(coh) if all(c is not None for c in coh) else None,
+        coherence=np.concatenate(coh) if len(coh) == len(sets) else None,
         estimator=first.estimator,
         hits_used=tuple(h for s in sets for h in s.hits_used),
         rejected=tuple(r for s in sets for r in s.rejected),

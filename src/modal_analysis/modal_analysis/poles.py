@@ -65,7 +65,7 @@ class ModalResult:
     settings: StabilitySettings
 
 
-def _pole_table(poles: ComplexArray, s: StabilitySettings) -> tuple[Array, Array, Array]:
+def _pole_table(poles: ComplexArray, s: StabilitySettings) -> tuple[Array, Array, np.ndarray]:
     """Frequencies, damping ratios and indices of the physical-looking poles of one order."""
     poles = np.asarray(poles)
     fn = np.abs(poles) / (2.0 * np.pi)
@@ -148,9 +148,8 @@ def identify(frfs: FrfSet, s: StabilitySettings | None = None) -> ModalResult:
         _, A = model.get_constants()
     modes = []
     for r, (best, seen) in enumerate(chosen):
-        fn, zeta_meas = best[0], best[1]
-        w = 2.0 * math.pi * fn
-        zeta = max(zeta_meas - frfs.window_decay_per_s / w, 0.0)  # the exponential window adds its decay
+        f_mode, z_meas = float(best[0]), float(best[1])
+        z_true = max(z_meas - frfs.window_decay_per_s / (2.0 * math.pi * f_mode), 0.0)  # the window's decay
         shape = normalise(A[:, r])
-        modes.append(IdentifiedMode(fn, zeta, complexity(shape), shape, seen))
+        modes.append(IdentifiedMode(f_mode, z_true, complexity(shape), shape, seen))
     return ModalResult(tuple(modes), frfs.points, frfs.driving_point, tuple(diagram), s)

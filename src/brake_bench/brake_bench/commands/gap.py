@@ -281,7 +281,7 @@ def _revision() -> str:
             ['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True, timeout=10
         ).stdout.strip()
         dirty = subprocess.run(
-            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea'],
+            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea', 'config/brakes'],
             capture_output=True,
             text=True,
             check=True,

@@ -84,6 +84,7 @@ def _plot_mac(params: dict, assembly, pressure_bar: float, path: Path) -> None:
     top = 1.1 * float(assembly.frequencies_hz.max())
     modes = assembly_modes(BrakeModel(params), pressure_bar, assembly.angles_rad, top)
     seen = modes.disc_participation >= 0.3
+    assert modes.shapes is not None  # the test's angles were given
     mac = mac_matrix(assembly.shapes, modes.shapes[:, seen])
     rows = [f'test {f:.0f} Hz' for f in assembly.frequencies_hz]
     cols = [f'model {f:.0f} Hz' for f in modes.frequencies_hz[seen]]
