@@ -181,6 +181,12 @@ class Diagnosis:
     tone_repeatability_hz: float = math.nan  # the bench's tone drift between repeats (NaN: no repeats)
 
 
+TABLE_ONLY_REASON = (
+    'baseline from CEA tables, no engine: the gap metrics and where the gap lies only; candidate fitting, '
+    'selection and the held-out comparison need the engine and are skipped'
+)
+
+
 def diagnose(
     campaign: Campaign,
     solve: SolveFn,
@@ -194,7 +200,7 @@ def diagnose(
     config = config or DiagnosisConfig()
     band, band_source = detector_band(campaign, config)
     solver = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
-    names = _candidates(effects, config.candidates)
+    names = _candidates(effects, config.candidates) if effects else []
     tol = config.tolerance_rel
     campaign, excluded = _askable(campaign, solver)
     n_runs = len(campaign.runs)
@@ -207,10 +213,12 @@ def diagnose(
     shifted_hz = config.selection.shifted_repeatabilities * repeatability
     loc = localise(campaign, base_stats, base_pairs, base_unmatched, tol)
     n_cells = int(np.unique(cell_groups(campaign)).size)
-    if n_runs < MIN_RUNS or n_cells < MIN_CELLS:
+    if n_runs < MIN_RUNS or n_cells < MIN_CELLS or not names:
         reason = (
             f'{n_runs} runs in {n_cells} operating cells: too few to hold runs out (need at least '
             f'{MIN_RUNS} runs in {MIN_CELLS} cells); the gap and where it lies only'
+            if names
+            else TABLE_ONLY_REASON
         )
         return Diagnosis(
             config=config,

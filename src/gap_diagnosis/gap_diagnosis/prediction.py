@@ -211,6 +211,42 @@ class EngineSolve:
         )
 
 
+class TableSolve:
+    """A CEA table (`cea sweep`, or imported: Abaqus today, the same format from any source) as a `SolveFn`.
+
+    A table has no effect models: it answers the baseline only, and refuses points outside its grid (the run is then
+    left out of the diagnosis, named with that reason).
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        from cea_predictor.table import CeaTable
+
+        self.path = str(path)
+        self.table = CeaTable.load(Path(path))
+
+    def __call__(self, point: OperatingPoint, effects: Mapping[str, float]) -> Prediction:
+        """The table's unstable modes at the point (effects refused: a table cannot apply them)."""
+        from cea_predictor.errors import CeaError
+
+        if effects:
+            msg = f'CEA table {self.path} has no effect models: cannot apply {sorted(effects)}'
+            raise GapError(msg)
+        pred = self.table.lookup(point.pressure_bar, point.speed_rpm, point.disc_temperature_c, point.mu)
+        if pred.outside_grid:
+            msg = (
+                f'outside the grid of CEA table {self.path} ({point.pressure_bar:g} bar, {point.speed_rpm:g} rpm, '
+                f'{point.disc_temperature_c:g} degC, mu {point.mu:g})'
+            )
+            raise CeaError(msg)
+        modes = sorted(pred.unstable, key=lambda m: m.frequency_hz)
+        return Prediction(
+            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
+            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
+            labels=tuple(str(m.label) for m in modes),
+            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
+        )
+
+
 def engine_effects() -> dict[str, EffectInfo]:
     """The engine's effect registry (`cea_predictor.effects.EFFECTS`) as EffectInfo."""
     from cea_predictor.effects import EFFECTS

@@ -37,6 +37,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     d.add_argument('--out', type=Path, required=True, help='output directory')
     d.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
+    d.add_argument(
+        '--cea-table',
+        type=Path,
+        default=None,
+        help='baseline from this CEA table (cea sweep / cea import) instead of the engine: metrics and localisation',
+    )
     _common(d)
     v = sub.add_parser(
         'validate',
@@ -172,7 +178,12 @@ def _diagnose(args: argparse.Namespace) -> int:
     config = _config(args)
     campaign = read_campaign(measured, config.tolerance_rel)
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
-    solve, effects = engine_solver(args.model)
+    if args.cea_table is not None:
+        from gap_diagnosis.prediction import TableSolve
+
+        solve, effects = TableSolve(args.cea_table), {}
+    else:
+        solve, effects = engine_solver(args.model)
     d = diagnose(campaign, solve, effects, config, progress=None if args.quiet else _progress)
     files = report.write(d, out, [str(p) for p in args.measured])
     dec = d.decision
