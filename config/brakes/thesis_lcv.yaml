@@ -16,6 +16,7 @@ disc:
   thickness_m: 0.011              # [cal] friction lever of the out-of-plane modes (2 x surface offset)
   inner_row_amplitude: 0.75       # [geom] out-of-plane ND shape at the inner contact row relative to the outer row
   youngs_temperature_coefficient_per_k: -2.0e-4   # grey cast iron E(T), reference 20 degC
+  ema_temperature_c: 20.0         # [EMA] the free-free disc frequencies were measured at room temperature
   # [EMA] Table 3.1, free-free. Assignment to nodal diameters is this model's reading of the table (docs/cea.md).
   nodal_diameter_modes_hz: {2: 932.0, 3: 1784.0, 4: 2630.0, 5: 3676.0, 6: 4934.0, 7: 6330.0, 8: 7856.0}
   other_modes_hz: [1510.0, 2026.0, 2356.0]   # [EMA] not out-of-plane ND modes: no contact participation

@@ -23,7 +23,7 @@ from cea_predictor.model import RPM_TO_RAD_S, TWO_PI, BrakeModel, Scalars
 # A mode is reported unstable when its real part exceeds this growth rate [1/s]: an e-folding time above 10 s is
 # no squeal, and it keeps round-off of the near-degenerate disc doublets (~1e-6 1/s) out of the unstable list.
 UNSTABLE_TOLERANCE_PER_S = 0.1
-DISC_EMA_TEMPERATURE_C = 20.0  # the free-free EMA was measured at room temperature
+DISC_EMA_TEMPERATURE_C = 20.0  # free-free EMA temperature when a model file has no disc.ema_temperature_c
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,8 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     bending = math.sqrt((1.0 - share) + share * float(pset['Ex_Ey']) * f_t)
     torsion = math.sqrt((1.0 - share) + share * float(pset['Gxy']) * f_t)
     alpha = float(model.params['disc']['youngs_temperature_coefficient_per_k'])
-    disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - DISC_EMA_TEMPERATURE_C), 0.1))
+    t_ema = float(model.params['disc'].get('ema_temperature_c', DISC_EMA_TEMPERATURE_C))  # the file's EMA
+    disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - t_ema), 0.1))
     mu = max(c.mu + effects.get('mu_temperature', 0.0) * t_rel, 0.0)
     return Scalars(
         pressure_bar=c.pressure_bar,

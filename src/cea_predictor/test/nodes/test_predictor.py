@@ -103,3 +103,24 @@ def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
     assert proc.returncode == 2, proc.stderr
     assert f'cea_predictor: table_path {missing} does not exist' in proc.stderr
     assert 'Traceback' not in proc.stderr
+
+
+def test_model_path_predicts_on_that_brake(ros, nodes) -> None:
+    """With model_path and no table_path the node sweeps the default grid on that brake file and answers from it."""
+    from brake_bench_ros.topics import Topics
+
+    from brake_bench_msgs.srv import QueryCea
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.engine import solve
+    from cea_predictor.model import BrakeModel
+
+    brake = Path(__file__).parents[1] / 'data' / 'second_brake.yaml'
+    nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'model_path': str(brake)})
+    ros.wait_for_service(Topics.CEA_QUERY, QueryCea, timeout=300.0)
+    got = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 0.0, 35.0, 0.4))
+    want = solve(OperatingConditions(4.0, 0.0, 0.4, 35.0), model=BrakeModel.load(brake)).unstable
+    thesis = solve(OperatingConditions(4.0, 0.0, 0.4, 35.0)).unstable
+    assert got.accepted
+    freqs = [m.frequency_hz for m in got.prediction.unstable_modes]
+    assert freqs == pytest.approx([m.frequency_hz for m in want], rel=1e-6)
+    assert len(freqs) != len(thesis) or freqs != pytest.approx([m.frequency_hz for m in thesis], rel=1e-3)
