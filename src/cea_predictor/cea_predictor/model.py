@@ -104,7 +104,7 @@ class BrakeModel:
         path = Path(path) if path is not None else default_model_path()
         try:
             params = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
             msg = f'cannot read model file {path}: {exc}'
             raise CeaError(msg) from exc
         if not isinstance(params, dict):

@@ -36,6 +36,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> None:
+    from brake_bench.commands.analyze import check_out_dir
+
+    check_out_dir(args.out)
     from cea_predictor.hammer_campaign import write_tests
     from cea_predictor.model import BrakeModel
 
@@ -45,12 +48,14 @@ def _simulate(args: argparse.Namespace) -> None:
 
 
 def _analyze(args: argparse.Namespace) -> None:
+    from brake_bench.commands.analyze import check_out_dir
     from modal_analysis.analysis import analyze
     from modal_analysis.errors import EmaError
     from modal_analysis.frf import FrfSettings
     from modal_analysis.outputs import write_all
     from modal_analysis.poles import StabilitySettings
 
+    check_out_dir(args.out)
     if not 0.0 < args.exponential_end <= 1.0:
         msg = f'--exponential-end = {args.exponential_end} is not in (0, 1]'
         raise EmaError(msg)
