@@ -26,6 +26,8 @@ COMMANDS: dict[str, str] = {
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
     'calibrate-mic': 'brake_bench.commands.calibrate_mic',
+    'ema': 'brake_bench.commands.ema',
+    'model': 'brake_bench.commands.model',
 }
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cea_predictor.model import default_model_path
+from bench_config import config_path
 
 # Covers the bench (0-10 bar, 0-400 rpm), the thesis's friction range and disc temperatures of a campaign.
 DEFAULT_AXES: dict[str, list[float]] = {
@@ -19,7 +19,7 @@ DEFAULT_AXES: dict[str, list[float]] = {
 
 def default_table_path() -> Path:
     """config/cea/tables/baseline.npz: the table the predictor node loads by default."""
-    return default_model_path().parent / 'tables' / 'baseline.npz'
+    return config_path('cea', 'tables', 'baseline.npz')
 
 
 def parse_axis(text: str) -> list[float]:

@@ -28,7 +28,14 @@ from gap_diagnosis.errors import GapError
 from gap_diagnosis.fitting.grid import Progress, predictions
 from gap_diagnosis.fitting.holdout import Split, bootstrap_weights, cell_groups, make_splits
 from gap_diagnosis.forward_selection import ForwardSelection, forward_select
-from gap_diagnosis.guards import Refusal, askable_runs, candidate_names, final_guards, too_few_to_hold_out
+from gap_diagnosis.guards import (
+    NO_ENGINE,
+    Refusal,
+    askable_runs,
+    candidate_names,
+    final_guards,
+    too_few_to_hold_out,
+)
 from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.localisation import Localisation, localise
 from gap_diagnosis.prediction import (
@@ -109,6 +116,12 @@ class Diagnosis:
     second_effect_refused: list[Refusal] = field(default_factory=list)  # why promising second effects were not kept
 
 
+TABLE_ONLY_REASON = (
+    'baseline from CEA tables, no engine: the gap metrics and where the gap lies only; candidate fitting, '
+    'selection and the held-out comparison need the engine and are skipped'
+)
+
+
 def diagnose(
     campaign: MeasuredCampaign,
     solve: SolveFn,
@@ -123,7 +136,7 @@ def diagnose(
     sel, tol = config.selection, config.tolerance_rel
     band, band_source = detector_band(campaign, config.band_hz)
     in_band = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
-    names = candidate_names(effects, config.candidates)
+    names = candidate_names(effects, config.candidates) if effects else []
     campaign, excluded = askable_runs(campaign, in_band)
     out_of_band = out_of_band_modes(campaign, in_band)
 
@@ -170,6 +183,8 @@ def diagnose(
             tone_repeatability_hz=repeatability,
         )
 
+    if not names:
+        return result(Decision.refused(Refusal(NO_ENGINE, TABLE_ONLY_REASON)))
     too_few = too_few_to_hold_out(campaign)
     if too_few is not None:
         return result(Decision.refused(too_few))

@@ -29,6 +29,7 @@ MIN_RUNS = 6
 MIN_CELLS = 3
 
 TOO_FEW_RUNS = 'too_few_runs'
+NO_ENGINE = 'no_engine'
 MIN_SHARE = 'min_share'
 SHARE_INTERVAL = 'share_interval'
 EXTRAPOLATION = 'extrapolation'
@@ -38,6 +39,7 @@ DELETED_HEARD = 'deleted_heard'
 DELETED_SHIFTED = 'deleted_shifted'
 GAINED_ERROR = 'gained_error'
 GUARDS = (
+    NO_ENGINE,
     TOO_FEW_RUNS,
     MIN_SHARE,
     SHARE_INTERVAL,

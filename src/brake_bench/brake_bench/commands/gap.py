@@ -38,6 +38,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         'files, bags (analysed first), or campaign datasets (`analyze --dataset`; see --campaign, --date, --pad-set)',
     )
     d.add_argument('--out', type=Path, required=True, help='output directory')
+    d.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
+    d.add_argument(
+        '--cea-table',
+        type=Path,
+        default=None,
+        help='baseline from this CEA table (cea sweep / cea import) instead of the engine: metrics and localisation',
+    )
     _common(d)
     from brake_bench.dataset.options import add_filter_arguments
 
@@ -50,6 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     v.add_argument('--trials', type=int, default=60, help='number of trials (default: %(default)s)')
     v.add_argument('--seed', type=int, default=1, help='seed of the trial draw (default: %(default)s)')
     v.add_argument('--out', type=Path, required=True, help='output directory')
+    v.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     v.add_argument(
         '--matrix',
         type=Path,
@@ -179,7 +187,12 @@ def _diagnose(args: argparse.Namespace) -> int:
     config = _config(args)
     campaign = _measured_campaign(args, measured, config.tolerance_rel)
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
-    solve, effects = engine_solver()
+    if args.cea_table is not None:
+        from gap_diagnosis.prediction import TableSolve
+
+        solve, effects = TableSolve(args.cea_table), {}
+    else:
+        solve, effects = engine_solver(args.model)
     names = config.candidates or [k for k, e in effects.items() if e.candidate]
     with Progress('diagnose', len(names) * config.grid_size, 'fit', quiet=args.quiet) as bar:
 
@@ -262,7 +275,7 @@ def _validate(args: argparse.Namespace) -> int:
         msg = f'--trials {args.trials} must be >= 1'
         raise BenchError(msg)
     steps = load_matrix(args.matrix)
-    solve, effects = engine_solver()
+    solve, effects = engine_solver(args.model)
     n_runs = sum(s.repeats for s in steps)
     _say(args, f'{args.trials} blind trials of {n_runs} brake applications each ({args.matrix})')
     config = _config(args)
@@ -367,7 +380,7 @@ def _revision() -> str:
             ['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True, timeout=10
         ).stdout.strip()
         dirty = subprocess.run(
-            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea'],
+            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea', 'config/brakes'],
             capture_output=True,
             text=True,
             check=True,

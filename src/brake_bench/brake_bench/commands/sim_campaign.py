@@ -36,6 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         'growth law and radiation by disc participation (overrides --effects)',
     )
     parser.add_argument('--seed', type=int, default=0, help='random seed (default: %(default)s)')
+    parser.add_argument('--model', type=Path, default=None, help='brake model file (default: the thesis brake)')
     parser.add_argument('--repeats', type=int, default=None, help='repeat every step this many times')
     parser.add_argument('--out', type=Path, required=True, help='output directory (events.csv, runs.csv)')
     parser.add_argument(
@@ -85,7 +86,13 @@ def run(args: argparse.Namespace) -> int:
     check_out_dir(args.out)
     steps = with_repeats(load_matrix(args.matrix), args.repeats)
     sim = simulate_at_level(
-        steps, args.level, parse_effects(args.effects), truth_file=args.truth, seed=args.seed, hold_s=args.hold_s
+        steps,
+        args.level,
+        parse_effects(args.effects),
+        truth_file=args.truth,
+        seed=args.seed,
+        hold_s=args.hold_s,
+        model=args.model,
     )
     campaign, truth, mu = sim.campaign, sim.truth_effects, sim.mu
     out: Path = args.out

@@ -212,6 +212,29 @@ CASES: dict[str, Case] = {
         2,
         lambda f: "not within 2 % of the calibrator's 1000 Hz",
     ),
+    'ema analyze a binary file': (
+        lambda f: ['ema', 'analyze', str(f['binary']), '--out', str(f['new'])],
+        2,
+        lambda f: f"{f['binary']}: unknown input type '.yaml'",
+    ),
+    'ema analyze --out an existing file': (
+        lambda f: ['ema', 'analyze', str(f['wav']), '--out', str(f['taken_file'])],
+        2,
+        lambda f: f'--out {f["taken_file"]}: exists and is not a folder',
+    ),
+    'model calibrate --components a file': (
+        lambda f: ['model', 'calibrate', '--components', str(f['a_file']), '--out', str(f['new'] / 'b.yaml')],
+        2,
+        lambda f: f'{f["a_file"]}: no component modes',
+    ),
+    'model calibrate --template binary': (
+        lambda f: [
+            *['model', 'calibrate', '--components', str(f['taken_dir']), '--template', str(f['binary'])],
+            *['--out', str(f['new'] / 'b.yaml')],
+        ],
+        2,
+        lambda f: f'cannot read model file {f["binary"]}',
+    ),
     'stop without a bench': (lambda f: ['stop'], 1, lambda f: 'service /bench/stop_run not available within'),
     'status without a bench': (lambda f: ['status'], 1, lambda f: 'not available within'),
 }
