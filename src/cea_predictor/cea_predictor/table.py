@@ -41,7 +41,7 @@ TABLE_VERSION = 1
 AXES: tuple[tuple[str, str], ...] = (
     ('pressure_bar', 'bar'),
     ('speed_rpm', 'rpm'),
-    ('mu', '-'),
+    ('mu', '1'),
     ('disc_temperature_c', 'degC'),
 )
 FIELDS = ('frequency_hz', 'real_part_per_s', 'damping_ratio', 'disc_participation')

@@ -16,13 +16,15 @@ from typing import Any
 
 HELP = (
     'Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
-    'spectrograms, campaign plots and report.md'
+    'spectrograms, campaign plots, report.md and a self-contained report.html'
 )
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
 BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
 FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+STOP_NUMBER = 'std_msgs/msg/UInt32'
+STOP_NUMBER_TOPIC = '/bench/stop_number'
 _PROGRESS_PERIOD_S = 2.0
 
 
@@ -33,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         nargs='+',
         type=Path,
         metavar='INPUT',
-        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
+        help='rosbag2 recordings (bag or folder of split bags), MDF4 files (.mf4) and WAV/FLAC files',
     )
     parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
@@ -61,6 +63,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         '--channels',
         default='audio,vibration',
         help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers (default: %(default)s)',
+    )
+    parser.add_argument(
+        '--spectrogram-db',
+        default='0,100',
+        metavar='MIN,MAX',
+        help='fixed colour range of microphone spectrograms [dB per bin re 20 uPa; accelerometers 40 dB lower] '
+        '(default: %(default)s)',
+    )
+    parser.add_argument(
+        '--header',
+        action='append',
+        default=[],
+        metavar='KEY=VALUE',
+        help='a test-header value for the report (pad_set, brake_model, ambient_temperature_c, '
+        'ambient_humidity_percent, ...); repeatable',
     )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
@@ -188,10 +205,11 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
         msg = f'{path}: no SignalChunk topic recorded in its readable splits (topics: {sorted(topics)})'
         raise BenchError(msg)
     wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
-    selected = sorted(t for t, m in topics.items() if m in wanted)
+    selected = sorted(t for t, m in topics.items() if m in wanted or (t, m) == (STOP_NUMBER_TOPIC, STOP_NUMBER))
     start_ns, end_ns = reader.start_ns, reader.end_ns
     analyzer = RecordingAnalyzer(path.name, str(path), settings)
-    analyzer.metadata['topics'] = ', '.join(selected)
+    analyzer.metadata['topics'] = ', '.join(sorted(topics))  # every recorded topic, once
+    analyzer.metadata['analysed_topics'] = ', '.join(selected)
     runlog = RunLog()
     merger = ChunkMerger(analyzer.chunk)
     for i, raw in enumerate(reader.messages(selected)):
@@ -231,6 +249,8 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
             )
         elif msgtype == FLUID_PRESSURE:
             analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+        elif raw.topic == STOP_NUMBER_TOPIC and msgtype == STOP_NUMBER:
+            analyzer.stop_number(timestamp_ns * 1e-9, float(msg.data))
         elif msgtype == BENCH_STATUS:
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
             runlog.update(
@@ -284,6 +304,47 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
     return analyzer.finish(steps)
 
 
+def _spectrogram_settings(text: str) -> Any:
+    from squeal_detector.offline.spectrogram_plots import SpectrogramSettings
+
+    try:
+        lo, hi = (float(x) for x in text.split(','))
+    except ValueError:
+        msg = f'--spectrogram-db {text!r}: expected MIN,MAX in dB, e.g. 0,100'
+        raise ValueError(msg) from None
+    if not lo < hi:
+        msg = f'--spectrogram-db {text!r}: MIN must be below MAX'
+        raise ValueError(msg)
+    return SpectrogramSettings((lo, hi))
+
+
+def _header(analyses: list[Any], args: argparse.Namespace) -> Any:
+    """The report's test header: matrix, bench file, dates and revision from the inputs, the rest from --header."""
+    from bench_config.paths import config_path
+    from brake_bench.bringup import default_config_path
+    from squeal_detector.offline.header import (
+        TestHeader,
+        parse_header_items,
+        recording_date,
+        software_revision,
+        utc_date,
+    )
+
+    matrices = sorted({s.matrix for a in analyses for s in a.steps if s.matrix})
+    model = config_path('cea', 'brake_model.yaml')
+    bench = args.config or default_config_path()
+    values = {
+        'brake_model': str(model) if model.is_file() else 'not recorded',
+        'matrix': ', '.join(matrices) or 'not recorded',
+        'bench': str(bench) if Path(bench).is_file() else 'not recorded',
+        'recorded': '; '.join(recording_date(a.t0_s, Path(a.path)) for a in analyses),
+        'analysed': utc_date(time.time()),
+        'software_revision': software_revision(),
+    }
+    values.update(parse_header_items(args.header))
+    return TestHeader(**values)
+
+
 def _is_bag(path: Path) -> bool:
     return path.is_dir() or path.suffix in {'.mcap', '.db3'}
 
@@ -311,7 +372,8 @@ def check_out_dir(out: Path) -> None:
 def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
     from brake_bench.errors import BenchError
-    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file, uncalibrated_pcm
+    from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
     from squeal_detector.offline.outputs import write_outputs
 
     settings = _settings(args.config)
@@ -323,6 +385,15 @@ def run(args: argparse.Namespace) -> int:
             msg = f'{option} = {value!r}: the sensitivity must be a positive, finite number of mV'
             raise BenchError(msg)
     check_out_dir(args.out)
+    unscaled = uncalibrated_pcm(args.inputs, args.sensitivity_mv_per_pa)
+    if unscaled:
+        print(
+            f'brake-bench analyze: warning: {", ".join(str(p) for p in unscaled)}: integer samples without a '
+            'microphone sensitivity are read as pascals (full scale 1 Pa = 91 dB SPL), so squeals are likely missed; '
+            'give --sensitivity-mv-per-pa (`brake-bench calibrate-mic` measures it)',
+            file=sys.stderr,
+            flush=True,
+        )
     channels = [c.strip() for c in args.channels.split(',') if c.strip()]
     analyses, failures = [], []
     seen: dict[str, int] = {}
@@ -343,6 +414,8 @@ def run(args: argparse.Namespace) -> int:
                     sensitivity_mv_per_g=args.sensitivity_mv_per_g,
                     progress=progress,
                 )
+            elif is_mdf4_file(path):
+                analysis = analyze_mdf4(path, settings, progress)
             elif _is_bag(path):
                 analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
             else:
@@ -360,17 +433,25 @@ def run(args: argparse.Namespace) -> int:
         analyses.append(analysis)
         if not args.quiet:
             speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
+            from bench_config.text import plural
+
             squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
+            applications = len(analysis.steps) or 1  # without run steps the recording is one application
             print(
                 f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                f'{squeals} squeals, {len(analysis.steps)} brake applications',
+                f'{plural(squeals, "squeal")}, {plural(applications, "brake application")}',
                 file=sys.stderr,
                 flush=True,
             )
     if not analyses:
         msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
         raise BenchError(msg)
-    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
+    try:
+        header = _header(analyses, args)
+        spectrogram = _spectrogram_settings(args.spectrogram_db)
+    except ValueError as exc:
+        raise BenchError(str(exc)) from None
+    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots, header=header, spectrogram=spectrogram)
     print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
     damaged = [a.source for a in analyses if any(d.lost for d in a.damage)]
     if damaged:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -38,7 +39,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sw.add_argument('--pad-set', default='A', choices=['A', 'B', 'C', 'D'])
     sw.add_argument('--slot', default='none', choices=['none', 'center', 'double'])
     sw.add_argument('--effects', type=_effects, default={}, help='NAME=VALUE,... applied at every point')
-    sw.add_argument('--out', type=Path, default=None, help='table file (default config/cea/tables/baseline.npz)')
+    sw.add_argument(
+        '--out',
+        type=Path,
+        default=Path('cea_sweep.npz'),
+        help="NPZ table file to write (default: %(default)s; the predictor's config/cea/tables/baseline.npz "
+        'is replaced only when named here)',
+    )
     q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
     q.add_argument('--pressure-bar', type=float, required=True)
     q.add_argument('--speed-rpm', type=float, required=True)
@@ -71,19 +78,23 @@ def _mode_dict(m) -> dict[str, float | str]:
 
 def _print_modes(modes, header: str) -> None:
     print(header)
-    print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping [-]":>12s}  {"disc share":>10s}  label')
+    print(f'  {"frequency [Hz]":>14s} {"real part [1/s]":>15s} {"damping ratio":>13s}  {"disc share":>10s}  label')
     for m in modes:
+        damping = m.damping_ratio + 0.0  # -0.0 prints as '-0.00e+00'
         print(
-            f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {m.damping_ratio:12.2e}  '
+            f'  {m.frequency_hz:14.1f} {m.real_part_per_s:15.3f} {damping:13.2e}  '
             f'{m.disc_participation:10.2f}  {m.label}'
         )
 
 
 def _sweep(args: argparse.Namespace) -> int:
     from cea_predictor.errors import CeaError
-    from cea_predictor.grid import DEFAULT_AXES, default_table_path, parse_axis
+    from cea_predictor.grid import DEFAULT_AXES, parse_axis
     from cea_predictor.table import sweep
 
+    if args.out.suffix != '.npz':
+        msg = f'--out {args.out}: a CEA table is an NPZ archive; name it *.npz'
+        raise CeaError(msg)
     axes = dict(DEFAULT_AXES)
     for name, text in (
         ('pressure_bar', args.pressure_bar),
@@ -113,12 +124,26 @@ def _sweep(args: argparse.Namespace) -> int:
         )
 
     table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
-    path = table.save(args.out or default_table_path())
+    path = table.save(args.out)
     print(
         f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
         f'in {time.perf_counter() - start:.1f} s'
     )
     return 0
+
+
+def _warn_extrapolation(reasons: list[str], pressure_bar: float) -> None:
+    """One stderr line when a query lies outside the calibration or above the bench's pressure limit."""
+    from bench_config.limits import load_limits
+
+    try:
+        limit = load_limits().max_pressure_bar
+    except Exception:  # no limits file: the calibration alone is checked
+        limit = math.inf
+    if pressure_bar > limit:
+        reasons = [*reasons, f"above the bench's {limit:g} bar limit (config/limits.yaml max_pressure_bar)"]
+    if reasons:
+        print(f'brake-bench cea query: warning: {"; ".join(reasons)}: the answer is an extrapolation', file=sys.stderr)
 
 
 def _query(args: argparse.Namespace) -> int:
@@ -152,8 +177,10 @@ def _query(args: argparse.Namespace) -> int:
             )
             _print_modes(modes, f'{pred.table_id}: {flag}; {len(pred.unstable)} unstable')
         return 0
-    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.conditions import OperatingConditions, outside_calibration
     from cea_predictor.engine import default_model, solve
+
+    _warn_extrapolation(outside_calibration({'pressure_bar': args.pressure_bar, 'mu': args.mu}), args.pressure_bar)
 
     default_model()  # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)

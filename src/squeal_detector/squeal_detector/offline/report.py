@@ -17,6 +17,10 @@ from squeal_detector.offline.analysis import RecordingAnalysis, damage_line
 from squeal_detector.offline.runs import EventRow, RunRow
 
 REPORT_FILE = 'report.md'
+DRAWN_SECTIONS = ('Squeals', 'Squeal occurrence')
+"""Titles (prefixes) of analysis_sections' sections that report.html draws from the tables itself."""
+LEAD_SECTIONS = ('Detection settings', 'Recordings')
+"""Titles (prefixes) of analysis_sections' sections that report.html shows after its header, without their images."""
 
 
 @dataclass(frozen=True)
@@ -158,9 +162,9 @@ def analysis_sections(
             r.event.peak_spl_dba,
             r.event.prominence_db,
             'yes' if r.event.confirmed else '',
-            r.event.operating_point.pressure_bar,
-            r.event.operating_point.speed_rpm,
-            r.event.operating_point.disc_temperature_c,
+            r.point.pressure_bar,
+            r.point.speed_rpm,
+            r.point.disc_temperature_c,
             len(
                 [
                     h
@@ -209,6 +213,14 @@ def analysis_sections(
         f'{occ["applications_with_squeal"]} of {occ["applications"]} brake applications squealed '
         f'({_pct(occ["share_with_squeal"])}); one row per application in `runs.csv`.\n\n'
     )
+    if occ.get('aborted'):
+        body += (
+            f'{len(occ["aborted"])} aborted applications (STOPPED, FAULT, cut short) are '
+            + ('counted' if occ.get('aborted_included') else 'left out')
+            + ': '
+            + '; '.join(f'{a["source"]} {a["run_id"]}/{a["step_index"]} {a["outcome"]}' for a in occ['aborted'])
+            + '.\n\n'
+        )
     bands = [
         [b['band_centre_hz'], b['applications_with_squeal'], _pct(b['share'])]
         for b in occ['by_band']
