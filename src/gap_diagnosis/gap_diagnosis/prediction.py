@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -188,14 +189,54 @@ def _round(value: float, step: float) -> float:
 
 
 class EngineSolve:
-    """The built-in CEA engine (`cea_predictor.engine.solve`) as a picklable `SolveFn`."""
+    """The built-in CEA engine (`cea_predictor.engine.solve`) as a picklable `SolveFn`, on one brake model file."""
+
+    def __init__(self, model_path: str | None = None) -> None:
+        self.model_path = model_path  # a path string keeps the solver picklable for worker processes
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
         """Solve at the point with the effects; the unstable modes as UnstableModes."""
-        from cea_predictor.engine import solve
+        from cea_predictor.engine import model_from_file, solve
 
-        result = solve(point, dict(effects) if effects else None)
+        model = model_from_file(self.model_path) if self.model_path else None
+        result = solve(point, dict(effects) if effects else None, model=model)
         modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
+        return UnstableModes(
+            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
+            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
+            labels=tuple(str(m.label) for m in modes),
+            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
+        )
+
+
+class TableSolve:
+    """A CEA table (`cea sweep`, or imported: Abaqus today, the same format from any source) as a `SolveFn`.
+
+    A table has no effect models: it answers the baseline only, and refuses points outside its grid (the run is then
+    left out of the diagnosis, named with that reason).
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        from cea_predictor.table import CeaTable
+
+        self.path = str(path)
+        self.table = CeaTable.load(Path(path))
+
+    def __call__(self, point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
+        """The table's unstable modes at the point (effects refused: a table cannot apply them)."""
+        from cea_predictor.errors import CeaError
+
+        if effects:
+            msg = f'CEA table {self.path} has no effect models: cannot apply {sorted(effects)}'
+            raise GapError(msg)
+        pred = self.table.lookup(point.pressure_bar, point.speed_rpm, point.disc_temperature_c, point.mu)
+        if pred.outside_grid:
+            msg = (
+                f'outside the grid of CEA table {self.path} ({point.pressure_bar:g} bar, {point.speed_rpm:g} rpm, '
+                f'{point.disc_temperature_c:g} degC, mu {point.mu:g})'
+            )
+            raise CeaError(msg)
+        modes = sorted(pred.unstable, key=lambda m: m.frequency_hz)
         return UnstableModes(
             frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
             real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
@@ -223,6 +264,6 @@ def engine_effects() -> dict[str, EffectInfo]:
     }
 
 
-def engine_solver() -> tuple[SolveFn, dict[str, EffectInfo]]:
-    """The built-in CEA engine as a `SolveFn`, with its effect registry."""
-    return EngineSolve(), engine_effects()
+def engine_solver(model_path: str | Path | None = None) -> tuple[SolveFn, dict[str, EffectInfo]]:
+    """The built-in CEA engine on a brake model file (default: the thesis brake) as a `SolveFn`, with its effects."""
+    return EngineSolve(str(model_path) if model_path is not None else None), engine_effects()

@@ -46,6 +46,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="NPZ table file to write (default: %(default)s; the predictor's config/cea/tables/baseline.npz "
         'is replaced only when named here)',
     )
+    sw.add_argument('--quiet', action='store_true', help='no progress bar')
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(sw)
+    sw.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     q = sub.add_parser('query', help='the modes at one operating point (engine, or a table with --table)')
     q.add_argument('--pressure-bar', type=float, required=True)
     q.add_argument('--speed-rpm', type=float, required=True)
@@ -57,6 +62,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     q.add_argument('--table', type=Path, default=None, help='look up this table instead of solving')
     q.add_argument('--all', action='store_true', help='list every mode, not only the unstable ones')
     q.add_argument('--json', action='store_true', help='print JSON')
+    q.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     im = sub.add_parser('import', help='build a table from Abaqus .dat complex eigenvalue output (manifest CSV)')
     im.add_argument(
         '--manifest', type=Path, required=True, help='CSV: file,pressure_bar,speed_rpm,mu,disc_temperature_c'
@@ -64,6 +70,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     im.add_argument('--out', type=Path, required=True, help='table file to write')
     pl = sub.add_parser('plot', help='the thesis figures 5.8, 5.9, 6.1, 6.2, 6.4 from the engine, as PNG')
     pl.add_argument('--out', type=Path, required=True, help='output directory')
+    pl.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
 
 
 def _mode_dict(m) -> dict[str, float | str]:
@@ -87,10 +94,19 @@ def _print_modes(modes, header: str) -> None:
         )
 
 
+def _model(args: argparse.Namespace):
+    """The --model brake file loaded, or None for the default brake."""
+    from cea_predictor.model import BrakeModel
+
+    return BrakeModel.load(args.model) if getattr(args, 'model', None) is not None else None
+
+
 def _sweep(args: argparse.Namespace) -> int:
+    from brake_bench.batch import Batch, batch_options
+    from brake_bench.progress import Progress
     from cea_predictor.errors import CeaError
     from cea_predictor.grid import DEFAULT_AXES, parse_axis
-    from cea_predictor.table import sweep
+    from cea_predictor.table import SWEEP_CHUNK, sweep
 
     if args.out.suffix != '.npz':
         msg = f'--out {args.out}: a CEA table is an NPZ archive; name it *.npz'
@@ -112,18 +128,18 @@ def _sweep(args: argparse.Namespace) -> int:
     for v in axes.values():
         total *= len(v)
     start = time.perf_counter()
-
-    def progress(done: int, n: int) -> None:
-        el = time.perf_counter() - start
-        eta = el / done * (n - done) if done else 0.0
-        print(
-            f'\rsweep {done}/{n} points ({100.0 * done / n:5.1f} %), {el:6.1f} s, eta {eta:5.1f} s',
-            end='' if done < n else '\n',
-            file=sys.stderr,
-            flush=True,
+    options = batch_options(args).for_tasks(-(-total // SWEEP_CHUNK))
+    with Progress('sweep', total, 'point', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'sweep of {total} points in {options.describe()}')
+        table = sweep(
+            axes,
+            args.pad_set,
+            args.slot,
+            args.effects or None,
+            model=_model(args),
+            progress=bar.set,
+            map_chunks=batch.map,
         )
-
-    table = sweep(axes, args.pad_set, args.slot, args.effects or None, progress=progress)
     path = table.save(args.out)
     print(
         f'wrote {path} ({total} points, {table.shape[4]} modes per point, id {table.table_id}) '
@@ -182,10 +198,10 @@ def _query(args: argparse.Namespace) -> int:
 
     _warn_extrapolation(outside_calibration({'pressure_bar': args.pressure_bar, 'mu': args.mu}), args.pressure_bar)
 
-    default_model()  # load the model first: solve_ms is the solve alone
+    model = _model(args) or default_model()  # load the model first: solve_ms is the solve alone
     c = OperatingConditions(args.pressure_bar, args.speed_rpm, args.mu, args.temperature_c, args.pad_set, args.slot)
     t0 = time.perf_counter()
-    result = solve(c, args.effects or None)
+    result = solve(c, args.effects or None, model=model)
     ms = (time.perf_counter() - t0) * 1e3
     modes = result.modes if args.all else result.unstable
     if args.json:
@@ -225,6 +241,6 @@ def run(args: argparse.Namespace) -> int:
         return 0
     from cea_predictor.plots import thesis_figures
 
-    for p in thesis_figures(args.out):
+    for p in thesis_figures(args.out, _model(args)):
         print(p)
     return 0
