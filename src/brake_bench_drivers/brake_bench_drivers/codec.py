@@ -67,10 +67,14 @@ class BenchCodec:
         """Load the DBC and check that it defines every bench frame."""
         path = Path(dbc_path)
         try:
-            self._db: Database = cantools.database.load_file(str(path), strict=True)  # type: ignore[assignment]
+            db = cantools.database.load_file(str(path), strict=True)
         except (OSError, cantools.database.UnsupportedDatabaseFormatError) as exc:
             msg = f'cannot load DBC {path}: {exc}'
             raise DriverError(msg) from exc
+        if not isinstance(db, Database):
+            msg = f'cannot load DBC {path}: a {type(db).__name__}, not a CAN database'
+            raise DriverError(msg)
+        self._db = db
         self.path = path
         self._by_id: dict[int, tuple[Quantity, _Layout, bool]] = {}
         for is_setpoint, layouts in ((False, SENSOR_LAYOUT), (True, SETPOINT_LAYOUT)):
@@ -105,6 +109,9 @@ class BenchCodec:
         """The DBC range and unit of a quantity's sensor (or setpoint) signal."""
         layout = (SETPOINT_LAYOUT if setpoint else SENSOR_LAYOUT)[quantity]
         signal = self._db.get_message_by_name(layout.message).get_signal_by_name(layout.signal)
+        if signal.minimum is None or signal.maximum is None:
+            msg = f'DBC {self.path} signal {layout.message}.{layout.signal} has no [minimum|maximum] range'
+            raise DriverError(msg)
         return SignalRange(float(signal.minimum), float(signal.maximum), str(signal.unit or ''))
 
     def is_known(self, arbitration_id: int) -> bool:
@@ -130,12 +137,20 @@ class BenchCodec:
         except Exception as exc:  # cantools raises several types for bad payloads
             msg = f'malformed CAN frame {layout.message} (0x{arbitration_id:03X}): {exc}'
             raise DriverError(msg) from exc
+        values = decoded if isinstance(decoded, dict) else {}  # a container frame has no signals of its own
+        value, counter = values.get(layout.signal), values.get(layout.counter)
+        if not isinstance(value, int | float) or not isinstance(counter, int | float):
+            msg = (
+                f'malformed CAN frame {layout.message} (0x{arbitration_id:03X}): '
+                f'no number in {layout.signal}/{layout.counter}'
+            )
+            raise DriverError(msg)
         signal = message.get_signal_by_name(layout.signal)
         return Frame(
             quantity=quantity,
-            value=float(decoded[layout.signal]),
+            value=float(value),
             unit=str(signal.unit or ''),
-            counter=int(decoded[layout.counter]),
+            counter=int(counter),
             is_setpoint=is_setpoint,
         )
 

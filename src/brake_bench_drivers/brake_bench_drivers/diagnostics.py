@@ -133,6 +133,7 @@ class StreamHealth:
             return Report(self.name, Level.WARN, 'since last report: ' + ', '.join(problems), values)
         if (
             self.expected_rate_hz > 0.0
+            and self.first_time_s is not None
             and now_s - self.first_time_s > self.rate_window_s
             and rate < 0.8 * self.expected_rate_hz
         ):

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import queue
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from brake_bench_drivers.daq import DaqBlock
 from brake_bench_drivers.errors import DriverError
+
+if TYPE_CHECKING:
+    import sounddevice
 
 
 class SoundDeviceDaqBackend:
@@ -36,7 +40,7 @@ class SoundDeviceDaqBackend:
         self._queue: queue.Queue[DaqBlock] = queue.Queue(maxsize=queue_blocks)
         self._index = 0
         self._t0 = 0.0
-        self._stream = None
+        self._stream: sounddevice.InputStream | None = None
         self.overflows = 0
 
     def _callback(self, indata: np.ndarray, frames: int, _time: object, status: object) -> None:

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from brake_bench_drivers.daq import DaqBlock
 from brake_bench_drivers.errors import DriverError
+
+if TYPE_CHECKING:
+    import soundfile
 
 
 class ReplayDaqBackend:
@@ -38,7 +42,8 @@ class ReplayDaqBackend:
         self.volts_per_unit_sample = volts_per_unit_sample
         self.loop = loop
         self._start_time = start_time_s
-        self._file = None
+        self._first_stamp_s = 0.0  # the first sample's stamp, fixed by start()
+        self._file: soundfile.SoundFile | None = None
         self._index = 0
         self._t0_wall = 0.0
         self._done = False
@@ -65,6 +70,7 @@ class ReplayDaqBackend:
         self._t0_wall = time.monotonic()
         if self._start_time is None:
             self._start_time = time.time()
+        self._first_stamp_s = self._start_time
 
     def read(self, timeout_s: float) -> DaqBlock | None:
         """The next chunk; in real time, wait until its last sample is due."""
@@ -88,7 +94,7 @@ class ReplayDaqBackend:
             return None
         block = DaqBlock(
             self._index,
-            float(self._start_time) + self._index / self.sample_rate_hz,
+            self._first_stamp_s + self._index / self.sample_rate_hz,
             self.sample_rate_hz,
             np.asarray(data) * self.volts_per_unit_sample,
         )

@@ -11,6 +11,7 @@ import time
 from collections.abc import Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.clock import ROSClock
 from rclpy.node import Node
 from rclpy.time import Time
 from rclpy.time_source import TimeSource
@@ -97,12 +98,16 @@ class BenchSimulation(Node):
         self.daq_backend = SimDaqBackend(0.0, 2)
         self.daq = DaqDriver(backend=self.daq_backend, cli_args=driver_args, use_global_arguments=False)
         self.daq_backend.sample_rate_hz = self.daq.sample_rate_hz
-        self._time_source: TimeSource | None = None
+        self._drivers_time_source: TimeSource | None = None
         if self.publish_clock:
-            self._time_source = TimeSource()
+            self._drivers_time_source = TimeSource()
             for node in (self.can, self.daq):
-                self._time_source.attach_clock(node.get_clock())
-            self._time_source.ros_time_is_active = True
+                clock = node.get_clock()
+                if not isinstance(clock, ROSClock):
+                    msg = f'{node.get_name()}: clock {clock.clock_type} cannot follow the plant time (needs ROS time)'
+                    raise DriverError(msg)
+                self._drivers_time_source.attach_clock(clock)
+            self._drivers_time_source.ros_time_is_active = True
 
         config = load_plant_config(plant_path) if plant_path else PlantConfig()
         config = config.with_sample_rate(self.daq.sample_rate_hz)
@@ -148,11 +153,11 @@ class BenchSimulation(Node):
 
     def _publish_clock(self) -> None:
         """After every CAN cycle: set the drivers' clocks; every clock_period_s: publish /clock."""
-        if self.pub_clock is None or self._time_source is None:
+        if self.pub_clock is None or self._drivers_time_source is None:
             return
         msg = Clock()
         msg.clock = Time(nanoseconds=round((self.time_offset_s + self.bench.time_s) * 1e9)).to_msg()
-        self._time_source.clock_callback(msg)
+        self._drivers_time_source.clock_callback(msg)
         if self.bench.time_s >= self._next_clock_s - 1e-9:
             period = max(self.clock_period_s, 1e-6)
             self._next_clock_s = (math.floor(self.bench.time_s / period + 1e-6) + 1) * period

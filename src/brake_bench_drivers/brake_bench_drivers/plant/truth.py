@@ -251,7 +251,7 @@ class CeaTruth:
             raise DriverError(msg)
         try:
             band = tuple(float(v) for v in section['band_hz'])
-            out = {
+            out: dict[str, Any] = {
                 'label': str(section['label']),
                 'band_hz': band,
                 'effects': {str(k): float(v) for k, v in dict(section['effects']).items()},
@@ -378,8 +378,8 @@ class CeaTruth:
     ) -> tuple[list[float], list[float], tuple[str, ...], list[float]]:
         """Engine answer at a point: exact without a grid, else linear between grid points of p and T."""
         if self.pressure_step_bar <= 0.0 and self.temperature_step_c <= 0.0:
-            f, r, labels, d = self._raw(contact_bar, speed_rpm, temperature_c)
-            return list(f), list(r), labels, list(d)
+            f, r, exact_labels, d = self._raw(contact_bar, speed_rpm, temperature_c)
+            return list(f), list(r), exact_labels, list(d)
         low_p, high_p = self._limits.get('pressure_bar', (0.0, math.inf))
         contact_bar = min(max(contact_bar, low_p), high_p)
         nodes: list[tuple[float, float, float]] = []  # (weight, p, T)
@@ -435,7 +435,9 @@ class CeaTruth:
             if growth > 0.0:  # friction-driven: scaled inside the speed bands, damped outside
                 growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s
             shift = next((v for k, v in self.frequency_shift_hz.items() if label.startswith(k)), 0.0)
-            occurrence = 1.0 if i < n_base else float(self.occasional['occurrence_probability'])  # type: ignore[index]
+            occurrence = 1.0
+            if i >= n_base and self.occasional is not None:
+                occurrence = float(self.occasional['occurrence_probability'])
             out.append(TruthMode(freq + shift, float(growth), label, share, occurrence))
         return tuple(out)
 

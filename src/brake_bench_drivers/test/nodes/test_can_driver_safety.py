@@ -16,7 +16,7 @@ from brake_bench_msgs.srv import SetSetpoints
 
 
 @pytest.fixture
-def driver_and_peer(ros_context: None):  # type: ignore[no-untyped-def]
+def driver_and_peer(ros_context: None):
     channel = f'can_safety_{os.getpid()}'
     bus, peer = open_bus('virtual', channel), open_bus('virtual', channel)
     driver = CanDriver(bus=bus, cli_args=['--ros-args', '-p', 'backend:=sim'], use_global_arguments=False)
@@ -32,7 +32,7 @@ def _set(driver: CanDriver, pressure_bar: float, speed_rpm: float, caller: str) 
     return driver._on_set_setpoints(request, SetSetpoints.Response())
 
 
-def test_setpoints_above_the_interlock_limits_are_refused_from_any_caller(driver_and_peer) -> None:  # type: ignore[no-untyped-def]
+def test_setpoints_above_the_interlock_limits_are_refused_from_any_caller(driver_and_peer) -> None:
     """The limits are config/limits.yaml's (8 bar, 400 rpm): above them refused, on them accepted, reported."""
     driver, _peer = driver_and_peer
     limits = load_limits()
@@ -55,7 +55,7 @@ def test_setpoints_above_the_interlock_limits_are_refused_from_any_caller(driver
     assert driver.command_status().name == 'can_driver: setpoints'
 
 
-def test_close_sends_release_frames(driver_and_peer) -> None:  # type: ignore[no-untyped-def]
+def test_close_sends_release_frames(driver_and_peer) -> None:
     """On close the driver sends 0 bar and 0 rpm setpoint frames, whatever was commanded."""
     driver, peer = driver_and_peer
     assert _set(driver, 3.0, 50.0, 'test').accepted
