@@ -147,7 +147,7 @@ def _ended_events(messages: Sequence[Any]) -> list[tuple[str, float, float, floa
 
 
 # --------------------------------------------------------------------------------------------------------------
-def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ros, tmp_path: Path) -> None:
     """The demo matrix on the whole graph ends DONE; the bag is closed complete, holds every topic, chunks gap-free."""
     with bench_graph(tmp_path, ros, (*WITH_DETECTOR, 'cea_predictor')) as (_graph, session, out):
         final = session.run_matrix('demo', 'e2e_done', timeout_s=240.0)
@@ -180,7 +180,7 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
     assert {s.step_index for s in statuses} == {0, 1, 2, 3}
 
 
-def test_killed_driver_stops_the_run_within_a_second(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_killed_driver_stops_the_run_within_a_second(ros, tmp_path: Path) -> None:
     """SIGKILL of the simulated bench mid-hold: /clock stops, the controller's watchdog faults the run."""
     with bench_graph(tmp_path, ros) as (graph, session, _out):
         run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_kill')
@@ -200,7 +200,7 @@ def test_killed_driver_stops_the_run_within_a_second(ros, tmp_path: Path) -> Non
             assert 'set_setpoints is not available' in fault.message, fault.message
 
 
-def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_frozen_temperature_sensor_stops_the_run(ros, tmp_path: Path) -> None:
     """The IR thermometer stops sending mid-hold (drivers' staged fault): FAULT naming the temperature input."""
     overrides = {'bench_drivers': {'inject_faults': ['mute_temperature@60.0']}}
     with bench_graph(tmp_path, ros, overrides=overrides) as (_graph, session, _out):
@@ -219,7 +219,7 @@ def _stamp_s(stamp: Any) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def test_foreign_commands_cannot_exceed_the_limits_and_fault_the_run(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_foreign_commands_cannot_exceed_the_limits_and_fault_the_run(ros, tmp_path: Path) -> None:
     """Rogue setpoints above the limits are refused idle and in a run; accepted foreign ones warn or fault.
 
     9.5 bar / 390 rpm is refused by the drivers in every state; a foreign command they accept is warned about
@@ -277,7 +277,7 @@ def test_foreign_commands_cannot_exceed_the_limits_and_fault_the_run(ros, tmp_pa
     assert readings and max(readings) < 8.0  # never above the interlock limit, whoever commanded
 
 
-def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -> None:
     """SIGKILL of the recorder mid-run: the closed splits read with rosbags, gap-free, losing at most one split."""
     overrides = {'bench_recorder': {'split_s': 1.0}}
     with bench_graph(tmp_path, ros, overrides=overrides) as (graph, session, out):
@@ -298,7 +298,7 @@ def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -
     assert '/bench/status' in topics_in(recording)
 
 
-def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path) -> None:
     """The recording played back (with /clock) into a fresh detector yields the same squeal events as live."""
     with bench_graph(tmp_path, ros, WITH_DETECTOR) as (_graph, session, out):
         final = session.run_matrix('demo', 'e2e_play', timeout_s=240.0)

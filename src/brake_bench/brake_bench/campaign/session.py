@@ -12,12 +12,15 @@ import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from brake_bench.controller.squeals import is_microphone_squeal
 from brake_bench.errors import BenchError, BenchFailedError
+
+if TYPE_CHECKING:
+    from rclpy.node import Node
 
 FINAL_STATES = {'DONE', 'STOPPED', 'FAULT'}
 
@@ -97,7 +100,7 @@ def recording_summary(recording: Path) -> str:
 class BenchSession:
     """An rclpy node of its own (or the caller's) that drives and watches the controller."""
 
-    def __init__(self, node: Any | None = None) -> None:
+    def __init__(self, node: Node | None = None) -> None:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
@@ -107,7 +110,7 @@ class BenchSession:
         from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics
 
         self._own = node is None
-        if self._own:
+        if node is None:
             if not rclpy.ok():
                 from brake_bench_ros.dds import apply_dds_profile
 
@@ -118,7 +121,7 @@ class BenchSession:
             self._executor.add_node(node)
             self._spin = threading.Thread(target=self._spin_loop, name='session-spin', daemon=True)
             self._running = True
-        self.node = node
+        self.node: Node = node
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
         self.squeals: dict[int, Any] = {}

@@ -14,6 +14,7 @@ import threading
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
 
 from brake_bench.bag import BagWriter
@@ -46,7 +47,15 @@ class RecorderStats:
     messages_by_topic: dict[str, int] = field(default_factory=dict)
 
 
-_STOP = object()
+class _Stop(Enum):
+    """The writer thread's stop marker (an enum member, so that `is` tells it from a message)."""
+
+    STOP = 0
+
+
+_STOP = _Stop.STOP
+_Message = tuple[str, str, int, bytes]
+"""One queued message: topic, message type, timestamp [ns], serialized bytes."""
 
 
 class SplitRecorder:
@@ -90,7 +99,7 @@ class SplitRecorder:
         self.error: BaseException | None = None
         self._on_split = on_split
         self._clock = clock
-        self._queue: queue.SimpleQueue[object] = queue.SimpleQueue()
+        self._queue: queue.SimpleQueue[_Message | _Stop] = queue.SimpleQueue()
         self._closed = False
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._run, name='bag-writer', daemon=False)
@@ -133,7 +142,7 @@ class SplitRecorder:
         try:
             while True:
                 try:
-                    item = self._queue.get(timeout=min(0.2, self.split_s / 4))
+                    item: _Message | _Stop | None = self._queue.get(timeout=min(0.2, self.split_s / 4))
                 except queue.Empty:
                     item = None
                 if writer is not None and (
@@ -147,7 +156,7 @@ class SplitRecorder:
                     return
                 if item is None:
                     continue
-                topic, msgtype, timestamp_ns, data = item  # type: ignore[misc]
+                topic, msgtype, timestamp_ns, data = item
                 if writer is None:
                     index = len(self.splits)
                     path = self.out_dir / f'{SPLIT_PREFIX}{index:05d}'

@@ -9,7 +9,7 @@ from brake_bench.cli import main
 from brake_bench.commands import play, record
 
 
-def _parse(module, argv: list[str]) -> argparse.Namespace:  # type: ignore[no-untyped-def]
+def _parse(module, argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser()
     module.add_arguments(parser)
     return parser.parse_args(argv)

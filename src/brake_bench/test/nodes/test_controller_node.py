@@ -24,7 +24,7 @@ pytestmark = pytest.mark.dds
 class MiniPlant:
     """Serves /bench/set_setpoints and publishes pressure, speed and temperature at 50 Hz from first-order lags."""
 
-    def __init__(self, ros) -> None:  # type: ignore[no-untyped-def]
+    def __init__(self, ros) -> None:
         self.ros = ros
         self.target = (0.0, 0.0)
         self.pressure_bar = 0.0
@@ -72,7 +72,7 @@ class MiniPlant:
 
 
 @pytest.fixture
-def plant(ros) -> Iterator[MiniPlant]:  # type: ignore[no-untyped-def]
+def plant(ros) -> Iterator[MiniPlant]:
     p = MiniPlant(ros)
     yield p
     p.close()
@@ -101,7 +101,7 @@ def _matrix(tmp_path: Path, **defaults: float) -> str:
 
 
 @pytest.fixture
-def controller(nodes, ros, plant, tmp_path: Path):  # type: ignore[no-untyped-def]
+def controller(nodes, ros, plant, tmp_path: Path):
     params = {'stale_pressure_s': 0.3, 'matrix_dirs': [str(tmp_path)]}
     proc = nodes.start('brake_bench.nodes.controller', 'bench_controller', params=params)
     ros.wait_for_service('/bench/start_run', StartRun, timeout=30)
@@ -110,7 +110,7 @@ def controller(nodes, ros, plant, tmp_path: Path):  # type: ignore[no-untyped-de
     return proc
 
 
-def _start(ros, matrix: str, run_id: str = '') -> StartRun.Response:  # type: ignore[no-untyped-def]
+def _start(ros, matrix: str, run_id: str = '') -> StartRun.Response:
     return ros.call('/bench/start_run', StartRun, StartRun.Request(matrix=matrix, run_id=run_id))
 
 
@@ -119,7 +119,7 @@ def _final(status: Collector, states: set[int], timeout: float = 30.0) -> BenchS
     return next(m for m in msgs if m.state in states)
 
 
-def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_path: Path) -> None:
     """A two-step matrix goes through every phase of both steps to DONE; setpoints end safe."""
     status = ros.subscribe('/bench/status', BenchStatus)
     reply = _start(ros, _matrix(tmp_path), run_id='t1')
@@ -142,7 +142,7 @@ def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_pa
     assert reply.status.state == BenchStatus.STATE_DONE
 
 
-def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_path: Path) -> None:
     """While a run is active a second start is refused naming the run; stop releases and stops the motor."""
     name = _matrix(tmp_path, hold_s=30.0)
     assert _start(ros, name, run_id='a').accepted
@@ -176,7 +176,7 @@ def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_p
 )
 def test_bad_matrix_refused_and_nothing_changes(
     ros, controller, plant, tmp_path: Path, content: dict, needle: str
-) -> None:  # type: ignore[no-untyped-def]
+) -> None:
     """A matrix that is invalid or beyond the limits is refused with the field and value; the state stays."""
     before = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
     path = tmp_path / 'bad.yaml'
@@ -190,7 +190,7 @@ def test_bad_matrix_refused_and_nothing_changes(
     assert not unknown.accepted and "matrix 'no_such_matrix' not found" in unknown.reason
 
 
-def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:  # type: ignore[no-untyped-def]
+def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:
     status = ros.subscribe('/bench/status', BenchStatus)
     assert _start(ros, _matrix(tmp_path, hold_s=30.0), run_id='f').accepted
     status.wait_for(lambda ms: any(m.state == BenchStatus.STATE_HOLDING for m in ms), timeout=30)
@@ -203,7 +203,7 @@ def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:  # type: ig
     return fault
 
 
-def test_frozen_pressure_sensor_trips_stale_interlock(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_frozen_pressure_sensor_trips_stale_interlock(ros, controller, plant, tmp_path: Path) -> None:
     """No pressure message for longer than the limit faults the run safely, saying which input and how old."""
 
     def freeze() -> None:
@@ -215,7 +215,7 @@ def test_frozen_pressure_sensor_trips_stale_interlock(ros, controller, plant, tm
     assert float(match.group(1)) < 1.0
 
 
-def test_over_pressure_trips(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_over_pressure_trips(ros, controller, plant, tmp_path: Path) -> None:
     """A measured pressure above the limit faults the run and names the value and limit."""
 
     def runaway() -> None:
@@ -225,7 +225,7 @@ def test_over_pressure_trips(ros, controller, plant, tmp_path: Path) -> None:  #
     assert re.search(r'interlock: over-pressure: [0-9.]+ bar > limit 8 bar', fault.message), fault.message
 
 
-def test_driver_error_diagnostic_trips(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_driver_error_diagnostic_trips(ros, controller, plant, tmp_path: Path) -> None:
     """An ERROR diagnostic from a driver faults the run with the status name and message."""
 
     def error() -> None:
@@ -240,7 +240,7 @@ def test_driver_error_diagnostic_trips(ros, controller, plant, tmp_path: Path) -
     assert 'driver error: bench_drivers: can: bus off' in fault.message
 
 
-def test_sigint_during_a_run_leaves_the_bench_safe(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_sigint_during_a_run_leaves_the_bench_safe(ros, controller, plant, tmp_path: Path) -> None:
     """A controller stopped by SIGINT mid-run sends pressure 0 and speed 0 before it exits."""
     status = ros.subscribe('/bench/status', BenchStatus)
     assert _start(ros, _matrix(tmp_path, hold_s=30.0), run_id='s').accepted
@@ -251,7 +251,7 @@ def test_sigint_during_a_run_leaves_the_bench_safe(ros, controller, plant, tmp_p
     assert plant.target == (0.0, 0.0)
 
 
-def test_hostile_matrix_requests_are_refused_and_the_controller_lives(ros, controller, plant, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_hostile_matrix_requests_are_refused_and_the_controller_lives(ros, controller, plant, tmp_path: Path) -> None:
     """Huge names, paths, ~, .., binary files, leaky YAML and a 10^6-step grid: each refused, nothing echoed."""
     secret = 'api_token_value_4f9a'
     outside = tmp_path.parent / f'{tmp_path.name}_outside.yaml'

@@ -34,7 +34,7 @@ def _params(out: Path, split_s: float = 0.5) -> dict[str, object]:
     }
 
 
-def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type: ignore[no-untyped-def]
+def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:
     for i in range(start, start + count):
         ros.publish('/bench/audio', _chunk(i * n, n))
         time.sleep(0.005)
@@ -44,7 +44,7 @@ def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:  # type
 def test_recorder_records_every_chunk_and_closes_on_signal(
     ros,
     nodes,
-    tmp_path: Path,  # type: ignore[no-untyped-def]
+    tmp_path: Path,
     stop_signal: int,
 ) -> None:
     """1000 chunks of 2000 samples, sent quickly: all in the bag, in order, gap-free; closed on SIGINT/SIGTERM."""
@@ -85,7 +85,7 @@ def test_recorder_records_every_chunk_and_closes_on_signal(
     assert index['steps'][0]['outcome'] == 'DONE: done'
 
 
-def test_recorder_killed_hard_leaves_a_readable_recording(ros, nodes, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_recorder_killed_hard_leaves_a_readable_recording(ros, nodes, tmp_path: Path) -> None:
     """After SIGKILL every closed split reads with rosbags; what was lost is at most the open split."""
     out = tmp_path / 'rec'
     proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out, split_s=0.5))
