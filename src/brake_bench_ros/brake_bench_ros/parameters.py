@@ -55,7 +55,7 @@ def declare_settings(node: Node, settings_type: type[T]) -> T:
     values = declare_values(node, settings_type)
     from_mapping = getattr(settings_type, 'from_mapping', None)
     if callable(from_mapping):
-        return from_mapping(values)  # type: ignore[no-any-return]  # a classmethod returning the settings type
+        return from_mapping(values)
     return settings_type(**values)
 
 

@@ -265,8 +265,8 @@ class Detector:
             + [
                 tr.first_time
                 for o in others
-                if self.channels[o].tracker is not None
-                for tr in [*self.channels[o].tracker.tracks, *self.channels[o].tracker.ended.values()]
+                if (tracker := self.channels[o].tracker) is not None
+                for tr in [*tracker.tracks, *tracker.ended.values()]
             ]
         )
         t_old, f_old = self._history.get(result.channel, (np.empty(0), np.empty(0)))

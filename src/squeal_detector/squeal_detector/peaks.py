@@ -71,11 +71,10 @@ class PeakFinder:
         self._peak_ok = self._in_band.copy()
         self._peak_ok[: k + 1] = False
         self._peak_ok[n - k - 1 :] = False
+        self._a_lin: NDArray[np.float64] | None = None
         if reference.a_weighted:
             gains = a_weighting_db(f)
             self._a_lin = np.where(self._in_band, 10.0 ** (np.nan_to_num(gains, neginf=-400.0) / 10.0), 0.0)
-        else:
-            self._a_lin = None
         # Background: a middle order statistic of blocks of bins (tiling the band, the last block flush with
         # its end), scaled to the mean noise power and interpolated linearly between block centres.
         block = min(max(8, round(settings.background_block_hz / plan.delta_f)), n)

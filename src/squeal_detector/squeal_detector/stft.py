@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -116,7 +117,7 @@ class StftPlan:
             return 0
         return (n_samples - self.window_samples) // self.hop_samples + 1
 
-    def power(self, samples: NDArray[np.float64]) -> NDArray[np.float64]:
+    def power(self, samples: NDArray[np.floating[Any]]) -> NDArray[np.float64]:
         """Power per bin (mean square per bin, unit^2) of the band for every complete frame of samples (float32).
 
         samples[0] must be the first sample of a frame. Returns an array (frames, band bins).

@@ -116,7 +116,7 @@ def analysis_sections(
         )
     rows = []
     for a in analyses:
-        rec = next((r for r in summary['recordings'] if r['source'] == a.source), {})
+        rec: dict[str, Any] = next((r for r in summary['recordings'] if r['source'] == a.source), {})
         chans = ', '.join(
             f'{n} ({st.sample_rate_hz / 1000:g} kHz'
             + (f', {st.gaps} gaps' if st.gaps else '')

@@ -51,7 +51,7 @@ class ReducedSpectrogram:
         for j in range(1, g):
             np.maximum(pooled, power[:, j : n_rows * g : g], out=pooled, casting='same_kind')
         times = np.asarray(times_s, dtype=np.float64)
-        if self._pending is not None:
+        if self._pending is not None and self._pending_t is not None:
             pooled = np.concatenate((self._pending, pooled))
             times = np.concatenate((self._pending_t, times))
         full = len(times) // self.pool * self.pool
@@ -84,7 +84,7 @@ class ReducedSpectrogram:
         """(times [s] of each column, frequencies [Hz] of each row, levels [dB] as rows x columns)."""
         cols = list(self._cols)
         times = list(self._times)
-        if self._pending is not None and len(self._pending):
+        if self._pending is not None and self._pending_t is not None and len(self._pending):
             cols.append(_db(self._pending.max(axis=0, keepdims=True), self.reference.value))
             times.append(self._pending_t[:1])
         if not cols:
