@@ -85,7 +85,9 @@ def set_path(params: dict[str, Any], path: str, value: float) -> None:
     node[_key(node, keys[-1])] = value
 
 
-def to_params(base: dict[str, Any], x: Sequence[float], parameters: Sequence[Parameter] = PARAMETERS) -> dict:
+def to_params(
+    base: dict[str, Any], x: Sequence[float] | np.ndarray, parameters: Sequence[Parameter] = PARAMETERS
+) -> dict:
     """A model file with the searched values x (log10 where the parameter says so)."""
     params = copy.deepcopy(base)
     for p, v in zip(parameters, x, strict=True):

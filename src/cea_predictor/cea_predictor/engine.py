@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -125,10 +126,14 @@ class _Labeller:
         return labels, (self.disc @ energy) / total
 
 
+_LABELLERS: weakref.WeakKeyDictionary[BrakeModel, _Labeller] = weakref.WeakKeyDictionary()
+"""Each model's labeller, built at its first solve and dropped with the model."""
+
+
 def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
-    lab = getattr(model, '_labeller', None)
+    lab = _LABELLERS.get(model)
     if lab is None:
-        lab = model._labeller = _Labeller(model)
+        lab = _LABELLERS[model] = _Labeller(model)
     freq = values.imag / TWO_PI
     keep = (freq > 1.0) & (freq <= model.max_frequency_hz)
     values, vectors, freq = values[keep], vectors[:, keep], freq[keep]

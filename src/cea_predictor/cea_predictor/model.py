@@ -47,6 +47,19 @@ class Dof:
 
 
 @dataclass(frozen=True)
+class ClipCell:
+    """One clip cell's local Hoffmann block on its DOFs u and v [1/s^2] and ear contact stiffness at the reference."""
+
+    u: int  # DOF index with the friction coupling
+    v: int  # DOF index with the ear contact
+    a: float  # u-u stiffness (mass-normalised)
+    d: float  # v-v
+    b: float  # u-v
+    e_ref: float  # ear contact at the reference pressure (mass-normalised)
+    k_ref: float  # the same in N/m (e_ref times the clip mass)
+
+
+@dataclass(frozen=True)
 class Scalars:
     """The per-condition numbers that the matrices depend on (after effects are applied)."""
 
@@ -196,8 +209,7 @@ class BrakeModel:
         n_along, n_across = contact_points or (int(cp['along']), int(cp['across']))
         xs = (np.arange(n_along) + 0.5) / n_along * L - L / 2.0
         ys = (np.arange(n_across) + 0.5) / n_across * W - W / 2.0
-        X, Y = np.meshgrid(xs, ys, indexing='ij')
-        X, Y = X.ravel(), Y.ravel()
+        X, Y = (grid.ravel() for grid in np.meshgrid(xs, ys, indexing='ij'))
         self.pad_length_m, self.pad_width_m = L, W
         self.point_area = np.full(X.size * 2, L * W / X.size)
         self.point_x = np.concatenate([X, X])
@@ -293,7 +305,7 @@ class BrakeModel:
 
         # Clip cells: local Hoffmann blocks a (u-u), b (u-v), d (v-v), ear contact e(p) on v with friction on u,
         # plus the ear's contact with the disc (so the cells are part of the assembly).
-        self.cells = []
+        self.cells: list[ClipCell] = []
         Ne = np.zeros((len(cell_idx), ndof))
         Te = np.zeros((len(cell_idx), ndof))
         m_c = float(clips['mass_kg'])
@@ -303,9 +315,7 @@ class BrakeModel:
             g06 = float(cell['growth_at_mu06_per_s'])
             e_ref = 2.0 * w0 * g06 / math.sqrt(mu_star * (0.6 - mu_star)) if mu_star < 0.6 else 1e6
             b = mu_star * e_ref
-            self.cells.append(
-                {'u': iu, 'v': iv, 'a': w0**2, 'd': w0**2 - e_ref, 'b': b, 'e_ref': e_ref, 'k_ref': e_ref * m_c}
-            )
+            self.cells.append(ClipCell(u=iu, v=iv, a=w0**2, d=w0**2 - e_ref, b=b, e_ref=e_ref, k_ref=e_ref * m_c))
             x_ear = np.array([(-1.0 if cell['edge'] == 'leading' else 1.0) * L / 2.0])
             side = cell['pad']
             row_n = np.zeros((1, ndof))
@@ -414,13 +424,13 @@ class BrakeModel:
         m_c = float(self.params['clips']['mass_kg'])
         k_ear = np.empty(len(self.cells))
         for r, cell in enumerate(self.cells):
-            u, v = cell['u'], cell['v']
+            u, v = cell.u, cell.v
             f = s.clip_stiffness_factor
-            K[u, u] += cell['a'] * f
-            K[v, v] += cell['d'] * f
-            K[u, v] += cell['b'] * f
-            K[v, u] += cell['b'] * f
-            k_ear[r] = cell['e_ref'] * m_c * ratio
+            K[u, u] += cell.a * f
+            K[v, v] += cell.d * f
+            K[u, v] += cell.b * f
+            K[v, u] += cell.b * f
+            k_ear[r] = cell.e_ref * m_c * ratio
         Ne, Te = self.N_ear, self.T_ear
         K += Ne.T @ (k_ear[:, None] * Ne)
         K -= s.mu * (Te.T @ (k_ear[:, None] * Ne))

@@ -17,6 +17,7 @@ flagged and answered with no modes, never extrapolated.
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import datetime as dt
 import hashlib
 import io
@@ -92,7 +93,7 @@ class CeaTable:
 
     def __init__(
         self,
-        axes: Mapping[str, Sequence[float]],
+        axes: Mapping[str, Sequence[float] | np.ndarray],
         data: Mapping[str, np.ndarray],
         labels: Sequence[str],
         meta: Mapping[str, Any],
@@ -146,14 +147,14 @@ class CeaTable:
             'axes': [{'name': n, 'unit': u} for n, u in AXES],
         }
         buf = io.BytesIO()
-        np.savez_compressed(
-            buf,
-            meta=np.array(json.dumps(meta, sort_keys=True)),
-            labels=np.array(self.labels),
-            label_index=self.label_index,
+        arrays: dict[str, Any] = {  # names to arrays (numpy types **kwds like its allow_pickle flag)
+            'meta': np.array(json.dumps(meta, sort_keys=True)),
+            'labels': np.array(self.labels),
+            'label_index': self.label_index,
             **self.axes,
             **self.data,
-        )
+        }
+        np.savez_compressed(buf, **arrays)
         path.write_bytes(buf.getvalue())
         self.table_id = f'{path.name}#{self.content_hash()[:12]}'
         return path
@@ -246,7 +247,7 @@ class CeaTable:
             dist2 += near * near
             lows.append(i)
             weights.append(min(max(t, 0.0), 1.0))
-        pred = dict(
+        at_query = Prediction(
             pressure_bar=float(pressure_bar),
             speed_rpm=float(speed_rpm),
             mu=float(mu),
@@ -254,9 +255,10 @@ class CeaTable:
             table_id=self.table_id,
             grid_distance=math.sqrt(dist2),
             outside_grid=outside,
+            modes=(),
         )
         if outside:
-            return Prediction(**pred, modes=())
+            return at_query
         # Multilinear interpolation over the 2^d corners of the cell (singleton axes contribute one corner).
         sizes = [self.axes[n].size for n, _ in AXES]
         corners = np.array(list(itertools.product(*[(0, 1) if s > 1 else (0,) for s in sizes])))
@@ -271,11 +273,11 @@ class CeaTable:
         labels = np.where(valid, self.label_index[best], -1)
         if unstable_only:
             labels = np.where(acc[1] > UNSTABLE_TOLERANCE_PER_S, labels, -1)
-        return Prediction(**pred, modes=self._modes_from(tuple(acc), labels))
+        return dataclasses.replace(at_query, modes=self._modes_from(tuple(acc), labels))
 
 
 def table_from_results(
-    results: Sequence[CeaResult], axes: Mapping[str, Sequence[float]], meta: Mapping[str, Any]
+    results: Sequence[CeaResult], axes: Mapping[str, Sequence[float] | np.ndarray], meta: Mapping[str, Any]
 ) -> CeaTable:
     """Pack results laid out in C order over the axes (pressure, speed, mu, temperature) into a table."""
     shape = tuple(len(axes[n]) for n, _ in AXES)
@@ -287,7 +289,7 @@ def table_from_results(
     label_index = np.full((*shape, n_modes), -1, dtype=np.int16)
     labels: dict[str, int] = {}
     for flat, result in enumerate(results):
-        idx = np.unravel_index(flat, shape)
+        idx = tuple(int(i) for i in np.unravel_index(flat, shape))
         for m, mode in enumerate(result.modes):
             for f in FIELDS:
                 data[f][(*idx, m)] = getattr(mode, f)
