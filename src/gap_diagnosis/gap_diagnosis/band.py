@@ -36,7 +36,7 @@ def out_of_band_modes(campaign: MeasuredCampaign, solver: InBand) -> list[dict[s
         for f, label in zip(out.frequency_hz, out.labels, strict=True):
             found.setdefault(label, []).append(float(f))
     low = solver.band_hz[0]
-    modes = []
+    modes: list[tuple[int, dict[str, object]]] = []  # (runs, mode)
     for label, fs in found.items():
         fs.sort()
         groups = [[fs[0]]]
@@ -46,8 +46,7 @@ def out_of_band_modes(campaign: MeasuredCampaign, solver: InBand) -> list[dict[s
             groups[-1].append(f)
         for g in groups:
             centre = float(np.median(g))
-            modes.append(
-                {'label': label, 'frequency_hz': centre, 'n_runs': len(g), 'side': 'below' if centre < low else 'above'}
-            )
-    modes.sort(key=lambda m: -int(m['n_runs']))  # type: ignore[call-overload]
-    return modes
+            side = 'below' if centre < low else 'above'
+            modes.append((len(g), {'label': label, 'frequency_hz': centre, 'n_runs': len(g), 'side': side}))
+    modes.sort(key=lambda m: -m[0])
+    return [mode for _, mode in modes]

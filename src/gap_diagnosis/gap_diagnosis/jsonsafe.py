@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -19,3 +20,8 @@ def json_safe(obj: object) -> object:
     if isinstance(obj, list | tuple):
         return [json_safe(v) for v in obj]
     return obj
+
+
+def json_safe_dict(obj: Mapping[str, object]) -> dict[str, object]:
+    """json_safe of a mapping, typed as the dict it returns."""
+    return {str(k): json_safe(v) for k, v in obj.items()}

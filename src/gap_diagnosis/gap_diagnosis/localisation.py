@@ -16,7 +16,7 @@ import numpy as np
 
 from gap_diagnosis.comparison.metrics import FN, FP, STATS, TP, Pair, Unmatched, metrics_of_sums
 from gap_diagnosis.inputs import MeasuredCampaign
-from gap_diagnosis.jsonsafe import json_safe
+from gap_diagnosis.jsonsafe import json_safe_dict
 
 VARIABLES = {'pressure_bar': 'bar', 'speed_rpm': 'rpm', 'disc_temperature_c': 'degC'}
 BAND_HZ = 1000.0
@@ -81,7 +81,7 @@ class Localisation:
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict for gap.json (NaN becomes None)."""
-        return json_safe(
+        return json_safe_dict(
             {
                 'bins': {k: [asdict(b) for b in v] for k, v in self.bins.items()},
                 'frequency_bands': [asdict(b) for b in self.bands],
@@ -213,17 +213,17 @@ def modes(
     if missed:
         cl = _cluster(np.array([u.frequency_hz for u in missed]), tolerance_rel)
         for c in np.unique(cl):
-            grp = [u for u, k in zip(missed, cl, strict=True) if k == c]
-            runs = np.array([u.run for u in grp])
+            misses = [u for u, k in zip(missed, cl, strict=True) if k == c]
+            runs = np.array([u.run for u in misses])
             out.append(
                 ModeGap(
                     'unpredicted',
                     '',
-                    float(np.median([u.frequency_hz for u in grp])),
+                    float(np.median([u.frequency_hz for u in misses])),
                     0,
                     0,
                     0,
-                    len(grp),
+                    len(misses),
                     math.nan,
                     (float(pressure[runs].min()), float(pressure[runs].max())),
                     len(set(runs.tolist())),

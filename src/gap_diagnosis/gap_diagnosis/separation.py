@@ -25,7 +25,7 @@ def separating_points(
     match within the tolerance, plus their matched pairs' normalised frequency difference.
     """
     models = [(c.name, c.grid.effects_at(c.full_index)) for c in group]
-    found = []
+    found: list[tuple[float, dict[str, object]]] = []  # (disagreement, point)
     for p in SEPARATING_PRESSURES_BAR:
         for s in SEPARATING_SPEEDS_RPM:
             for t in SEPARATING_TEMPERATURES_C:
@@ -49,16 +49,19 @@ def separating_points(
                             what = f'{na}: {_modes_text(a)}; {nb}: {_modes_text(b)}'
                 if worst > 0:
                     found.append(
-                        {
-                            'pressure_bar': p,
-                            'speed_rpm': s,
-                            'disc_temperature_c': t,
-                            'disagreement': round(worst, 3),
-                            'predictions': what,
-                        }
+                        (
+                            round(worst, 3),
+                            {
+                                'pressure_bar': p,
+                                'speed_rpm': s,
+                                'disc_temperature_c': t,
+                                'disagreement': round(worst, 3),
+                                'predictions': what,
+                            },
+                        )
                     )
-    found.sort(key=lambda d: -float(d['disagreement']))  # type: ignore[arg-type]
-    return found[:top]
+    found.sort(key=lambda x: -x[0])
+    return [point for _, point in found[:top]]
 
 
 def _modes_text(p: UnstableModes) -> str:

@@ -85,7 +85,7 @@ class GapMetrics:
     displaced: int = 0  # false alarms with a missed tone within 3 tolerances (shifted modes)
     growth_level_spearman: float = math.nan
 
-    def to_dict(self) -> dict[str, float | int]:
+    def to_dict(self) -> dict[str, float | int | None]:
         """Plain dict for gap.json (NaN becomes None)."""
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in asdict(self).items()}
 

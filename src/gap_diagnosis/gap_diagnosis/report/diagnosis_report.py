@@ -17,7 +17,7 @@ import numpy as np
 
 from gap_diagnosis.comparison.metrics import GapMetrics, run_stats, score_of_sums
 from gap_diagnosis.diagnosis import Diagnosis, DiagnosisConfig
-from gap_diagnosis.jsonsafe import json_safe
+from gap_diagnosis.jsonsafe import json_safe_dict
 
 SCHEMA = 'brake_bench.gap/1'
 
@@ -72,7 +72,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
         ],
         'timing': {'elapsed_s': d.elapsed_s, 'n_solves': d.n_solves},
     }
-    return json_safe(out)  # type: ignore[return-value]
+    return json_safe_dict(out)
 
 
 def _range(x: np.ndarray) -> list[float]:
@@ -233,11 +233,12 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
     p, v, t = camp.column('pressure_bar'), camp.column('speed_rpm'), camp.column('disc_temperature_c')
 
     base_score = score_of_sums(run_stats(camp, d.baseline_predictions, tol))
-    panels = [('baseline CEA', base_score)]
+    panels = [('baseline CEA', base_score, d.baseline_predictions)]
     if d.corrected_predictions is not None:
-        panels.append(('corrected model', score_of_sums(run_stats(camp, d.corrected_predictions, tol))))
+        corrected_score = score_of_sums(run_stats(camp, d.corrected_predictions, tol))
+        panels.append(('corrected model', corrected_score, d.corrected_predictions))
     fig, axes = plt.subplots(2, len(panels), figsize=(5.5 * len(panels), 8), squeeze=False)
-    for j, (title, sc) in enumerate(panels):
+    for j, (title, sc, panel_preds) in enumerate(panels):
         ax = axes[0, j]
         im = ax.scatter(
             p + np.random.default_rng(0).normal(0, 0.02, p.size),
@@ -253,10 +254,9 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
         ax.set(xlabel='pressure [bar]', ylabel='speed [rpm]', title=f'per-run gap score, {title}')
         fig.colorbar(im, ax=ax, label='gap score [-] (marker size: temperature)')
         ax = axes[1, j]
-        preds = d.baseline_predictions if j == 0 else d.corrected_predictions
         from gap_diagnosis.comparison.metrics import evaluate
 
-        _, pairs, _ = evaluate(camp, preds, tol)
+        _, pairs, _ = evaluate(camp, panel_preds, tol)
         if pairs:
             err = np.array([q.measured_hz - q.predicted_hz for q in pairs])
             ax.scatter(p[[q.run for q in pairs]], err, c=t[[q.run for q in pairs]], cmap='coolwarm', s=12)
@@ -289,7 +289,7 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
         if preds is None:
             continue
         xs = np.concatenate([[p[i]] * q.n for i, q in enumerate(preds)] or [[]])
-        ys = np.concatenate([q.frequency_hz for q in preds] or [[]])
+        ys = np.concatenate([q.frequency_hz for q in preds] or [np.empty(0)])
         ax.scatter(xs + (0.03 if marker == '+' else -0.03), ys, marker=marker, c=colour, s=18, label=name)
     ax.set(xlabel='pressure [bar]', ylabel='frequency [Hz]', title='squeal tones vs predicted unstable modes')
     ax.legend(fontsize=8)
@@ -322,14 +322,14 @@ def plot(d: Diagnosis, out_dir: Path, prefix: str = '') -> dict[str, str]:
         ):
             b, a = cmp_.intervals[key]
             vals = [b.value, a.value]
-            err = [
+            yerr = [
                 [max(0.0, x.value - x.low) if math.isfinite(x.low) else 0 for x in (b, a)],
                 [max(0.0, x.high - x.value) if math.isfinite(x.high) else 0 for x in (b, a)],
             ]
             ax.bar(
                 ['baseline', 'corrected'],
                 [x if math.isfinite(x) else 0 for x in vals],
-                yerr=err,
+                yerr=yerr,
                 color=['tab:red', 'tab:blue'],
                 capsize=4,
             )

@@ -9,20 +9,25 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
+from gap_diagnosis.errors import GapError
 from gap_diagnosis.inputs import MeasuredCampaign, RecordedStep, build_campaign
 from gap_diagnosis.simulation.campaign import MatrixStep
 from squeal_detector.offline.tables import EventRecord
+
+if TYPE_CHECKING:
+    from brake_bench_drivers.plant.truth import TruthModel
 
 
 def plant_campaign(
     steps: Sequence[MatrixStep],
     *,
     seed: int = 0,
-    truth: object | None = None,
+    truth: TruthModel | None = None,
     level: str = 'plant',
     hold_s: float = 5.0,
     source: str = 'plant',
@@ -40,7 +45,7 @@ def plant_campaign(
     if level not in ('plant', 'signal'):
         msg = f"level = {level!r} is not 'plant' or 'signal'"
         raise ValueError(msg)
-    bench = SimulatedBench(seed=seed, truth=truth)  # type: ignore[arg-type]
+    bench = SimulatedBench(seed=seed, truth=truth)
     run_id = f'{source}-{seed}'
     runs: list[RecordedStep] = []
     events: list[EventRecord] = []
@@ -73,6 +78,9 @@ def plant_campaign(
                         )
                     )
             else:
+                if r.audio_v is None:
+                    msg = f'simulated application {k}: rendered without its microphone signal'
+                    raise GapError(msg)
                 pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
                 for e in detect_samples(pa, r.sample_rate_hz, channel='audio', unit='Pa', start_s=r.start_s).events:
                     events.append(
@@ -97,7 +105,7 @@ def plant_campaign(
     return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
 
 
-def cea_truth(effects: Mapping[str, float], truth_path: Path | None = None) -> object:
+def cea_truth(effects: Mapping[str, float], truth_path: Path | None = None) -> TruthModel:
     """A plant truth from the CEA engine with these effects, the growth law taken from the truth file."""
     from brake_bench_drivers.plant.truth import CeaTruth, default_truth_path
 

@@ -21,7 +21,7 @@ from gap_diagnosis.comparison.metrics import run_stats
 from gap_diagnosis.diagnosis import Diagnosis, DiagnosisConfig, diagnose
 from gap_diagnosis.fitting.grid import predictions
 from gap_diagnosis.inputs import MeasuredCampaign
-from gap_diagnosis.jsonsafe import json_safe
+from gap_diagnosis.jsonsafe import json_safe, json_safe_dict
 from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
 from gap_diagnosis.simulation.campaign import BenchModel, MatrixStep, simulate_campaign
@@ -64,7 +64,7 @@ class TrialResult:
         """Plain dict (NaN as None)."""
         d = asdict(self)
         d['identified'] = list(self.identified)
-        return json_safe(d)  # type: ignore[return-value]
+        return json_safe_dict(d)
 
 
 def draw_strength(info: EffectInfo, rng: np.random.Generator, min_fraction: float = 0.2) -> float:
