@@ -8,11 +8,14 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 T = TypeVar('T')
 
@@ -59,6 +62,6 @@ def declare_settings(node: Node, settings_type: type[T]) -> T:
     return settings_type(**values)
 
 
-def as_mapping(settings: object) -> Mapping[str, Any]:
+def as_mapping(settings: DataclassInstance) -> Mapping[str, Any]:
     """The settings as a plain mapping (for logs and summaries)."""
-    return dataclasses.asdict(settings)  # type: ignore[call-overload]  # any dataclass instance
+    return dataclasses.asdict(settings)

@@ -6,7 +6,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import yaml
 
@@ -105,7 +105,10 @@ class PlantConfig:
         return dataclasses.replace(self, acoustics=dataclasses.replace(self.acoustics, sample_rate_hz=sample_rate_hz))
 
 
-T = TypeVar('T')
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar('T', bound='DataclassInstance')
 
 
 def _build(cls: type[T], data: dict[str, Any], where: str) -> T:
@@ -113,14 +116,14 @@ def _build(cls: type[T], data: dict[str, Any], where: str) -> T:
     if not isinstance(data, dict):
         msg = f'{where}: expected a mapping, got {data!r}'
         raise DriverError(msg)
-    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    fields = {f.name: f for f in dataclasses.fields(cls)}
     kwargs: dict[str, Any] = {}
     for key, value in data.items():
         if key not in fields:
             msg = f'{where}.{key}: unknown key (known: {", ".join(sorted(fields))})'
             raise DriverError(msg)
         default = getattr(cls(), key)
-        if dataclasses.is_dataclass(default):
+        if dataclasses.is_dataclass(default) and not isinstance(default, type):
             kwargs[key] = _build(type(default), value, f'{where}.{key}')
         elif key == 'harmonics':
             kwargs[key] = tuple((int(order), float(rel)) for order, rel in value)
