@@ -10,6 +10,7 @@ setup:
 lint: setup
 	@$(RUN) ruff check src test bench conftest.py
 	@$(RUN) ruff format --check src test bench conftest.py
+	@$(RUN) mypy
 
 pytest: setup
 	@$(RUN) python -m pytest
