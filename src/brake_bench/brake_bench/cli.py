@@ -19,11 +19,15 @@ COMMANDS: dict[str, str] = {
     'monitor': 'brake_bench.commands.monitor',
     'demo': 'brake_bench.commands.demo',
     'analyze': 'brake_bench.commands.analyze',
+    'export': 'brake_bench.commands.export',
     'record': 'brake_bench.commands.record',
     'play': 'brake_bench.commands.play',
     'cea': 'brake_bench.commands.cea',
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
+    'calibrate-mic': 'brake_bench.commands.calibrate_mic',
+    'ema': 'brake_bench.commands.ema',
+    'model': 'brake_bench.commands.model',
 }
 
 

@@ -209,12 +209,20 @@ def write_events_csv(path: Path, events: Sequence[EventRecord]) -> None:
     )
 
 
-def write_runs_csv(path: Path, campaign: MeasuredCampaign) -> None:
-    """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot."""
+def write_runs_csv(
+    path: Path, campaign: MeasuredCampaign, setpoints: Sequence[tuple[float, float]] | None = None
+) -> None:
+    """Write the runs of a campaign in the runs.csv schema of `brake-bench analyze`, plus mu, pad_set, slot.
 
-    def cells(r: RecordedStep, tones: list[DetectedTone]) -> dict[str, object]:
+    setpoints: (pressure [bar], speed [rpm]) the matrix asked of each run, when known (a simulated campaign).
+    """
+    asked = list(setpoints) if setpoints is not None else [(math.nan, math.nan)] * len(campaign.runs)
+
+    def cells(r: RecordedStep, tones: list[DetectedTone], setpoint: tuple[float, float]) -> dict[str, object]:
         levels = [t.level_dba for t in tones]
         return {
+            'pressure_setpoint_bar': '' if math.isnan(setpoint[0]) else f'{setpoint[0]:.3f}',
+            'speed_setpoint_rpm': '' if math.isnan(setpoint[1]) else f'{setpoint[1]:.2f}',
             'source': r.source,
             'run_id': r.run_id,
             'step_index': r.step_index,
@@ -235,7 +243,7 @@ def write_runs_csv(path: Path, campaign: MeasuredCampaign) -> None:
     _write_csv(
         path,
         (*RUN_COLUMNS, *MODEL_RUN_COLUMNS),
-        (cells(r, tones) for r, tones in zip(campaign.runs, campaign.tones, strict=True)),
+        (cells(r, tones, sp) for r, tones, sp in zip(campaign.runs, campaign.tones, asked, strict=True)),
     )
 
 

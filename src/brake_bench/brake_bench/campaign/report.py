@@ -71,7 +71,7 @@ def cea_rows(runs: Sequence[RunRecord], events: Sequence[EventRecord], mu: float
                 str(r.step_index),
                 f'{p:.2f}',
                 f'{v:.1f}',
-                f'{t:.1f}' if math.isfinite(t) else '-',
+                f'{t:.1f}' if math.isfinite(t) else 'not recorded',
                 ', '.join(f'{f:d}' for f in measured) or 'silent',
                 ', '.join(f'{m.frequency_hz:.0f} ({m.real_part_per_s:+.0f}/s)' for m in disc) or 'none',
                 ', '.join(f'{m.frequency_hz:.0f} {m.label}' for m in others) or 'none',
@@ -116,6 +116,18 @@ def append_cea_section(report: Path, analysis: Path, matrix: str, level: int = 2
             lines.append('')
     with report.open('a') as f:
         f.write('\n'.join(lines) + '\n')
+
+
+def write_html(analysis: Path) -> Path | None:
+    """report.html of the analysis folder written again, with the sections appended to its Markdown report."""
+    from squeal_detector.errors import DetectorError
+    from squeal_detector.offline.html_report import write_html_report
+
+    try:
+        return write_html_report(analysis)
+    except DetectorError as exc:  # the Markdown report stands; say why the HTML one does not
+        print(f'report.html not written: {exc}')
+        return None
 
 
 def append_gap_section(report: Path, analysis: Path, level: int = 2) -> None:

@@ -11,18 +11,21 @@ import argparse
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 HELP = (
     'Analyse bench recordings (rosbag2) and WAV/FLAC files: events.csv, runs.csv, summary.json, '
-    'spectrograms, campaign plots and report.md'
+    'spectrograms, campaign plots, report.md and a self-contained report.html'
 )
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
 BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
 FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+STOP_NUMBER = 'std_msgs/msg/UInt32'
+STOP_NUMBER_TOPIC = '/bench/stop_number'
 _PROGRESS_PERIOD_S = 2.0
 
 
@@ -33,9 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         nargs='+',
         type=Path,
         metavar='INPUT',
-        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
+        help='rosbag2 recordings (bag or folder of split bags), MDF4 files (.mf4) and WAV/FLAC files',
     )
-    parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
+    parser.add_argument('--out', type=Path, default=None, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
         '--config',
         type=Path,
@@ -62,8 +65,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default='audio,vibration',
         help='names of the WAV/FLAC channels in order; vibration*/accel* are accelerometers (default: %(default)s)',
     )
+    parser.add_argument(
+        '--spectrogram-db',
+        default='0,100',
+        metavar='MIN,MAX',
+        help='fixed colour range of microphone spectrograms [dB per bin re 20 uPa; accelerometers 40 dB lower] '
+        '(default: %(default)s)',
+    )
+    parser.add_argument(
+        '--header',
+        action='append',
+        default=[],
+        metavar='KEY=VALUE',
+        help='a test-header value for the report (pad_set, brake_model, ambient_temperature_c, '
+        'ambient_humidity_percent, ...); repeatable',
+    )
     parser.add_argument('--no-plots', action='store_true', help='tables and report only')
     parser.add_argument('--quiet', action='store_true', help='no progress output')
+    from brake_bench.batch import add_batch_arguments
+    from brake_bench.dataset.options import add_dataset_arguments
+
+    add_batch_arguments(parser)
+    add_dataset_arguments(parser)
 
 
 def _settings(config: Path | None) -> Any:
@@ -78,29 +101,6 @@ def _settings(config: Path | None) -> Any:
         return DetectorSettings()
     params = read_params_file(path).get('squeal_detector', {}).get('ros__parameters', {})
     return DetectorSettings.from_parameters(params)
-
-
-class _Progress:
-    """Prints 'name: 42 %' to stderr at most every 2 s, for inputs that take long."""
-
-    def __init__(self, name: str, quiet: bool) -> None:
-        self.name = name
-        self.quiet = quiet
-        self.started = time.monotonic()
-        self.last = self.started
-
-    def __call__(self, share: float) -> None:
-        now = time.monotonic()
-        if self.quiet or now - self.last < _PROGRESS_PERIOD_S:
-            return
-        self.last = now
-        elapsed = now - self.started
-        eta = elapsed * (1.0 - share) / share if share > 0 else math.nan
-        print(
-            f'  {self.name}: {100 * share:.0f} % ({elapsed:.0f} s, about {eta:.0f} s to go)',
-            file=sys.stderr,
-            flush=True,
-        )
 
 
 def _stamp_s(stamp: Any) -> float:
@@ -162,7 +162,7 @@ class ChunkMerger:
             self._flush(channel)
 
 
-def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, quiet: bool = False) -> Any:
+def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | None = None, quiet: bool = False) -> Any:
     """Analyse one bench recording split by split: every intact SignalChunk through the detector, split by step.
 
     A damaged split or chunk is named on stderr (one line each) and in the analysis (its span a gap); the steps
@@ -188,10 +188,11 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
         msg = f'{path}: no SignalChunk topic recorded in its readable splits (topics: {sorted(topics)})'
         raise BenchError(msg)
     wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
-    selected = sorted(t for t, m in topics.items() if m in wanted)
+    selected = sorted(t for t, m in topics.items() if m in wanted or (t, m) == (STOP_NUMBER_TOPIC, STOP_NUMBER))
     start_ns, end_ns = reader.start_ns, reader.end_ns
     analyzer = RecordingAnalyzer(path.name, str(path), settings)
-    analyzer.metadata['topics'] = ', '.join(selected)
+    analyzer.metadata['topics'] = ', '.join(sorted(topics))  # every recorded topic, once
+    analyzer.metadata['analysed_topics'] = ', '.join(selected)
     runlog = RunLog()
     merger = ChunkMerger(analyzer.chunk)
     for i, raw in enumerate(reader.messages(selected)):
@@ -231,6 +232,8 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
             )
         elif msgtype == FLUID_PRESSURE:
             analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+        elif raw.topic == STOP_NUMBER_TOPIC and msgtype == STOP_NUMBER:
+            analyzer.stop_number(timestamp_ns * 1e-9, float(msg.data))
         elif msgtype == BENCH_STATUS:
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
             runlog.update(
@@ -284,6 +287,47 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
     return analyzer.finish(steps)
 
 
+def _spectrogram_settings(text: str) -> Any:
+    from squeal_detector.offline.spectrogram_plots import SpectrogramSettings
+
+    try:
+        lo, hi = (float(x) for x in text.split(','))
+    except ValueError:
+        msg = f'--spectrogram-db {text!r}: expected MIN,MAX in dB, e.g. 0,100'
+        raise ValueError(msg) from None
+    if not lo < hi:
+        msg = f'--spectrogram-db {text!r}: MIN must be below MAX'
+        raise ValueError(msg)
+    return SpectrogramSettings((lo, hi))
+
+
+def _header(analyses: list[Any], args: argparse.Namespace) -> Any:
+    """The report's test header: matrix, bench file, dates and revision from the inputs, the rest from --header."""
+    from bench_config.paths import config_path
+    from brake_bench.bringup import default_config_path
+    from squeal_detector.offline.header import (
+        TestHeader,
+        parse_header_items,
+        recording_date,
+        software_revision,
+        utc_date,
+    )
+
+    matrices = sorted({s.matrix for a in analyses for s in a.steps if s.matrix})
+    model = config_path('cea', 'brake_model.yaml')
+    bench = args.config or default_config_path()
+    values = {
+        'brake_model': str(model) if model.is_file() else 'not recorded',
+        'matrix': ', '.join(matrices) or 'not recorded',
+        'bench': str(bench) if Path(bench).is_file() else 'not recorded',
+        'recorded': '; '.join(recording_date(a.t0_s, Path(a.path)) for a in analyses),
+        'analysed': utc_date(time.time()),
+        'software_revision': software_revision(),
+    }
+    values.update(parse_header_items(args.header))
+    return TestHeader(**values)
+
+
 def _is_bag(path: Path) -> bool:
     return path.is_dir() or path.suffix in {'.mcap', '.db3'}
 
@@ -308,10 +352,42 @@ def check_out_dir(out: Path) -> None:
         raise BenchError(msg)
 
 
+def _analyse(jobs: list[Any], options: Any, quiet: bool) -> list[Any]:
+    """Every job's outcome in input order, on the batch the options say, with a progress bar."""
+    from bench_config.text import plural
+    from brake_bench.batch import Batch
+    from brake_bench.batch.analysis import analyse_all
+    from brake_bench.progress import Progress
+
+    with Progress('analyze', len(jobs), 'recording', quiet=quiet) as bar, Batch(options) as batch:
+        bar.say(f'analysing {len(jobs)} inputs in {options.describe()}')
+
+        def done(i: int, outcome: Any) -> None:
+            if options.in_process:
+                bar.set(i + 1.0)
+            else:
+                bar.advance()
+            a = outcome.analysis
+            if a is None:
+                bar.say(f'brake-bench analyze: {outcome.error}')
+                return
+            speed = a.duration_s / a.elapsed_s if a.elapsed_s > 0 else math.inf
+            squeals = sum(1 for e in a.sound_events if e.is_squeal)
+            applications = len(a.steps) or 1  # without run steps the recording is one application
+            bar.say(
+                f'  {outcome.path}: {a.duration_s:.1f} s in {a.elapsed_s:.2f} s ({speed:.0f}x real time): '
+                f'{plural(squeals, "squeal")}, {plural(applications, "brake application")}'
+            )
+
+        return analyse_all(jobs, batch, done, lambda i, share: bar.set(i + share))
+
+
 def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
+    from brake_bench.batch import batch_options
+    from brake_bench.batch.analysis import AnalysisJob
     from brake_bench.errors import BenchError
-    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+    from squeal_detector.offline.audiofile import uncalibrated_pcm
     from squeal_detector.offline.outputs import write_outputs
 
     settings = _settings(args.config)
@@ -322,57 +398,71 @@ def run(args: argparse.Namespace) -> int:
         if value is not None and not (0 < value < math.inf):
             msg = f'{option} = {value!r}: the sensitivity must be a positive, finite number of mV'
             raise BenchError(msg)
-    check_out_dir(args.out)
-    channels = [c.strip() for c in args.channels.split(',') if c.strip()]
+    if args.out is None and args.dataset is None:
+        msg = 'give --out DIR, --dataset DIR or both'
+        raise BenchError(msg)
+    if args.out is not None:
+        check_out_dir(args.out)
+    unscaled = uncalibrated_pcm(args.inputs, args.sensitivity_mv_per_pa)
+    if unscaled:
+        print(
+            f'brake-bench analyze: warning: {", ".join(str(p) for p in unscaled)}: integer samples without a '
+            'microphone sensitivity are read as pascals (full scale 1 Pa = 91 dB SPL), so squeals are likely missed; '
+            'give --sensitivity-mv-per-pa (`brake-bench calibrate-mic` measures it)',
+            file=sys.stderr,
+            flush=True,
+        )
+    channels = tuple(c.strip() for c in args.channels.split(',') if c.strip())
+    jobs = [
+        AnalysisJob(
+            path,
+            settings,
+            channels,
+            args.sensitivity_mv_per_pa,
+            args.sensitivity_mv_per_g,
+            args.quiet,
+            spectrograms=args.out is not None and not args.no_plots,
+        )
+        for path in args.inputs
+    ]
+    archive = None
+    if args.dataset is not None:
+        from brake_bench.dataset.writer import DatasetWriter
+
+        archive = DatasetWriter(args.dataset, campaign=args.campaign, pad_set=args.pad_set, date=args.date)
+        jobs, skipped = archive.new_jobs(jobs)
+        if skipped and not args.quiet:
+            print(f'{skipped} recordings already in {args.dataset} with these settings: skipped', file=sys.stderr)
+    outcomes = _analyse(jobs, batch_options(args).for_tasks(len(jobs)), args.quiet) if jobs else []
     analyses, failures = [], []
     seen: dict[str, int] = {}
-    for path in args.inputs:
-        progress = _Progress(path.name, args.quiet)
-        if not args.quiet:
-            print(f'analysing {path} ...', file=sys.stderr, flush=True)
-        try:
-            if not path.exists():
-                msg = f'{path}: no such file or folder'
-                raise BenchError(msg)
-            if is_audio_file(path):
-                analysis = analyze_audio_file(
-                    path,
-                    settings,
-                    channels=channels,
-                    sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
-                    sensitivity_mv_per_g=args.sensitivity_mv_per_g,
-                    progress=progress,
-                )
-            elif _is_bag(path):
-                analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
-            else:
-                msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
-                raise BenchError(msg)
-        except (BenchError, OSError) as exc:
-            text = str(exc) if str(path) in str(exc) else f'{path}: {exc}'
-            print(f'brake-bench analyze: {text}', file=sys.stderr, flush=True)
-            failures.append((str(path), text))
+    for outcome in outcomes:
+        if outcome.analysis is None:
+            failures.append((str(outcome.path), outcome.error))
             continue
+        analysis = outcome.analysis
         n = seen.get(analysis.source, 0)
         seen[analysis.source] = n + 1
         if n:
             analysis.source = f'{analysis.source}#{n + 1}'
         analyses.append(analysis)
-        if not args.quiet:
-            speed = analysis.duration_s / analysis.elapsed_s if analysis.elapsed_s > 0 else math.inf
-            squeals = sum(1 for e in analysis.sound_events if e.is_squeal)
-            print(
-                f'  {analysis.duration_s:.1f} s in {analysis.elapsed_s:.2f} s ({speed:.0f}x real time): '
-                f'{squeals} squeals, {len(analysis.steps)} brake applications',
-                file=sys.stderr,
-                flush=True,
-            )
-    if not analyses:
-        msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
-        raise BenchError(msg)
-    files = write_outputs(analyses, args.out, failures, plots=not args.no_plots)
-    print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
+    if archive is not None:
+        written = archive.append(outcomes, jobs)
+        print(f'added {written} recordings to the dataset {args.dataset}')
     damaged = [a.source for a in analyses if any(d.lost for d in a.damage)]
+    if args.out is not None and (analyses or archive is None or failures):
+        if not analyses:
+            msg = f'nothing could be analysed ({len(failures)} input(s) refused, each named above)'
+            raise BenchError(msg)
+        try:
+            header = _header(analyses, args)
+            spectrogram = _spectrogram_settings(args.spectrogram_db)
+        except ValueError as exc:
+            raise BenchError(str(exc)) from None
+        files = write_outputs(
+            analyses, args.out, failures, plots=not args.no_plots, header=header, spectrogram=spectrogram
+        )
+        print(f'wrote {len(files)} files to {args.out} (report: {files["report.md"]})')
     if damaged:
         print(
             f'brake-bench analyze: data lost in {", ".join(damaged)}: the damage is named above and in the report',

@@ -5,13 +5,15 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from brake_bench.batch import BatchOptions
     from gap_diagnosis.diagnosis import DiagnosisConfig
+    from gap_diagnosis.inputs import MeasuredCampaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
     from gap_diagnosis.simulation.campaign import MatrixStep
-    from gap_diagnosis.validation.validate import TrialResult, Validation
+    from gap_diagnosis.validation.validate import TrialResult, TrialSpec, Validation
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
 
@@ -33,10 +35,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         required=True,
         help='analysis directories (events.csv + runs.csv from `brake-bench analyze`), events.csv '
-        'files, or bags (analysed first)',
+        'files, bags (analysed first), or campaign datasets (`analyze --dataset`; see --campaign, --date, --pad-set)',
     )
     d.add_argument('--out', type=Path, required=True, help='output directory')
+    d.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
+    d.add_argument(
+        '--cea-table',
+        type=Path,
+        default=None,
+        help='baseline from this CEA table (cea sweep / cea import) instead of the engine: metrics and localisation',
+    )
     _common(d)
+    from brake_bench.dataset.options import add_filter_arguments
+
+    add_filter_arguments(d)
     v = sub.add_parser(
         'validate',
         help='blind validation on simulated campaigns: accuracy, false attributions',
@@ -45,13 +57,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     v.add_argument('--trials', type=int, default=60, help='number of trials (default: %(default)s)')
     v.add_argument('--seed', type=int, default=1, help='seed of the trial draw (default: %(default)s)')
     v.add_argument('--out', type=Path, required=True, help='output directory')
+    v.add_argument('--model', type=Path, default=None, help='brake model file (default config/brakes/thesis_lcv.yaml)')
     v.add_argument(
         '--matrix',
         type=Path,
         default=DEFAULT_VALIDATION_MATRIX,
         help='campaign matrix of every trial (default: %(default)s)',
     )
-    v.add_argument('--workers', type=int, default=1, help='trials run in this many processes (default: 1)')
     v.add_argument(
         '--signal-trials',
         type=int,
@@ -60,6 +72,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         'the microphone, the squeal detector finds the events (default: %(default)s)',
     )
     _common(v)
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(v)
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -72,7 +87,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument('--candidates', default='', help='comma-separated candidate effects (default: all candidates)')
     p.add_argument(
-        '--grid-size', type=int, default=None, help='parameter values fitted over per candidate (default: 13)'
+        '--grid-size', type=int, default=None, help='parameter values fitted over per candidate (default: 5)'
     )
     p.add_argument('--bootstrap', type=int, default=None, help='bootstrap resamples (default: 300)')
     p.add_argument('--no-forward', action='store_true', help='do not try a second effect')
@@ -144,11 +159,15 @@ def _is_bag(p: Path) -> bool:
 
 def _diagnose(args: argparse.Namespace) -> int:
     from brake_bench.errors import BenchError
+    from brake_bench.progress import Progress
     from gap_diagnosis.diagnosis import diagnose
-    from gap_diagnosis.inputs import read_campaign
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.report import diagnosis_report as report
 
+    missing = [p for p in args.measured if not p.exists()]
+    if missing:
+        msg = f'--measured {", ".join(map(str, missing))}: no such file or folder'
+        raise BenchError(msg)
     out: Path = args.out
     measured: list[Path] = []
     for i, p in enumerate(args.measured):
@@ -166,10 +185,28 @@ def _diagnose(args: argparse.Namespace) -> int:
         else:
             measured.append(p)
     config = _config(args)
-    campaign = read_campaign(measured, config.tolerance_rel)
+    campaign = _measured_campaign(args, measured, config.tolerance_rel)
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
-    solve, effects = engine_solver()
-    d = diagnose(campaign, solve, effects, config, progress=None if args.quiet else _progress)
+    solve: SolveFn
+    effects: dict[str, EffectInfo]
+    if args.cea_table is not None:
+        from gap_diagnosis.prediction import TableSolve
+
+        solve, effects = TableSolve(args.cea_table), {}
+    else:
+        solve, effects = engine_solver(args.model)
+    names = config.candidates or [k for k, e in effects.items() if e.candidate]
+    with Progress('diagnose', len(names) * config.grid_size, 'fit', quiet=args.quiet) as bar:
+
+        def progress(what: str, done: int, total: int) -> None:
+            if done == 0:
+                bar.say(f'  {what}')
+                return
+            if bar.done + 1 > bar.total:
+                bar.set(bar.done, bar.done + total - done + 1)  # refinements and a second effect: more fits
+            bar.advance()
+
+        d = diagnose(campaign, solve, effects, config, progress=progress)
     out.mkdir(parents=True, exist_ok=True)
     files = report.write(d, out, [str(p) for p in args.measured])
     dec = d.decision
@@ -185,10 +222,52 @@ def _diagnose(args: argparse.Namespace) -> int:
     return 0
 
 
+def _measured_campaign(args: argparse.Namespace, measured: list[Path], tolerance_rel: float) -> MeasuredCampaign:
+    """The measured campaign: from analysis folders / events.csv files, or from campaign datasets (filtered)."""
+    from brake_bench.dataset.reader import is_dataset
+    from brake_bench.errors import BenchError
+    from gap_diagnosis.inputs import build_campaign, read_campaign
+
+    datasets = [p for p in measured if is_dataset(p)]
+    if not datasets:
+        return read_campaign(measured, tolerance_rel)
+    if len(datasets) != len(measured):
+        msg = '--measured: give campaign datasets or analysis folders, not both'
+        raise BenchError(msg)
+    from brake_bench.dataset.campaign import campaign_from_dataset
+
+    filters: dict[str, Any] = {
+        'campaign': _choice(args.campaign),
+        'date': _dates(args.date),
+        'pad_set': _choice(args.pad_set),
+    }
+    parts = [campaign_from_dataset(p, tolerance_rel, **filters) for p in datasets]
+    if len(parts) == 1:
+        return parts[0]
+    whole = build_campaign([r for c in parts for r in c.runs], [e for c in parts for e in c.events], tolerance_rel)
+    bands = [c.band_hz for c in parts if c.band_hz is not None]
+    whole.band_hz = (max(b[0] for b in bands), min(b[1] for b in bands)) if bands else None
+    return whole
+
+
+def _choice(text: str | None) -> list[str] | None:
+    return None if text is None else [x.strip() for x in text.split(',') if x.strip()]
+
+
+def _dates(text: str | None) -> str | tuple[str, str] | None:
+    """'YYYY-MM-DD' or 'FROM:TO' (inclusive)."""
+    if text is None:
+        return None
+    first, sep, last = text.partition(':')
+    return (first.strip(), last.strip()) if sep else text.strip()
+
+
 def _validate(args: argparse.Namespace) -> int:
     import json
 
+    from brake_bench.batch import Batch, batch_options
     from brake_bench.errors import BenchError
+    from brake_bench.progress import Progress
     from gap_diagnosis.prediction import engine_solver
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.validation.report import write_validation
@@ -198,24 +277,32 @@ def _validate(args: argparse.Namespace) -> int:
         msg = f'--trials {args.trials} must be >= 1'
         raise BenchError(msg)
     steps = load_matrix(args.matrix)
-    solve, effects = engine_solver()
+    solve, effects = engine_solver(args.model)
     n_runs = sum(s.repeats for s in steps)
     _say(args, f'{args.trials} blind trials of {n_runs} brake applications each ({args.matrix})')
-    done = [0]
+    config = _config(args)
+    options = batch_options(args).for_tasks(args.trials)
+    with Progress('validate', args.trials, 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'trials in {options.describe()}')
 
-    def on_trial(r: TrialResult) -> None:
-        done[0] += 1
-        if not args.quiet:
+        def on_trial(r: TrialResult) -> None:
+            bar.advance()
             mark = 'ok ' if r.correct else 'BAD'
-            print(
-                f'  [{done[0]:3d}/{args.trials}] {mark} true {r.spec.effect} = {r.spec.value:.4g} -> '
-                f'{r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)',
-                file=sys.stderr,
-                flush=True,
+            bar.say(
+                f'  [{bar.done:3.0f}/{args.trials}] {mark} trial {r.spec.index}: true {r.spec.effect} = '
+                f'{r.spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
             )
 
-    config = _config(args)
-    v = validate(args.trials, args.seed, steps, solve, effects, config, progress=on_trial, workers=args.workers)
+        v = validate(
+            args.trials,
+            args.seed,
+            steps,
+            solve,
+            effects,
+            config,
+            progress=on_trial,
+            map_trials=None if options.in_process else batch.map,
+        )
     meta: dict[str, object] = {
         'matrix': str(args.matrix),
         'seed': args.seed,
@@ -227,7 +314,7 @@ def _validate(args: argparse.Namespace) -> int:
     print(json.dumps(s, indent=2))
     print(f'wrote {files["json"]} and {files["report"]}')
     if args.signal_trials > 0:
-        sv = _signal_trials(args, v, steps, solve, effects, config)
+        sv = _signal_trials(args, v, steps, solve, effects, config, options)
         sfiles = write_validation(sv, args.out / 'signal', effects, {**meta, 'level': 'signal'})
         print(json.dumps(sv.summary, indent=2))
         print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
@@ -241,33 +328,49 @@ def _signal_trials(
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
+    options: BatchOptions,
 ) -> Validation:
     """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
+    import functools
     from dataclasses import replace
 
-    from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
-    from gap_diagnosis.validation.validate import run_trial, summarise
+    from brake_bench.batch import Batch
+    from brake_bench.progress import Progress
+    from gap_diagnosis.validation.validate import summarise
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
     specs = [t.spec for t in v.trials if t.spec.kind == 'candidate'][: args.signal_trials]
-    results = []
-    for i, spec in enumerate(specs, 1):
-        _say(args, f'  signal-level trial {i}/{len(specs)}: rendering {len(plant_steps)} steps and detecting')
-        campaign = plant_campaign(
-            plant_steps,
-            seed=spec.seed,
-            truth=cea_truth({spec.effect: spec.value}),
-            level='signal',
-            source=f'signal{spec.index}',
-        )
-        r, _ = run_trial(spec, plant_steps, solve, effects, config, campaign=campaign)
-        results.append(r)
-        _say(
-            args,
-            f'    true {spec.effect} = {spec.value:.4g} -> {r.top1} (oracle share {r.oracle_share:.2f}, '
-            f'{r.elapsed_s:.1f} s)',
-        )
+    task = functools.partial(signal_trial, steps=plant_steps, solve=solve, effects=effects, config=config)
+    options = options.for_tasks(len(specs))
+    with Progress('signal trials', len(specs), 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
+        bar.say(f'  {len(specs)} signal-level trials (rendering {len(plant_steps)} steps and detecting each)')
+
+        def ended(_: int, r: TrialResult) -> None:
+            bar.advance()
+            bar.say(
+                f'    trial {r.spec.index}: true {r.spec.effect} = {r.spec.value:.4g} -> {r.top1} '
+                f'(oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
+            )
+
+        results = batch.map(task, specs, ended)
     return summarise(results, effects)
+
+
+def signal_trial(
+    spec: TrialSpec, steps: list[MatrixStep], solve: SolveFn, effects: dict[str, EffectInfo], config: DiagnosisConfig
+) -> TrialResult:
+    """One signal-level trial (a batch task): the plant renders the campaign, the detector hears it, diagnosed."""
+    from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
+    from gap_diagnosis.validation.validate import run_trial
+
+    campaign = plant_campaign(
+        steps,
+        seed=spec.seed,
+        truth=cea_truth({spec.effect: spec.value}),
+        level='signal',
+        source=f'signal{spec.index}',
+    )
+    return run_trial(spec, steps, solve, effects, config, campaign=campaign)[0]
 
 
 def _revision() -> str:
@@ -279,7 +382,7 @@ def _revision() -> str:
             ['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True, timeout=10
         ).stdout.strip()
         dirty = subprocess.run(
-            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea'],
+            ['git', 'status', '--porcelain', '--', 'src/cea_predictor/cea_predictor', 'config/cea', 'config/brakes'],
             capture_output=True,
             text=True,
             check=True,
@@ -293,8 +396,3 @@ def _revision() -> str:
 def _say(args: argparse.Namespace, text: str) -> None:
     if not args.quiet:
         print(text, file=sys.stderr, flush=True)
-
-
-def _progress(what: str, done: int, total: int) -> None:
-    if done == 0:
-        print(f'  {what}', file=sys.stderr, flush=True)

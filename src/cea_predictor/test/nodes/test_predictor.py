@@ -103,3 +103,44 @@ def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
     assert proc.returncode == 2, proc.stderr
     assert f'cea_predictor: table_path {missing} does not exist' in proc.stderr
     assert 'Traceback' not in proc.stderr
+
+
+def test_an_idle_bench_is_not_warned_about_and_a_problem_once(ros, nodes, table_file: Path) -> None:
+    """20 operating points at 0 bar (brake released): no warning; 5 with NaN speed: one warning, not five."""
+    from brake_bench_ros.topics import QOS_EVENTS, Topics
+
+    from brake_bench_msgs.msg import CeaPrediction, OperatingPoint
+
+    proc = nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'table_path': str(table_file)})
+    ros.wait_for_subscriber(Topics.OPERATING_POINT, timeout=30.0)
+    preds = ros.subscribe(Topics.CEA_PREDICTION, CeaPrediction, QOS_EVENTS)
+    ros.wait_for_topic(Topics.CEA_PREDICTION)
+    for p, s in [(0.0, 45.0)] * 20 + [(4.0, math.nan)] * 5 + [(4.0, 45.0)]:
+        msg = OperatingPoint()
+        msg.pressure_bar, msg.speed_rpm, msg.disc_temperature_c = p, s, 35.0
+        ros.publish(Topics.OPERATING_POINT, msg, QOS_EVENTS)
+    assert len(preds.wait_for(1, timeout=30.0)) == 1  # the last point: everything before it was handled
+    log = proc.log_text()
+    assert 'pressure_bar' not in log
+    assert log.count('operating point not predicted: speed_rpm') == 1
+
+
+def test_model_path_predicts_on_that_brake(ros, nodes) -> None:
+    """With model_path and no table_path the node sweeps the default grid on that brake file and answers from it."""
+    from brake_bench_ros.topics import Topics
+
+    from brake_bench_msgs.srv import QueryCea
+    from cea_predictor.conditions import OperatingConditions
+    from cea_predictor.engine import solve
+    from cea_predictor.model import BrakeModel
+
+    brake = Path(__file__).parents[1] / 'data' / 'second_brake.yaml'
+    nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'model_path': str(brake)})
+    ros.wait_for_service(Topics.CEA_QUERY, QueryCea, timeout=300.0)
+    got = ros.call(Topics.CEA_QUERY, QueryCea, _request(4.0, 0.0, 35.0, 0.4))
+    want = solve(OperatingConditions(4.0, 0.0, 0.4, 35.0), model=BrakeModel.load(brake)).unstable
+    thesis = solve(OperatingConditions(4.0, 0.0, 0.4, 35.0)).unstable
+    assert got.accepted
+    freqs = [m.frequency_hz for m in got.prediction.unstable_modes]
+    assert freqs == pytest.approx([m.frequency_hz for m in want], rel=1e-6)
+    assert len(freqs) != len(thesis) or freqs != pytest.approx([m.frequency_hz for m in thesis], rel=1e-3)

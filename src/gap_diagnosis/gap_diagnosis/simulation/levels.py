@@ -40,8 +40,12 @@ def simulate_at_level(
     truth_file: Path | None = None,
     seed: int = 0,
     hold_s: float = 5.0,
+    model: Path | None = None,
 ) -> SimulatedCampaign:
-    """Simulate the matrix at `level` with the truth effects (or the truth file's); GapError on bad input."""
+    """Simulate the matrix at `level` with the truth effects (or the truth file's); a BenchError names bad input.
+
+    `model`: the brake model file of the event-level engine (default: the thesis brake).
+    """
     from gap_diagnosis.prediction import engine_solver
 
     if level not in LEVELS:
@@ -49,25 +53,21 @@ def simulate_at_level(
         raise GapError(msg)
     truth = dict(effects)
     if level == 'event':
-        solve, infos = engine_solver()
+        solve, infos = engine_solver(model)
         bench, mu = BenchModel(), 0.4
         if truth_file is not None:
             truth, bench, mu = truth_from_file(truth_file, bench)
         return SimulatedCampaign(simulate_campaign(steps, truth, solve, infos, bench, seed=seed, mu=mu), truth, mu)
-    from brake_bench_drivers.errors import DriverError
     from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
 
-    try:
-        if truth:
-            from cea_predictor.effects import check_effects
+    if truth:
+        from cea_predictor.effects import check_effects
 
-            check_effects(truth)
-        model = cea_truth(truth, truth_file) if truth else None
-        if model is None and truth_file is not None:
-            from brake_bench_drivers.plant.truth import load_truth
+        check_effects(truth)
+    plant_truth = cea_truth(truth, truth_file) if truth else None
+    if plant_truth is None and truth_file is not None:
+        from brake_bench_drivers.plant.truth import load_truth
 
-            model = load_truth(truth_file)
-        campaign = plant_campaign(steps, seed=seed, truth=model, level=level, hold_s=hold_s)
-    except DriverError as exc:
-        raise GapError(str(exc)) from exc
+        plant_truth = load_truth(truth_file)
+    campaign = plant_campaign(steps, seed=seed, truth=plant_truth, level=level, hold_s=hold_s)
     return SimulatedCampaign(campaign, truth, 0.4)

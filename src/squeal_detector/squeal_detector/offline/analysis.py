@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from squeal_detector.detector import Chunk, Detector
 from squeal_detector.events import EventState, SquealEvent
 from squeal_detector.levels import ChannelKind
-from squeal_detector.offline.spectrogram import ReducedSpectrogram
+from squeal_detector.offline.spectrogram import ANALYSIS_COLUMNS, ReducedSpectrogram
 from squeal_detector.operating_point import OperatingPoint
 from squeal_detector.settings import DetectorSettings
 from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_NAN
@@ -89,6 +89,10 @@ class RecordingAnalysis:
     elapsed_s: float = 0.0
     """Wall time the analysis took [s]."""
     metadata: dict[str, str] = field(default_factory=dict)
+    stop_numbers: tuple[NDArray[np.float64], NDArray[np.float64]] = field(
+        default_factory=lambda: (np.zeros(0), np.zeros(0))
+    )
+    """(times [s], the dyno's stop number) when the CAN map has one; empty otherwise."""
     damage: list[DataDamage] = field(default_factory=list)
     """Damaged or missing parts of the recording; their spans were not analysed."""
 
@@ -124,6 +128,7 @@ class RecordingAnalyzer:
         self._op: list[tuple[float, float, float, float]] = []
         self._line_t: list[float] = []
         self._line: list[float] = []
+        self._stops: list[tuple[float, float]] = []
         self._started = time.perf_counter()
         self.metadata: dict[str, str] = {}
         self.damage: list[DataDamage] = []
@@ -155,7 +160,9 @@ class RecordingAnalyzer:
         if self._spectrogram and len(q):
             spec = self.spectrograms.get(chunk.channel)
             if spec is None or len(spec.frequencies_hz) * spec.row_group > result.frames.power.shape[1]:
-                spec = ReducedSpectrogram.for_band(result.reference, result.plan.frequencies_hz)
+                spec = ReducedSpectrogram.for_band(
+                    result.reference, result.plan.frequencies_hz, max_columns=ANALYSIS_COLUMNS
+                )
                 self.spectrograms[chunk.channel] = spec
             spec.add(result.times_s, result.frames.power)
         self.events.extend(u.event for u in result.updates if u.state is EventState.ENDED)
@@ -172,6 +179,10 @@ class RecordingAnalyzer:
         """Record a brake-line pressure sample (e.g. /bench/pressure); preferred over the operating point's."""
         self._line_t.append(time_s)
         self._line.append(pressure_bar)
+
+    def stop_number(self, time_s: float, number: float) -> None:
+        """Record the dyno's stop number at time_s (applications are cut from it when no steps were recorded)."""
+        self._stops.append((time_s, number))
 
     def finish(self, steps: Sequence[Step] = ()) -> RecordingAnalysis:
         """End the live events and return the analysis."""
@@ -196,6 +207,10 @@ class RecordingAnalyzer:
             steps=list(steps),
             elapsed_s=time.perf_counter() - self._started,
             metadata=dict(self.metadata),
+            stop_numbers=(
+                np.asarray([t for t, _ in self._stops], dtype=np.float64),
+                np.asarray([n for _, n in self._stops], dtype=np.float64),
+            ),
             damage=list(self.damage),
         )
 

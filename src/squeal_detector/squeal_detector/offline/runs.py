@@ -9,6 +9,14 @@ import numpy as np
 
 from squeal_detector.events import SquealEvent
 from squeal_detector.offline.analysis import RecordingAnalysis, Step
+from squeal_detector.offline.applications import (
+    ApplicationSegmentation,
+    is_aborted,
+    segment_pressure,
+    segment_stop_number,
+)
+from squeal_detector.offline.hold import Hold, event_point, find_hold, median_point
+from squeal_detector.operating_point import OperatingPoint
 
 _APPLIED_SHARE = 0.5
 """Operating point of a step: the median over the samples with pressure >= this share of the step's maximum."""
@@ -23,6 +31,13 @@ class EventRow:
     t0_s: float
     run_id: str = ''
     step_index: int = -1
+    operating_point: OperatingPoint | None = None
+    """Median over the event's time inside its application's hold; None: the one at the peak (event's)."""
+
+    @property
+    def point(self) -> OperatingPoint:
+        """The event's operating point: in the hold (median) when known, else at its peak."""
+        return self.operating_point if self.operating_point is not None else self.event.operating_point
 
     @property
     def start_s(self) -> float:
@@ -49,12 +64,15 @@ class RunRow:
     speed_rpm: float
     disc_temperature_c: float
     n_events: int
-    """Squeals (fundamentals) in the application; harmonics are not counted."""
+    """Squeals (fundamentals) in the application; harmonics are not counted, nor the same squeal twice when
+    several microphones heard it (see `squeals_across_channels`)."""
     max_spl_dba: float
     """Loudest squeal [dB(A)]; NaN when silent."""
     squeal_frequencies_hz: tuple[float, ...] = ()
     pressure_setpoint_bar: float = math.nan
     speed_setpoint_rpm: float = math.nan
+    outcome: str = ''
+    """How the application ended when it did not run its course (STOPPED, FAULT, CUT_SHORT: why); else empty."""
     data_lost_s: float = 0.0
     """Seconds of the application lost to damaged data (a gap: neither silent nor squealing)."""
 
@@ -62,6 +80,36 @@ class RunRow:
     def squeal(self) -> bool:
         """Whether the application squealed (SAE J2521: a tone >= the onset level)."""
         return self.n_events > 0
+
+    @property
+    def aborted(self) -> bool:
+        """Whether it was stopped, faulted or cut short (left out of the occurrence statistics by default)."""
+        return is_aborted(self.outcome)
+
+
+_SAME_SQUEAL_TOLERANCE = 0.02
+"""Events of different microphones within this relative frequency and overlapping in time are one squeal."""
+
+
+def squeals_across_channels(events: list[SquealEvent]) -> list[list[SquealEvent]]:
+    """Group the events of several microphones into squeals: same tone (2 %), overlapping spans, other channels.
+
+    Each group is one squeal heard on as many channels as it has events; one microphone gives one event a group.
+    """
+    groups: list[list[SquealEvent]] = []
+    for e in sorted(events, key=lambda x: (x.start_s, x.channel)):
+        for g in groups:
+            if any(o.channel == e.channel for o in g):
+                continue
+            f = g[0].frequency_hz
+            if abs(e.frequency_hz - f) <= _SAME_SQUEAL_TOLERANCE * f and any(
+                e.start_s <= o.end_s and o.start_s <= e.end_s for o in g
+            ):
+                g.append(e)
+                break
+        else:
+            groups.append([e])
+    return groups
 
 
 def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
@@ -72,12 +120,39 @@ def _step_of(event: SquealEvent, steps: list[Step]) -> Step | None:
     return None
 
 
-def event_rows(analysis: RecordingAnalysis) -> list[EventRow]:
-    """Every event of a recording with its run step (by the time of its peak)."""
+def applications(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[Step]:
+    """The recording's brake applications: its controller steps, else from the stop number or pressure trace.
+
+    A recording with none of these (an audio file) is one application.
+    """
+    if analysis.steps:
+        return analysis.steps
+    t, n = analysis.stop_numbers
+    found = segment_stop_number(t, n) if len(t) else []
+    if not found:
+        t, p = analysis.pressure
+        found = segment_pressure(t, p, segmentation) if len(t) else []
+    return found or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+
+
+def holds(analysis: RecordingAnalysis, steps: list[Step]) -> dict[tuple[str, int], Hold | None]:
+    """The hold of each brake application (by run_id, step_index), from the recorded pressure trace."""
+    t, p = analysis.pressure
+    return {(s.run_id, s.step_index): find_hold(t, p, s.start_s, s.end_s) for s in steps}
+
+
+def event_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[EventRow]:
+    """Every event of a recording with its application (by the time of its peak) and its operating point in the hold."""
     rows = []
+    steps = applications(analysis, segmentation)
+    by_step = holds(analysis, steps)
     for e in analysis.events:
-        s = _step_of(e, analysis.steps)
-        rows.append(EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1))
+        s = _step_of(e, steps)
+        hold = by_step.get((s.run_id, s.step_index)) if s else None
+        point = event_point(analysis.operating_points, hold, e.start_s, e.end_s, e.operating_point)
+        rows.append(
+            EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1, point)
+        )
     return rows
 
 
@@ -99,16 +174,23 @@ def _operating_point(analysis: RecordingAnalysis, start: float, end: float) -> t
     return med(p), med(v), med(temp)
 
 
-def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
-    """One row per brake application; a recording without run steps is one application."""
+def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[RunRow]:
+    """One row per brake application (see `applications`), aborted ones with their outcome."""
     sound_ids = {id(e) for e in analysis.sound_events}
-    steps = analysis.steps or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
+    steps = applications(analysis, segmentation)
+    by_step = holds(analysis, steps)
     rows = []
     for s in steps:
         inside = [
             e for e in analysis.events if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s
         ]
-        p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
+        squeals = [max(g, key=lambda e: e.peak_spl_dba) for g in squeals_across_channels(inside)]
+        hold = by_step[(s.run_id, s.step_index)]
+        point = median_point(analysis.operating_points, hold.start_s, hold.end_s) if hold is not None else None
+        if point is not None:
+            p, v, temp = point.pressure_bar, point.speed_rpm, point.disc_temperature_c
+        else:
+            p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
         if math.isnan(p):
             p = s.pressure_setpoint_bar
         if math.isnan(v):
@@ -123,11 +205,12 @@ def run_rows(analysis: RecordingAnalysis) -> list[RunRow]:
                 pressure_bar=p,
                 speed_rpm=v,
                 disc_temperature_c=temp,
-                n_events=len(inside),
+                n_events=len(squeals),
                 max_spl_dba=max((e.peak_spl_dba for e in inside), default=math.nan),
-                squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in inside)),
+                squeal_frequencies_hz=tuple(sorted(e.frequency_hz for e in squeals)),
                 pressure_setpoint_bar=s.pressure_setpoint_bar,
                 speed_setpoint_rpm=s.speed_setpoint_rpm,
+                outcome=s.outcome if is_aborted(s.outcome) else '',
                 data_lost_s=sum(
                     max(0.0, min(d.end_s, s.end_s) - max(d.start_s, s.start_s))
                     for d in analysis.damage
