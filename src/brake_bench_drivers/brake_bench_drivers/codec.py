@@ -100,10 +100,14 @@ class BenchCodec:
             self.map = load_can_map(default_map_path(), path)
         dbc = self.map.dbc_path
         try:
-            self._db: Database = cantools.database.load_file(str(dbc), strict=True)  # type: ignore[assignment]
+            db = cantools.database.load_file(str(dbc), strict=True)
         except (OSError, cantools.database.UnsupportedDatabaseFormatError) as exc:
             msg = f'cannot load DBC {dbc}: {exc}'
             raise DriverError(msg) from exc
+        if not isinstance(db, Database):
+            msg = f'cannot load DBC {dbc}: a {type(db).__name__}, not a CAN database'
+            raise DriverError(msg)
+        self._db = db
         self.path = dbc
         self._inputs: dict[Quantity, _Mapped] = {}
         self._setpoints: dict[Quantity, _Mapped] = {}
@@ -264,10 +268,14 @@ class BenchCodec:
                 )
                 raise DriverError(msg)
         try:
-            decoded: dict[str, Any] = dict(message.decode(bytes(data), decode_choices=False, scaling=True))  # type: ignore[arg-type]
+            raw = message.decode(bytes(data), decode_choices=False, scaling=True)
         except Exception as exc:  # cantools raises several types for bad payloads
             msg = f'malformed CAN frame {name} (0x{arbitration_id:03X}): {exc}'
             raise DriverError(msg) from exc
+        if not isinstance(raw, dict):  # a container frame: the bench maps none
+            msg = f'malformed CAN frame {name} (0x{arbitration_id:03X}): a container frame, not signals'
+            raise DriverError(msg)
+        decoded: dict[str, Any] = dict(raw)
         counter, modulo = NO_COUNTER, COUNTER_MODULO
         if checks.counter:
             counter = int(decoded[checks.counter])

@@ -12,6 +12,7 @@ import argparse
 import math
 import time
 from pathlib import Path
+from typing import Any
 
 HELP = (
     'Run the short matrix on the simulated bench faster than real time: whole graph, recording, analysis '
@@ -102,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
     if not (0 < args.timeout_s < math.inf):
         msg = f'--timeout-s must be a finite number of seconds > 0, got {args.timeout_s}'
         raise BenchError(msg)
-    matrix, overrides = args.matrix, {}
+    matrix = args.matrix
+    overrides: dict[str, dict[str, Any]] = {}
     if Path(matrix).suffix in {'.yaml', '.yml'}:  # a file of the operator's: its folder joins the controller's
         folder = Path(matrix).expanduser().resolve().parent
         matrix, overrides = Path(matrix).stem, {'bench_controller': {'matrix_dirs': [str(folder), '']}}

@@ -187,6 +187,8 @@ def _diagnose(args: argparse.Namespace) -> int:
     config = _config(args)
     campaign = _measured_campaign(args, measured, config.tolerance_rel)
     _say(args, f'{len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, {len(campaign.events)} events')
+    solve: SolveFn
+    effects: dict[str, EffectInfo]
     if args.cea_table is not None:
         from gap_diagnosis.prediction import TableSolve
 

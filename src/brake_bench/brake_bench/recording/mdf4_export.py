@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -25,8 +26,8 @@ KIND_OF_TOPIC = {
 """Channel kind by topic (docs/drivers.md: one SignalChunk topic per kind); others are 'other'."""
 
 
-def _stamp_s(stamp: object) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9  # type: ignore[attr-defined]
+def _stamp_s(stamp: Any) -> float:  # a builtin_interfaces Time (rosidl messages carry no types)
+    return stamp.sec + stamp.nanosec * 1e-9
 
 
 def export_mdf4(recording: Path, out: Path) -> Path:
@@ -102,14 +103,18 @@ def export_mdf4(recording: Path, out: Path) -> Path:
         a = np.asarray(rows, dtype=np.float64).reshape(-1, width)
         return tuple(a[:, k] for k in range(width))
 
+    def pairs(rows: Sequence[tuple[float, ...]]) -> tuple[np.ndarray, np.ndarray]:
+        times, values = arrays(rows, 2)
+        return times, values
+
     return write_mdf4(
         out,
         Mdf4Recording(
             source=recording.name,
             channels=channels_from_chunks(chunks, kinds),
             operating_points=arrays(ops, 4) if ops else (),
-            line_pressure=arrays(line, 2) if line else None,  # type: ignore[arg-type]
-            stop_numbers=arrays(stops, 2) if stops else None,  # type: ignore[arg-type]
+            line_pressure=pairs(line) if line else None,
+            stop_numbers=pairs(stops) if stops else None,
             steps=steps,
         ),
     )

@@ -19,6 +19,7 @@ import threading
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +59,15 @@ class RecorderStats:
     messages_by_topic: dict[str, int] = field(default_factory=dict)
 
 
-_STOP = object()
+class _Stop(Enum):
+    """The writer thread's stop marker (an enum member, so that `is` tells it from a message)."""
+
+    STOP = 0
+
+
+_STOP = _Stop.STOP
+_Message = tuple[str, str, int, bytes]
+"""One queued message: topic, message type, timestamp [ns], serialized bytes."""
 
 
 class SplitRecorder:
@@ -102,7 +111,7 @@ class SplitRecorder:
         self.error: BaseException | None = None
         self._on_split = on_split
         self._clock = clock
-        self._queue: queue.SimpleQueue[object] = queue.SimpleQueue()
+        self._queue: queue.SimpleQueue[_Message | _Stop] = queue.SimpleQueue()
         self._closed = False
         self._lock = threading.Lock()
         self._bag_info: dict[str, Any] | None = None
@@ -146,7 +155,7 @@ class SplitRecorder:
         try:
             while True:
                 try:
-                    item = self._queue.get(timeout=min(0.2, self.split_s / 4))
+                    item: _Message | _Stop | None = self._queue.get(timeout=min(0.2, self.split_s / 4))
                 except queue.Empty:
                     item = None
                 if writer is not None and (
@@ -160,7 +169,7 @@ class SplitRecorder:
                     return
                 if item is None:
                     continue
-                topic, msgtype, timestamp_ns, data = item  # type: ignore[misc]
+                topic, msgtype, timestamp_ns, data = item
                 if writer is None:
                     index = len(self.splits)
                     writer = BagWriter(self.out_dir / f'{WRITING_PREFIX}{index:05d}', metadata=self.metadata)

@@ -10,6 +10,7 @@ import array
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from rclpy.serialization import serialize_message
 
@@ -34,9 +35,9 @@ class Application:
     """With status: the controller reports STOPPED at the end of its hold (an operator's stop)."""
 
 
-def _stamp(msg: object, t: float) -> None:
-    msg.header.stamp.sec = int(t)  # type: ignore[attr-defined]
-    msg.header.stamp.nanosec = round((t - int(t)) * 1e9)  # type: ignore[attr-defined]
+def _stamp(msg: Any, t: float) -> None:  # any ROS message with a header (rosidl messages carry no types)
+    msg.header.stamp.sec = int(t)
+    msg.header.stamp.nanosec = round((t - int(t)) * 1e9)
 
 
 def write_plant_recording(

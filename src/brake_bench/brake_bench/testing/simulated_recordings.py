@@ -8,6 +8,7 @@ from __future__ import annotations
 import array
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -72,9 +73,9 @@ def write_simulated_recording(
     ]
     audio = synthesize(duration_s, sample_rate_hz, tones, noise_spl_db=45.0, seed=seed)
 
-    def stamp(msg: object, t: float) -> None:
-        msg.header.stamp.sec = int(t)  # type: ignore[attr-defined]
-        msg.header.stamp.nanosec = round((t - int(t)) * 1e9)  # type: ignore[attr-defined]
+    def stamp(msg: Any, t: float) -> None:  # any ROS message with a header (rosidl messages carry no types)
+        msg.header.stamp.sec = int(t)
+        msg.header.stamp.nanosec = round((t - int(t)) * 1e9)
 
     def app_at(t: float) -> int:
         return min(int(t // (duration_s / applications)), applications - 1)

@@ -17,7 +17,7 @@ import numpy as np
 
 from gap_diagnosis.comparison.metrics import GapMetrics, run_stats, score_of_sums
 from gap_diagnosis.diagnosis import Diagnosis, DiagnosisConfig
-from gap_diagnosis.jsonsafe import json_safe
+from gap_diagnosis.jsonsafe import json_safe_dict
 
 SCHEMA = 'brake_bench.gap/1'
 
@@ -72,7 +72,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
         ],
         'timing': {'elapsed_s': d.elapsed_s, 'n_solves': d.n_solves},
     }
-    return json_safe(out)  # type: ignore[return-value]
+    return json_safe_dict(out)
 
 
 def _range(x: np.ndarray) -> list[float]:
@@ -242,11 +242,12 @@ def residual_figure(d: Diagnosis):
     tol = d.config.tolerance_rel
     p, v, t = camp.column('pressure_bar'), camp.column('speed_rpm'), camp.column('disc_temperature_c')
     base_score = score_of_sums(run_stats(camp, d.baseline_predictions, tol))
-    panels = [('baseline CEA', base_score)]
+    panels = [('baseline CEA', base_score, d.baseline_predictions)]
     if d.corrected_predictions is not None:
-        panels.append(('corrected model', score_of_sums(run_stats(camp, d.corrected_predictions, tol))))
+        corrected_score = score_of_sums(run_stats(camp, d.corrected_predictions, tol))
+        panels.append(('corrected model', corrected_score, d.corrected_predictions))
     fig, axes = plt.subplots(2, len(panels), figsize=(6.0 * len(panels), 8), squeeze=False, layout='constrained')
-    for j, (title, sc) in enumerate(panels):
+    for j, (title, sc, panel_preds) in enumerate(panels):
         ax = axes[0, j]
         im = ax.scatter(
             p + np.random.default_rng(0).normal(0, PRESSURE_JITTER_BAR, p.size),
@@ -266,8 +267,7 @@ def residual_figure(d: Diagnosis):
         ax.set_title(f'per-run gap score, {title}', fontsize=10)
         fig.colorbar(im, ax=ax, label='gap score, 0 = agrees (marker size: disc temperature)')
         ax = axes[1, j]
-        preds = d.baseline_predictions if j == 0 else d.corrected_predictions
-        _, pairs, _ = evaluate(camp, preds, tol)
+        _, pairs, _ = evaluate(camp, panel_preds, tol)
         if pairs:
             runs = [q.run for q in pairs]
             err = np.array([q.measured_hz - q.predicted_hz for q in pairs])
@@ -302,7 +302,7 @@ def frequency_figure(d: Diagnosis):
         if preds is None:
             continue
         xs = np.concatenate([[p[i]] * q.n for i, q in enumerate(preds)] or [[]])
-        ys = np.concatenate([q.frequency_hz for q in preds] or [[]])
+        ys = np.concatenate([q.frequency_hz for q in preds] or [np.empty(0)])
         ax.scatter(xs, ys, marker=marker, c=colour, s=22, label=name, gid=name)
     ax.set(xlabel='pressure [bar]', ylabel='frequency [Hz]', title='squeal tones vs predicted unstable modes')
     ax.legend(fontsize=8)

@@ -64,10 +64,10 @@ def simulate_at_level(
         from cea_predictor.effects import check_effects
 
         check_effects(truth)
-    model = cea_truth(truth, truth_file) if truth else None
-    if model is None and truth_file is not None:
+    plant_truth = cea_truth(truth, truth_file) if truth else None
+    if plant_truth is None and truth_file is not None:
         from brake_bench_drivers.plant.truth import load_truth
 
-        model = load_truth(truth_file)
-    campaign = plant_campaign(steps, seed=seed, truth=model, level=level, hold_s=hold_s)
+        plant_truth = load_truth(truth_file)
+    campaign = plant_campaign(steps, seed=seed, truth=plant_truth, level=level, hold_s=hold_s)
     return SimulatedCampaign(campaign, truth, 0.4)
