@@ -62,6 +62,13 @@ class Progress:
         else:
             print(line, file=self.stream, flush=True)
 
+    def warn(self, line: str) -> None:
+        """A warning or refusal on stderr, even when quiet (quiet silences progress, never what went wrong)."""
+        if self.enabled:
+            self._bar.write(line, file=self.stream)
+        else:
+            print(line, file=self.stream, flush=True)
+
     def close(self) -> None:
         """End the bar (it stays on screen with its final count and time)."""
         self._bar.close()

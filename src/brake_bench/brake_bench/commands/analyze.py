@@ -369,7 +369,7 @@ def _analyse(jobs: list[Any], options: Any, quiet: bool) -> list[Any]:
                 bar.advance()
             a = outcome.analysis
             if a is None:
-                bar.say(f'brake-bench analyze: {outcome.error}')
+                bar.warn(f'brake-bench analyze: {outcome.error}')
                 return
             speed = a.duration_s / a.elapsed_s if a.elapsed_s > 0 else math.inf
             squeals = sum(1 for e in a.sound_events if e.is_squeal)

@@ -217,7 +217,7 @@ def export_mdf4(args: argparse.Namespace) -> int:
         msg = f'--mdf4 {out}: is a folder; give a file name (.mf4)'
         raise BenchError(msg)
     if not args.input.exists():
-        msg = f'{args.input}: no such recording'
+        msg = f'{args.input}: no such file or folder'
         raise BenchError(msg)
     path = write(args.input, out)
     print(f'wrote {path} (MDF4)')
@@ -233,14 +233,14 @@ def run(args: argparse.Namespace) -> int:
     if not args.wav and args.mdf4 is None:
         msg = 'choose what to export: --wav (with --out DIR) or --mdf4 FILE'
         raise BenchError(msg)
-    path: Path = args.input
-    if not path.exists():
-        msg = f'{path}: no such file or folder'
-        raise BenchError(msg)
     if args.mdf4 is not None:
         export_mdf4(args)
         if not args.wav:
             return 0
+    path: Path = args.input
+    if not path.exists():
+        msg = f'{path}: no such file or folder'
+        raise BenchError(msg)
     if args.out is None:
         msg = '--wav needs --out DIR, the folder to write'
         raise BenchError(msg)

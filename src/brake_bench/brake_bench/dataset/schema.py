@@ -49,6 +49,7 @@ _TEXT = {
     'path',
     'channels',
     'detector_options',
+    'outcome',
     *PLACE_COLUMNS,
     *PARTITIONS,
 }

@@ -191,9 +191,19 @@ def write_recording(root: Path, analysis: RecordingAnalysis, place: Place, optio
         _write_part(place.folder(root, table) / place.part_name, table, rows)
 
 
+_AT_PEAK = {
+    'pressure_at_peak_bar': 'pressure_bar',
+    'speed_at_peak_rpm': 'speed_rpm',
+    'disc_temperature_at_peak_c': 'disc_temperature_c',
+}
+"""events columns of the operating point at the event's peak, and the field of that point each one holds."""
+
+
 def _event_value(row: Any, column: str) -> Any:
-    """An events column from the row, else its event, else the event's operating point (the CSV's sources)."""
-    for obj in (row, row.event, row.event.operating_point):
+    """An events column from the same source as events.csv: the row, its event, its operating point in the hold."""
+    if column in _AT_PEAK:
+        return getattr(row.event.operating_point, _AT_PEAK[column])
+    for obj in (row, row.event, row.point):
         if hasattr(obj, column):
             return getattr(obj, column)
     msg = f'events column {column!r} is on neither EventRow, SquealEvent nor its OperatingPoint'

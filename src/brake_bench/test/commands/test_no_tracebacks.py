@@ -235,6 +235,11 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'cannot read model file {f["binary"]}',
     ),
+    'monitor with no refresh rate': (
+        lambda f: ['monitor', '--refresh-hz', '0'],
+        2,
+        lambda f: '--refresh-hz must be > 0',
+    ),
     'stop without a bench': (lambda f: ['stop'], 1, lambda f: 'service /bench/stop_run not available within'),
     'status without a bench': (lambda f: ['status'], 1, lambda f: 'not available within'),
 }
