@@ -11,7 +11,6 @@
   <exec_depend>bench_config</exec_depend>
   <exec_depend>brake_bench_msgs</exec_depend>
   <exec_depend>brake_bench_ros</exec_depend>
-  <exec_depend>brake_bench</exec_depend>
   <exec_depend>squeal_detector</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

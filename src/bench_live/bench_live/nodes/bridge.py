@@ -15,6 +15,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from brake_bench_ros.message_types import bench_typestore, message_class
 from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -27,8 +28,6 @@ from bench_live.nodes.feeds import state_updaters
 from bench_live.settings import BridgeSettings
 from bench_live.spectrogram import RollingSpectrogram
 from bench_live.view import BenchState
-from brake_bench.bag.typestore import bench_typestore
-from brake_bench.nodes.recorder import message_class
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, QOS_STATE, Topics, run_node
 from squeal_detector.levels import reference_for_unit
 

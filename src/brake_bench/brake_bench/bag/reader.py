@@ -15,10 +15,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from brake_bench_ros.message_types import bench_typestore
 
 from brake_bench.bag.damage import Damage
 from brake_bench.bag.mcap_split import McapSplit, RawMessage
-from brake_bench.bag.typestore import bench_typestore
 from brake_bench.errors import BenchError
 
 METADATA = 'metadata.yaml'

@@ -303,8 +303,8 @@ def _spectrogram_settings(text: str) -> Any:
 
 def _header(analyses: list[Any], args: argparse.Namespace) -> Any:
     """The report's test header: matrix, bench file, dates and revision from the inputs, the rest from --header."""
-    from bench_config.paths import config_path
     from brake_bench.bringup import default_config_path
+    from cea_predictor.model import default_model_path
     from squeal_detector.offline.header import (
         TestHeader,
         parse_header_items,
@@ -314,7 +314,7 @@ def _header(analyses: list[Any], args: argparse.Namespace) -> Any:
     )
 
     matrices = sorted({s.matrix for a in analyses for s in a.steps if s.matrix})
-    model = config_path('cea', 'brake_model.yaml')
+    model = default_model_path()
     bench = args.config or default_config_path()
     values = {
         'brake_model': str(model) if model.is_file() else 'not recorded',

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from brake_bench_ros.message_types import message_class
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -23,7 +24,6 @@ from rosgraph_msgs.msg import Clock
 
 from brake_bench.bag import Damage, RecordingReader
 from brake_bench.errors import BenchError, BenchFailedError
-from brake_bench.nodes.recorder import message_class
 from brake_bench_ros import run_node
 
 DEFAULT_EXCLUDE = [

@@ -8,13 +8,13 @@ with their type are subscribed at once, the rest (prefixes, untyped names) as th
 
 from __future__ import annotations
 
-import importlib
 import os
 import threading
 import time
 from pathlib import Path
 from typing import Any
 
+from brake_bench_ros.message_types import message_class
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
@@ -29,16 +29,6 @@ from brake_bench_msgs.msg import BenchStatus
 from brake_bench_ros import Topics, run_node
 
 STATUS_TOPIC = Topics.STATUS
-
-
-def message_class(msgtype: str) -> Any:
-    """The rclpy message class of 'pkg/msg/Type'."""
-    pkg, _, name = msgtype.partition('/msg/')
-    try:
-        return getattr(importlib.import_module(f'{pkg}.msg'), name)
-    except (ImportError, AttributeError) as exc:
-        msg = f'message type {msgtype!r} is not installed: {exc}'
-        raise BenchError(msg) from exc
 
 
 def default_output() -> Path:
