@@ -23,6 +23,8 @@ SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 OPERATING_POINT = 'brake_bench_msgs/msg/OperatingPoint'
 BENCH_STATUS = 'brake_bench_msgs/msg/BenchStatus'
 FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+STOP_NUMBER = 'std_msgs/msg/UInt32'
+STOP_NUMBER_TOPIC = '/bench/stop_number'
 _PROGRESS_PERIOD_S = 2.0
 
 
@@ -33,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         nargs='+',
         type=Path,
         metavar='INPUT',
-        help='rosbag2 recordings (bag or folder of split bags) and WAV/FLAC files',
+        help='rosbag2 recordings (bag or folder of split bags), MDF4 files (.mf4) and WAV/FLAC files',
     )
     parser.add_argument('--out', type=Path, required=True, metavar='DIR', help='analysis folder to write')
     parser.add_argument(
@@ -188,7 +190,7 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
         msg = f'{path}: no SignalChunk topic recorded in its readable splits (topics: {sorted(topics)})'
         raise BenchError(msg)
     wanted = (SIGNAL_CHUNK, OPERATING_POINT, BENCH_STATUS, FLUID_PRESSURE)
-    selected = sorted(t for t, m in topics.items() if m in wanted)
+    selected = sorted(t for t, m in topics.items() if m in wanted or (t, m) == (STOP_NUMBER_TOPIC, STOP_NUMBER))
     start_ns, end_ns = reader.start_ns, reader.end_ns
     analyzer = RecordingAnalyzer(path.name, str(path), settings)
     analyzer.metadata['topics'] = ', '.join(selected)
@@ -231,6 +233,8 @@ def analyze_bag(path: Path, settings: Any, progress: _Progress | None = None, qu
             )
         elif msgtype == FLUID_PRESSURE:
             analyzer.pressure_sample(_stamp_s(msg.header.stamp), msg.fluid_pressure / 1e5)
+        elif raw.topic == STOP_NUMBER_TOPIC and msgtype == STOP_NUMBER:
+            analyzer.stop_number(timestamp_ns * 1e-9, float(msg.data))
         elif msgtype == BENCH_STATUS:
             stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
             runlog.update(
@@ -312,6 +316,7 @@ def run(args: argparse.Namespace) -> int:
     """Analyse every input (an unreadable one is named and skipped); 0 if all were analysed whole, 1 if any was not."""
     from brake_bench.errors import BenchError
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+    from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
     from squeal_detector.offline.outputs import write_outputs
 
     settings = _settings(args.config)
@@ -343,6 +348,8 @@ def run(args: argparse.Namespace) -> int:
                     sensitivity_mv_per_g=args.sensitivity_mv_per_g,
                     progress=progress,
                 )
+            elif is_mdf4_file(path):
+                analysis = analyze_mdf4(path, settings, progress)
             elif _is_bag(path):
                 analysis = analyze_bag(path, settings, progress, quiet=args.quiet)
             else:
