@@ -216,7 +216,7 @@ def simulate_campaign(
     run_id = f'{source}-{seed}'
     for step in steps:
         for _ in range(step.repeats):
-            if scatter and k % bench.runs_per_pad_set == 0:
+            if scatter_info is not None and k % bench.runs_per_pad_set == 0:
                 pad_value = _draw_pad_scatter(scatter_info, scatter_centre, bench, rng)
             # disc temperature at the start: conditioned to the matrix value, else cooled from the last run
             if step.disc_temperature_c is not None:
