@@ -25,6 +25,9 @@ COMMANDS: dict[str, str] = {
     'cea': 'brake_bench.commands.cea',
     'sim': 'brake_bench.commands.sim',
     'gap': 'brake_bench.commands.gap',
+    'calibrate-mic': 'brake_bench.commands.calibrate_mic',
+    'ema': 'brake_bench.commands.ema',
+    'model': 'brake_bench.commands.model',
 }
 
 

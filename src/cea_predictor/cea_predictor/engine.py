@@ -23,7 +23,7 @@ from cea_predictor.model import RPM_TO_RAD_S, TWO_PI, BrakeModel, Scalars
 # A mode is reported unstable when its real part exceeds this growth rate [1/s]: an e-folding time above 10 s is
 # no squeal, and it keeps round-off of the near-degenerate disc doublets (~1e-6 1/s) out of the unstable list.
 UNSTABLE_TOLERANCE_PER_S = 0.1
-DISC_EMA_TEMPERATURE_C = 20.0  # the free-free EMA was measured at room temperature
+DISC_EMA_TEMPERATURE_C = 20.0  # free-free EMA temperature when a model file has no disc.ema_temperature_c
 
 
 @dataclass(frozen=True)
@@ -68,8 +68,14 @@ class CeaResult:
 
 @lru_cache(maxsize=4)
 def default_model() -> BrakeModel:
-    """The repository's model (config/cea/brake_model.yaml), loaded once."""
+    """The repository's model (config/brakes/thesis_lcv.yaml), loaded once."""
     return BrakeModel.load()
+
+
+@lru_cache(maxsize=8)
+def model_from_file(path: str) -> BrakeModel:
+    """A brake model file (`--model PATH`) loaded once per process."""
+    return BrakeModel.load(path)
 
 
 def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float]) -> Scalars:
@@ -88,7 +94,8 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     bending = math.sqrt((1.0 - share) + share * float(pset['Ex_Ey']) * f_t)
     torsion = math.sqrt((1.0 - share) + share * float(pset['Gxy']) * f_t)
     alpha = float(model.params['disc']['youngs_temperature_coefficient_per_k'])
-    disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - DISC_EMA_TEMPERATURE_C), 0.1))
+    t_ema = float(model.params['disc'].get('ema_temperature_c', DISC_EMA_TEMPERATURE_C))  # the file's EMA
+    disc = math.sqrt(max(1.0 + alpha * (c.disc_temperature_c - t_ema), 0.1))
     mu = max(c.mu + effects.get('mu_temperature', 0.0) * t_rel, 0.0)
     return Scalars(
         pressure_bar=c.pressure_bar,
@@ -171,7 +178,7 @@ def solve(
     Args:
         conditions: the operating point and pad design.
         effects: effect name -> physical parameter value (see effects.EFFECTS); None/absent = baseline.
-        model: the model (default: config/cea/brake_model.yaml).
+        model: the model (default: config/brakes/thesis_lcv.yaml).
         method: 'auto' (default: the eigenproblem of K when there is no damping, which is then exact, else the
             state-space form), 'exact' (always the state-space form) or 'modal' (K's eigenbasis with damping
             coupled within frequency clusters: faster with damping, error second order in the damping coupling).

@@ -29,7 +29,14 @@ from gap_diagnosis.errors import GapError
 from gap_diagnosis.fitting.grid import Progress, predictions
 from gap_diagnosis.fitting.holdout import Split, bootstrap_weights, cell_groups, make_splits
 from gap_diagnosis.forward_selection import ForwardSelection, forward_select
-from gap_diagnosis.guards import Refusal, askable_runs, candidate_names, final_guards, too_few_to_hold_out
+from gap_diagnosis.guards import (
+    NO_ENGINE,
+    Refusal,
+    askable_runs,
+    candidate_names,
+    final_guards,
+    too_few_to_hold_out,
+)
 from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.localisation import Localisation, localise
 from gap_diagnosis.prediction import (
@@ -113,6 +120,12 @@ class Diagnosis:
     answer: dict[str, object] = field(default_factory=dict)  # the answer's class, share, parameters, shrink
 
 
+TABLE_ONLY_REASON = (
+    'baseline from CEA tables, no engine: the gap metrics and where the gap lies only; candidate fitting, '
+    'selection and the held-out comparison need the engine and are skipped'
+)
+
+
 def diagnose(
     campaign: MeasuredCampaign,
     solve: SolveFn,
@@ -129,8 +142,10 @@ def diagnose(
     in_band = InBand(
         solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band, config.tolerance_rel
     )
-    effects = {**effects, **chain_effects()} if config.bench_chain else dict(effects)
-    names = candidate_names(effects, config.candidates)  # chosen candidates: only those (chain names allowed)
+    has_engine = bool(effects)  # no effects: a baseline from CEA tables, the gap only
+    effects = {**effects, **chain_effects()} if config.bench_chain and has_engine else dict(effects)
+    # chosen candidates: only those (chain names allowed)
+    names = candidate_names(effects, config.candidates) if has_engine else []
     campaign, excluded = askable_runs(campaign, in_band)
     out_of_band = out_of_band_modes(campaign, in_band)
 
@@ -180,6 +195,8 @@ def diagnose(
             effects,
         )
 
+    if not names:
+        return result(Decision.refused(Refusal(NO_ENGINE, TABLE_ONLY_REASON)))
     too_few = too_few_to_hold_out(campaign)
     if too_few is not None:
         return result(Decision.refused(too_few))

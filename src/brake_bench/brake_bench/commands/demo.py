@@ -51,8 +51,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=900.0,
         help='give up (stop the run) after this much wall time [s] (default: %(default)s)',
     )
+    parser.add_argument(
+        '--model',
+        type=Path,
+        default=None,
+        help='brake model file of the simulated bench and the predictor (default: thesis)',
+    )
     parser.add_argument('--no-analysis', action='store_true', help='record only; skip analysis and report')
     parser.add_argument('--verbose', action='store_true', help="copy every node's output to the console")
+
+
+def _model_overrides(model: Path, out: Path) -> dict[str, dict[str, str]]:
+    """Node parameters that put the simulated bench's truth and the predictor on another brake model file."""
+    import yaml
+
+    from brake_bench_drivers.plant.truth import default_truth_path
+    from cea_predictor.model import BrakeModel
+
+    path = model.expanduser().resolve()
+    BrakeModel.load(path)  # refuse a bad file before any node starts
+    truth = yaml.safe_load(default_truth_path().read_text())
+    truth['model'] = 'cea_engine'
+    engine = truth.setdefault('cea_engine', {})
+    engine['brake_model'] = str(path)
+    engine.pop('occasional', None)  # a tone placed in a band of the thesis brake's spectrum: not another brake's
+    out.mkdir(parents=True, exist_ok=True)
+    truth_file = out / 'truth.yaml'
+    truth_file.write_text(yaml.safe_dump(truth, sort_keys=False))
+    return {'bench_drivers': {'truth_path': str(truth_file)}, 'cea_predictor': {'model_path': str(path)}}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,11 +102,14 @@ def run(args: argparse.Namespace) -> int:
     if not (0 < args.timeout_s < math.inf):
         msg = f'--timeout-s must be a finite number of seconds > 0, got {args.timeout_s}'
         raise BenchError(msg)
-    matrix, overrides = args.matrix, None
+    matrix, overrides = args.matrix, {}
     if Path(matrix).suffix in {'.yaml', '.yml'}:  # a file of the operator's: its folder joins the controller's
         folder = Path(matrix).expanduser().resolve().parent
         matrix, overrides = Path(matrix).stem, {'bench_controller': {'matrix_dirs': [str(folder), '']}}
-    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed, overrides=overrides)
+    if args.model is not None:
+        for node, values in _model_overrides(args.model, out).items():
+            overrides.setdefault(node, {}).update(values)
+    params, skipped = prepare_params(args.config, out, rate=args.rate, seed=args.seed, overrides=overrides or None)
     config = load_bringup(params)
     for name, module in skipped:
         print(f'brake-bench demo: node {name} ({module}) is not installed: running without it')
@@ -146,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
     print(f'  recording : {recording}   (play: brake-bench play {recording})')
     print(f'  analysis  : {out / "analysis"}')
     if report is not None:
-        print(f'  report    : {report}')
+        print(f'  report    : {report}  (and {report.with_name("report.html")}: one page to hand on)')
     print(f'  node logs : {out / "logs"}')
     code = 0 if ok and report is not None else 1
     return code
@@ -157,7 +186,7 @@ def _analyse(recording: Path, out: Path, args: argparse.Namespace, final: object
     import importlib.util
     import sys
 
-    from brake_bench.campaign.report import append_cea_section, append_gap_section, find_report
+    from brake_bench.campaign.report import append_cea_section, append_gap_section, find_report, write_html
 
     analysis = out / 'analysis'
     if importlib.util.find_spec('brake_bench.commands.analyze') is None:
@@ -173,4 +202,5 @@ def _analyse(recording: Path, out: Path, args: argparse.Namespace, final: object
     report = find_report(analysis)
     append_cea_section(report, analysis, args.matrix)
     append_gap_section(report, analysis)
+    write_html(analysis)
     return report

@@ -36,6 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         'growth law and radiation by disc participation (overrides --effects)',
     )
     parser.add_argument('--seed', type=int, default=0, help='random seed (default: %(default)s)')
+    parser.add_argument('--model', type=Path, default=None, help='brake model file (default: the thesis brake)')
     parser.add_argument('--repeats', type=int, default=None, help='repeat every step this many times')
     parser.add_argument('--out', type=Path, required=True, help='output directory (events.csv, runs.csv)')
     parser.add_argument(
@@ -91,12 +92,13 @@ def run(args: argparse.Namespace) -> int:
         truth_file=args.truth,
         seed=args.seed,
         hold_s=args.hold_s,
+        model=args.model,
     )
     campaign, truth, mu = sim.campaign, sim.truth_effects, sim.mu
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     write_events_csv(out / 'events.csv', campaign.events)
-    write_runs_csv(out / 'runs.csv', campaign)
+    write_runs_csv(out / 'runs.csv', campaign, [(s.pressure_bar, s.speed_rpm) for s in steps for _ in range(s.repeats)])
     meta = {
         'matrix': str(args.matrix),
         'seed': args.seed,
@@ -110,8 +112,11 @@ def run(args: argparse.Namespace) -> int:
         'note': 'the truth is for scoring only; the diagnosis never reads this file',
     }
     (out / 'campaign.json').write_text(json.dumps(meta, indent=2) + '\n')
+    from squeal_detector.offline.html_report import write_html_report
+
+    write_html_report(out, title=f'Simulated campaign: {Path(args.matrix).stem} ({args.level} level, seed {args.seed})')
     print(
         f'{len(campaign)} brake applications, {meta["n_squeal_runs"]} with squeal, {len(campaign.events)} events '
-        f'-> {out}/events.csv, runs.csv'
+        f'-> {out}/events.csv, runs.csv, report.html'
     )
     return 0

@@ -189,8 +189,12 @@ class CeaTruth:
         engine_speed_rpm: float = 45.0,
         doublet_tolerance_hz: float = 15.0,
         occasional: Mapping[str, Any] | None = None,
+        brake_model: str = '',
     ) -> None:
-        """Bind the engine; growth = scale * real part - offset (the reduced model's real parts are uncalibrated)."""
+        """Bind the engine; growth = scale * real part - offset (the reduced model's real parts are uncalibrated).
+
+        brake_model: the brake model file the truth is solved on ('' = the engine's default, the thesis brake).
+        """
         try:
             from cea_predictor.conditions import OperatingConditions
             from cea_predictor.engine import solve
@@ -204,6 +208,11 @@ class CeaTruth:
             LIMITS = {'pressure_bar': (0.2, 100.0)}
         self._limits: dict[str, tuple[float, float]] = dict(LIMITS)
         self._solve = solve
+        self._brake = None
+        if brake_model:
+            from cea_predictor.engine import model_from_file
+
+            self._brake = model_from_file(str(brake_model))
         self.effects = dict(effects)
         if 'disc_gyroscopic' in self.effects and (pressure_step_bar > 0.0 or temperature_step_c > 0.0):
             msg = (
@@ -288,7 +297,7 @@ class CeaTruth:
             pad_set=self.pad_set,
             slot=self.slot,
         )
-        modes = list(self._solve(conditions, effects, method=self.method).modes)
+        modes = list(self._solve(conditions, effects, model=self._brake, method=self.method).modes)
         ordered: list[Any] = []
         group: list[Any] = []
         for mode in modes:  # groups: runs of one label whose neighbours lie closer than the tolerance
@@ -331,6 +340,7 @@ class CeaTruth:
     def _raw(self, contact_bar: float, speed_rpm: float, temperature_c: float) -> _EngineAnswer:
         """(frequencies, real parts, labels, disc shares) of the tracked modes at one engine point (cached)."""
         key = (
+            getattr(self._brake, 'source', ''),
             tuple(sorted(self.effects.items())),
             self.mu,
             self.pad_set,

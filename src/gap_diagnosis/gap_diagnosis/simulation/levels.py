@@ -40,8 +40,12 @@ def simulate_at_level(
     truth_file: Path | None = None,
     seed: int = 0,
     hold_s: float = 5.0,
+    model: Path | None = None,
 ) -> SimulatedCampaign:
-    """Simulate the matrix at `level` with the truth effects (or the truth file's); a BenchError names bad input."""
+    """Simulate the matrix at `level` with the truth effects (or the truth file's); a BenchError names bad input.
+
+    `model`: the brake model file of the event-level engine (default: the thesis brake).
+    """
     from gap_diagnosis.prediction import engine_solver
 
     if level not in LEVELS:
@@ -49,7 +53,7 @@ def simulate_at_level(
         raise GapError(msg)
     truth = dict(effects)
     if level == 'event':
-        solve, infos = engine_solver()
+        solve, infos = engine_solver(model)
         bench, mu = BenchModel(), 0.4
         if truth_file is not None:
             truth, bench, mu = truth_from_file(truth_file, bench)

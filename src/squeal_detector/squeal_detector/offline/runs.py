@@ -15,6 +15,8 @@ from squeal_detector.offline.applications import (
     segment_pressure,
     segment_stop_number,
 )
+from squeal_detector.offline.hold import Hold, event_point, find_hold, median_point
+from squeal_detector.operating_point import OperatingPoint
 
 _APPLIED_SHARE = 0.5
 """Operating point of a step: the median over the samples with pressure >= this share of the step's maximum."""
@@ -29,6 +31,13 @@ class EventRow:
     t0_s: float
     run_id: str = ''
     step_index: int = -1
+    operating_point: OperatingPoint | None = None
+    """Median over the event's time inside its application's hold; None: the one at the peak (event's)."""
+
+    @property
+    def point(self) -> OperatingPoint:
+        """The event's operating point: in the hold (median) when known, else at its peak."""
+        return self.operating_point if self.operating_point is not None else self.event.operating_point
 
     @property
     def start_s(self) -> float:
@@ -126,13 +135,24 @@ def applications(analysis: RecordingAnalysis, segmentation: ApplicationSegmentat
     return found or [Step('', 0, analysis.t0_s, analysis.t0_s + analysis.duration_s)]
 
 
+def holds(analysis: RecordingAnalysis, steps: list[Step]) -> dict[tuple[str, int], Hold | None]:
+    """The hold of each brake application (by run_id, step_index), from the recorded pressure trace."""
+    t, p = analysis.pressure
+    return {(s.run_id, s.step_index): find_hold(t, p, s.start_s, s.end_s) for s in steps}
+
+
 def event_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation | None = None) -> list[EventRow]:
-    """Every event of a recording with its run step (by the time of its peak)."""
+    """Every event of a recording with its application (by the time of its peak) and its operating point in the hold."""
     rows = []
     steps = applications(analysis, segmentation)
+    by_step = holds(analysis, steps)
     for e in analysis.events:
         s = _step_of(e, steps)
-        rows.append(EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1))
+        hold = by_step.get((s.run_id, s.step_index)) if s else None
+        point = event_point(analysis.operating_points, hold, e.start_s, e.end_s, e.operating_point)
+        rows.append(
+            EventRow(analysis.source, e, analysis.t0_s, s.run_id if s else '', s.step_index if s else -1, point)
+        )
     return rows
 
 
@@ -158,13 +178,19 @@ def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation 
     """One row per brake application (see `applications`), aborted ones with their outcome."""
     sound_ids = {id(e) for e in analysis.sound_events}
     steps = applications(analysis, segmentation)
+    by_step = holds(analysis, steps)
     rows = []
     for s in steps:
         inside = [
             e for e in analysis.events if id(e) in sound_ids and e.is_squeal and s.start_s <= e.peak_time_s <= s.end_s
         ]
         squeals = [max(g, key=lambda e: e.peak_spl_dba) for g in squeals_across_channels(inside)]
-        p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
+        hold = by_step[(s.run_id, s.step_index)]
+        point = median_point(analysis.operating_points, hold.start_s, hold.end_s) if hold is not None else None
+        if point is not None:
+            p, v, temp = point.pressure_bar, point.speed_rpm, point.disc_temperature_c
+        else:
+            p, v, temp = _operating_point(analysis, s.start_s, s.end_s)
         if math.isnan(p):
             p = s.pressure_setpoint_bar
         if math.isnan(v):

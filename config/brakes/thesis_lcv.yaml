@@ -1,9 +1,11 @@
-# Reduced-order model of the thesis's brake (light commercial vehicle, sliding caliper, grey cast iron disc).
-# Read by cea_predictor.model.BrakeModel; derivation and meaning in docs/cea.md.
+# Brake model file of the thesis's brake (light commercial vehicle, sliding caliper, grey cast iron disc): one file
+# per brake (config/brakes/), read by cea_predictor.model.BrakeModel; derivation and meaning in docs/cea.md, how to
+# build one for another brake from its EMA (`brake-bench model calibrate`) in docs/ema.md.
 # Every value says where it comes from: [EMA] thesis chapter 3 tables, [T4.1] thesis Table 4.1,
 # [geom] estimated geometry of an LCV brake (not in the thesis), [cal] calibrated (docs/cea.md, section Calibration).
 format: brake-bench-cea-model
 version: 1
+name: thesis LCV brake (sliding caliper, grey cast iron disc)
 reference: {pressure_bar: 4.0, speed_rpm: 45.0, mu: 0.4, disc_temperature_c: 35.0}   # thesis baseline CEA
 max_frequency_hz: 10000.0         # component modes kept in the subspace (the thesis's CEA range)
 piston_area_m2: 2.29e-3           # [geom] 54 mm piston: clamp force = pressure x area
@@ -14,6 +16,7 @@ disc:
   thickness_m: 0.011              # [cal] friction lever of the out-of-plane modes (2 x surface offset)
   inner_row_amplitude: 0.75       # [geom] out-of-plane ND shape at the inner contact row relative to the outer row
   youngs_temperature_coefficient_per_k: -2.0e-4   # grey cast iron E(T), reference 20 degC
+  ema_temperature_c: 20.0         # [EMA] the free-free disc frequencies were measured at room temperature
   # [EMA] Table 3.1, free-free. Assignment to nodal diameters is this model's reading of the table (docs/cea.md).
   nodal_diameter_modes_hz: {2: 932.0, 3: 1784.0, 4: 2630.0, 5: 3676.0, 6: 4934.0, 7: 6330.0, 8: 7856.0}
   other_modes_hz: [1510.0, 2026.0, 2356.0]   # [EMA] not out-of-plane ND modes: no contact participation
