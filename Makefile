@@ -1,6 +1,8 @@
 # Brake squeal test bench workspace. `make test` sets everything up and runs lint and tests.
 SHELL := /bin/bash
 RUN := source scripts/env.sh &&
+# Coverage of src/ by the tests (in-process code; nodes run as processes are not counted), never to fall below:
+COV_FLOOR := 0
 
 .PHONY: setup test lint pytest demo bench clean
 
@@ -13,7 +15,7 @@ lint: setup
 	@$(RUN) mypy
 
 pytest: setup
-	@$(RUN) python -m pytest
+	@$(RUN) python -m pytest --cov --cov-report=term --cov-fail-under=$(COV_FLOOR)
 
 test: lint pytest
 
