@@ -40,17 +40,26 @@ class BenchWatcher:
         return {t for t in VIEW_TYPES if self.node.count_publishers(t) > 0}
 
     def unheard(self, expected: Iterable[str] = ()) -> list[str]:
-        """View topics not heard yet that have a publisher on the graph, or are `expected` (events aside)."""
+        """View topics not heard yet that have a publisher on the graph, or are `expected` (events aside).
+
+        /diagnostics counts as heard once every node publishing it has reported a status named after it.
+        """
         view = self.state.snapshot()
         parts = {
             Topics.STATUS: view.controller,
             Topics.OPERATING_POINT: view.operating_point,
             Topics.PEAKS: view.levels or None,
             Topics.CEA_PREDICTION: view.prediction,
-            Topics.DIAGNOSTICS: view.diagnostics or None,
+            Topics.DIAGNOSTICS: view.diagnostics if not self.silent_diagnostic_sources() else None,
         }
         wanted = set(expected)
         return [t for t, part in parts.items() if part is None and (t in wanted or self.node.count_publishers(t) > 0)]
+
+    def silent_diagnostic_sources(self) -> list[str]:
+        """Nodes publishing /diagnostics (as discovered) with no status named '<node>: ...' heard yet."""
+        names = list(self.state.snapshot().diagnostics)
+        sources = {info.node_name for info in self.node.get_publishers_info_by_topic(Topics.DIAGNOSTICS)}
+        return sorted(s for s in sources if not any(n == s or n.startswith(f'{s}:') for n in names))
 
     def _spin(self) -> None:
         while self._running:

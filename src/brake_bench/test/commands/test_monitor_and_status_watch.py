@@ -37,7 +37,17 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
             assert watcher.poll() is None, watcher.stderr.read()
             time.sleep(0.1)
         monitor = subprocess.run(
-            [*CLI, 'monitor', '--once', '--wait-s', '60', '--expect', '/bench/cea/prediction'],
+            [
+                *CLI,
+                'monitor',
+                '--once',
+                '--wait-s',
+                '60',
+                '--expect',
+                '/bench/cea/prediction',
+                '--expect',
+                '/bench/operating_point',
+            ],
             capture_output=True,
             text=True,
             timeout=120,
