@@ -22,6 +22,16 @@ R = TypeVar('R')
 LOOPBACK = '127.0.0.1'
 CONNECT_TIMEOUT_S = 30.0
 
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    # The HTTP servers (no dashboard, no routes) listen on loopback at a free port, never 8787.
+    'distributed.scheduler.http.routes': [],
+    'distributed.worker.http.routes': [],
+    # Dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536 in its workers: glibc then hands freed memory back to the
+    # OS after every large temporary, and an STFT-heavy task costs 1.7x the CPU it costs in this process
+    # (measured: 0.23 vs 0.13 s per 30 s recording). Unset, the workers allocate as this process does.
+    'distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_': None,
+}
+
 
 @dataclass(frozen=True)
 class BatchOptions:
@@ -103,8 +113,7 @@ class Batch:
                     self.options.scheduler, timeout=self.options.connect_timeout_s, set_as_default=False
                 )
             else:
-                # The HTTP servers (no dashboard, no routes) listen on loopback at a free port, never 8787.
-                with dask.config.set({'distributed.scheduler.http.routes': [], 'distributed.worker.http.routes': []}):
+                with dask.config.set(LOCAL_CLUSTER_CONFIG):
                     self._cluster = LocalCluster(
                         n_workers=self.options.local_workers,
                         threads_per_worker=1,

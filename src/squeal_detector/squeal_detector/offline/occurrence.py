@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections import defaultdict
 from collections.abc import Sequence
 from typing import Any
 
@@ -35,35 +36,35 @@ def _bins(values: Sequence[float], width: float) -> list[tuple[float, float]]:
 
 def _by_condition(runs: Sequence[RunRow], attr: str, setpoint: str | None, width: float) -> list[dict[str, Any]]:
     """Applications grouped by setpoint when every one has one (the matrix's conditions), else by value bins."""
-    rows = []
     if setpoint is not None and runs and all(math.isfinite(getattr(r, setpoint)) for r in runs):
-        for value in sorted({round(getattr(r, setpoint), 3) for r in runs}):
-            inside = [r for r in runs if round(getattr(r, setpoint), 3) == value]
-            n = sum(1 for r in inside if r.squeal)
-            rows.append(
-                {
-                    'setpoint': value,
-                    'range': [value, value],
-                    'applications': len(inside),
-                    'applications_with_squeal': n,
-                    'share': _share(n, len(inside)),
-                }
-            )
-        return rows
-    for lo, hi in _bins([getattr(r, attr) for r in runs], width):
-        inside = [r for r in runs if lo <= getattr(r, attr) < hi]
-        if not inside:
+        by_setpoint: dict[float, list[RunRow]] = defaultdict(list)
+        for r in runs:
+            by_setpoint[round(getattr(r, setpoint), 3)].append(r)
+        return [
+            {'setpoint': value, 'range': [value, value], **_counts(by_setpoint[value])} for value in sorted(by_setpoint)
+        ]
+    bins = _bins([getattr(r, attr) for r in runs], width)
+    if not bins:
+        return []
+    lo0 = bins[0][0]
+    by_bin: dict[int, list[RunRow]] = defaultdict(list)
+    for r in runs:
+        value = getattr(r, attr)
+        if not math.isfinite(value):
             continue
-        n = sum(1 for r in inside if r.squeal)
-        rows.append(
-            {
-                'range': [lo, hi],
-                'applications': len(inside),
-                'applications_with_squeal': n,
-                'share': _share(n, len(inside)),
-            }
-        )
-    return rows
+        k = min(len(bins) - 1, max(0, math.floor((value - lo0) / width)))
+        while k > 0 and value < bins[k][0]:
+            k -= 1
+        while k < len(bins) - 1 and value >= bins[k][1]:
+            k += 1
+        if bins[k][0] <= value < bins[k][1]:
+            by_bin[k].append(r)
+    return [{'range': list(bins[k]), **_counts(by_bin[k])} for k in sorted(by_bin)]
+
+
+def _counts(inside: Sequence[RunRow]) -> dict[str, Any]:
+    n = sum(1 for r in inside if r.squeal)
+    return {'applications': len(inside), 'applications_with_squeal': n, 'share': _share(n, len(inside))}
 
 
 def _share(n: int, total: int) -> float:
