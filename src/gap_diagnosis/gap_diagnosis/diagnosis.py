@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gap_diagnosis.band import detector_band, out_of_band_modes
+from gap_diagnosis.chain import NONE, OBSERVATION, PHYSICS, answer_class, chain_effects, unheard_families
 from gap_diagnosis.comparison.before_after import Comparison, Interval, compare
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.comparison.metrics import GapMetrics, ModelGap, model_gap
@@ -67,6 +68,8 @@ class DiagnosisConfig:
     candidates: tuple[str, ...] | None = None  # None = every effect with candidate=True
     min_disc_participation: float = 0.0  # > 0: only modes moving the disc this much radiate (predicted)
     band_hz: tuple[float, float] | None = None  # detector band [Hz]; None: the data's, else SAE J2521
+    bench_chain: bool = True  # observation and measurement accounts ranked beside the physics candidates (when
+    # candidates is None; chosen candidates may name them)
     selection: SelectionConfig = field(default_factory=SelectionConfig)
 
     def __post_init__(self) -> None:
@@ -114,6 +117,7 @@ class Diagnosis:
     out_of_band: list[dict[str, object]] = field(default_factory=list)  # baseline unstable modes outside it
     tone_repeatability_hz: float = math.nan  # the bench's tone drift between repeats (NaN: no repeats)
     second_effect_refused: list[Refusal] = field(default_factory=list)  # why promising second effects were not kept
+    answer: dict[str, object] = field(default_factory=dict)  # the answer's class, share, parameters, shrink
 
 
 TABLE_ONLY_REASON = (
@@ -135,8 +139,13 @@ def diagnose(
     config = config or DiagnosisConfig()
     sel, tol = config.selection, config.tolerance_rel
     band, band_source = detector_band(campaign, config.band_hz)
-    in_band = InBand(solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band)
-    names = candidate_names(effects, config.candidates) if effects else []
+    in_band = InBand(
+        solver or CachedSolver(solve, min_disc_participation=config.min_disc_participation), band, config.tolerance_rel
+    )
+    has_engine = bool(effects)  # no effects: a baseline from CEA tables, the gap only
+    effects = {**effects, **chain_effects()} if config.bench_chain and has_engine else dict(effects)
+    # chosen candidates: only those (chain names allowed)
+    names = candidate_names(effects, config.candidates) if has_engine else []
     campaign, excluded = askable_runs(campaign, in_band)
     out_of_band = out_of_band_modes(campaign, in_band)
 
@@ -154,33 +163,36 @@ def diagnose(
         separating: list[dict[str, object]] | None = None,
         splits: list[Split] | None = None,
     ) -> Diagnosis:
-        return Diagnosis(
-            config=config,
-            n_runs=len(campaign.runs),
-            n_squeal_runs=int(campaign.squeal().sum()),
-            baseline=base.metrics,
-            localisation=loc,
-            ranked=ranked or [],
-            decision=decision,
-            model=model,
-            second_effect_tried=[] if forward is None else forward.tried,
-            second_effect_refused=[] if forward is None else forward.refused,
-            comparison=comparison,
-            corrected_localisation=None
-            if corrected is None
-            else localise(campaign, corrected.stats, corrected.pairs, corrected.unmatched, tol),
-            separating_points=separating or [],
-            splits=splits or [],
-            baseline_predictions=base.predictions,
-            corrected_predictions=None if corrected is None else corrected.predictions,
-            campaign=campaign,
-            elapsed_s=time.perf_counter() - t0,
-            n_solves=in_band.calls,
-            excluded_runs=excluded,
-            band_hz=band,
-            band_source=band_source,
-            out_of_band=out_of_band,
-            tone_repeatability_hz=repeatability,
+        return _with_answer(
+            Diagnosis(
+                config=config,
+                n_runs=len(campaign.runs),
+                n_squeal_runs=int(campaign.squeal().sum()),
+                baseline=base.metrics,
+                localisation=loc,
+                ranked=ranked or [],
+                decision=decision,
+                model=model,
+                second_effect_tried=[] if forward is None else forward.tried,
+                second_effect_refused=[] if forward is None else forward.refused,
+                comparison=comparison,
+                corrected_localisation=None
+                if corrected is None
+                else localise(campaign, corrected.stats, corrected.pairs, corrected.unmatched, tol),
+                separating_points=separating or [],
+                splits=splits or [],
+                baseline_predictions=base.predictions,
+                corrected_predictions=None if corrected is None else corrected.predictions,
+                campaign=campaign,
+                elapsed_s=time.perf_counter() - t0,
+                n_solves=in_band.calls,
+                excluded_runs=excluded,
+                band_hz=band,
+                band_source=band_source,
+                out_of_band=out_of_band,
+                tone_repeatability_hz=repeatability,
+            ),
+            effects,
         )
 
     if not names:
@@ -206,7 +218,7 @@ def diagnose(
         tolerance_rel=tol,
         progress=progress,
     )
-    decision = decide(ranked, sel)
+    decision = _chain_before_physics(decide(ranked, sel), ranked, effects)
 
     model: CandidateResult | None = ranked[0] if decision.identified else None
     forward = None
@@ -258,6 +270,53 @@ def diagnose(
         by_name = {c.name: c for c in ranked}
         separating = separating_points(in_band, [by_name[n] for n in decision.indistinguishable], tol)
     return result(decision, ranked, model, forward, comparison, corrected, separating, splits)
+
+
+def _chain_before_physics(
+    decision: Decision, ranked: list[CandidateResult], effects: Mapping[str, EffectInfo]
+) -> Decision:
+    """A physics effect that cannot be told from an observation or measurement account is not identified.
+
+    A physics candidate must explain the gap better than what the bench hears or records, on held-out runs;
+    tied with one, the answer is the bench's account (first in the tied list), the physics effect named beside.
+    """
+    if not decision.identified or effects[decision.best].kind != PHYSICS:
+        return decision
+    chain = [n for n in decision.indistinguishable if effects[n].kind != PHYSICS]
+    if not chain:
+        return decision
+    ranked.sort(key=lambda c: (c.name != chain[0], -c.penalised_share))
+    best = ranked[0]
+    return dataclasses.replace(
+        decision,
+        identified=best.effects,
+        best=best.name,
+        explained_share=best.penalised_share,
+        indistinguishable=(best.name, *(n for n in decision.indistinguishable if n != best.name)),
+        reason=f'{best.name} ({effects[best.name].kind}) explains {best.penalised_share:.0%} of the held-out gap; '
+        f'{decision.best} (physics) does not explain it better',
+    )
+
+
+def _with_answer(d: Diagnosis, effects: Mapping[str, EffectInfo]) -> Diagnosis:
+    """The answer's class (physics / observation / measurement / none) with its share, parameters and shrink."""
+    identified = d.decision.identified
+    kind = answer_class(identified, effects)
+    answer: dict[str, object] = {'class': kind, 'effects': list(identified)}
+    if kind != NONE and d.model is not None:
+        answer['share'] = d.model.penalised_share
+        answer['share_interval'] = list(d.model.share_interval)
+        answer['parameters'] = [p.to_dict() for p in d.model.parameters]
+        classes = [effects[e].kind for e in d.model.effects]
+        answer['classes'] = classes
+        if d.comparison is not None:
+            answer['shrink'] = {k: v.to_dict() for k, v in d.comparison.shrink.items()}
+            before, after = d.comparison.before.to_dict(), d.comparison.after.to_dict()
+            answer['metrics_before_after'] = {k: [before[k], after[k]] for k in before}
+        if OBSERVATION in classes and d.corrected_predictions is not None:
+            answer['unheard'] = unheard_families(d.baseline_predictions, d.corrected_predictions)
+    d.answer = answer
+    return d
 
 
 def _with_second_effect(decision: Decision, model: CandidateResult, refused: list[Refusal]) -> Decision:

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from gap_diagnosis.chain import CHAIN
 from gap_diagnosis.comparison.metrics import FP, FP_DISPLACED, SUM_ABS, TP
 from gap_diagnosis.errors import GapError
 from gap_diagnosis.fitting.holdout import bootstrap_interval, cell_groups
@@ -165,6 +166,14 @@ def final_guards(
             f'{gained.error_ratio_low:.1f}, > {sel.max_gained_error_ratio:g}): modes made unstable near the '
             f'tones, not moved onto them',
         )
+    lost = {k: v for k, v in model.split_shares.items() if v < -sel.max_extrapolation_loss}
+    if lost and model.effects[0] not in CHAIN:
+        # the extrapolation splits apply to every identified physics effect, the first included: a stability-only
+        # fit to structure inside the measured range (damping deleting unheard modes) loses where the campaign
+        # extrapolates. Not to a recorded-point offset, whose footprint is the squeal window's edges: a true
+        # +0.5 bar offset fitted on the low pressures alone lost 22 % on the high ones (docs/gap.md)
+        worst = ', '.join(f'{-v:.0%} on {k}' for k, v in lost.items())
+        return Refusal(EXTRAPOLATION, f'{model.name} loses {worst} of the gap (extrapolation)')
     return None
 
 

@@ -6,6 +6,7 @@ the method can be tested on a tiny analytic model and run on the real engine (`e
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -14,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from cea_predictor.conditions import OperatingConditions
+from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
 
 
@@ -44,6 +46,7 @@ class EffectInfo:
     default: float
     description: str = ''
     candidate: bool = True
+    kind: str = 'physics'  # physics (a CEA effect), observation or measurement (`chain`)
 
     def grid(self, n: int) -> np.ndarray:
         """Parameter values to fit over: n values spanning [low, high] (geometric when the range spans decades)."""
@@ -88,23 +91,40 @@ class CachedSolver:
         )
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
-        """Solve at the rounded point with the given effects (cached)."""
-        eff = tuple(sorted((effects or {}).items()))
+        """Solve at the rounded point with the given effects (cached).
+
+        Observation and measurement parameters (`chain`) are not the engine's: the point is moved to the true
+        one the measurement parameters imply, the engine solved there with the physics effects alone (one
+        solve shared by every observation value), and the modes the bench cannot hear dropped.
+        """
+        from gap_diagnosis.chain import heard, split_effects, true_point  # chain imports this module
+
         key_point = self.rounded(point)
-        key = (key_point, eff)
+        key = (key_point, tuple(sorted((effects or {}).items())))
         hit = self._cache.get(key)
         if hit is None:
-            self.calls += 1
-            hit = self.solve(key_point, dict(eff))
-            if self.min_disc_participation > 0 and hit.disc_participation is not None:
-                keep = hit.disc_participation >= self.min_disc_participation
-                hit = UnstableModes(
-                    hit.frequency_hz[keep],
-                    hit.real_part_per_s[keep],
-                    tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
-                    hit.disc_participation[keep],
-                )
+            phys, chain = split_effects(effects or {})
+            solve_point = true_point(key_point, chain)
+            phys_key = (solve_point, tuple(sorted(phys.items())))
+            raw = self._cache.get(phys_key)
+            if raw is None:
+                raw = self._solve(solve_point, phys)
+                self._cache[phys_key] = raw
+            hit = heard(raw, chain) if chain else raw
             self._cache[key] = hit
+        return hit
+
+    def _solve(self, point: OperatingConditions, effects: dict[str, float]) -> UnstableModes:
+        self.calls += 1
+        hit = self.solve(point, effects)
+        if self.min_disc_participation > 0 and hit.disc_participation is not None:
+            keep = hit.disc_participation >= self.min_disc_participation
+            hit = UnstableModes(
+                hit.frequency_hz[keep],
+                hit.real_part_per_s[keep],
+                tuple(lb for lb, k in zip(hit.labels, keep, strict=True) if k),
+                hit.disc_participation[keep],
+            )
         return hit
 
     def __len__(self) -> int:
@@ -130,6 +150,34 @@ def split_band(pred: UnstableModes, band_hz: tuple[float, float]) -> tuple[Unsta
     return _keep(pred, inside), _keep(pred, ~inside)
 
 
+def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
+    """Modes closer than the detector resolves merged as measured tones are (`inputs.merge_tones`).
+
+    Sorted by frequency, a mode within `tolerance_rel`/2 of the previous one joins its group; a group is one
+    predicted tone at the median frequency, with the label, growth rate and disc participation of its most
+    unstable mode (the one whose limit cycle the microphone hears). Without it a perfect model of the clip
+    triplet (4322 / 4357 / 4362 Hz, heard as one tone) counts two false alarms per run.
+    """
+    if pred.n < 2:
+        return pred
+    f = pred.frequency_hz
+    starts = np.flatnonzero(np.r_[True, np.diff(f) > 0.5 * tolerance_rel * f[1:]])
+    if starts.size == pred.n:
+        return pred
+    bounds = np.r_[starts, pred.n]
+    freq, sigma, labels, disc = [], [], [], []
+    for a, b in itertools.pairwise(bounds):
+        top = a + int(np.argmax(pred.real_part_per_s[a:b]))
+        freq.append(float(np.median(f[a:b])))
+        sigma.append(float(pred.real_part_per_s[top]))
+        labels.append(pred.labels[top])
+        if pred.disc_participation is not None:
+            disc.append(float(pred.disc_participation[top]))
+    return UnstableModes(
+        np.array(freq), np.array(sigma), tuple(labels), None if pred.disc_participation is None else np.array(disc)
+    )
+
+
 def _keep(pred: UnstableModes, keep: np.ndarray) -> UnstableModes:
     if keep.all():
         return pred
@@ -147,11 +195,14 @@ class InBand:
 
     A mode below SAE J2521's 1.25 kHz (the engine's 881 Hz clip mode) can never be heard by the squeal
     detector, so counting it as a false alarm charges the model for what the bench cannot measure; those
-    modes are kept apart (`outside`) and reported separately.
+    modes are kept apart (`outside`) and reported separately. Inside the band, modes closer than the
+    detector resolves (`tolerance_rel`/2, as measured tones are merged) are one predicted tone
+    (`group_resolved`).
     """
 
     solver: CachedSolver
     band_hz: tuple[float, float] = J2521_BAND_HZ
+    tolerance_rel: float = DEFAULT_TOLERANCE_REL
     _cache: dict[tuple, tuple[UnstableModes, UnstableModes]] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
@@ -168,7 +219,8 @@ class InBand:
         key = (self.solver.rounded(point), tuple(sorted((effects or {}).items())))
         hit = self._cache.get(key)
         if hit is None:
-            hit = split_band(self.solver(point, effects), self.band_hz)
+            inside, outside = split_band(self.solver(point, effects), self.band_hz)
+            hit = (group_resolved(inside, self.tolerance_rel), outside)
             self._cache[key] = hit
         return hit
 

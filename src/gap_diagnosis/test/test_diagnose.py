@@ -16,7 +16,9 @@ SIGNATURE = {
     'mu_temperature': {'one_minus_f1'},
     'pad_scatter': {'frequency_error'},
 }
-CONFIG = DiagnosisConfig(bootstrap=150)
+# The toy's physics alone: its damping subtracts zeta*pi*f from modes at 3.5-4.3 kHz, a near-uniform shift that a
+# growth threshold of the observation model reproduces (test_toy_damping_cannot_be_told_from_a_growth_threshold)
+CONFIG = DiagnosisConfig(bootstrap=150, bench_chain=False)
 
 
 @pytest.mark.parametrize('effect', sorted(SIGNATURE))
@@ -276,3 +278,13 @@ def test_a_correction_that_deletes_most_of_a_mode_family_heard_shifted_is_refuse
     # a single deleted pad hit (1 of 1) does not hide the clip family's 3 of 4, which can be judged
     more = [*base, pair(3, 4600.0, 4700.0, 'clip'), pair(0, 5200.0, 5300.0, 'pad')]
     assert most_deleted_family(more, kept, 20.0) == ('clip', 3, 4)
+
+
+def test_toy_damping_cannot_be_told_from_a_growth_threshold(toy, toy_mid, toy_steps):
+    """With the bench chain the toy's damping ties with a growth threshold: answered as observation, damping named."""
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {'material_damping': toy_mid['material_damping']}, solve, effects, seed=11)
+    d = diagnose(campaign, solve, effects, DiagnosisConfig(bootstrap=150))
+    assert d.answer['class'] == 'observation'
+    assert d.decision.identified[0] == 'observation_min_growth'
+    assert 'material_damping' in d.decision.indistinguishable

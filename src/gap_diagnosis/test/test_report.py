@@ -34,7 +34,9 @@ def test_gap_json_is_strict_json_and_carries_the_decision(tmp_path, toy, toy_mid
     """No NaN in gap.json (null instead); decision, model and shrink as documented."""
     solve, effects = toy
     camp = simulate_campaign(toy_steps, {'material_damping': toy_mid['material_damping']}, solve, effects, seed=3)
-    d = diagnose(camp, solve, effects, DiagnosisConfig(bootstrap=50, forward_selection=False))
+    d = diagnose(
+        camp, solve, effects, DiagnosisConfig(bootstrap=50, forward_selection=False, bench_chain=False)
+    )  # toy physics alone (test_diagnose)
     files = write(d, tmp_path)
     doc = json.loads(files['gap.json'].read_text(), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
     assert doc == json.loads(json.dumps(to_json(d))) | {'created_utc': doc['created_utc']}

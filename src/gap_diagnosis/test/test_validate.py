@@ -33,7 +33,9 @@ def test_strength_keeps_away_from_the_off_value(toy):
 def test_blind_validation_on_the_toy_scores_identification_and_controls(toy, toy_steps):
     """Eight blind trials on the toy: the table's numbers are there, consistent and good."""
     solve, effects = toy
-    v = validate(8, 1, toy_steps, solve, effects, DiagnosisConfig(bootstrap=100))
+    v = validate(
+        8, 1, toy_steps, solve, effects, DiagnosisConfig(bootstrap=100, bench_chain=False)
+    )  # toy physics alone
     s = v.summary
     assert s['trials'] == 8 and s['negative_controls'] == 2
     assert v.confusion.sum() == 8

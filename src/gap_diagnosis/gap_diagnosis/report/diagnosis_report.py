@@ -60,6 +60,7 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
         'localisation': d.localisation.to_dict(),
         'candidates': [x.to_dict() for x in d.ranked],
         'decision': d.decision.to_dict(),
+        'answer': d.answer,
         'separating_points': d.separating_points,
         'forward_selection': [x.to_dict() for x in d.second_effect_tried],
         'model': None
@@ -103,6 +104,36 @@ def _metrics_rows(m: GapMetrics) -> list[tuple[str, str]]:
     ]
 
 
+def _answer_lines(d: Diagnosis) -> list[str]:
+    """The answer's class in a sentence or two: physics, observation, measurement or none."""
+    a = d.answer
+    kind = a.get('class', 'none')
+    if kind == 'none' or d.model is None:
+        return ['Answer class: **none** (no physics effect, observation or measurement account explains the gap).']
+    params = '; '.join(f'{p.parameter} = {p.value:.4g} {p.unit}' for p in d.model.parameters)
+    low, high = d.model.share_interval
+    words = {
+        'physics': 'a physics effect of the model',
+        'observation': 'what the bench hears (these predicted modes are not heard)',
+        'measurement': 'the measurement (the recorded operating point is not the true one)',
+    }
+    out = [
+        f'Answer class: **{kind}**, {words.get(str(kind), str(kind))}: {params}; '
+        f'{d.model.penalised_share:.0%} of the held-out gap [{low:.0%}, {high:.0%}].'
+    ]
+    unheard = a.get('unheard')
+    if isinstance(unheard, list) and unheard:
+        out.append(
+            'Not heard: '
+            + '; '.join(
+                f'{u["label"]} ({u["n_unheard"]} runs, disc participation {_fmt(u["disc_participation"], ".2f")})'
+                for u in unheard[:4]
+            )
+            + '.'
+        )
+    return out
+
+
 def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
     """The diagnosis as Markdown (headings start at `level`; plots: name -> relative path)."""
     h = '#' * level
@@ -116,6 +147,7 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
             f'**Identified effect: none of the candidates** ({dec.reason}); '
             f'unexplained share of the gap: {dec.unexplained_share:.0%}.'
         )
+    lines += ['', *_answer_lines(d)]
     if dec.indistinguishable:
         lines.append('')
         lines.append(

@@ -73,13 +73,18 @@ class BenchModel:
     spurious_per_run: float = 0.02  # rate of a detected tone nothing physical made
     runs_per_pad_set: int = 25  # a new pad set (new production scatter draw) after so many runs
     pad_scatter_sd_fraction: float = 0.25  # pad scatter draw: sd as a fraction of the effect's half range
+    recorded_pressure_offset_bar: float = 0.0  # measurement chain: recorded - true pressure
+    recorded_temperature_offset_c: float = 0.0  # recorded - true disc temperature
+    recorded_speed_gain: float = 1.0  # recorded / true speed
 
 
 def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], BenchModel, float]:
     """The simulated bench's truth (config/sim/truth.yaml, its cea_engine section) as event-level settings.
 
-    Returns the truth effects, the bench model with the plant's growth law and radiation by disc
-    participation, and the friction coefficient.
+    Returns the truth effects, the bench model with the plant's growth law, radiation by disc participation
+    (unless `radiation_by_disc_participation: false`; `reference_disc_participation` sets how much disc a mode
+    needs to radiate at its growth law's level) and the measurement chain's errors (`recorded_pressure_offset_bar`,
+    `recorded_temperature_offset_c`, `recorded_speed_gain`: recorded against true), and the friction coefficient.
     """
     import dataclasses
 
@@ -99,7 +104,11 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
         bench,
         growth_scale=float(section.get('growth_scale', 1.0)),
         growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
-        radiation_by_disc_participation=True,
+        radiation_by_disc_participation=bool(section.get('radiation_by_disc_participation', True)),
+        reference_disc_participation=float(section.get('reference_disc_participation', 0.7)),
+        recorded_pressure_offset_bar=float(section.get('recorded_pressure_offset_bar', 0.0)),
+        recorded_temperature_offset_c=float(section.get('recorded_temperature_offset_c', 0.0)),
+        recorded_speed_gain=float(section.get('recorded_speed_gain', 1.0)),
     )
     return effects, bench, float(section.get('mu', 0.4))
 
@@ -229,9 +238,9 @@ def simulate_campaign(
                 OperatingConditions(pressure_bar=p_true, speed_rpm=v_true, disc_temperature_c=t_mean, mu=mu), eff
             )
             start, end = clock, clock + bench.hold_s
-            p_meas = p_true + rng.normal(0, 0.01)
-            v_meas = v_true + rng.normal(0, 0.1)
-            t_meas = t_mean + rng.normal(0, bench.temperature_sensor_sd_c)
+            p_meas = p_true + rng.normal(0, 0.01) + bench.recorded_pressure_offset_bar
+            v_meas = bench.recorded_speed_gain * (v_true + rng.normal(0, 0.1))
+            t_meas = t_mean + rng.normal(0, bench.temperature_sensor_sd_c) + bench.recorded_temperature_offset_c
             step_events = _events(pred.frequency_hz, pred.real_part_per_s, pred.disc_participation, bench, rng)
             if rng.random() < bench.spurious_per_run:
                 f_spur = float(rng.uniform(1000, 9000))

@@ -123,7 +123,7 @@ def run_trial(
     if spec.kind == 'candidate':
         tol = config.tolerance_rel
         base = run_stats(campaign, d.baseline_predictions, tol).sum(axis=0)
-        true_preds = predictions(campaign, InBand(solver, d.band_hz), truth)  # seen through the same band
+        true_preds = predictions(campaign, InBand(solver, d.band_hz, tol), truth)  # seen as the diagnosis sees
         true_model = run_stats(campaign, true_preds, tol).sum(axis=0)
         oracle = float(shares(base, true_model))
         identifiable = oracle >= identifiable_share
