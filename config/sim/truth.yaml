@@ -139,3 +139,44 @@ instability_map:
     growth_max_per_s: -10
     pressure_bar: [3.0, 4.0, 5.0]
     speed_rpm: [0, 45, 200]
+
+# Controls of the gap diagnosis's validation (gap_diagnosis.simulation.controls; `gap validate --signal-trials`):
+# named truths the simulated bench can be given instead of the thesis-like one above. Each is the CEA engine with
+# its `effects` (growth law of cea_engine above, none of its bench terms), the measurement chain's `recorded`
+# errors (recorded - true pressure [bar] and disc temperature [degC], recorded / true speed), the microphone's
+# `radiation_exponent` (pressure ~ disc participation ** exponent; plant default 1), and `expect`: the answers
+# that are right (effect or account names, classes observation / measurement, or none). Every control without a
+# candidate effect is a negative control: naming a physics candidate there is a false attribution.
+gap_controls:
+  none:
+    description: the baseline CEA itself, heard through the plant (its growth threshold and radiation)
+    expect: [none, observation]
+  clip_preload:
+    description: stiffer clips (non-candidate physics)
+    effects: {clip_preload: 0.2}
+    expect: [none, observation]
+  gyroscopic:
+    description: the disc's gyroscopic terms (non-candidate physics)
+    effects: {disc_gyroscopic: 0.8}
+    expect: [none, observation]
+  pressure_offset:
+    description: the recorded brake pressure 0.5 bar above the true one
+    recorded: {pressure_offset_bar: 0.5}
+    expect: [measurement_pressure_offset]
+  temperature_offset:
+    description: the recorded disc temperature 15 degC above the true one
+    recorded: {disc_temperature_offset_c: 15.0}
+    expect: [measurement_disc_temperature_offset, none]
+  speed_gain:
+    description: the recorded speed 15 % high (the engine has no speed dependence, so no footprint)
+    recorded: {speed_gain: 1.15}
+    expect: [measurement_speed_gain, none, observation]
+  radiation_steep:
+    description: the microphone hears a mode ~ disc participation squared (low-participation modes unheard)
+    radiation_exponent: 2.0
+    expect: [observation, none]
+  two_causes:
+    description: mu(T) and a pressure offset of the measurement chain at once
+    effects: {mu_temperature: 0.002}
+    recorded: {pressure_offset_bar: 0.5}
+    expect: [mu_temperature, measurement_pressure_offset]

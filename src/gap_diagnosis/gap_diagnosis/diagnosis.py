@@ -34,6 +34,7 @@ from gap_diagnosis.guards import (
     Refusal,
     askable_runs,
     candidate_names,
+    complete_runs,
     final_guards,
     too_few_to_hold_out,
 )
@@ -112,6 +113,7 @@ class Diagnosis:
     elapsed_s: float
     n_solves: int
     excluded_runs: list[dict[str, object]] = field(default_factory=list)  # runs the model cannot be asked at
+    aborted_runs: list[dict[str, object]] = field(default_factory=list)  # STOPPED / FAULT / CUT_SHORT, left out
     band_hz: tuple[float, float] = J2521_BAND_HZ  # the detector band the predictions were seen through
     band_source: str = 'SAE J2521 default'  # where the band came from: config, measured data, default
     out_of_band: list[dict[str, object]] = field(default_factory=list)  # baseline unstable modes outside it
@@ -146,6 +148,7 @@ def diagnose(
     effects = {**effects, **chain_effects()} if config.bench_chain and has_engine else dict(effects)
     # chosen candidates: only those (chain names allowed)
     names = candidate_names(effects, config.candidates) if has_engine else []
+    campaign, aborted = complete_runs(campaign)
     campaign, excluded = askable_runs(campaign, in_band)
     out_of_band = out_of_band_modes(campaign, in_band)
 
@@ -187,6 +190,7 @@ def diagnose(
                 elapsed_s=time.perf_counter() - t0,
                 n_solves=in_band.calls,
                 excluded_runs=excluded,
+                aborted_runs=aborted,
                 band_hz=band,
                 band_source=band_source,
                 out_of_band=out_of_band,

@@ -79,6 +79,24 @@ class GainedHits(NamedTuple):
     error_ratio_low: float  # the low end of the ratio's bootstrap interval
 
 
+def complete_runs(campaign: MeasuredCampaign) -> tuple[MeasuredCampaign, list[dict[str, object]]]:
+    """Leave out the aborted applications (STOPPED, FAULT, CUT_SHORT): their tones cover part of a hold only.
+
+    Read as ordinary runs, a stopped application's silence would count as the brake's. Each is named with
+    its outcome; a campaign with nothing but aborted runs is refused.
+    """
+    keep = [i for i, r in enumerate(campaign.runs) if not r.aborted]
+    aborted: list[dict[str, object]] = [
+        {'source': r.source, 'run_id': r.run_id, 'step_index': r.step_index, 'outcome': r.outcome}
+        for r in campaign.runs
+        if r.aborted
+    ]
+    if not keep:
+        msg = f'all {len(campaign.runs)} runs are aborted (first: {aborted[0]["outcome"]}): nothing to diagnose'
+        raise GapError(msg)
+    return (campaign if not aborted else campaign.subset(keep)), aborted
+
+
 def askable_runs(campaign: MeasuredCampaign, solver: InBand) -> tuple[MeasuredCampaign, list[dict[str, object]]]:
     """Leave out the runs the model refuses (e.g. a released brake at 0 bar), naming each and why."""
     from cea_predictor.errors import CeaError

@@ -18,6 +18,7 @@ import numpy as np
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.errors import GapError
 from squeal_detector.errors import DetectorError
+from squeal_detector.offline.applications import is_aborted
 from squeal_detector.offline.tables import (
     EVENT_COLUMNS,
     RUN_COLUMNS,
@@ -29,7 +30,7 @@ from squeal_detector.offline.tables import (
 
 MODEL_RUN_COLUMNS = ('mu', 'pad_set', 'slot')
 """runs.csv columns beyond the detector's that say how to ask the model (written by the simulator)."""
-MODEL_RUN_TEXTS = {'pad_set': 'A', 'slot': 'none'}
+MODEL_RUN_TEXTS = {'pad_set': 'A', 'slot': 'none', 'outcome': ''}
 MODEL_RUN_NUMBERS = {'mu': 0.4}
 """The model columns' defaults where a runs.csv (the bench's) lacks them."""
 
@@ -41,6 +42,12 @@ class RecordedStep(RunRecord):
     mu: float = 0.4
     pad_set: str = 'A'
     slot: str = 'none'
+    outcome: str = ''  # empty: ran its course; STOPPED / FAULT / CUT_SHORT and why (runs.csv `outcome`)
+
+    @property
+    def aborted(self) -> bool:
+        """Whether the application did not run its course (its tones say nothing of the whole hold)."""
+        return is_aborted(self.outcome)
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -238,6 +245,7 @@ def write_runs_csv(
             'mu': f'{r.mu:.3f}',
             'pad_set': r.pad_set,
             'slot': r.slot,
+            'outcome': r.outcome,
         }
 
     _write_csv(

@@ -2,7 +2,9 @@
 
 share = 1 - score(model, held out) / score(baseline, same runs): the fraction of the baseline's gap
 score (see `metrics.score_of_sums`) that the candidate removes on runs its parameter never saw.
-A penalty of `penalty_per_parameter` per fitted parameter is taken off the share. A candidate is
+A penalty of `penalty_per_parameter` per fitted parameter is taken off the share, and a candidate whose
+fitted parameter's bootstrap interval reaches the effect's off value explains nothing (its share counts as
+at most 0: the data cannot tell it from no effect, the same test for every class). A candidate is
 identified only when its penalised share reaches `min_share` and the lower end of its bootstrap
 interval stays above zero; otherwise the answer is "none of the candidates", with the unexplained
 share. Candidates whose held-out shares the bootstrap cannot tell apart from the best one are named
@@ -162,13 +164,18 @@ def score_candidate(
             step,
         )
     )
+    # a fit whose bootstrap refits reach the effect's off value cannot be told from no effect: it explains
+    # nothing, whatever its share (noise fitted by an offset of the measurement chain, say)
+    lo, hi = params[-1].interval
+    established = not lo <= info.default <= hi
+    penalised = (share if established else min(share, 0.0)) - config.penalty_per_parameter * len(grid.effects)
     return CandidateResult(
         name=name,
         effects=grid.effects,
         parameters=params,
         share=share,
         share_interval=interval,
-        penalised_share=share - config.penalty_per_parameter * len(grid.effects),
+        penalised_share=penalised,
         split_shares=split_shares,
         oof_stats=oof,
         oof_index=oof_index,

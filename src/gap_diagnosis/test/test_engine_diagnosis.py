@@ -143,12 +143,9 @@ def test_no_effect_injected_gives_none_of_the_candidates():
     _, d = diagnosed(None)
     assert d.decision.identified == ()
     assert d.model is None
+    assert d.decision.unexplained_share >= 0.9
+    assert d.ranked[0].penalised_share < CONFIG.selection.min_share
     assert d.answer['class'] == 'none'
-    # the physics candidates explain nothing; a disc-temperature offset of the measurement chain fits the IR
-    # noise of this near-perfect campaign (F1 0.967) to 10.6 % penalised, its interval reaching -1 %: refused
-    physics = [c for c in d.ranked if c.name in EFFECTS]
-    assert physics[0].penalised_share < CONFIG.selection.min_share
-    assert 1.0 - max(physics[0].penalised_share, 0.0) >= 0.9
 
 
 @pytest.mark.parametrize('effect', NON_CANDIDATES)

@@ -69,3 +69,42 @@ def test_runs_the_model_cannot_be_asked_at_are_left_out_and_named(tmp_path):
     assert d.n_runs == 6
     assert len(d.excluded_runs) == 1 and d.excluded_runs[0]['step_index'] == 99
     assert 'pressure_bar' in d.excluded_runs[0]['reason']
+
+
+def test_aborted_applications_are_left_out_and_counted(tmp_path):
+    """Two applications STOPPED and CUT_SHORT in runs.csv: not read as runs, counted and named; the rest as without."""
+    import csv
+
+    from gap_diagnosis.inputs import read_campaign
+
+    solve, effects = engine_solver()
+    camp = simulate_campaign(grid_steps([2.0, 3.0, 4.0, 5.0], [45.0, 80.0]), {}, solve, effects, seed=2)
+    ana, whole = tmp_path / 'analysis', tmp_path / 'whole'
+    for d in (ana, whole):
+        d.mkdir()
+        write_events_csv(d / 'events.csv', camp.events)
+    write_runs_csv(ana / 'runs.csv', camp)
+    with (ana / 'runs.csv').open() as f:
+        rows = list(csv.DictReader(f))
+    squealing = [i for i, r in enumerate(rows) if r['squeal'] == '1']
+    stopped, cut = squealing[0], squealing[1]
+    rows[stopped]['outcome'] = 'STOPPED: operator stop'
+    rows[cut]['outcome'] = 'CUT_SHORT: 1.20 s against a median application of 10.00 s'
+    with (ana / 'runs.csv').open('w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with (whole / 'runs.csv').open('w', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(r for i, r in enumerate(rows) if i not in (stopped, cut))
+    config = DiagnosisConfig(candidates=('material_damping',), bootstrap=20, forward_selection=False)
+    d = diagnose(read_campaign([ana], 0.05), solve, effects, config)
+    assert d.n_runs == len(rows) - 2
+    assert [x['step_index'] for x in d.aborted_runs] == [int(rows[stopped]['step_index']), int(rows[cut]['step_index'])]
+    assert d.aborted_runs[0]['outcome'].startswith('STOPPED')
+    ref = diagnose(read_campaign([whole], 0.05), solve, effects, config)
+    assert d.baseline.to_dict() == ref.baseline.to_dict()
+    files = write(d, tmp_path / 'gap')
+    assert json.loads(files['gap.json'].read_text())['campaign']['n_aborted_runs'] == 2
+    assert '2 aborted application(s) left out' in files['report'].read_text()

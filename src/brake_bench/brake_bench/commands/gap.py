@@ -13,11 +13,13 @@ if TYPE_CHECKING:
     from gap_diagnosis.inputs import MeasuredCampaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
     from gap_diagnosis.simulation.campaign import MatrixStep
-    from gap_diagnosis.validation.validate import TrialResult, TrialSpec, Validation
+    from gap_diagnosis.validation.kinds import KindResult, KindValidation
+    from gap_diagnosis.validation.validate import TrialResult
 
 HELP = 'Sim-to-real gap: diagnose a measured campaign against the CEA (diagnose), or validate the method blind.'
 
 DEFAULT_VALIDATION_MATRIX = Path('config/gap/validation_matrix.yaml')
+DEFAULT_SIGNAL_MATRIX = Path('config/gap/signal_matrix.yaml')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -68,8 +70,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         '--signal-trials',
         type=int,
         default=0,
-        help='also run this many candidate trials at signal level: the simulated bench plant renders '
-        'the microphone, the squeal detector finds the events (default: %(default)s)',
+        help="also run this many candidate trials at signal level, with the truth file's controls: the "
+        'simulated bench plant renders the microphone, the squeal detector finds the events (default: %(default)s)',
+    )
+    v.add_argument(
+        '--control-repeats',
+        type=int,
+        default=1,
+        help='signal level: run each control of the truth file this many times (default: %(default)s)',
+    )
+    v.add_argument(
+        '--signal-matrix',
+        type=Path,
+        default=DEFAULT_SIGNAL_MATRIX,
+        help='campaign matrix of the signal-level trials (default: %(default)s)',
+    )
+    v.add_argument(
+        '--truth',
+        type=Path,
+        default=None,
+        help='truth file whose gap_controls the signal-level trials run (default: config/sim/truth.yaml)',
     )
     _common(v)
     from brake_bench.batch import add_batch_arguments
@@ -314,8 +334,13 @@ def _validate(args: argparse.Namespace) -> int:
     print(json.dumps(s, indent=2))
     print(f'wrote {files["json"]} and {files["report"]}')
     if args.signal_trials > 0:
-        sv = _signal_trials(args, v, steps, solve, effects, config, options)
-        sfiles = write_validation(sv, args.out / 'signal', effects, {**meta, 'level': 'signal'})
+        from gap_diagnosis.validation.kinds import write_kind
+
+        if args.control_repeats < 0:
+            msg = f'--control-repeats {args.control_repeats} must be >= 0'
+            raise BenchError(msg)
+        sv = _signal_trials(args, load_matrix(args.signal_matrix), solve, effects, config, options)
+        sfiles = write_kind(sv, args.out / 'signal', {**meta, 'level': 'signal'})
         print(json.dumps(sv.summary, indent=2))
         print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
     return 0
@@ -323,54 +348,41 @@ def _validate(args: argparse.Namespace) -> int:
 
 def _signal_trials(
     args: argparse.Namespace,
-    v: Validation,
     steps: list[MatrixStep],
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
     options: BatchOptions,
-) -> Validation:
-    """Re-run the first candidate trials at signal level: plant volts through the real squeal detector."""
+) -> KindValidation:
+    """Signal-level trials: drawn candidates and the truth file's controls, plant volts through the real detector."""
     import functools
     from dataclasses import replace
 
     from brake_bench.batch import Batch
     from brake_bench.progress import Progress
-    from gap_diagnosis.validation.validate import summarise
+    from gap_diagnosis.simulation.controls import load_controls
+    from gap_diagnosis.validation.kinds import kind_specs, signal_trial, summarise_kind
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
-    specs = [t.spec for t in v.trials if t.spec.kind == 'candidate'][: args.signal_trials]
+    controls = load_controls(args.truth)
+    specs = kind_specs(args.signal_trials, controls, args.control_repeats, args.seed, effects)
     task = functools.partial(signal_trial, steps=plant_steps, solve=solve, effects=effects, config=config)
     options = options.for_tasks(len(specs))
     with Progress('signal trials', len(specs), 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
-        bar.say(f'  {len(specs)} signal-level trials (rendering {len(plant_steps)} steps and detecting each)')
+        bar.say(
+            f'  {len(specs)} signal-level trials ({args.signal_trials} candidates, {len(controls)} controls x '
+            f'{args.control_repeats}; rendering {len(plant_steps)} steps and detecting each)'
+        )
 
-        def ended(_: int, r: TrialResult) -> None:
+        def ended(_: int, r: KindResult) -> None:
             bar.advance()
             bar.say(
-                f'    trial {r.spec.index}: true {r.spec.effect} = {r.spec.value:.4g} -> {r.top1} '
-                f'(oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
+                f'    trial {r.spec.index} {r.spec.name} {r.spec.physics} -> {r.top1} ({r.answer_class}) '
+                f'{"ok" if r.correct else "BAD"} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
             )
 
         results = batch.map(task, specs, ended)
-    return summarise(results, effects)
-
-
-def signal_trial(
-    spec: TrialSpec, steps: list[MatrixStep], solve: SolveFn, effects: dict[str, EffectInfo], config: DiagnosisConfig
-) -> TrialResult:
-    """One signal-level trial (a batch task): the plant renders the campaign, the detector hears it, diagnosed."""
-    from gap_diagnosis.simulation.plant import cea_truth, plant_campaign
-    from gap_diagnosis.validation.validate import run_trial
-
-    campaign = plant_campaign(
-        steps,
-        seed=spec.seed,
-        truth=cea_truth({spec.effect: spec.value}),
-        level='signal',
-        source=f'signal{spec.index}',
-    )
-    return run_trial(spec, steps, solve, effects, config, campaign=campaign)[0]
+    return summarise_kind('signal level (plant acoustics, real detector)', results)
 
 
 def _revision() -> str:

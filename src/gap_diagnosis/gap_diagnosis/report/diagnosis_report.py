@@ -53,6 +53,8 @@ def to_json(d: Diagnosis, inputs: Sequence[str] = ()) -> dict[str, object]:
             'speed_range_rpm': _range(camp.column('speed_rpm')),
             'disc_temperature_range_c': _range(camp.column('disc_temperature_c')),
             'excluded_runs': d.excluded_runs,
+            'n_aborted_runs': len(d.aborted_runs),
+            'aborted_runs': d.aborted_runs,
             'tone_repeatability_hz': d.tone_repeatability_hz,
         },
         'baseline': d.baseline.to_dict(),
@@ -167,6 +169,13 @@ def markdown(d: Diagnosis, plots: dict[str, str], level: int = 1) -> str:
         f'Diagnosis time {d.elapsed_s:.1f} s ({d.n_solves} CEA solves).',
         '',
     ]
+    if d.aborted_runs:
+        lines += [
+            f'{len(d.aborted_runs)} aborted application(s) left out (STOPPED, FAULT, cut short: their tones cover '
+            'part of a hold): '
+            + '; '.join(f'{x["run_id"]}/{x["step_index"]}: {x["outcome"]}' for x in d.aborted_runs[:5]),
+            '',
+        ]
     if d.excluded_runs:
         lines += [
             f'{len(d.excluded_runs)} run(s) left out, the model cannot be asked there: '

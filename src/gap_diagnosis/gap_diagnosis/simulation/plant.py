@@ -21,6 +21,7 @@ from squeal_detector.offline.tables import EventRecord
 
 if TYPE_CHECKING:
     from brake_bench_drivers.plant.truth import TruthModel
+    from gap_diagnosis.simulation.controls import Control, RecordedChain
 
 
 def plant_campaign(
@@ -31,21 +32,33 @@ def plant_campaign(
     level: str = 'plant',
     hold_s: float = 5.0,
     source: str = 'plant',
+    recorded: RecordedChain | None = None,
+    radiation_exponent: float | None = None,
 ) -> MeasuredCampaign:
     """A campaign on the simulated bench plant: ground-truth tones (plant) or detector events (signal).
 
     Steps run in order on one plant (its disc heats and cools as on the bench); a step's
     disc_temperature_c is not imposed (the plant's thermal model decides). truth: a
     brake_bench_drivers TruthModel (default: the plant's configured truth, config/sim/truth.yaml).
+    recorded: the measurement chain between the plant and the tables (a control's offsets; None: exact);
+    radiation_exponent: the microphone's pressure ~ disc participation ** this (None: the plant's default).
     """
+    import dataclasses
+
     from brake_bench_drivers.plant import SimulatedBench, run_application
+    from brake_bench_drivers.plant.config import PlantConfig
     from squeal_detector.aweighting import a_weighting_db
     from squeal_detector.detector import detect_samples
 
     if level not in ('plant', 'signal'):
         msg = f"level = {level!r} is not 'plant' or 'signal'"
         raise ValueError(msg)
-    bench = SimulatedBench(seed=seed, truth=truth)
+    config = PlantConfig()
+    if radiation_exponent is not None:
+        config = dataclasses.replace(
+            config, acoustics=dataclasses.replace(config.acoustics, radiation_exponent=radiation_exponent)
+        )
+    bench = SimulatedBench(config, seed=seed, truth=truth)
     run_id = f'{source}-{seed}'
     runs: list[RecordedStep] = []
     events: list[EventRecord] = []
@@ -55,6 +68,10 @@ def plant_campaign(
             r = run_application(bench, step.pressure_bar, step.speed_rpm, hold_s, render=level == 'signal')
             t_meas = bench.read_disc_temperature_c()
             p_meas, v_meas = r.pressure_bar, r.speed_rpm
+            if recorded is not None:
+                p_meas = round(recorded.pressure(p_meas), 3)
+                v_meas = round(recorded.speed(v_meas), 2)
+                t_meas = round(recorded.temperature(t_meas), 2)
             runs.append(RecordedStep(source, run_id, k, r.start_s, r.end_s, p_meas, v_meas, t_meas))
             if level == 'plant':
                 for tone in r.tones:
@@ -117,4 +134,28 @@ def cea_truth(effects: Mapping[str, float], truth_path: Path | None = None) -> T
         growth_scale=float(section.get('growth_scale', 1.0)),
         growth_offset_per_s=float(section.get('growth_offset_per_s', 0.0)),
         frequency_limit_hz=float(section.get('frequency_limit_hz', 10000.0)),
+    )
+
+
+def control_campaign(
+    control: Control,
+    steps: Sequence[MatrixStep],
+    *,
+    seed: int = 0,
+    level: str = 'signal',
+    extra_effects: Mapping[str, float] | None = None,
+    hold_s: float = 5.0,
+    truth_path: Path | None = None,
+) -> MeasuredCampaign:
+    """A campaign on the plant whose truth is the control (its effects, plus extra_effects, e.g. a drawn candidate)."""
+    effects = {**control.effects, **(extra_effects or {})}
+    return plant_campaign(
+        steps,
+        seed=seed,
+        truth=cea_truth(effects, truth_path),
+        level=level,
+        hold_s=hold_s,
+        source=f'{control.name}-{seed}',
+        recorded=control.recorded,
+        radiation_exponent=control.radiation_exponent,
     )
