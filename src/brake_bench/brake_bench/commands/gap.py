@@ -13,6 +13,7 @@ if TYPE_CHECKING:
     from gap_diagnosis.inputs import MeasuredCampaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
     from gap_diagnosis.simulation.campaign import MatrixStep
+    from gap_diagnosis.simulation.controls import Control
     from gap_diagnosis.validation.kinds import KindResult, KindValidation
     from gap_diagnosis.validation.validate import TrialResult
 
@@ -72,6 +73,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=0,
         help="also run this many candidate trials at signal level, with the truth file's controls: the "
         'simulated bench plant renders the microphone, the squeal detector finds the events (default: %(default)s)',
+    )
+    v.add_argument(
+        '--independent-trials',
+        type=int,
+        default=0,
+        help="also run this many candidate trials, with the truth file's controls, on the independent generator "
+        '(gap_diagnosis.validation.independent: its own matrix, noise and tables) (default: %(default)s)',
     )
     v.add_argument(
         '--control-repeats',
@@ -296,6 +304,13 @@ def _validate(args: argparse.Namespace) -> int:
     if args.trials < 1:
         msg = f'--trials {args.trials} must be >= 1'
         raise BenchError(msg)
+    if args.control_repeats < 0:
+        msg = f'--control-repeats {args.control_repeats} must be >= 0'
+        raise BenchError(msg)
+    from gap_diagnosis.simulation.controls import load_controls
+
+    controls = load_controls(args.truth) if args.signal_trials > 0 or args.independent_trials > 0 else {}
+    signal_steps = load_matrix(args.signal_matrix) if args.signal_trials > 0 else []
     steps = load_matrix(args.matrix)
     solve, effects = engine_solver(args.model)
     n_runs = sum(s.repeats for s in steps)
@@ -336,19 +351,24 @@ def _validate(args: argparse.Namespace) -> int:
     if args.signal_trials > 0:
         from gap_diagnosis.validation.kinds import write_kind
 
-        if args.control_repeats < 0:
-            msg = f'--control-repeats {args.control_repeats} must be >= 0'
-            raise BenchError(msg)
-        sv = _signal_trials(args, load_matrix(args.signal_matrix), solve, effects, config, options)
+        sv = _signal_trials(args, signal_steps, controls, solve, effects, config, options)
         sfiles = write_kind(sv, args.out / 'signal', {**meta, 'level': 'signal'})
         print(json.dumps(sv.summary, indent=2))
         print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
+    if args.independent_trials > 0:
+        from gap_diagnosis.validation.kinds import write_kind
+
+        iv = _independent_trials(args, controls, solve, effects, config, options)
+        ifiles = write_kind(iv, args.out / 'independent', {**meta, 'level': 'independent generator'})
+        print(json.dumps(iv.summary, indent=2))
+        print(f'wrote {ifiles["json"]} and {ifiles["report"]}')
     return 0
 
 
 def _signal_trials(
     args: argparse.Namespace,
     steps: list[MatrixStep],
+    controls: dict[str, Control],
     solve: SolveFn,
     effects: dict[str, EffectInfo],
     config: DiagnosisConfig,
@@ -360,11 +380,9 @@ def _signal_trials(
 
     from brake_bench.batch import Batch
     from brake_bench.progress import Progress
-    from gap_diagnosis.simulation.controls import load_controls
     from gap_diagnosis.validation.kinds import kind_specs, signal_trial, summarise_kind
 
     plant_steps = [replace(s, disc_temperature_c=None) for s in steps]
-    controls = load_controls(args.truth)
     specs = kind_specs(args.signal_trials, controls, args.control_repeats, args.seed, effects)
     task = functools.partial(signal_trial, steps=plant_steps, solve=solve, effects=effects, config=config)
     options = options.for_tasks(len(specs))
@@ -383,6 +401,37 @@ def _signal_trials(
 
         results = batch.map(task, specs, ended)
     return summarise_kind('signal level (plant acoustics, real detector)', results)
+
+
+def _independent_trials(
+    args: argparse.Namespace,
+    controls: dict[str, Control],
+    solve: SolveFn,
+    effects: dict[str, EffectInfo],
+    config: DiagnosisConfig,
+    options: BatchOptions,
+) -> KindValidation:
+    """Trials on the independent generator: drawn candidates and the truth file's controls, read as measured."""
+    import functools
+
+    from brake_bench.batch import Batch
+    from brake_bench.progress import Progress
+    from gap_diagnosis.validation.kinds import independent_trial, kind_specs, summarise_kind
+
+    specs = kind_specs(args.independent_trials, controls, args.control_repeats, args.seed + 1, effects)
+    task = functools.partial(independent_trial, solve=solve, effects=effects, config=config)
+    options = options.for_tasks(len(specs))
+    with Progress('independent trials', len(specs), 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
+
+        def ended(_: int, r: KindResult) -> None:
+            bar.advance()
+            bar.say(
+                f'    trial {r.spec.index} {r.spec.name} {r.spec.physics} -> {r.top1} ({r.answer_class}) '
+                f'{"ok" if r.correct else "BAD"} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
+            )
+
+        results = batch.map(task, specs, ended)
+    return summarise_kind('independent generator', results)
 
 
 def _revision() -> str:

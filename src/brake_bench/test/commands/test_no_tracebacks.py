@@ -97,6 +97,27 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'{f["binary"]}: not a text matrix file (byte 0x80 at offset 128 is not UTF-8)',
     ),
+    'gap validate --truth binary': (
+        lambda f: [
+            'gap',
+            'validate',
+            '--trials',
+            '1',
+            '--signal-trials',
+            '1',
+            '--truth',
+            str(f['binary']),
+            '--out',
+            str(f['new']),
+        ],
+        2,
+        lambda f: f'{f["binary"]}: not a text truth file (byte 0x80 at offset 128 is not UTF-8)',
+    ),
+    'gap validate --control-repeats -1': (
+        lambda f: ['gap', 'validate', '--trials', '1', '--control-repeats', '-1', '--out', str(f['new'])],
+        2,
+        lambda f: '--control-repeats -1 must be >= 0',
+    ),
     'sim campaign --matrix binary': (
         lambda f: ['sim', 'campaign', '--matrix', str(f['binary']), '--out', str(f['new'])],
         2,

@@ -17,6 +17,8 @@ from typing import Any
 
 import yaml
 
+from bench_config.errors import BenchError
+from bench_config.files import read_text
 from gap_diagnosis.chain import CLASSES, chain_effects
 from gap_diagnosis.errors import GapError
 
@@ -74,7 +76,14 @@ def load_controls(path: Path | None = None) -> dict[str, Control]:
     from cea_predictor.effects import EFFECTS
 
     p = Path(path or default_truth_path())
-    data = yaml.safe_load(p.read_text()) or {}
+    try:
+        data = yaml.safe_load(read_text(p, 'truth file')) or {}
+    except (BenchError, yaml.YAMLError) as exc:
+        msg = f'cannot read the controls of {str(p)!r}: {exc}'
+        raise GapError(msg) from exc
+    if not isinstance(data, Mapping):
+        msg = f'{p}: not a truth file (a mapping of sections)'
+        raise GapError(msg)
     section = data.get('gap_controls') or {}
     if not isinstance(section, Mapping):
         msg = f'{p}: gap_controls must be a mapping of control name -> truth, got {section!r}'

@@ -127,6 +127,7 @@ def score_trial(
     infos = {**effects, **chain_effects()}
     truth = {k: v for k, v in spec.physics.items() if k in infos and infos[k].candidate} | spec.chain_truth
     oracle = math.nan
+    campaign = d.campaign  # the runs diagnosed (aborted and unaskable ones left out)
     if truth:
         tol = config.tolerance_rel
         base = run_stats(campaign, d.baseline_predictions, tol).sum(axis=0)
@@ -267,3 +268,33 @@ def write_kind(v: KindValidation, out: object, meta: Mapping[str, object]) -> di
     head = ', '.join(f'{k} {x}' for k, x in meta.items())
     (path / 'report.md').write_text(f'# Gap validation: {v.kind}\n\n{head}\n\n' + markdown_kind(v))
     return {'json': path / 'validation.json', 'report': path / 'report.md'}
+
+
+def independent_trial(
+    spec: KindSpec,
+    solve: SolveFn,
+    effects: Mapping[str, EffectInfo],
+    config: DiagnosisConfig,
+    n_applications: int = 60,
+) -> KindResult:
+    """One trial on the independent generator: its tables read by the measured path, diagnosed blind."""
+    import tempfile
+    from pathlib import Path
+
+    from gap_diagnosis.inputs import read_campaign
+    from gap_diagnosis.validation.independent import Chain, generate
+
+    r = spec.recorded
+    chain = Chain(r.pressure_offset_bar, r.disc_temperature_offset_c, r.speed_gain)
+    with tempfile.TemporaryDirectory(prefix='gap-independent-') as tmp:
+        out = generate(
+            Path(tmp),
+            spec.physics,
+            seed=spec.seed,
+            n_applications=n_applications,
+            chain=chain,
+            radiation_exponent=1.0 if spec.radiation_exponent is None else spec.radiation_exponent,
+            source=f'independent{spec.index}',
+        )
+        campaign = read_campaign([out], config.tolerance_rel)
+    return score_trial(spec, campaign, solve, effects, config)
