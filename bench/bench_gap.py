@@ -1,11 +1,13 @@
-"""Benchmark of the gap diagnosis: one diagnosis of a 200-run campaign with every candidate effect (goal < 60 s).
+"""Benchmark of the gap diagnosis: 200 runs with every candidate and the bench chain (goal < 60 s), 2,000 (< 120 s).
 
 Simulates (event level) a 200-application campaign over 5 pressures x 4 speeds x 5 disc temperatures x 2
-repeats with one effect injected, then times `diagnose` with the default settings (all candidates, coarse
-grid refined, 5 folds, 300 bootstrap resamples, forward selection). Also times one engine solve, since the
-diagnosis's time is mostly CEA solves. Not a test: prints numbers.
+repeats with one effect injected, then times `diagnose` with the default settings (every candidate effect
+and the observation and measurement accounts, coarse grid refined, 5 folds, 300 bootstrap resamples,
+forward selection); then the same over 20 repeats: 2,000 applications, the size of a full SAE J2521
+schedule. Also times one engine solve, since the diagnosis's time is mostly CEA solves. Not a test: prints
+numbers.
 
-Usage: python bench/bench_gap.py [--runs-repeats 2] [--effect pad_modulus_temperature=-0.005]
+Usage: python bench/bench_gap.py [--repeats 2] [--large-repeats 20] [--effect pad_modulus_temperature=-0.005]
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ def main(argv: list[str]) -> int:
     """Run the benchmark and print its numbers."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--repeats', type=int, default=2)
+    parser.add_argument('--large-repeats', type=int, default=20, help='0: skip the 2,000-application campaign')
     parser.add_argument('--effect', default='pad_modulus_temperature=-0.005')
     args = parser.parse_args(argv)
 
@@ -35,23 +38,26 @@ def main(argv: list[str]) -> int:
         solve(OperatingConditions(pressure_bar=3.0 + 0.02 * i, speed_rpm=45.0, disc_temperature_c=35.0), {})
     solve_ms = (time.perf_counter() - t) / n * 1e3
 
-    steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=args.repeats)
-    campaign = simulate_campaign(steps, {name: float(value)}, solve, effects, seed=1)
-    config = DiagnosisConfig()
-    t = time.perf_counter()
-    d = diagnose(campaign, solve, effects, config)
-    elapsed = time.perf_counter() - t
-    verdict = ' + '.join(d.decision.identified) or 'none'
     print(f'engine solve (one operating point, baseline): {solve_ms:.2f} ms')
-    print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
-    print(
-        f'diagnosis, all {len(d.ranked)} candidates, grid {config.grid_size}+{config.refine}, '
-        f'{config.folds} folds, {config.bootstrap} bootstrap, forward selection: {elapsed:.1f} s '
-        f'(goal < 60 s), {d.n_solves} solves ({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. '
-        'matching)'
-    )
-    fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
-    print(f'identified: {verdict}; fitted {fitted}')
+    for repeats, goal in ((args.repeats, 60), (args.large_repeats, 120)):
+        if repeats <= 0:
+            continue
+        steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=repeats)
+        campaign = simulate_campaign(steps, {name: float(value)}, solve, effects, seed=1)
+        config = DiagnosisConfig()
+        t = time.perf_counter()
+        d = diagnose(campaign, solve, effects, config)
+        elapsed = time.perf_counter() - t
+        verdict = ' + '.join(d.decision.identified) or 'none'
+        print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
+        print(
+            f'  diagnosis, {len(d.ranked)} candidates (physics, observation, measurement), grid '
+            f'{config.grid_size}+{config.refine}, {config.folds} folds, {config.bootstrap} bootstrap, forward '
+            f'selection: {elapsed:.1f} s (goal < {goal} s), {d.n_solves} solves '
+            f'({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. matching)'
+        )
+        fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
+        print(f'  answer: {d.answer.get("class")}: {verdict}; fitted {fitted}', flush=True)
     return 0
 
 

@@ -319,8 +319,54 @@ def _with_answer(d: Diagnosis, effects: Mapping[str, EffectInfo]) -> Diagnosis:
             answer['metrics_before_after'] = {k: [before[k], after[k]] for k in before}
         if OBSERVATION in classes and d.corrected_predictions is not None:
             answer['unheard'] = unheard_families(d.baseline_predictions, d.corrected_predictions)
+    answer['by_class'] = _by_class(d, effects)
     d.answer = answer
     return d
+
+
+def _by_class(d: Diagnosis, effects: Mapping[str, EffectInfo]) -> list[dict[str, object]]:
+    """Each part of the gap by class: the best account of each class held out, and whether it is the answer.
+
+    The identified model first (its share of the held-out gap), then for every other class its best account
+    and why it is not part of the answer; last, the share no account explains.
+    """
+    sel = d.config.selection
+    identified = set(d.decision.identified)
+    best: dict[str, CandidateResult] = {}
+    for c in d.ranked:
+        kind = effects[c.name].kind if c.name in effects else PHYSICS
+        best.setdefault(kind, c)
+    rows: list[tuple[bool, float, dict[str, object]]] = []
+    explained = 0.0
+    for kind, c in best.items():
+        if c.name in identified:
+            status = 'identified'
+            explained = max(explained, d.model.penalised_share if d.model is not None else c.penalised_share)
+        elif c.penalised_share < sel.min_share:
+            status = f'explains {c.penalised_share:.0%} held out (< {sel.min_share:.0%})'
+        elif c.share_interval[0] <= 0:
+            status = f'its share is not established (interval reaches {c.share_interval[0]:.0%})'
+        elif identified:
+            status = 'explains no more than the identified model on held-out runs'
+        else:
+            status = f'refused: {d.decision.reason}'
+        rows.append(
+            (
+                status != 'identified',
+                -c.penalised_share,
+                {
+                    'class': kind,
+                    'account': c.name,
+                    'penalised_share': c.penalised_share,
+                    'share_interval': list(c.share_interval),
+                    'parameters': [p.to_dict() for p in c.parameters],
+                    'status': status,
+                },
+            )
+        )
+    parts = [row for *_, row in sorted(rows, key=lambda r: r[:2])]
+    parts.append({'class': NONE, 'account': 'unexplained', 'penalised_share': max(0.0, 1.0 - explained)})
+    return parts
 
 
 def _with_second_effect(decision: Decision, model: CandidateResult, refused: list[Refusal]) -> Decision:

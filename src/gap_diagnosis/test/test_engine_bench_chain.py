@@ -65,6 +65,11 @@ def test_radiation_limited_hearing_is_answered_as_observation_not_damping():
     assert unheard[0]['disc_participation'] < 0.05
     assert d.comparison is not None
     assert d.comparison.shrink['one_minus_f1'].value > 0.3
+    # each part of the gap by class: the observation account identified, physics and measurement named apart
+    parts = d.answer['by_class']
+    assert isinstance(parts, list)
+    assert [p['class'] for p in parts][0] == OBSERVATION and parts[0]['status'] == 'identified'
+    assert {'physics', MEASUREMENT, 'none'} <= {p['class'] for p in parts}
 
 
 def test_an_offset_in_the_recorded_pressure_is_answered_as_the_measurement_with_its_value():

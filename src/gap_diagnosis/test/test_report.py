@@ -44,6 +44,11 @@ def test_gap_json_is_strict_json_and_carries_the_decision(tmp_path, toy, toy_mid
     assert doc['model']['parameters'][0]['unit'] == '-'
     assert doc['heldout']['shrink']['one_minus_f1']['value'] > 0
     assert '**Identified effect: material_damping**' in files['report'].read_text()
+    parts = doc['answer']['by_class']
+    assert parts[0]['account'] == 'material_damping' and parts[0]['status'] == 'identified'
+    assert parts[-1]['account'] == 'unexplained'
+    assert parts[-1]['penalised_share'] == max(0.0, 1.0 - doc['candidates'][0]['penalised_share'])
+    assert '- physics: material_damping' in files['report'].read_text()
 
 
 def test_runs_the_model_cannot_be_asked_at_are_left_out_and_named(tmp_path):

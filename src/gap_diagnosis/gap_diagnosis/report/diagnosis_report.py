@@ -106,8 +106,31 @@ def _metrics_rows(m: GapMetrics) -> list[tuple[str, str]]:
     ]
 
 
+def _by_class_lines(d: Diagnosis) -> list[str]:
+    """Each part of the gap by class (the answer's `by_class`), one bullet each."""
+    parts = d.answer.get('by_class')
+    if not isinstance(parts, list) or len(parts) < 2:
+        return []
+    out = ['', 'The gap by class (held-out shares):']
+    for p in parts:
+        if p['account'] == 'unexplained':
+            out.append(f'- unexplained by any account: {p["penalised_share"]:.0%}')
+            continue
+        params = ', '.join(f'{x["parameter"]} = {x["value"]:.4g} {x["unit"]}' for x in p['parameters'])
+        low, high = p['share_interval']
+        out.append(
+            f'- {p["class"]}: {p["account"]} ({params}) {p["penalised_share"]:.0%} [{low:.0%}, {high:.0%}]: '
+            f'{p["status"]}'
+        )
+    return out
+
+
 def _answer_lines(d: Diagnosis) -> list[str]:
-    """The answer's class in a sentence or two: physics, observation, measurement or none."""
+    """The answer's class in a sentence or two: physics, observation, measurement or none; then the gap by class."""
+    return [*_answer_sentence(d), *_by_class_lines(d)]
+
+
+def _answer_sentence(d: Diagnosis) -> list[str]:
     a = d.answer
     kind = a.get('class', 'none')
     if kind == 'none' or d.model is None:
