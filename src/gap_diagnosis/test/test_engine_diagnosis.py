@@ -63,9 +63,11 @@ FVS_REASON = (
 )
 # Since predicted modes closer than the detector resolves are one tone (issue 14), measured at seed 1:
 SCATTER_GROUPED_REASON = (
-    'pad_scatter: with the clip triplet one predicted tone the baseline gap is smaller (F1 0.910); the fit '
-    "(+300 Hz, the campaign's own pad draws) explains 22.8 % penalised but its bootstrap interval reaches "
-    "-13 %: none of the candidates (the truth's oracle share was 7.3 %)"
+    'pad_scatter: with the clip triplet one predicted tone the baseline gap is smaller (F1 0.910) and no longer '
+    "padded by the triplet's 2 false alarms a run, which made the share's ratio look stable; the fit (+300 Hz, "
+    "following the campaign's 2 pad-set draws about +150 Hz) explains 22.8 % penalised but its bootstrap interval "
+    'reaches -13 % (-4 % to -31 % over bootstrap seeds 0-2, -8 % with 300 resamples): none of the candidates. '
+    'Identified at 0 of seeds 1-3 at +150 Hz, 2 of 3 at +225 Hz and at +300 Hz'
 )
 FVS_GROUPED_REASON = (
     'friction_velocity_slope: identified (71 % of the held-out gap, F1 0.259 -> 0.875), but the hits it gains '

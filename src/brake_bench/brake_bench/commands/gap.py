@@ -352,14 +352,16 @@ def _validate(args: argparse.Namespace) -> int:
         from gap_diagnosis.validation.kinds import write_kind
 
         sv = _signal_trials(args, signal_steps, controls, solve, effects, config, options)
-        sfiles = write_kind(sv, args.out / 'signal', {**meta, 'level': 'signal'})
+        smeta = {**meta, 'matrix': str(args.signal_matrix), 'level': 'signal'}
+        sfiles = write_kind(sv, args.out / 'signal', smeta)
         print(json.dumps(sv.summary, indent=2))
         print(f'wrote {sfiles["json"]} and {sfiles["report"]}')
     if args.independent_trials > 0:
         from gap_diagnosis.validation.kinds import write_kind
 
         iv = _independent_trials(args, controls, solve, effects, config, options)
-        ifiles = write_kind(iv, args.out / 'independent', {**meta, 'level': 'independent generator'})
+        imeta = {**meta, 'matrix': 'drawn by the generator', 'seed': args.seed + 1, 'level': 'independent generator'}
+        ifiles = write_kind(iv, args.out / 'independent', imeta)
         print(json.dumps(iv.summary, indent=2))
         print(f'wrote {ifiles["json"]} and {ifiles["report"]}')
     return 0
