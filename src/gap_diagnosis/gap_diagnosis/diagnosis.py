@@ -343,7 +343,7 @@ def _by_class(d: Diagnosis, effects: Mapping[str, EffectInfo]) -> list[dict[str,
             status = 'identified'
             explained = max(explained, d.model.penalised_share if d.model is not None else c.penalised_share)
         elif c.penalised_share < sel.min_share:
-            status = f'explains {c.penalised_share:.0%} held out (< {sel.min_share:.0%})'
+            status = f'explains {c.penalised_share:.1%} held out (< {sel.min_share:.0%})'
         elif c.share_interval[0] <= 0:
             status = f'its share is not established (interval reaches {c.share_interval[0]:.0%})'
         elif identified:
