@@ -11,8 +11,11 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+
+from bench_config.errors import BenchError
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -32,21 +35,32 @@ def _default_of(field: dataclasses.Field[Any]) -> Any:
 
 
 def declare_values(node: Node, settings_type: type[Any]) -> dict[str, Any]:
-    """Declare each field of `settings_type` as a parameter of the same name; return the values, typed as declared."""
+    """Declare each field of `settings_type` as a parameter of the same name; return the values, typed as declared.
+
+    A value rclpy refuses (a number for a list parameter) is a BenchError naming the parameter and the value.
+    """
     values: dict[str, Any] = {}
     for field in dataclasses.fields(settings_type):
-        default = _default_of(field)
-        if field.name == 'use_sim_time':  # declared by rclpy itself
-            values[field.name] = node.get_parameter('use_sim_time').value
-            continue
-        if isinstance(default, tuple | list) and not default:
-            value = node.declare_parameter(field.name, Parameter.Type.STRING_ARRAY).value
-            values[field.name] = [] if value is None else list(value)
-            continue
-        ros_default = list(default) if isinstance(default, tuple) else default
-        value = node.declare_parameter(field.name, ros_default, _LOOSE).value
-        values[field.name] = tuple(value) if isinstance(default, tuple) else value
+        try:
+            _declare_one(node, field, values)
+        except (InvalidParameterTypeException, InvalidParameterValueException) as exc:
+            msg = f'parameter {field.name}: {exc}'  # rclpy's message names the value and the type expected
+            raise BenchError(msg) from exc
     return values
+
+
+def _declare_one(node: Node, field: dataclasses.Field[Any], values: dict[str, Any]) -> None:
+    default = _default_of(field)
+    if field.name == 'use_sim_time':  # declared by rclpy itself
+        values[field.name] = node.get_parameter('use_sim_time').value
+        return
+    if isinstance(default, tuple | list) and not default:
+        value = node.declare_parameter(field.name, Parameter.Type.STRING_ARRAY).value
+        values[field.name] = [] if value is None else list(value)
+        return
+    ros_default = list(default) if isinstance(default, tuple) else default
+    value = node.declare_parameter(field.name, ros_default, _LOOSE).value
+    values[field.name] = tuple(value) if isinstance(default, tuple) else value
 
 
 def declare_settings(node: Node, settings_type: type[T]) -> T:

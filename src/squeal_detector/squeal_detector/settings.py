@@ -8,11 +8,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from bench_config.settings import require_positive, settings_from_mapping
 from squeal_detector.errors import DetectorError
 
 WINDOWS = ('hamming', 'hann', 'blackmanharris', 'flattop')
-NODE_PARAMETERS = ('ongoing_period_s', 'publish_peaks', 'idle_end_s', 'audio_topic', 'vibration_topic', 'use_sim_time')
-"""Parameters of the squeal_detector node's section that are not detector settings."""
 
 
 @dataclass(frozen=True)
@@ -140,3 +139,35 @@ class DetectorSettings:
     def to_mapping(self) -> dict[str, Any]:
         """The settings as a plain dict (for summary.json and ROS parameter declaration)."""
         return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class DetectorNodeSettings:
+    """The squeal_detector node's own tunables beside DetectorSettings: its topics and its publishing pace."""
+
+    ongoing_period_s: float = 0.5
+    """ONGOING updates of an event at most this often [s]."""
+    publish_peaks: bool = True
+    """Publish /bench/squeal/peaks (one message per STFT frame)."""
+    idle_end_s: float = 2.0
+    """No samples for this long (wall time): open events are ended [s]."""
+    audio_topic: str = '/bench/audio'
+    """Microphone SignalChunk topic."""
+    vibration_topic: str = '/bench/vibration'
+    """Accelerometer SignalChunk topic."""
+
+    def __post_init__(self) -> None:
+        require_positive(self, ('ongoing_period_s', 'idle_end_s'), DetectorError)
+        for name in ('audio_topic', 'vibration_topic'):
+            if not getattr(self, name).startswith('/'):
+                msg = f'parameter {name} = {getattr(self, name)!r} must be a topic name starting with /'
+                raise DetectorError(msg)
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> DetectorNodeSettings:
+        """Settings from the node's parameters; a value of the wrong type is named."""
+        return settings_from_mapping(cls, values, DetectorError)
+
+
+NODE_PARAMETERS = (*(f.name for f in dataclasses.fields(DetectorNodeSettings)), 'use_sim_time')
+"""Parameters of the squeal_detector node's section that are not detector settings."""

@@ -15,7 +15,6 @@ until the drivers report the pressure released; the exit code says whether that 
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 import uuid
@@ -23,19 +22,20 @@ from pathlib import Path
 from typing import Any
 
 from brake_bench_ros.commands import CommandReport, read_command_report
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, Temperature
 
 from bench_config.limits import BenchLimits, load_limits
-from bench_config.matrix import MatrixBounds, TestMatrix, load_matrix
+from bench_config.matrix import TestMatrix, load_matrix
 from bench_config.paths import config_path
 from bench_config.units import PA_PER_BAR
 from brake_bench.controller.commands import CommandWatch
 from brake_bench.controller.interlocks import InterlockLimits, Interlocks
 from brake_bench.controller.sequencer import SAFE, Measurement, Phase, Sequencer, Setpoints
+from brake_bench.controller.settings import ControllerSettings
 from brake_bench.controller.squeals import is_microphone_squeal
 from brake_bench.errors import BenchError
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
@@ -55,32 +55,31 @@ class BenchController(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_controller', **kwargs)
-        p = self._declare_parameters()
-        self.matrix_dirs = [Path(d) if d else config_path('matrices') for d in p['matrix_dirs']]
-        self.bounds = MatrixBounds(
-            max_steps=p['max_steps'], max_bench_time_s=p['max_bench_time_s'], max_file_bytes=p['max_matrix_bytes']
-        )
+        s = declare_settings(self, ControllerSettings)
+        self.settings = s
+        self.matrix_dirs = [Path(d) if d else config_path('matrices') for d in s.matrix_dirs or ('',)]
+        self.bounds = s.bounds()
         self.bench_limits: BenchLimits = load_limits()
         self.limits = InterlockLimits(
-            stale_pressure_s=p['stale_pressure_s'],
-            stale_speed_s=p['stale_speed_s'],
-            stale_temperature_s=p['stale_temperature_s'],
+            stale_pressure_s=s.stale_pressure_s,
+            stale_speed_s=s.stale_speed_s,
+            stale_temperature_s=s.stale_temperature_s,
             max_pressure_bar=self.bench_limits.max_pressure_bar,
             max_speed_rpm=self.bench_limits.max_speed_rpm,
             max_temperature_c=self.bench_limits.max_temperature_c,
         )
-        self.shutdown_release_timeout_s = p['shutdown_release_timeout_s']
+        self.shutdown_release_timeout_s = s.shutdown_release_timeout_s
         self.commands = CommandWatch(self.get_fully_qualified_name())
         self._commands_message = 'no foreign command seen'
         self._commands_level = DiagnosticStatus.OK
         self._pressure_arrivals = 0
         self._commanded_anything = False
-        self.watch_diagnostics = tuple(p['watch_diagnostics'])
-        self.ignore_diagnostics = tuple(p['ignore_diagnostics'])
-        self.setpoint_timeout_s = p['setpoint_timeout_s']
-        self.setpoint_refresh_s = p['setpoint_refresh_s']
-        self.trip_on_stale_flag = bool(self.declare_parameter('trip_on_stale_flag', False).value)
-        self.clock_stale_s = p['clock_stale_s']
+        self.watch_diagnostics = s.watch_diagnostics
+        self.ignore_diagnostics = s.ignore_diagnostics
+        self.setpoint_timeout_s = s.setpoint_timeout_s
+        self.setpoint_refresh_s = s.setpoint_refresh_s
+        self.trip_on_stale_flag = s.trip_on_stale_flag
+        self.clock_stale_s = s.clock_stale_s
         self.use_sim_time = bool(self.get_parameter('use_sim_time').value)
         self._clock_seen = -1.0
         self._clock_seen_wall = time.monotonic()
@@ -112,10 +111,10 @@ class BenchController(Node):
         self.create_service(StopRun, Topics.STOP_RUN, self._on_stop)
         self.create_service(GetBenchStatus, Topics.GET_STATUS, self._on_get_status)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(1.0 / p['update_rate_hz'], self._tick, clock=steady)
-        self._starved_after_s = max(STARVED_TICK_S, 3.0 / p['update_rate_hz'])
+        self.create_timer(1.0 / s.update_rate_hz, self._tick, clock=steady)
+        self._starved_after_s = max(STARVED_TICK_S, 3.0 / s.update_rate_hz)
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics, clock=steady)
-        self.status_period_s = 1.0 / p['status_rate_hz']
+        self.status_period_s = 1.0 / s.status_rate_hz
         self.get_logger().info(
             f'bench controller ready: matrices in {", ".join(map(str, self.matrix_dirs))} (at most '
             f'{self.bounds.max_steps} applications, {self.bounds.max_bench_time_s / 3600:g} h, '
@@ -123,47 +122,6 @@ class BenchController(Node):
             f'{self.limits.max_speed_rpm:g} rpm, {self.limits.max_temperature_c:g} degC; stale after '
             f'{self.limits.stale_pressure_s:g}/{self.limits.stale_speed_s:g}/{self.limits.stale_temperature_s:g} s'
         )
-
-    def _declare_parameters(self) -> dict[str, Any]:
-        floats = {
-            'update_rate_hz': 20.0,
-            'status_rate_hz': 4.0,
-            'stale_pressure_s': 0.5,
-            'stale_speed_s': 0.5,
-            'stale_temperature_s': 2.0,
-            'setpoint_timeout_s': 1.0,
-            'setpoint_refresh_s': 0.5,
-            'clock_stale_s': 0.75,
-            'max_bench_time_s': MatrixBounds.max_bench_time_s,
-            'shutdown_release_timeout_s': 5.0,
-        }
-        out: dict[str, Any] = {}
-        for name, default in floats.items():
-            value = float(self.declare_parameter(name, default).value)
-            if not math.isfinite(value) or value <= 0.0:
-                msg = f'parameter {name} must be a finite number > 0, got {value!r}'
-                raise BenchError(msg)
-            out[name] = value
-        for name, default in (('max_steps', MatrixBounds.max_steps), ('max_matrix_bytes', MatrixBounds.max_file_bytes)):
-            value = self.declare_parameter(name, default).value
-            if not isinstance(value, int) or value <= 0:
-                msg = f'parameter {name} must be an integer > 0, got {value!r}'
-                raise BenchError(msg)
-            out[name] = value
-        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
-        out['matrix_dirs'] = [str(d) for d in self.declare_parameter('matrix_dirs', [''], array).value or ['']]
-        for d in out['matrix_dirs']:
-            if d and not Path(d).is_absolute():
-                msg = f'parameter matrix_dirs: {d!r} must be an absolute folder ("" = config/matrices)'
-                raise BenchError(msg)
-        out['watch_diagnostics'] = list(self.declare_parameter('watch_diagnostics', [''], array).value or [])
-        out['ignore_diagnostics'] = list(
-            self.declare_parameter(
-                'ignore_diagnostics', ['bench_controller', 'bench_recorder', 'bench_player'], array
-            ).value
-            or []
-        )
-        return out
 
     # ----------------------------------------------------------------- inputs
     def _on_pressure(self, msg: FluidPressure) -> None:

@@ -9,7 +9,6 @@ the intact rest is played, and the last line says how much was skipped.
 
 from __future__ import annotations
 
-import math
 import threading
 import time
 from collections.abc import Sequence
@@ -17,23 +16,17 @@ from pathlib import Path
 from typing import Any
 
 from brake_bench_ros.message_types import message_class
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 
 from brake_bench.bag import Damage, RecordingReader
 from brake_bench.errors import BenchError, BenchFailedError
+from brake_bench.recording.settings import PLAYER_EXCLUDE, PlayerSettings
 from brake_bench_ros import run_node
 
-DEFAULT_EXCLUDE = [
-    '/clock',
-    '/bench/squeal/peaks',
-    '/bench/squeal/events',
-    '/bench/cea/prediction',
-    '/rosout',
-    '/parameter_events',
-]
+DEFAULT_EXCLUDE = list(PLAYER_EXCLUDE)
 
 
 class BenchPlayer(Node):
@@ -41,22 +34,17 @@ class BenchPlayer(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_player', **kwargs)
-        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
-        self.bag = Path(str(self.declare_parameter('bag', '').value)).expanduser()
-        self.rate = float(self.declare_parameter('rate', 1.0).value)
-        topics = [t for t in self.declare_parameter('topics', [''], array).value or [] if t]
-        exclude = [t for t in self.declare_parameter('exclude_topics', DEFAULT_EXCLUDE, array).value or [] if t]
-        self.publish_clock = bool(self.declare_parameter('publish_clock', True).value)
-        self.clock_period_s = float(self.declare_parameter('clock_period_s', 0.01).value)
-        wait_topics = [t for t in self.declare_parameter('wait_for_subscribers', [''], array).value or [] if t]
-        self.wait_timeout_s = float(self.declare_parameter('wait_timeout_s', 20.0).value)
-        self.linger_s = float(self.declare_parameter('linger_s', 1.0).value)
-        if not str(self.bag) or str(self.bag) == '.':
-            msg = 'parameter bag: give the recording to play (a bag folder or a folder of split bags)'
-            raise BenchError(msg)
-        if not (0.0 < self.rate < math.inf):
-            msg = f'parameter rate must be a finite number > 0 (1.0 = real time), got {self.rate!r}'
-            raise BenchError(msg)
+        settings = declare_settings(self, PlayerSettings)
+        self.settings = settings
+        self.bag = Path(settings.bag).expanduser()
+        self.rate = settings.rate
+        topics = settings.played_topics()
+        exclude = settings.excluded_topics()
+        self.publish_clock = settings.publish_clock
+        self.clock_period_s = settings.clock_period_s
+        wait_topics = settings.waited_topics()
+        self.wait_timeout_s = settings.wait_timeout_s
+        self.linger_s = settings.linger_s
         self.reader = RecordingReader(self.bag, on_damage=self._warn_damage)
         selected = {t: m for t, m in self.reader.topics.items() if (not topics or t in topics) and t not in exclude}
         qos = QoSProfile(depth=1000)

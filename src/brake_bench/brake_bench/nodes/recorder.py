@@ -15,14 +15,15 @@ from pathlib import Path
 from typing import Any
 
 from brake_bench_ros.message_types import message_class
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from brake_bench.errors import BenchError
 from brake_bench.recording.runlog import RunLog, write_index
+from brake_bench.recording.settings import RecorderSettings
 from brake_bench.recording.splitter import SplitInfo, SplitRecorder
 from brake_bench.recording.topics import parse_selection
 from brake_bench_msgs.msg import BenchStatus
@@ -42,18 +43,14 @@ class BenchRecorder(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_recorder', **kwargs)
-        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
-        topics = list(self.declare_parameter('topics', [''], array).value or [])
-        prefixes = list(self.declare_parameter('topic_prefixes', ['/bench/'], array).value or [])
-        exclude = list(self.declare_parameter('exclude_topics', [''], array).value or [])
-        output = str(self.declare_parameter('output', '').value)
-        split_s = float(self.declare_parameter('split_s', 5.0).value)
-        split_bytes = int(self.declare_parameter('split_bytes', 0).value)
-        depth = int(self.declare_parameter('queue_depth', 1000).value)
-        discovery_s = float(self.declare_parameter('discovery_period_s', 0.5).value)
-        self.selection = parse_selection(
-            [t for t in topics if t], [p for p in prefixes if p], [e for e in exclude if e]
-        )
+        settings = declare_settings(self, RecorderSettings)
+        self.settings = settings
+        output = settings.output
+        split_s = settings.split_s
+        split_bytes = settings.split_bytes
+        depth = settings.queue_depth
+        discovery_s = settings.discovery_period_s
+        self.selection = parse_selection(*settings.selection())
         self.out_dir = Path(output).expanduser() if output else default_output()
         self.metadata = {
             'brake_bench.recording': self.out_dir.name,

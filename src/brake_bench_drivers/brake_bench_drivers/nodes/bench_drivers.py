@@ -11,6 +11,7 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import ROSClock
 from rclpy.node import Node
@@ -28,13 +29,13 @@ from brake_bench_drivers.nodes.can_driver import CanDriver
 from brake_bench_drivers.nodes.daq_driver import DaqDriver
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
-from brake_bench_drivers.parameters import positive
 from brake_bench_drivers.plant.bench import SimulatedBench
 from brake_bench_drivers.plant.can_peer import PlantCanPeer
 from brake_bench_drivers.plant.config import PlantConfig, load_plant_config
 from brake_bench_drivers.plant.faults import parse_faults
 from brake_bench_drivers.plant.runner import SimRunner
 from brake_bench_drivers.plant.truth import load_truth
+from brake_bench_drivers.settings import SimulationSettings
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
 
 
@@ -67,25 +68,23 @@ class BenchSimulation(Node):
     def __init__(self, cli_args: Sequence[str], name: str = 'bench_drivers') -> None:
         """Declare the plant's parameters, build the plant and the two drivers around it."""
         super().__init__(name, cli_args=list(cli_args), use_global_arguments=False)
-        p = self.declare_parameter
-        self.seed = int(p('seed', 0).value)
-        self.real_time_factor = float(p('real_time_factor', 1.0).value)
-        self.publish_clock = bool(p('publish_clock', True).value)
-        self.clock_period_s = positive('clock_period_s', float(p('clock_period_s', 0.02).value))
+        settings = declare_settings(self, SimulationSettings)
+        self.settings = settings
+        self.seed = settings.seed
+        self.real_time_factor = settings.real_time_factor
+        self.publish_clock = settings.publish_clock
+        self.clock_period_s = settings.clock_period_s
         self._next_clock_s = 0.0
-        plant_path = str(p('plant_config', '').value)
-        truth_path = str(p('truth_path', '').value)
-        truth_model = str(p('truth_model', '').value)
-        initial_temperature_c = float(p('initial_temperature_c', float('nan')).value)
-        faults = parse_faults([str(f) for f in p('inject_faults', ['']).value])
-        self.duration_s = float(p('duration_s', 0.0).value)
-        self.max_driver_lag_s = positive('max_driver_lag_s', float(p('max_driver_lag_s', 0.075).value))
-        self.max_driver_wait_s = positive('max_driver_wait_s', float(p('max_driver_wait_s', 2.0).value))
+        plant_path = settings.plant_config
+        truth_path = settings.truth_path
+        truth_model = settings.truth_model
+        initial_temperature_c = settings.initial_temperature_c
+        faults = parse_faults(list(settings.inject_faults))
+        self.duration_s = settings.duration_s
+        self.max_driver_lag_s = settings.max_driver_lag_s
+        self.max_driver_wait_s = settings.max_driver_wait_s
         self.driver_wait_s = 0.0
         self.driver_wait_timeouts = 0
-        if self.real_time_factor < 0.0:
-            msg = f'real_time_factor = {self.real_time_factor} must be >= 0 (0 = as fast as possible)'
-            raise DriverError(msg)
         if not self.publish_clock and self.real_time_factor != 1.0:
             self.get_logger().warning('publish_clock is false: running at real time (real_time_factor 1)')
             self.real_time_factor = 1.0

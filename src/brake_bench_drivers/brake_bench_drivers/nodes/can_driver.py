@@ -10,6 +10,7 @@ from pathlib import Path
 
 import can
 from brake_bench_ros.commands import REPORT_SUFFIX, UNNAMED_CALLER, CommandReport
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.time import Time
@@ -26,8 +27,8 @@ from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
-from brake_bench_drivers.parameters import positive
 from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
+from brake_bench_drivers.settings import CanDriverSettings
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
@@ -72,21 +73,22 @@ class CanDriver(Node):
         super().__init__(
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
-        p = self.declare_parameter
-        dbc = str(p('dbc_path', '').value)
-        can_map = str(p('can_map', '').value)
-        backend = str(p('backend', 'hardware').value)
-        interface = str(p('interface', 'socketcan').value)
-        channel = str(p('channel', 'can0').value)
-        bitrate = int(p('bitrate', 0).value)
-        replay_path = str(p('replay_path', '').value)
-        replay_realtime = bool(p('replay_realtime', True).value)
-        publish_rate_hz = positive('publish_rate_hz', float(p('publish_rate_hz', 20.0).value))
-        diagnostics_period_s = positive('diagnostics_period_s', float(p('diagnostics_period_s', 1.0).value))
-        stale_cycles = positive('stale_cycles', float(p('stale_cycles', 10.0).value))
-        setpoint_period_s = positive('setpoint_period_s', float(p('setpoint_period_s', 0.05).value))
-        self.frame_id = str(p('frame_id', 'brake_bench').value)
-        self.hardware_id = str(p('hardware_id', 'bench CAN').value)
+        settings = declare_settings(self, CanDriverSettings)
+        self.settings = settings
+        dbc = settings.dbc_path
+        can_map = settings.can_map
+        backend = settings.backend
+        interface = settings.interface
+        channel = settings.channel
+        bitrate = settings.bitrate
+        replay_path = settings.replay_path
+        replay_realtime = settings.replay_realtime
+        publish_rate_hz = settings.publish_rate_hz
+        diagnostics_period_s = settings.diagnostics_period_s
+        stale_cycles = settings.stale_cycles
+        setpoint_period_s = settings.setpoint_period_s
+        self.frame_id = settings.frame_id
+        self.hardware_id = settings.hardware_id
         bench_limits = load_limits()  # the bench's one set of interlock limits, the same the controller reads
         self.limits = SetpointLimits(
             pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm

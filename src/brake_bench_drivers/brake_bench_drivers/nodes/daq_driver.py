@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -22,11 +23,9 @@ from brake_bench_drivers.diagnostics import FaultLog, Level, Report, StreamHealt
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
-from brake_bench_drivers.parameters import positive
+from brake_bench_drivers.settings import DaqDriverSettings
 from brake_bench_msgs.msg import SignalChunk
-from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, run_node
-
-MAX_SAMPLE_RATE_HZ = 51200.0
+from brake_bench_ros import QOS_EVENTS, Topics, run_node
 
 
 class DaqDriver(Node):
@@ -44,45 +43,41 @@ class DaqDriver(Node):
         super().__init__(
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
-        p = self.declare_parameter
-        kind = str(p('backend', 'hardware').value)
-        self.sample_rate_hz = float(p('sample_rate_hz', 20000.0).value)
-        chunk_duration_s = positive('chunk_duration_s', float(p('chunk_duration_s', 0.05).value))
-        audio_v_per_pa = float(p('audio_sensitivity_v_per_pa', 0.050).value)
-        vibration_v_per_g = float(p('vibration_sensitivity_v_per_g', 0.100).value)
-        input_range_v = float(p('input_range_v', 10.0).value)
-        self.stale_after_s = positive('stale_after_s', float(p('stale_after_s', 1.0).value))
-        self.wait_for_subscribers_s = float(p('wait_for_subscribers_s', 0.0).value)
-        diagnostics_period_s = positive('diagnostics_period_s', float(p('diagnostics_period_s', 1.0).value))
-        depth = int(p('qos_depth', QOS_SIGNAL.depth).value)
-        self.frame_id = str(p('frame_id', 'brake_bench').value)
-        self.hardware_id = str(p('hardware_id', 'bench DAQ').value)
+        settings = declare_settings(self, DaqDriverSettings)
+        self.settings = settings
+        kind = settings.backend
+        self.sample_rate_hz = settings.sample_rate_hz
+        chunk_duration_s = settings.chunk_duration_s
+        input_range_v = settings.input_range_v
+        self.stale_after_s = settings.stale_after_s
+        self.wait_for_subscribers_s = settings.wait_for_subscribers_s
+        diagnostics_period_s = settings.diagnostics_period_s
+        depth = settings.qos_depth
+        self.frame_id = settings.frame_id
+        self.hardware_id = settings.hardware_id
         options: dict[str, Any] = {
-            'replay_path': str(p('replay_path', '').value),
-            'replay_realtime': bool(p('replay_realtime', True).value),
-            'replay_volts_per_unit_sample': float(p('replay_volts_per_unit_sample', 1.0).value),
-            'device': str(p('device', '').value),
-            'volts_per_full_scale': float(p('volts_per_full_scale', 10.0).value),
-            'nidaqmx_device': str(p('nidaqmx_device', 'Dev1').value),
-            'iepe_current_ma': float(p('iepe_current_ma', 0.0).value),
+            'replay_path': settings.replay_path,
+            'replay_realtime': settings.replay_realtime,
+            'replay_volts_per_unit_sample': settings.replay_volts_per_unit_sample,
+            'device': settings.device,
+            'volts_per_full_scale': settings.volts_per_full_scale,
+            'nidaqmx_device': settings.nidaqmx_device,
+            'iepe_current_ma': settings.iepe_current_ma,
         }
-        if not 1000.0 <= self.sample_rate_hz <= MAX_SAMPLE_RATE_HZ:
-            msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
-            raise DriverError(msg)
         self.chunk_samples = max(16, round(self.sample_rate_hz * chunk_duration_s))
         # device (or file) columns of the channels, in channel order ([-1] = in order); the backend opens max + 1
-        columns = [int(c) for c in p('input_channels', [-1]).value]
-        names = [str(n) for n in p('channel_names', ['']).value if str(n)]
-        gains = [float(g) for g in p('channel_sim_gains_db', [0.0]).value]
+        columns = list(settings.input_channels)
+        names = settings.named_channels()
+        gains = list(settings.channel_sim_gains_db)
         self.custom_channels = bool(names)
         if names:
             if columns == [-1]:
                 columns = list(range(len(names)))
             self.channels = channels_from_parameters(
                 names,
-                [str(k) for k in p('channel_kinds', ['']).value],
-                [float(x) for x in p('channel_sensitivities', [0.0]).value],
-                [str(u) for u in p('channel_units', ['']).value],
+                list(settings.channel_kinds),
+                list(settings.channel_sensitivities),
+                list(settings.channel_units),
                 columns,
                 input_range_v,
                 [] if gains == [0.0] else gains,
@@ -93,7 +88,9 @@ class DaqDriver(Node):
             if len(columns) != 2 or min(columns) < 0:
                 msg = f'parameter input_channels = {columns} must give 2 columns >= 0'
                 raise DriverError(msg)
-            self.channels = default_channels(audio_v_per_pa, vibration_v_per_g, input_range_v, columns)
+            self.channels = default_channels(
+                settings.audio_sensitivity_v_per_pa, settings.vibration_sensitivity_v_per_g, input_range_v, columns
+            )
         self.calibrations = tuple(c.calibration() for c in self.channels)
         self.topics = tuple(c.topic for c in self.channels)
         self.processor = ChunkProcessor(self.calibrations, self.sample_rate_hz)

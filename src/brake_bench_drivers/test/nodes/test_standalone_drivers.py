@@ -35,6 +35,8 @@ def _level(status) -> int:
             ['-p', 'clock_period_s:=0.0'],
             'bench_drivers: parameter clock_period_s = 0.0 must be a positive',
         ),
+        ('daq_driver', ['-p', 'qos_depth:=deep'], "daq_driver: parameter qos_depth = 'deep' must be an integer"),
+        ('can_driver', ['-p', 'bitrate:=-500'], 'can_driver: parameter bitrate = -500 must be >= 0'),
     ],
 )
 def test_bad_parameter_exits_2_naming_it(module: str, ros_args: list[str], expected: str) -> None:

@@ -1,10 +1,6 @@
 """The predictor node: CEA table lookups at the bench's operating point (/bench/cea/prediction, /bench/cea/query).
 
-Parameters (config/bench.yaml, section cea_predictor):
-  table_path (str): CEA table file; '' = config/cea/tables/baseline.npz (swept at start-up if it is missing).
-  model_path (str): brake model file; '' = the thesis brake. With no table_path, the default grid is swept on it.
-  mu (float): friction coefficient of the live predictions; NaN = the table's default (0.4).
-  publish_stale (bool): also predict for operating points flagged stale (default false: they are skipped).
+Parameters: the fields of cea_predictor.settings.PredictorSettings (config/bench.yaml, section cea_predictor).
 """
 
 from __future__ import annotations
@@ -14,6 +10,7 @@ import sys
 from pathlib import Path
 
 from brake_bench_ros.messages import copy_fields
+from brake_bench_ros.parameters import declare_settings
 from brake_bench_ros.runner import run_node
 from brake_bench_ros.topics import QOS_EVENTS, Topics
 from rclpy.node import Node
@@ -23,6 +20,7 @@ from brake_bench_msgs.srv import QueryCea
 from cea_predictor.conditions import LIMITS
 from cea_predictor.errors import CeaError
 from cea_predictor.grid import DEFAULT_AXES, default_table_path
+from cea_predictor.settings import PredictorSettings
 from cea_predictor.table import CeaTable, Prediction, sweep
 
 
@@ -72,15 +70,10 @@ class PredictorNode(Node):
 
     def __init__(self) -> None:
         super().__init__('cea_predictor')
-        self.declare_parameter('table_path', '')
-        self.declare_parameter('model_path', '')
-        self.declare_parameter('mu', math.nan)
-        self.declare_parameter('publish_stale', False)
-        self.mu = float(self.get_parameter('mu').value)
-        self.publish_stale = bool(self.get_parameter('publish_stale').value)
-        self.table = self._load(
-            str(self.get_parameter('table_path').value), str(self.get_parameter('model_path').value)
-        )
+        self.settings = declare_settings(self, PredictorSettings)
+        self.mu = self.settings.mu
+        self.publish_stale = self.settings.publish_stale
+        self.table = self._load(self.settings.table_path, self.settings.model_path)
         self.get_logger().info(
             f'CEA table {self.table.table_id}: grid {self.table.shape[:4]}, {self.table.shape[4]} modes per point'
         )

@@ -11,16 +11,15 @@ Dropped chunks, NaN and clipped frames and sample-rate changes are handled by th
 from __future__ import annotations
 
 import array
-import dataclasses
 import math
 import sys
 import time
 from typing import Any
 
 import numpy as np
+from brake_bench_ros.parameters import declare_settings
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
@@ -32,7 +31,7 @@ from squeal_detector.detector import Chunk, Detector, FrameResult
 from squeal_detector.errors import DetectorError
 from squeal_detector.events import EventState, EventUpdate, SquealEvent
 from squeal_detector.operating_point import OperatingPoint
-from squeal_detector.settings import DetectorSettings
+from squeal_detector.settings import DetectorNodeSettings, DetectorSettings
 from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_GAP, QUALITY_NAN
 
 
@@ -128,26 +127,18 @@ def event_message(update: EventUpdate) -> SquealEventMsg:
     return msg
 
 
-def declare_settings(node: Node) -> DetectorSettings:
-    """Declare every DetectorSettings field as a parameter of the same name and build the settings."""
-    values: dict[str, Any] = {}
-    loose = ParameterDescriptor(dynamic_typing=True)  # YAML may give 70 for 70.0
-    for f in dataclasses.fields(DetectorSettings):
-        values[f.name] = node.declare_parameter(f.name, f.default, loose).value
-    return DetectorSettings.from_mapping(values)
-
-
 class SquealDetectorNode(Node):
     """Publishes /bench/squeal/peaks per STFT frame and /bench/squeal/events for every squeal tone."""
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('squeal_detector', **kwargs)
-        self.settings = declare_settings(self)
-        self.ongoing_period_s = float(self.declare_parameter('ongoing_period_s', 0.5).value)
-        self.publish_peaks = bool(self.declare_parameter('publish_peaks', True).value)
-        self.idle_end_s = float(self.declare_parameter('idle_end_s', 2.0).value)
-        audio_topic = str(self.declare_parameter('audio_topic', Topics.AUDIO).value)
-        vibration_topic = str(self.declare_parameter('vibration_topic', Topics.VIBRATION).value)
+        self.settings = declare_settings(self, DetectorSettings)
+        node = declare_settings(self, DetectorNodeSettings)
+        self.ongoing_period_s = node.ongoing_period_s
+        self.publish_peaks = node.publish_peaks
+        self.idle_end_s = node.idle_end_s
+        audio_topic = node.audio_topic
+        vibration_topic = node.vibration_topic
         _warm_up(self.settings)
         self.detector = Detector(self.settings)
         self._last_sent: dict[int, float] = {}

@@ -1,0 +1,34 @@
+"""The detector node refuses a bad parameter value (its own or a detector setting): one line, exit 2."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.dds
+
+
+@pytest.mark.parametrize(
+    ('param', 'line'),
+    [
+        ('idle_end_s:=0.0', 'squeal_detector: parameter idle_end_s = 0.0 must be a positive, finite number'),
+        (
+            'audio_topic:=bench/audio',
+            "squeal_detector: parameter audio_topic = 'bench/audio' must be a topic name starting with /",
+        ),
+        ('publish_peaks:=3', 'squeal_detector: parameter publish_peaks = 3 must be true or false'),
+    ],
+)
+def test_a_bad_value_is_one_line_and_exit_2(param: str, line: str) -> None:
+    done = subprocess.run(
+        [sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-p', param],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip().splitlines()[-1] == line
+    assert 'Traceback' not in done.stderr
