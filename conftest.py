@@ -9,8 +9,7 @@ from pathlib import Path
 
 import pytest
 from brake_bench_ros.dds import apply_dds_profile
-
-from brake_bench.testing import NodeLauncher, RosProbe, claim_domain_id
+from brake_bench_ros.testing import NodeLauncher, RosProbe, claim_domain_id
 
 # Before anything touches DDS: a domain of this session's own, discovery kept on this machine.
 os.environ['ROS_DOMAIN_ID'] = str(claim_domain_id())
@@ -32,8 +31,7 @@ def repo_root() -> Path:
 def ros_context() -> Iterator[None]:
     """Initialise rclpy once for the session, on this session's domain."""
     import rclpy
-
-    from brake_bench.testing.probe import init_once
+    from brake_bench_ros.testing.probe import init_once
 
     init_once(int(os.environ['ROS_DOMAIN_ID']))
     yield

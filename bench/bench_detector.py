@@ -175,7 +175,7 @@ def _cpu_s(pid: int) -> float:
 
 def live(seconds: float, chunk_s: float = 0.05) -> dict[str, float]:
     """Latency chunk -> peaks and CPU share of the detector node fed one 20 kHz channel in real time."""
-    from brake_bench.testing import claim_domain_id
+    from brake_bench_ros.testing import claim_domain_id
 
     os.environ['ROS_DOMAIN_ID'] = str(claim_domain_id())
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

@@ -81,7 +81,7 @@ def bench_plant(rate: float) -> None:
 
 def bench_dds(sim_minutes: float, rate: float, rtf: float, clock_period_s: float = 0.02) -> None:
     """Stream both channels and CAN through DDS for sim_minutes of simulated time."""
-    from brake_bench.testing import NodeLauncher, claim_domain_id, write_params_file
+    from brake_bench_ros.testing import NodeLauncher, claim_domain_id, write_params_file
 
     os.environ['ROS_DOMAIN_ID'] = str(claim_domain_id())
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

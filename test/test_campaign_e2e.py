@@ -18,13 +18,20 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
+from brake_bench_ros.testing import wait_until
 from sensor_msgs.msg import FluidPressure
 
 from brake_bench.bag import read_messages, topics_in
-from brake_bench.bringup import Graph, NodeProcess, NodeSpec, load_bringup, node_command
+from brake_bench.bringup import Graph, load_bringup
 from brake_bench.campaign.session import BenchSession, prepare_params
 from brake_bench.recording.runlog import read_index
-from brake_bench.testing.bench import installed_nodes, simulated_bench
+from brake_bench.testing.bench import (
+    installed_nodes,
+    recording_index,
+    simulated_bench,
+    wait_events_ended_and_recorded,
+)
 from brake_bench_msgs.msg import SquealEvent
 from brake_bench_msgs.srv import SetSetpoints
 
@@ -110,6 +117,12 @@ def _wait_state(session: BenchSession, run_id: str, state: str, timeout_s: float
     raise AssertionError(msg)
 
 
+def _outcomes(recording: Path, run_id: str) -> list[str]:
+    """The outcome states of a run's steps in the index of a recording being written."""
+    steps = recording_index(recording).get('steps', [])
+    return [str(s['outcome']).partition(':')[0] for s in steps if s['run_id'] == run_id]
+
+
 def _chunk_gaps(recording: Path) -> dict[str, tuple[int, int]]:
     """Per signal topic: (chunks, gaps in first_sample_index)."""
     chunks: dict[str, list[tuple[int, int]]] = collections.defaultdict(list)
@@ -153,7 +166,7 @@ def test_demo_matrix_runs_to_completion_and_the_bag_holds_everything_gap_free(ro
         final = session.run_matrix('demo', 'e2e_done', timeout_s=240.0)
         assert final.state_name == 'DONE', final.message
         assert final.step_count == 4
-        time.sleep(1.0)
+        wait_until(lambda: _outcomes(out / 'recording', 'e2e_done')[-1:] == ['DONE'], 60.0, 'DONE in the index')
     recording = out / 'recording'
     index = read_index(recording)
     assert index['complete'] is True
@@ -283,7 +296,7 @@ def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -
     with bench_graph(tmp_path, ros, overrides=overrides) as (graph, session, out):
         run_id = session.start(_long_hold_matrix(tmp_path), 'e2e_rec_kill')
         _wait_state(session, run_id, 'HOLDING')
-        time.sleep(4.0)
+        wait_until(lambda: len(recording_index(out / 'recording').get('splits', [])) >= 3, 60.0, '3 closed splits')
         recorder = _process(graph, 'bench_recorder')
         recorder.signal(signal.SIGKILL)
         recorder.popen.wait(timeout=10)
@@ -301,9 +314,11 @@ def test_recorder_killed_hard_leaves_a_readable_recording(ros, tmp_path: Path) -
 def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path) -> None:
     """The recording played back (with /clock) into a fresh detector yields the same squeal events as live."""
     with bench_graph(tmp_path, ros, WITH_DETECTOR) as (_graph, session, out):
+        live_events = ros.subscribe('/bench/squeal/events', SquealEvent)
         final = session.run_matrix('demo', 'e2e_play', timeout_s=240.0)
         assert final.state_name == 'DONE', final.message
-        time.sleep(1.0)
+        if 'squeal_detector' in installed_nodes(out / 'params.yaml'):
+            wait_events_ended_and_recorded(live_events, out / 'recording')
     if 'squeal_detector' not in installed_nodes(out / 'params.yaml'):
         pytest.skip('squeal_detector node not installed')
     recording = out / 'recording'
@@ -333,7 +348,8 @@ def test_playback_through_the_detector_gives_the_live_events(ros, tmp_path: Path
         spec = NodeSpec('bench_player', 'brake_bench.nodes.player')
         player = NodeProcess(spec, node_command(spec, params), replay / 'logs' / 'bench_player.log')
         assert player.popen.wait(timeout=300) == 0, player.log_text()
-        time.sleep(2.0)
+        # the fresh detector ends its last events after the player's last chunk
+        events.wait_for(lambda ms: len(_ended_events(ms)) >= len(live), timeout=60.0)
     finally:
         graph.stop()
     replayed = _ended_events(events.messages)

@@ -14,11 +14,11 @@ from pathlib import Path
 
 import pytest
 import yaml
+from brake_bench_ros.testing import RosProbe
 from sensor_msgs.msg import FluidPressure
 
 from bench_config.limits import load_limits
 from brake_bench.campaign.session import BenchSession, prepare_params
-from brake_bench.testing import RosProbe
 
 pytestmark = pytest.mark.dds
 

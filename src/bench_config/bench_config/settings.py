@@ -12,7 +12,7 @@ import dataclasses
 import math
 import typing
 from collections.abc import Mapping
-from typing import Any, TypeVar
+from typing import Any, ClassVar, Self, TypeVar
 
 from bench_config.errors import BenchError
 
@@ -74,3 +74,24 @@ def require_positive(settings: object, names: tuple[str, ...], error: type[Bench
         if not (math.isfinite(value) and value > 0.0):
             msg = f'parameter {name} = {value!r} must be a positive, finite number'
             raise error(msg)
+
+
+def require_non_negative(settings: object, names: tuple[str, ...], error: type[BenchError] = BenchError) -> None:
+    """Each named field of `settings` finite and >= 0; else `error` naming the parameter and its value."""
+    for name in names:
+        value = getattr(settings, name)
+        if not (math.isfinite(value) and value >= 0.0):
+            msg = f'parameter {name} = {value!r} must be a finite number >= 0'
+            raise error(msg)
+
+
+class NodeSettings:
+    """Base of a node's settings dataclass: `from_mapping` builds it from parameter values, refusing with `error`."""
+
+    error: ClassVar[type[BenchError]] = BenchError
+    """The package's error class, raised for a bad value."""
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> Self:
+        """Settings from the node's parameters (or a YAML section); a value of the wrong type is named."""
+        return settings_from_mapping(cls, values, cls.error)

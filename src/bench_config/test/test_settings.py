@@ -17,6 +17,8 @@ class ExampleError(BenchError):
 
 @dataclass(frozen=True)
 class Example:
+    """Settings of a made-up node."""
+
     rate_hz: float = 20.0
     steps: int = 5
     enabled: bool = False

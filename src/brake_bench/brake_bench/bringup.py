@@ -14,8 +14,6 @@ from __future__ import annotations
 import importlib.util
 import re
 import signal
-import subprocess
-import sys
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -24,6 +22,7 @@ from pathlib import Path
 from typing import IO, Any
 
 import yaml
+from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
 
 from bench_config import config_path
 from bench_config.files import read_text
@@ -32,14 +31,6 @@ from brake_bench.errors import BenchError
 BRINGUP_SECTION = 'brake_bench_up'
 _NODE_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
 _MODULE = re.compile(r'^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$')
-
-
-@dataclass(frozen=True)
-class NodeSpec:
-    """One node of the graph: its ROS node name and the Python module that runs it."""
-
-    name: str
-    module: str
 
 
 @dataclass(frozen=True)
@@ -156,89 +147,6 @@ def node_ros_args(name: str, params_file: Path | None) -> list[str]:
     if params_file and Path(params_file).is_file():
         ros += ['--params-file', str(params_file)]
     return ros
-
-
-def node_command(spec: NodeSpec, params_file: Path, extra_ros_args: Sequence[str] = ()) -> list[str]:
-    """The command line that runs one node as its own process."""
-    return [
-        sys.executable,
-        '-m',
-        spec.module,
-        '--ros-args',
-        '-r',
-        f'__node:={spec.name}',
-        '--params-file',
-        str(params_file),
-        *extra_ros_args,
-    ]
-
-
-class NodeProcess:
-    """A node running as a child process, its output copied to a log file (and optionally the console)."""
-
-    def __init__(
-        self,
-        spec: NodeSpec,
-        cmd: Sequence[str],
-        log_path: Path,
-        echo: IO[str] | None = None,
-        env: dict[str, str] | None = None,
-    ) -> None:
-        self.spec = spec
-        self.log_path = log_path
-        log_path.parent.mkdir(parents=True, exist_ok=True)
-        self._log = log_path.open('w', buffering=1)
-        self.popen = subprocess.Popen(
-            list(cmd),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-            text=True,
-            bufsize=1,
-            env=env,
-            start_new_session=True,
-        )
-        self._echo = echo
-        self._pump = threading.Thread(target=self._copy_output, name=f'log-{spec.name}', daemon=True)
-        self._pump.start()
-
-    def _copy_output(self) -> None:
-        assert self.popen.stdout is not None
-        for line in self.popen.stdout:
-            self._log.write(line)
-            if self._echo is not None:
-                self._echo.write(f'[{self.spec.name}] {line}')
-                self._echo.flush()
-        self._log.close()
-
-    @property
-    def returncode(self) -> int | None:
-        """Exit code, or None while running."""
-        return self.popen.poll()
-
-    def signal(self, sig: int) -> None:
-        """Send a signal to the node (ignored once it has exited)."""
-        if self.popen.poll() is None:
-            self.popen.send_signal(sig)
-
-    def stop(self, timeout_s: float = 10.0, interrupted: bool = False) -> int:
-        """Stop the node: SIGINT (unless already sent), then SIGTERM, then SIGKILL; returns the exit code."""
-        for sig, share in ((signal.SIGINT, 0.6), (signal.SIGTERM, 0.3), (signal.SIGKILL, 0.1)):
-            if self.popen.poll() is not None:
-                break
-            if not (interrupted and sig == signal.SIGINT):
-                self.signal(sig)
-            try:
-                self.popen.wait(timeout=max(timeout_s * share, 0.5))
-            except subprocess.TimeoutExpired:
-                continue
-        code = self.popen.wait()
-        self._pump.join(timeout=2.0)
-        return code
-
-    def log_text(self) -> str:
-        """What the node printed so far."""
-        return self.log_path.read_text() if self.log_path.exists() else ''
 
 
 class Graph:

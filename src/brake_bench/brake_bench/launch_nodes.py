@@ -12,7 +12,9 @@ import importlib.metadata
 from dataclasses import dataclass
 from pathlib import Path
 
-from brake_bench.bringup import NodeSpec, load_bringup
+from brake_bench_ros.processes import NodeSpec
+
+from brake_bench.bringup import load_bringup
 from brake_bench.errors import BenchError
 
 LIVE_BRIDGE = NodeSpec('bench_live_bridge', 'bench_live.nodes.bridge')

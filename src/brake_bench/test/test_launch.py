@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 import yaml
+from brake_bench_ros.processes import NodeSpec
 
-from brake_bench.bringup import NodeSpec, load_bringup
+from brake_bench.bringup import load_bringup
 from brake_bench.errors import BenchError
 from brake_bench.launch_nodes import LIVE_BRIDGE, entry_point, launch_nodes
 

@@ -8,11 +8,9 @@ file's way of writing an empty list ([""] or [0.0]).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
-from bench_config.settings import settings_from_mapping
+from bench_config.settings import NodeSettings, require_non_negative
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.parameters import positive
 
@@ -26,8 +24,10 @@ def _positive(settings: object, names: tuple[str, ...]) -> None:
 
 
 @dataclass(frozen=True)
-class CanDriverSettings:
+class CanDriverSettings(NodeSettings):
     """Every tunable of can_driver: the CAN map and bus, and the publishing and heartbeat periods."""
+
+    error = DriverError
 
     can_map: str = ''
     """CAN signal map YAML; "" = the DBC of dbc_path alone."""
@@ -64,15 +64,12 @@ class CanDriverSettings:
             msg = f'parameter bitrate = {self.bitrate} must be >= 0 (0 = as the OS configured it)'
             raise DriverError(msg)
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> CanDriverSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, DriverError)
-
 
 @dataclass(frozen=True)
-class DaqDriverSettings:
+class DaqDriverSettings(NodeSettings):
     """Every tunable of daq_driver: backend, rate, chunking, the channels and their calibration."""
+
+    error = DriverError
 
     backend: str = 'hardware'
     """hardware | nidaqmx | replay | sim."""
@@ -130,14 +127,7 @@ class DaqDriverSettings:
         if not 1000.0 <= self.sample_rate_hz <= MAX_SAMPLE_RATE_HZ:
             msg = f'sample_rate_hz = {self.sample_rate_hz:g} is outside [1000, {MAX_SAMPLE_RATE_HZ:g}] Hz'
             raise DriverError(msg)
-        if not (math.isfinite(self.wait_for_subscribers_s) and self.wait_for_subscribers_s >= 0.0):
-            msg = f'parameter wait_for_subscribers_s = {self.wait_for_subscribers_s} must be a finite number >= 0'
-            raise DriverError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> DaqDriverSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, DriverError)
+        require_non_negative(self, ('wait_for_subscribers_s',), DriverError)
 
     def named_channels(self) -> list[str]:
         """The configured channel names ([] = the two default channels)."""
@@ -145,8 +135,10 @@ class DaqDriverSettings:
 
 
 @dataclass(frozen=True)
-class SimulationSettings:
+class SimulationSettings(NodeSettings):
     """Every tunable of the simulated bench's own node (bench_drivers): seed, pace, clock, plant and truth."""
+
+    error = DriverError
 
     seed: int = 0
     """The plant's random seed (deterministic runs)."""
@@ -178,8 +170,3 @@ class SimulationSettings:
         if not self.real_time_factor >= 0.0:
             msg = f'real_time_factor = {self.real_time_factor} must be >= 0 (0 = as fast as possible)'
             raise DriverError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> SimulationSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, DriverError)

@@ -3,18 +3,18 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
-from bench_config.settings import settings_from_mapping
+from bench_config.settings import NodeSettings
 from cea_predictor.conditions import LIMITS
 from cea_predictor.errors import CeaError
 
 
 @dataclass(frozen=True)
-class PredictorSettings:
+class PredictorSettings(NodeSettings):
     """Every tunable of the predictor node: which table (or model) it looks up, at which friction."""
+
+    error = CeaError
 
     table_path: str = ''
     """CEA table file; "" = config/cea/tables/baseline.npz (swept at start-up if it is missing)."""
@@ -30,8 +30,3 @@ class PredictorSettings:
         if not math.isnan(self.mu) and not low <= self.mu <= high:
             msg = f'parameter mu = {self.mu} is outside [{low}, {high}] (NaN = the table default)'
             raise CeaError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> PredictorSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, CeaError)

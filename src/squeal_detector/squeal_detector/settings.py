@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from bench_config.settings import require_positive, settings_from_mapping
+from bench_config.settings import NodeSettings, require_positive
 from squeal_detector.errors import DetectorError
 
 WINDOWS = ('hamming', 'hann', 'blackmanharris', 'flattop')
@@ -142,8 +142,10 @@ class DetectorSettings:
 
 
 @dataclass(frozen=True)
-class DetectorNodeSettings:
+class DetectorNodeSettings(NodeSettings):
     """The squeal_detector node's own tunables beside DetectorSettings: its topics and its publishing pace."""
+
+    error = DetectorError
 
     ongoing_period_s: float = 0.5
     """ONGOING updates of an event at most this often [s]."""
@@ -162,11 +164,6 @@ class DetectorNodeSettings:
             if not getattr(self, name).startswith('/'):
                 msg = f'parameter {name} = {getattr(self, name)!r} must be a topic name starting with /'
                 raise DetectorError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> DetectorNodeSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, DetectorError)
 
 
 NODE_PARAMETERS = (*(f.name for f in dataclasses.fields(DetectorNodeSettings)), 'use_sim_time')

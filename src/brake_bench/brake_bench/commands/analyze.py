@@ -172,9 +172,9 @@ def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | N
 
     from brake_bench.bag import Damage, RecordingReader
     from brake_bench.errors import BenchError
-    from brake_bench.recording.runlog import RunLog, StepSpan, read_index
+    from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index
     from squeal_detector.detector import Chunk
-    from squeal_detector.offline.analysis import DataDamage, RecordingAnalyzer, Step
+    from squeal_detector.offline.analysis import DataDamage, RecordingAnalyzer
     from squeal_detector.offline.audiofile import MAX_PLAUSIBLE_PA, MAX_SPL_DB
     from squeal_detector.operating_point import OperatingPoint
 
@@ -271,19 +271,7 @@ def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | N
     analyzer.metadata['chunks_dropped'] = str(reader.chunks_dropped)
     if reader.chunks_unchecked:
         analyzer.metadata['chunks_without_crc'] = str(reader.chunks_unchecked)
-    steps = [
-        Step(
-            s.run_id,
-            s.step_index,
-            s.start_ns * 1e-9,
-            s.end_ns * 1e-9,
-            s.pressure_setpoint_bar,
-            s.speed_setpoint_rpm,
-            s.matrix,
-            s.outcome,
-        )
-        for s in spans
-    ]
+    steps = analysis_steps(spans)
     return analyzer.finish(steps)
 
 

@@ -6,13 +6,11 @@ pressure, speed and temperature are not here but in config/limits.yaml, the one 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from bench_config.matrix import MatrixBounds
-from bench_config.settings import require_positive, settings_from_mapping
+from bench_config.settings import NodeSettings, require_positive
 from brake_bench.errors import BenchError
 
 POSITIVE = (
@@ -30,7 +28,7 @@ POSITIVE = (
 
 
 @dataclass(frozen=True)
-class ControllerSettings:
+class ControllerSettings(NodeSettings):
     """Every tunable of bench_controller; checked when built, a bad value named with its parameter."""
 
     update_rate_hz: float = 20.0
@@ -76,11 +74,6 @@ class ControllerSettings:
             if d and not Path(d).is_absolute():
                 msg = f'parameter matrix_dirs: {d!r} must be an absolute folder ("" = config/matrices)'
                 raise BenchError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> ControllerSettings:
-        """Settings from the node's parameters (or a YAML section); a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, BenchError)
 
     def bounds(self) -> MatrixBounds:
         """The bounds a matrix is checked against before it is expanded."""

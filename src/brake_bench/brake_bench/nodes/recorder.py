@@ -43,15 +43,10 @@ class BenchRecorder(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_recorder', **kwargs)
-        settings = declare_settings(self, RecorderSettings)
-        self.settings = settings
-        output = settings.output
-        split_s = settings.split_s
-        split_bytes = settings.split_bytes
-        depth = settings.queue_depth
-        discovery_s = settings.discovery_period_s
-        self.selection = parse_selection(*settings.selection())
-        self.out_dir = Path(output).expanduser() if output else default_output()
+        s = declare_settings(self, RecorderSettings)
+        self.settings = s
+        self.selection = parse_selection(*s.selection())
+        self.out_dir = Path(s.output).expanduser() if s.output else default_output()
         self.metadata = {
             'brake_bench.recording': self.out_dir.name,
             'brake_bench.recorder': 'bench_recorder',
@@ -64,18 +59,18 @@ class BenchRecorder(Node):
         self._last_ns = 0
         self._pending: list[tuple[str, str, bytes]] = []
         self.recorder = SplitRecorder(
-            self.out_dir, split_s=split_s, split_bytes=split_bytes, metadata=self.metadata, on_split=self._on_split
+            self.out_dir, split_s=s.split_s, split_bytes=s.split_bytes, metadata=self.metadata, on_split=self._on_split
         )
-        self.depth = depth
+        self.depth = s.queue_depth
         self.create_subscription(BenchStatus, STATUS_TOPIC, self._on_status, QoSProfile(depth=100))
         self.diag_pub = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QoSProfile(depth=10))
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._discover()
-        self.create_timer(discovery_s, self._discover, clock=steady)
+        self.create_timer(s.discovery_period_s, self._discover, clock=steady)
         self.create_timer(1.0, self._report, clock=steady)
         self._started = time.monotonic()
         self.get_logger().info(
-            f'recording to {self.out_dir} (split every {split_s:g} s); topics: '
+            f'recording to {self.out_dir} (split every {s.split_s:g} s); topics: '
             f'{", ".join(sorted(self.topics)) or "none yet"}; '
             f'prefixes {", ".join(self.selection.prefixes) or "none"}'
         )
@@ -140,19 +135,8 @@ class BenchRecorder(Node):
         self.recorder.put(topic, msgtype, self._last_ns, data)
 
     def _on_status(self, msg: BenchStatus) -> None:
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         with self._lock:
-            self.runlog.update(
-                stamp,
-                run_id=msg.run_id,
-                matrix=msg.matrix_name,
-                step_index=msg.step_index,
-                state=msg.state,
-                state_name=msg.state_name,
-                pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                speed_setpoint_rpm=msg.speed_setpoint_rpm,
-                message=msg.message,
-            )
+            self.runlog.update_from_status(msg)
 
     # ----------------------------------------------------------------- index and health
     def _write_index(self, complete: bool) -> None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from brake_bench.bag import read_messages
 from brake_bench.errors import BenchError
-from brake_bench.recording.runlog import RunLog, StepSpan, read_index
+from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 KIND_OF_TOPIC = {
@@ -32,7 +32,6 @@ def _stamp_s(stamp: Any) -> float:  # a builtin_interfaces Time (rosidl messages
 
 def export_mdf4(recording: Path, out: Path) -> Path:
     """Write the recording as an MDF4 file at out (overwritten); BenchError names what is missing."""
-    from squeal_detector.offline.analysis import Step
     from squeal_detector.offline.mdf4file import Mdf4Recording, channels_from_chunks, write_mdf4
 
     chunks = []
@@ -64,18 +63,7 @@ def export_mdf4(recording: Path, out: Path) -> Path:
         elif m.topic == '/bench/stop_number' and m.msgtype == 'std_msgs/msg/UInt32':
             stops.append((m.timestamp_ns * 1e-9, float(msg.data)))
         elif m.msgtype == 'brake_bench_msgs/msg/BenchStatus':
-            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or m.timestamp_ns
-            runlog.update(
-                stamp_ns,
-                run_id=msg.run_id,
-                matrix=msg.matrix_name,
-                step_index=msg.step_index,
-                state=msg.state,
-                state_name=msg.state_name,
-                pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                speed_setpoint_rpm=msg.speed_setpoint_rpm,
-                message=msg.message,
-            )
+            runlog.update_from_status(msg, m.timestamp_ns)
     if not chunks:
         msg = f'{recording}: no SignalChunk recorded: nothing to export to MDF4'
         raise BenchError(msg)
@@ -85,19 +73,7 @@ def export_mdf4(recording: Path, out: Path) -> Path:
             spans = [StepSpan(**s) for s in read_index(recording).get('steps', [])]
         except (BenchError, TypeError, ValueError):
             spans = []
-    steps = [
-        Step(
-            s.run_id,
-            s.step_index,
-            s.start_ns * 1e-9,
-            s.end_ns * 1e-9,
-            s.pressure_setpoint_bar,
-            s.speed_setpoint_rpm,
-            s.matrix,
-            s.outcome,
-        )
-        for s in spans
-    ]
+    steps = analysis_steps(spans)
 
     def arrays(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, ...]:
         a = np.asarray(rows, dtype=np.float64).reshape(-1, width)

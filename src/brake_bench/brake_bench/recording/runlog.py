@@ -10,12 +10,15 @@ import os
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from brake_bench.errors import BenchError
 from brake_bench.recording.splitter import SplitInfo
+
+if TYPE_CHECKING:
+    from squeal_detector.offline.analysis import Step
 
 INDEX_FILE = 'recording.yaml'
 
@@ -36,6 +39,25 @@ class StepSpan:
     speed_setpoint_rpm: float = 0.0
     states: list[str] = field(default_factory=list)
     outcome: str = ''  # the run's end state and message when it ended in this step
+
+
+def analysis_steps(spans: Iterable[StepSpan]) -> list[Step]:
+    """The spans as the offline analysis's Steps (times in seconds): what analysis and export split a recording by."""
+    from squeal_detector.offline.analysis import Step  # the analysis stack stays out of the recorder node
+
+    return [
+        Step(
+            run_id=s.run_id,
+            step_index=s.step_index,
+            start_s=s.start_ns * 1e-9,
+            end_s=s.end_ns * 1e-9,
+            pressure_setpoint_bar=s.pressure_setpoint_bar,
+            speed_setpoint_rpm=s.speed_setpoint_rpm,
+            matrix=s.matrix,
+            outcome=s.outcome,
+        )
+        for s in spans
+    ]
 
 
 class RunLog:
@@ -75,6 +97,21 @@ class RunLog:
                 cur.end_ns = max(cur.end_ns, stamp_ns)
                 cur.outcome = f'{state_name}: {message}' if message else state_name
             self._current = None
+
+    def update_from_status(self, msg: Any, received_ns: int = 0) -> None:
+        """Feed one BenchStatus message, at its header stamp (or `received_ns` when the stamp is zero)."""
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or received_ns
+        self.update(
+            stamp_ns,
+            run_id=msg.run_id,
+            matrix=msg.matrix_name,
+            step_index=msg.step_index,
+            state=msg.state,
+            state_name=msg.state_name,
+            pressure_setpoint_bar=msg.pressure_setpoint_bar,
+            speed_setpoint_rpm=msg.speed_setpoint_rpm,
+            message=msg.message,
+        )
 
 
 def write_index(

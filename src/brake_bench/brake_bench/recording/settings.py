@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
-from bench_config.settings import require_positive, settings_from_mapping
+from bench_config.settings import NodeSettings, require_non_negative, require_positive
 from brake_bench.errors import BenchError
 
 PLAYER_EXCLUDE = (
@@ -27,7 +25,7 @@ def _named(entries: tuple[str, ...]) -> list[str]:
 
 
 @dataclass(frozen=True)
-class RecorderSettings:
+class RecorderSettings(NodeSettings):
     """Every tunable of bench_recorder: what it records, where, and how often it splits."""
 
     topics: tuple[str, ...] = ('',)
@@ -56,18 +54,13 @@ class RecorderSettings:
             msg = f'parameter queue_depth = {self.queue_depth!r} must be an integer >= 1'
             raise BenchError(msg)
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> RecorderSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, BenchError)
-
     def selection(self) -> tuple[list[str], list[str], list[str]]:
         """Topics, prefixes and excluded topics without the empty entries."""
         return _named(self.topics), _named(self.topic_prefixes), _named(self.exclude_topics)
 
 
 @dataclass(frozen=True)
-class PlayerSettings:
+class PlayerSettings(NodeSettings):
     """Every tunable of bench_player: the recording, its pace and what it waits for."""
 
     bag: str = ''
@@ -97,16 +90,7 @@ class PlayerSettings:
             msg = f'parameter rate must be a finite number > 0 (1.0 = real time), got {self.rate!r}'
             raise BenchError(msg)
         require_positive(self, ('clock_period_s',), BenchError)
-        for name in ('wait_timeout_s', 'linger_s'):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                msg = f'parameter {name} = {value!r} must be a finite number >= 0'
-                raise BenchError(msg)
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> PlayerSettings:
-        """Settings from the node's parameters; a value of the wrong type is named."""
-        return settings_from_mapping(cls, values, BenchError)
+        require_non_negative(self, ('wait_timeout_s', 'linger_s'), BenchError)
 
     def played_topics(self) -> list[str]:
         """The topics asked for ([] = all)."""

@@ -9,9 +9,13 @@ from typing import Any
 
 import pytest
 import yaml
+from brake_bench_ros.testing import wait_until
 
+from brake_bench.bag import read_messages
 from brake_bench.bringup import Graph, default_config_path, load_bringup
 from brake_bench.campaign.session import BenchSession, prepare_params
+from brake_bench.errors import BenchError
+from brake_bench.recording.runlog import read_index
 
 
 def installed_nodes(params: Path) -> set[str]:
@@ -54,3 +58,43 @@ def simulated_bench(
     finally:
         session.close()
         graph.stop()
+
+
+def recording_index(recording: Path) -> dict[str, Any]:
+    """The index of a recording being written ({} before its first split closed)."""
+    try:
+        return read_index(recording)
+    except BenchError:
+        return {}
+
+
+def closed_split_messages(recording: Path, topics: Sequence[str]) -> list[Any]:
+    """The messages of `topics` in the closed splits of a recording being written (the open split left alone)."""
+    out: list[Any] = []
+    for split in recording_index(recording).get('splits', []):
+        out += [m.msg for m in read_messages(recording / split['path'], topics)]
+    return out
+
+
+def ended_event_ids(events: Sequence[Any]) -> set[tuple[str, int]]:
+    """(channel, id) of the squeal events that have an ENDED update among `events` (SquealEvent messages)."""
+    return {(m.channel, m.event_id) for m in events if m.state == m.STATE_ENDED}
+
+
+def wait_events_ended_and_recorded(events: Any, recording: Path, timeout: float = 60.0) -> set[tuple[str, int]]:
+    """Until every event a Collector saw is ENDED and those ENDED updates are in closed splits; returns their ids.
+
+    The recorder may be stopped then without losing one of them.
+    """
+    wait_until(
+        lambda: {(m.channel, m.event_id) for m in events.messages} == ended_event_ids(events.messages),
+        timeout,
+        'every squeal event ended',
+    )
+    ended = ended_event_ids(events.messages)
+    wait_until(
+        lambda: ended <= ended_event_ids(closed_split_messages(recording, ['/bench/squeal/events'])),
+        timeout,
+        f'the {len(ended)} ended squeal events in closed splits of {recording}',
+    )
+    return ended

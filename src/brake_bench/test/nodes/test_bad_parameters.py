@@ -2,23 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
+from brake_bench_ros.testing import run_refusing_node
 
 pytestmark = pytest.mark.dds
-
-
-def _run(module: str, *params: str) -> subprocess.CompletedProcess[str]:
-    ros_args = [a for p in params for a in ('-p', p)]
-    return subprocess.run(
-        [sys.executable, '-m', f'brake_bench.nodes.{module}', '--ros-args', *ros_args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
 
 
 @pytest.mark.parametrize(
@@ -38,7 +25,8 @@ def _run(module: str, *params: str) -> subprocess.CompletedProcess[str]:
         (
             'controller',
             ['matrix_dirs:=[relative/dir]'],
-            'bench_controller: parameter matrix_dirs: \'relative/dir\' must be an absolute folder ("" = config/matrices)',
+            "bench_controller: parameter matrix_dirs: 'relative/dir' must be an absolute folder"
+            ' ("" = config/matrices)',
         ),
         (
             'recorder',
@@ -59,7 +47,4 @@ def _run(module: str, *params: str) -> subprocess.CompletedProcess[str]:
     ],
 )
 def test_a_bad_value_is_one_line_and_exit_2(module: str, params: list[str], line: str) -> None:
-    done = _run(module, *params)
-    assert done.returncode == 2, done.stderr
-    assert done.stderr.strip().splitlines()[-1] == line
-    assert 'Traceback' not in done.stderr
+    assert run_refusing_node(f'brake_bench.nodes.{module}', params) == line

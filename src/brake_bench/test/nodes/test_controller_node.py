@@ -11,14 +11,20 @@ from pathlib import Path
 
 import pytest
 import yaml
+from brake_bench_ros.testing import Collector, wait_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import FluidPressure, Temperature
 
-from brake_bench.testing import Collector
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
 
 pytestmark = pytest.mark.dds
+
+SENSORS = {
+    '/bench/pressure': FluidPressure,
+    '/bench/operating_point': OperatingPoint,
+    '/bench/disc_temperature': Temperature,
+}
 
 
 class MiniPlant:
@@ -62,7 +68,7 @@ class MiniPlant:
                 ),
             )
             self.ros.publish('/bench/disc_temperature', Temperature(temperature=self.temperature_c))
-            time.sleep(dt)
+            time.sleep(dt)  # the plant's 50 Hz sensor rate
 
     def close(self) -> None:
         """Stop publishing and serving."""
@@ -105,8 +111,10 @@ def controller(nodes, ros, plant, tmp_path: Path):
     params = {'stale_pressure_s': 0.3, 'matrix_dirs': [str(tmp_path)]}
     proc = nodes.start('brake_bench.nodes.controller', 'bench_controller', params=params)
     ros.wait_for_service('/bench/start_run', StartRun, timeout=30)
-    ros.wait_for_topic('/bench/status', timeout=30)
-    time.sleep(0.5)  # the controller has seen sensor data
+    for topic, msg_type in SENSORS.items():
+        ros.wait_publisher_matched(topic, msg_type, timeout=30)
+    # Sensor data flows to the controller now; two status messages later (4 Hz) its ticks have taken some in.
+    ros.subscribe('/bench/status', BenchStatus).wait_for(2, timeout=30)
     return proc
 
 
@@ -135,8 +143,7 @@ def test_matrix_runs_to_done_and_reports_progress(ros, controller, plant, tmp_pa
             assert phase in names, (step, names)
     progress = [m.progress for m in status.messages if m.run_id == 't1']
     assert progress == sorted(progress)
-    time.sleep(0.3)
-    assert plant.target == (0.0, 0.0)
+    wait_until(lambda: plant.target == (0.0, 0.0), 10.0, 'the safe setpoints at the plant')
     assert max(p for _, p, _ in plant.calls) == pytest.approx(4.0)
     reply = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request())
     assert reply.status.state == BenchStatus.STATE_DONE
@@ -151,11 +158,10 @@ def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_p
     assert "run 'a'" in second.reason and 'active' in second.reason
     reply = ros.call('/bench/stop_run', StopRun, StopRun.Request(reason='operator'))
     assert reply.accepted
-    time.sleep(0.3)
+    wait_until(lambda: plant.target == (0.0, 0.0), 10.0, 'the safe setpoints at the plant')
     got = ros.call('/bench/get_status', GetBenchStatus, GetBenchStatus.Request()).status
     assert got.state == BenchStatus.STATE_STOPPED
     assert got.message == 'stopped: operator'
-    assert plant.target == (0.0, 0.0)
     again = ros.call('/bench/stop_run', StopRun, StopRun.Request(reason='again'))
     assert again.accepted
 
@@ -196,10 +202,9 @@ def _fault_after(ros, plant, tmp_path: Path, inject) -> BenchStatus:
     status.wait_for(lambda ms: any(m.state == BenchStatus.STATE_HOLDING for m in ms), timeout=30)
     inject()
     fault = _final(status, {BenchStatus.STATE_FAULT, BenchStatus.STATE_DONE, BenchStatus.STATE_STOPPED})
-    time.sleep(0.3)
     assert fault.state == BenchStatus.STATE_FAULT
     assert fault.pressure_setpoint_bar == 0.0 and fault.speed_setpoint_rpm == 0.0
-    assert plant.target == (0.0, 0.0)
+    wait_until(lambda: plant.target == (0.0, 0.0), 10.0, 'the safe setpoints at the plant')
     return fault
 
 

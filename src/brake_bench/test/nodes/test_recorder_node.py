@@ -9,8 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from brake_bench_ros.testing import Collector, wait_until
+from diagnostic_msgs.msg import DiagnosticArray
 
 from brake_bench.bag import read_messages, topics_in
+from brake_bench.errors import BenchError
 from brake_bench.recording.runlog import read_index
 from brake_bench_msgs.msg import BenchStatus, SignalChunk
 
@@ -37,7 +40,35 @@ def _params(out: Path, split_s: float = 0.5) -> dict[str, object]:
 def _publish_chunks(ros, start: int, count: int, n: int = 2000) -> None:
     for i in range(start, start + count):
         ros.publish('/bench/audio', _chunk(i * n, n))
-        time.sleep(0.005)
+        time.sleep(0.005)  # the pace under test: 200 chunks/s, 400,000 samples/s
+
+
+def _written(msgs: list[DiagnosticArray]) -> list[int]:
+    """messages_written of each writer report of the recorder, in arrival order."""
+    out = []
+    for report in msgs:
+        for status in report.status:
+            if status.name == 'bench_recorder: writer':
+                out += [int(kv.value) for kv in status.values if kv.key == 'messages_written']
+    return out
+
+
+def _wait_written(diagnostics: Collector, count: int) -> None:
+    """Until the recorder reports `count` messages written, and once more after that (its callbacks all ran)."""
+
+    def settled(msgs: list[DiagnosticArray]) -> bool:
+        written = _written(msgs)
+        return any(w >= count for w in written[:-1])
+
+    diagnostics.wait_for(settled, timeout=60.0)
+
+
+def _closed_messages(out: Path) -> int:
+    """Messages in the recording's closed splits, as its index lists them (0 before the first split closes)."""
+    try:
+        return sum(s['messages'] for s in read_index(out)['splits'])
+    except BenchError:
+        return 0
 
 
 @pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
@@ -50,9 +81,10 @@ def test_recorder_records_every_chunk_and_closes_on_signal(
     """1000 chunks of 2000 samples, sent quickly: all in the bag, in order, gap-free; closed on SIGINT/SIGTERM."""
     out = tmp_path / 'rec'
     proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out))
-    ros.publish('/bench/audio', _chunk(0))  # creates the publisher; this one may precede matching
-    ros.wait_for_subscriber('/bench/audio')
-    time.sleep(1.0)  # let the subscription match ours
+    diagnostics = ros.subscribe('/diagnostics', DiagnosticArray)
+    ros.wait_publisher_matched('/bench/audio', SignalChunk)
+    ros.wait_publisher_matched('/bench/status', BenchStatus, subscribers=2)  # recorded, and read for the run log
+    ros.publish('/bench/audio', _chunk(0))
     status = BenchStatus(
         state=BenchStatus.STATE_HOLDING, state_name='HOLDING', run_id='r1', matrix_name='m', step_index=0, step_count=2
     )
@@ -70,7 +102,7 @@ def test_recorder_records_every_chunk_and_closes_on_signal(
     )
     status2.header.stamp.sec = 6
     ros.publish('/bench/status', status2)
-    time.sleep(1.0)
+    _wait_written(diagnostics, 1 + 1000 + 2)
     proc.signal(stop_signal)
     assert proc.popen.wait(timeout=20) == 0
     assert topics_in(out)['/bench/audio'] == CHUNK_TYPE
@@ -89,11 +121,10 @@ def test_recorder_killed_hard_leaves_a_readable_recording(ros, nodes, tmp_path: 
     """After SIGKILL every closed split reads with rosbags; what was lost is at most the open split."""
     out = tmp_path / 'rec'
     proc = nodes.start('brake_bench.nodes.recorder', 'bench_recorder', params=_params(out, split_s=0.5))
+    ros.wait_publisher_matched('/bench/audio', SignalChunk)
     ros.publish('/bench/audio', _chunk(0))
-    ros.wait_for_subscriber('/bench/audio')
-    time.sleep(1.0)
     _publish_chunks(ros, 1, 400)
-    time.sleep(1.5)  # a split boundary passes after the last chunk
+    wait_until(lambda: _closed_messages(out) >= 401, 60.0, 'the 401 chunks in closed splits')
     _publish_chunks(ros, 401, 20)  # these go into the split open at the kill
     nodes.kill(proc)
     assert proc.returncode == -signal.SIGKILL

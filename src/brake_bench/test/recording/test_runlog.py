@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from brake_bench.errors import BenchError
-from brake_bench.recording.runlog import RunLog, read_index, write_index
+from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index, write_index
 from brake_bench.recording.splitter import SplitInfo
 
 
@@ -73,3 +73,12 @@ def test_index_round_trip(tmp_path: Path) -> None:
     assert data['topics'] == {'/bench/audio': 'brake_bench_msgs/msg/SignalChunk'}
     with pytest.raises(BenchError, match=r'no recording\.yaml'):
         read_index(tmp_path / 'nothing')
+
+
+def test_spans_become_the_analysis_steps_in_seconds() -> None:
+    from squeal_detector.offline.analysis import Step
+
+    span = StepSpan('r1', 'demo', 2, 1_500_000_000, 4_250_000_000, 3.8, 45.0, ['HOLDING'], 'DONE: done')
+    (step,) = analysis_steps([span])
+    assert step == Step('r1', 2, 1.5, 4.25, 3.8, 45.0, 'demo', 'DONE: done')
+    assert analysis_steps([]) == []

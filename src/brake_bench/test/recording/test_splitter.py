@@ -9,11 +9,11 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from brake_bench_ros.testing import wait_until
 from rclpy.serialization import serialize_message
 
 from brake_bench.bag import bag_paths, read_messages
@@ -49,8 +49,7 @@ def test_every_message_is_written_in_order_across_splits(tmp_path: Path) -> None
     for i in range(300):
         rec.put('/bench/audio', CHUNK, 1_000_000 * i, _chunk(1000 * i))
         if i % 100 == 99:
-            while rec.queue_depth:  # let the writer catch up, then let wall time pass
-                time.sleep(0.01)
+            wait_until(lambda: rec.queue_depth == 0, 30.0, 'the writer to catch up')  # then wall time passes
             clock.t += 1.5
     splits = rec.close()
     assert len(splits) >= 3
@@ -84,8 +83,7 @@ def test_metadata_lists_every_split(tmp_path: Path) -> None:
     clock = FakeClock()
     rec = SplitRecorder(tmp_path / 'rec', split_s=1.0, clock=clock, metadata={'brake_bench.recording': 'x'})
     rec.put('/bench/audio', CHUNK, 1, _chunk(0))
-    while rec.queue_depth:
-        time.sleep(0.01)
+    wait_until(lambda: rec.queue_depth == 0, 30.0, 'the writer to catch up')
     clock.t = 2.0
     rec.put('/bench/audio', CHUNK, 2, _chunk(1000))
     splits = rec.close()
@@ -136,7 +134,7 @@ SCRIPT = textwrap.dedent("""
         i += 1
         if len(rec.splits) >= 3:
             print('SPLITS', flush=True)
-        time.sleep(0.01)
+        time.sleep(0.01)  # the writer process's pace (100 chunks/s) until it is killed
 """)
 
 
@@ -174,8 +172,7 @@ def test_independent_reader_sees_one_bag(tmp_path: Path) -> None:
     for i in range(90):
         rec.put('/bench/audio', CHUNK, 1_000_000 * (i + 1), _chunk(1000 * i))
         if i % 30 == 29:
-            while rec.queue_depth:
-                time.sleep(0.01)
+            wait_until(lambda: rec.queue_depth == 0, 30.0, 'the writer to catch up')
             clock.t += 1.5
     splits = rec.close()
     assert len(splits) == 3

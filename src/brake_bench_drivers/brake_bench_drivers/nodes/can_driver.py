@@ -73,27 +73,17 @@ class CanDriver(Node):
         super().__init__(
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
-        settings = declare_settings(self, CanDriverSettings)
-        self.settings = settings
-        dbc = settings.dbc_path
-        can_map = settings.can_map
-        backend = settings.backend
-        interface = settings.interface
-        channel = settings.channel
-        bitrate = settings.bitrate
-        replay_path = settings.replay_path
-        replay_realtime = settings.replay_realtime
-        publish_rate_hz = settings.publish_rate_hz
-        diagnostics_period_s = settings.diagnostics_period_s
-        stale_cycles = settings.stale_cycles
-        setpoint_period_s = settings.setpoint_period_s
-        self.frame_id = settings.frame_id
-        self.hardware_id = settings.hardware_id
+        s = declare_settings(self, CanDriverSettings)
+        self.settings = s
+        self.frame_id = s.frame_id
+        self.hardware_id = s.hardware_id
         bench_limits = load_limits()  # the bench's one set of interlock limits, the same the controller reads
         self.limits = SetpointLimits(
             pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm
         )
-        self.codec = BenchCodec(can_map, dbc or None) if can_map else BenchCodec(dbc or default_dbc_path())
+        self.codec = (
+            BenchCodec(s.can_map, s.dbc_path or None) if s.can_map else BenchCodec(s.dbc_path or default_dbc_path())
+        )
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
         if (
             self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum
@@ -101,7 +91,7 @@ class CanDriver(Node):
         ):
             msg = f'setpoint limits {self.limits} exceed the DBC setpoint ranges {dbc_setpoint}'
             raise DriverError(msg)
-        self.inputs = CanInputs(self.codec, stale_cycles)
+        self.inputs = CanInputs(self.codec, s.stale_cycles)
         self._lock = threading.Lock()
         self.setpoints = Setpoints(0.0, 0.0)
         self.last_command = CommandReport(0.0, 0.0, 'none (released at start)', 0, 0)
@@ -114,9 +104,9 @@ class CanDriver(Node):
         self._last_emit_s: float | None = None
         self._published_stamps: dict[Quantity, float] = {}
         try:
-            kind = CanBackendKind(backend)
+            kind = CanBackendKind(s.backend)
         except ValueError as exc:
-            msg = f'backend = {backend!r} is unknown (known: {", ".join(k.value for k in CanBackendKind)})'
+            msg = f'backend = {s.backend!r} is unknown (known: {", ".join(k.value for k in CanBackendKind)})'
             raise DriverError(msg) from exc
         if bus is None:
             if kind is CanBackendKind.SIM:
@@ -125,9 +115,9 @@ class CanDriver(Node):
             if kind is CanBackendKind.REPLAY:
                 channel = f'brake_bench_replay_{os.getpid()}'
                 bus = open_bus('virtual', channel)
-                self._player = CanLogPlayer(replay_path, open_bus('virtual', channel), realtime=replay_realtime)
+                self._player = CanLogPlayer(s.replay_path, open_bus('virtual', channel), realtime=s.replay_realtime)
             else:
-                bus = open_bus(interface, channel, bitrate)
+                bus = open_bus(s.interface, s.channel, s.bitrate)
         self.bus = bus
         self.get_logger().info(f'CAN on {bus.channel_info}, DBC {self.codec.path}, limits {self.limits}')
 
@@ -141,10 +131,10 @@ class CanDriver(Node):
             else None
         )
         self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
-        self._publish_period_s = 1.0 / publish_rate_hz
+        self._publish_period_s = 1.0 / s.publish_rate_hz
         self.create_timer(self._publish_period_s, self._watchdog)
-        self.create_timer(setpoint_period_s, self._send_setpoints)
-        self.create_timer(diagnostics_period_s, self._publish_diagnostics)
+        self.create_timer(s.setpoint_period_s, self._send_setpoints)
+        self.create_timer(s.diagnostics_period_s, self._publish_diagnostics)
         self.notifier = can.Notifier(self.bus, [_Listener(self)], timeout=0.1)
         if self._player is not None:
             self._player.start()

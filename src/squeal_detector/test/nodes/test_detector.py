@@ -98,7 +98,7 @@ def test_node_reports_the_offline_events(ros, nodes) -> None:
             ros.publish(Topics.OPERATING_POINT, m, QOS_EVENTS)
             next_op = next(op_iter, None)
         ros.publish(Topics.AUDIO if c.channel == 'audio' else Topics.VIBRATION, _chunk_msg(c), QOS_SIGNAL)
-        time.sleep(0.004)
+        time.sleep(0.004)  # the pace under test: a live stream's, not a burst that overruns the queue
     # The last tone ends at 4.5 s, before the data does: every event ends without a shutdown.
     got = events.wait_for(lambda ms: sum(m.state == SquealEvent.STATE_ENDED for m in ms) >= len(expected), 60.0)
     ended = sorted(
@@ -141,7 +141,7 @@ def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_ba
     """
     from diagnostic_msgs.msg import DiagnosticArray
 
-    from brake_bench_msgs.msg import SpectrumPeaks, SquealEvent
+    from brake_bench_msgs.msg import SignalChunk, SpectrumPeaks, SquealEvent
     from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics
     from squeal_detector.nodes.detector import from_time
 
@@ -161,10 +161,12 @@ def test_node_restarts_on_a_new_rate_ends_events_when_samples_stop_and_counts_ba
     peaks = ros.subscribe(Topics.PEAKS, SpectrumPeaks, QOS_EVENTS)
     diagnostics = ros.subscribe(Topics.DIAGNOSTICS, DiagnosticArray, QOS_EVENTS)
     ros.wait_for_topic(Topics.EVENTS)
-    time.sleep(0.5)
+    for collector in (events, peaks, diagnostics):
+        collector.wait_matched(1, timeout=30.0)
+    ros.wait_publisher_matched(Topics.AUDIO, SignalChunk, QOS_SIGNAL, timeout=30.0)
     for c in [*chunks, bad]:
         ros.publish(Topics.AUDIO, _chunk_msg(c), QOS_SIGNAL)
-        time.sleep(0.004)
+        time.sleep(0.004)  # the pace under test: a live stream's, not a burst that overruns the queue
     got = events.wait_for(lambda ms: sum(m.state == SquealEvent.STATE_ENDED for m in ms) >= 2, 30.0)
     first, second = sorted((m for m in got if m.state == SquealEvent.STATE_ENDED), key=lambda m: from_time(m.start))
     assert first.frequency_hz == pytest.approx(3400.0, rel=1e-3)

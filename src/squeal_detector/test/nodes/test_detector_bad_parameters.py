@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
+from brake_bench_ros.testing import run_refusing_node
 
 pytestmark = pytest.mark.dds
 
@@ -22,13 +20,4 @@ pytestmark = pytest.mark.dds
     ],
 )
 def test_a_bad_value_is_one_line_and_exit_2(param: str, line: str) -> None:
-    done = subprocess.run(
-        [sys.executable, '-m', 'squeal_detector.nodes.detector', '--ros-args', '-p', param],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-    assert done.returncode == 2, done.stderr
-    assert done.stderr.strip().splitlines()[-1] == line
-    assert 'Traceback' not in done.stderr
+    assert run_refusing_node('squeal_detector.nodes.detector', [param]) == line

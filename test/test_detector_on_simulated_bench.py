@@ -8,18 +8,18 @@ from __future__ import annotations
 import csv
 import json
 import math
-import time
 from pathlib import Path
 
 import pytest
 
 from brake_bench.bag import read_messages
 from brake_bench.cli import main as cli_main
-from brake_bench.testing.bench import simulated_bench
+from brake_bench.testing.bench import simulated_bench, wait_events_ended_and_recorded
+from brake_bench_msgs.msg import SquealEvent
 
 pytestmark = pytest.mark.dds
 
-REPO = Path(__file__).resolve().parents[4]
+REPO = Path(__file__).resolve().parents[1]
 NODES = ('bench_drivers', 'bench_controller', 'bench_recorder', 'squeal_detector')
 
 
@@ -31,9 +31,10 @@ def test_live_events_equal_the_offline_analysis_of_the_recording(ros, tmp_path: 
     """Demo matrix on the simulated bench: every live ENDED squeal event is in events.csv, same numbers."""
     out = tmp_path / 'bench'
     with simulated_bench(ros, out, NODES, rate=2.0, config=REPO / 'config' / 'bench.yaml') as (_graph, session):
+        events = ros.subscribe('/bench/squeal/events', SquealEvent)
         final = session.run_matrix('demo', 'detector_e2e', timeout_s=300.0)
         assert final.state_name == 'DONE', final.message
-        time.sleep(1.5)  # the detector's last ENDED updates reach the recorder
+        wait_events_ended_and_recorded(events, out / 'recording')  # the detector's last ENDED updates recorded
         live_squeal_count = len(session.squeals)  # what the progress line showed as "squeals so far"
     recording = out / 'recording'
     live = [m.msg for m in read_messages(recording, ['/bench/squeal/events'])]

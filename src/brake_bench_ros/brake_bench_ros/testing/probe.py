@@ -19,6 +19,19 @@ from brake_bench_ros import call_service
 RELIABLE = QoSProfile(depth=1000)
 
 
+def wait_until(check: Callable[[], bool], timeout: float, what: str) -> None:
+    """Return once `check()` is true; TimeoutError naming `what` if it is not within `timeout` seconds.
+
+    The timeout only bounds a hang: tests wait for the condition, never for a time.
+    """
+    deadline = time.monotonic() + timeout
+    while not check():
+        if time.monotonic() > deadline:
+            msg = f'timed out after {timeout} s waiting for {what}'
+            raise TimeoutError(msg)
+        time.sleep(0.02)
+
+
 class Collector:
     """Messages of one topic as they arrive, with waits on count or predicate."""
 
@@ -94,12 +107,7 @@ class RosProbe:
 
     @staticmethod
     def _poll(check: Callable[[], bool], timeout: float, what: str) -> None:
-        deadline = time.monotonic() + timeout
-        while not check():
-            if time.monotonic() > deadline:
-                msg = f'timed out after {timeout} s waiting for {what}'
-                raise TimeoutError(msg)
-            time.sleep(0.02)
+        wait_until(check, timeout, what)
 
     def wait_for_node(self, name: str, timeout: float = 20.0) -> None:
         """Wait until a node of that name is on the graph."""

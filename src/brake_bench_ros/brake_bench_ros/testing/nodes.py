@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -11,7 +12,25 @@ from typing import Any
 
 import yaml
 
-from brake_bench.bringup import NodeProcess, NodeSpec, node_command
+from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
+
+
+def run_refusing_node(module: str, params: Sequence[str], timeout: float = 120.0) -> str:
+    """Run a node's module with `-p name:=value` parameters that it must refuse; return its one line on stderr.
+
+    AssertionError when it exits other than 2, prints a traceback, or prints more than one line of its own.
+    """
+    ros_args = [a for p in params for a in ('-p', p)]
+    done = subprocess.run(
+        [sys.executable, '-m', module, '--ros-args', *ros_args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
+    assert done.returncode == 2, done.stderr
+    assert 'Traceback' not in done.stderr, done.stderr
+    return done.stderr.strip().splitlines()[-1]
 
 
 def write_params_file(path: Path, params: Mapping[str, Mapping[str, Any]]) -> Path:
