@@ -10,11 +10,11 @@ import array
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from rclpy.serialization import serialize_message
 
 from brake_bench.bag import BagWriter
+from brake_bench.testing.recordings import stamp
 from brake_bench_drivers.calibration import microphone
 from brake_bench_drivers.plant import SimulatedBench
 
@@ -33,11 +33,6 @@ class Application:
     release_s: float = 1.5
     stopped: bool = False
     """With status: the controller reports STOPPED at the end of its hold (an operator's stop)."""
-
-
-def _stamp(msg: Any, t: float) -> None:  # any ROS message with a header (rosidl messages carry no types)
-    msg.header.stamp.sec = int(t)
-    msg.header.stamp.nanosec = round((t - int(t)) * 1e9)
 
 
 def write_plant_recording(
@@ -90,19 +85,19 @@ def write_plant_recording(
                     first_sample_index=block.first_sample_index,
                     full_scale=float(mic.full_scale),
                 )
-                _stamp(chunk, t)
+                stamp(chunk, t)
                 chunk.data = array.array('f', mic.to_units(block.audio_v).tobytes())
                 write('/bench/audio', t + BLOCK_S, chunk)
                 t_end = T0_S + bench.time_s
                 fp = FluidPressure(fluid_pressure=bench.read_pressure_bar() * 1e5)
-                _stamp(fp, t_end)
+                stamp(fp, t_end)
                 write('/bench/pressure', t_end, fp)
                 op = OperatingPoint(
                     pressure_bar=bench.read_pressure_bar(),
                     speed_rpm=bench.read_speed_rpm(),
                     disc_temperature_c=bench.read_disc_temperature_c(),
                 )
-                _stamp(op, t_end)
+                stamp(op, t_end)
                 write('/bench/operating_point', t_end, op)
                 if with_stop_number:
                     write('/bench/stop_number', t_end, UInt32(data=bench.application_index))
@@ -122,7 +117,7 @@ def write_plant_recording(
                 message='stop requested' if name == 'STOPPED' else '',
             )
             t = T0_S + bench.time_s
-            _stamp(st, t)
+            stamp(st, t)
             write('/bench/status', t, st)
 
         step(0.0, procedure[0].speed_rpm if procedure else 0.0, 1.0)

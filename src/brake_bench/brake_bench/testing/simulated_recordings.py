@@ -1,16 +1,17 @@
 """Simulated bench recordings for tests and benchmarks: rosbag2 bags as the recorder writes them.
 
-Microphone audio, operating points and run status, with squeal tones drawn from a seed.
+Microphone audio, operating points and run status, with squeal tones drawn from a seed; written by the one
+synthetic-recording writer (brake_bench.testing.recordings.write_bench_bag).
 """
 
 from __future__ import annotations
 
-import array
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+
+from brake_bench.testing.recordings import OperatingPointRow, StatusRow, write_bench_bag
 
 CHUNK_SAMPLES = 1000
 OPERATING_POINT_PERIOD_S = 0.05
@@ -59,10 +60,6 @@ def write_simulated_recording(
     matrix: str = 'sim',
 ) -> list[SimulatedApplication]:
     """Write a bag at `path` (a folder): /bench/audio in Pa, /bench/operating_point, /bench/status per step."""
-    from rclpy.serialization import serialize_message
-
-    from brake_bench.bag import BagWriter
-    from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SignalChunk
     from squeal_detector.synthetic import Tone, synthesize
 
     apps = draw_applications(seed, duration_s, applications)
@@ -73,46 +70,28 @@ def write_simulated_recording(
     ]
     audio = synthesize(duration_s, sample_rate_hz, tones, noise_spl_db=45.0, seed=seed)
 
-    def stamp(msg: Any, t: float) -> None:  # any ROS message with a header (rosidl messages carry no types)
-        msg.header.stamp.sec = int(t)
-        msg.header.stamp.nanosec = round((t - int(t)) * 1e9)
-
     def app_at(t: float) -> int:
         return min(int(t // (duration_s / applications)), applications - 1)
 
-    records: list[tuple[float, str, object]] = []
-    for i in range(0, len(audio), CHUNK_SAMPLES):
-        t = t0_s + i / sample_rate_hz
-        chunk = SignalChunk(
-            channel='audio', unit='Pa', sample_rate_hz=sample_rate_hz, first_sample_index=i, full_scale=0.0
-        )
-        stamp(chunk, t)
-        chunk.data = array.array('f', audio[i : i + CHUNK_SAMPLES].astype(np.float32).tobytes())
-        records.append((t + CHUNK_SAMPLES / sample_rate_hz, '/bench/audio', chunk))
-    for t in np.arange(0.0, duration_s, OPERATING_POINT_PERIOD_S):
+    def operating_point(t: float) -> OperatingPointRow:
         a = apps[app_at(t)]
         ramp = min(1.0, (t - a.start_s) / 0.5)
-        op = OperatingPoint(pressure_bar=a.pressure_bar * ramp, speed_rpm=a.speed_rpm, disc_temperature_c=40.0 + t)
-        stamp(op, t0_s + t)
-        records.append((t0_s + t, '/bench/operating_point', op))
-    for t in np.arange(0.0, duration_s, STATUS_PERIOD_S):
+        return OperatingPointRow(t, a.pressure_bar * ramp, a.speed_rpm, 40.0 + t)
+
+    def status(t: float) -> StatusRow:
         k = app_at(t)
-        st = BenchStatus(
-            state=BenchStatus.STATE_HOLDING,
-            state_name='HOLDING',
-            matrix_name=matrix,
-            run_id=f'run{seed}',
-            step_index=k,
-            step_count=applications,
-            pressure_setpoint_bar=apps[k].pressure_bar,
-            speed_setpoint_rpm=apps[k].speed_rpm,
-        )
-        stamp(st, t0_s + t)
-        records.append((t0_s + t, '/bench/status', st))
-    with BagWriter(path) as bag:
-        bag.add_topic('/bench/audio', 'brake_bench_msgs/msg/SignalChunk')
-        bag.add_topic('/bench/operating_point', 'brake_bench_msgs/msg/OperatingPoint')
-        bag.add_topic('/bench/status', 'brake_bench_msgs/msg/BenchStatus')
-        for t, topic, msg in sorted(records, key=lambda r: r[0]):
-            bag.write(topic, round(t * 1e9), serialize_message(msg))
+        return StatusRow(t, False, k, apps[k].pressure_bar, apps[k].speed_rpm)
+
+    write_bench_bag(
+        path,
+        audio,
+        sample_rate_hz=sample_rate_hz,
+        chunk_samples=CHUNK_SAMPLES,
+        operating_points=[operating_point(t) for t in np.arange(0.0, duration_s, OPERATING_POINT_PERIOD_S)],
+        statuses=[status(t) for t in np.arange(0.0, duration_s, STATUS_PERIOD_S)],
+        t0_s=t0_s,
+        run_id=f'run{seed}',
+        matrix=matrix,
+        step_count=applications,
+    )
     return apps
