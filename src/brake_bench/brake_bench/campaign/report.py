@@ -13,7 +13,13 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from squeal_detector.errors import DetectorError
-from squeal_detector.offline.tables import EventRecord, RunRecord, read_event_records, read_run_records
+from squeal_detector.offline.tables import (
+    RUN_OPERATING_POINT,
+    EventRecord,
+    RunRecord,
+    read_event_records,
+    read_run_records,
+)
 
 REPORT_NAMES = ('report.md', 'campaign_report.md', 'analysis.md')
 DISC_PARTICIPATION_MIN = 0.3  # a mode the disc radiates: the ones that can be heard as squeal [-]
@@ -41,7 +47,7 @@ def read_tables(analysis: Path) -> tuple[list[RunRecord], list[EventRecord]]:
     runs_csv, events_csv = analysis / 'runs.csv', analysis / 'events.csv'
     if not runs_csv.is_file():
         return [], []
-    runs = read_run_records(runs_csv, RunRecord, optional=('pressure_bar', 'speed_rpm', 'disc_temperature_c'))
+    runs = read_run_records(runs_csv, RunRecord, optional=RUN_OPERATING_POINT)
     return runs, read_event_records(events_csv) if events_csv.is_file() else []
 
 

@@ -6,7 +6,7 @@ import csv
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -225,6 +225,9 @@ def _clean(value: Any) -> Any:
 
 
 # Reading the tables back: the one reader of events.csv and runs.csv, strict (every rule below is checked).
+# Its rules: every required column in the header; a required cell filled and finite; an optional cell empty
+# (its default) or a number; a frequency > 0; a ';'-list of numbers in a list cell. The gap diagnosis, the
+# campaign report and the HTML report read through it alike.
 
 
 @dataclass(frozen=True)
@@ -236,7 +239,7 @@ class EventRecord:
     start_s: float
     end_s: float
     frequency_hz: float
-    peak_spl_dba: float
+    peak_spl_dba: float  # NaN: not A-weighted (an accelerometer's event)
     harmonic_order: int = 1  # 1 (or 0): a fundamental; >= 2: a harmonic of another event's tone
     run_id: str = ''
     step_index: int = -1  # -1: not assigned to a brake application
@@ -266,7 +269,7 @@ class RunRecord:
     disc_temperature_c: float
 
 
-RecordT = TypeVar('RecordT', bound=RunRecord)
+RecordT = TypeVar('RecordT')
 REQUIRED = None
 """Default of a field that must be present, as a column and in every row."""
 EVENT_TEXTS: dict[str, str | None] = {'source': REQUIRED, 'channel': '', 'run_id': ''}
@@ -274,7 +277,7 @@ EVENT_NUMBERS: dict[str, float | None] = {
     'start_s': REQUIRED,
     'end_s': REQUIRED,
     'frequency_hz': REQUIRED,
-    'peak_spl_dba': REQUIRED,
+    'peak_spl_dba': math.nan,
     'harmonic_order': 1.0,
     'step_index': -1.0,
     'peak_spl_db': math.nan,
@@ -283,6 +286,8 @@ EVENT_NUMBERS: dict[str, float | None] = {
     'speed_rpm': math.nan,
     'disc_temperature_c': math.nan,
 }
+EVENT_HEADER = ('source', 'start_s', 'end_s', 'frequency_hz', 'peak_spl_dba')
+"""Columns every events.csv has."""
 RUN_TEXTS: dict[str, str | None] = {'source': REQUIRED, 'run_id': REQUIRED}
 RUN_NUMBERS: dict[str, float | None] = {
     'step_index': REQUIRED,
@@ -292,21 +297,34 @@ RUN_NUMBERS: dict[str, float | None] = {
     'speed_rpm': REQUIRED,
     'disc_temperature_c': REQUIRED,
 }
-INTEGER_FIELDS = ('harmonic_order', 'step_index')
+RUN_OPERATING_POINT = ('pressure_bar', 'speed_rpm', 'disc_temperature_c')
+"""A run's operating point, empty in runs.csv where the recording had none: optional for the reports."""
+INTEGER_FIELDS = ('harmonic_order', 'step_index', 'n_events')
 RUN_RECORD_COLUMNS = RUN_COLUMNS[: RUN_COLUMNS.index('disc_temperature_c') + 1]
 """A run's identity, span and operating point: the leading columns of runs.csv, the fields of RunRecord."""
+RUN_ROW_NUMBERS = {
+    'n_events': -1.0,  # absent: counted from squeal_frequencies_hz
+    'max_spl_dba': math.nan,
+    'pressure_setpoint_bar': math.nan,
+    'speed_setpoint_rpm': math.nan,
+}
+"""The columns of runs.csv beyond the fixed ones that the reports read into RunRow, with their defaults."""
 
 
 def read_event_records(path: Path) -> list[EventRecord]:
     """The events of an events.csv (of `analyze` or `sim campaign`); DetectorError naming file, line and field.
 
-    Required: source, start_s, end_s, frequency_hz (> 0) and peak_spl_dba in every row; the other fixed
-    columns may be absent or empty (their defaults); every number given must parse.
+    Required: source, start_s, end_s and frequency_hz (> 0) in every row, and a peak_spl_dba column (empty for
+    an accelerometer's event); the other fixed columns may be absent or empty (their defaults); every number
+    given must parse.
     """
-    required = [k for k, v in (*EVENT_TEXTS.items(), *EVENT_NUMBERS.items()) if v is REQUIRED]
+    return [record for record, _row in _event_rows(path)]
+
+
+def _event_rows(path: Path) -> list[tuple[EventRecord, dict[str, str]]]:
     return [
-        EventRecord(**_fields(row, path, line, EVENT_TEXTS, EVENT_NUMBERS, positive=('frequency_hz',)))
-        for line, row in _read_rows(path, required)
+        (EventRecord(**_fields(row, path, line, EVENT_TEXTS, EVENT_NUMBERS, positive=('frequency_hz',))), row)
+        for line, row in _read_rows(path, EVENT_HEADER)
     ]
 
 
@@ -317,12 +335,14 @@ def read_run_records(
     texts: Mapping[str, str] | None = None,
     numbers: Mapping[str, float] | None = None,
     optional: Sequence[str] = (),
+    lists: Sequence[str] = (),
 ) -> list[RecordT]:
-    """The brake applications of a runs.csv as `record`s (RunRecord, or a subclass with more columns).
+    """The brake applications of a runs.csv as `record`s (RunRecord, or a dataclass with more columns).
 
     The fixed columns (RUN_RECORD_COLUMNS) must all be present and filled, numbers finite, except the
-    `optional` ones, which may be empty (NaN). `texts` and `numbers` are the subclass's further columns
-    with their defaults (used where a column is absent or a cell empty). DetectorError names file, line, field.
+    `optional` ones, which may be empty (NaN). `texts` and `numbers` are the record's further columns
+    with their defaults (used where a column is absent or a cell empty); `lists` its ';'-separated number
+    columns (absent or empty: ()). DetectorError names file, line, field.
     """
     optional_set = set(optional)
     texts_all = {**RUN_TEXTS, **(texts or {})}
@@ -331,7 +351,44 @@ def read_run_records(
         **(numbers or {}),
     }
     return [
-        record(**_fields(row, path, line, texts_all, numbers_all)) for line, row in _read_rows(path, RUN_RECORD_COLUMNS)
+        record(**_fields(row, path, line, texts_all, numbers_all, lists=lists))
+        for line, row in _read_rows(path, RUN_RECORD_COLUMNS)
+    ]
+
+
+def read_runs_csv(path: Path) -> list[RunRow]:
+    """The brake applications of a runs.csv (of `analyze` or `sim campaign`) as RunRows, by the one reader.
+
+    The operating point may be empty (NaN); an absent n_events is the number of squeal frequencies.
+    """
+    rows = read_run_records(
+        path,
+        RunRow,
+        numbers=RUN_ROW_NUMBERS,
+        optional=RUN_OPERATING_POINT,
+        lists=('squeal_frequencies_hz',),
+    )
+    return [r if r.n_events >= 0 else replace(r, n_events=len(r.squeal_frequencies_hz)) for r in rows]
+
+
+def read_squeals_csv(path: Path) -> list[Tone]:
+    """The squeals (fundamentals with a level) of an events.csv (of `analyze` or `sim campaign`), by the one reader."""
+    return [
+        Tone(
+            e.source,
+            e.run_id,
+            e.step_index,
+            e.frequency_hz,
+            e.peak_spl_dba,
+            e.start_s,
+            e.end_s,
+            e.pressure_bar,
+            e.speed_rpm,
+            e.disc_temperature_c,
+            row.get('confirmed', '') == '1',
+        )
+        for e, row in _event_rows(path)
+        if e.is_fundamental and math.isfinite(e.peak_spl_dba)
     ]
 
 
@@ -342,6 +399,7 @@ def _fields(
     texts: Mapping[str, str | None],
     numbers: Mapping[str, float | None],
     positive: Sequence[str] = (),
+    lists: Sequence[str] = (),
 ) -> dict[str, Any]:
     """One CSV row as dataclass keyword arguments: text fields (empty -> default) and checked numbers."""
     out: dict[str, Any] = {
@@ -350,7 +408,19 @@ def _fields(
     for name, default in numbers.items():
         value = _cell(row, name, path, line, default=default, positive=name in positive)
         out[name] = int(value) if name in INTEGER_FIELDS else value
+    for name in lists:
+        out[name] = _number_list(row, name, path, line)
     return out
+
+
+def _number_list(row: Mapping[str, str], name: str, path: Path, line: int) -> tuple[float, ...]:
+    """A ';'-separated list of numbers (empty or absent: ())."""
+    items = [t.strip() for t in (row.get(name) or '').split(';') if t.strip()]
+    try:
+        return tuple(float(t) for t in items)
+    except ValueError:
+        msg = f'{str(path)!r} line {line}: field {name!r} = {row.get(name)!r} is not a ;-separated list of numbers'
+        raise DetectorError(msg) from None
 
 
 def _read_rows(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:
@@ -395,90 +465,3 @@ def _cell(
         msg = f'{str(path)!r} line {line}: field {name!r} = {text!r} must be > 0'
         raise DetectorError(msg)
     return value
-
-
-def _cell_number(path: Path, line: int, row: dict[str, str], key: str) -> float:
-    """A numeric cell; empty or missing is NaN, anything else unreadable is an error naming file, line and field."""
-    text = (row.get(key) or '').strip()
-    if not text:
-        return math.nan
-    try:
-        return float(text)
-    except ValueError:
-        msg = f'{path}: line {line}: {key} = {text!r} is not a number'
-        raise DetectorError(msg) from None
-
-
-def _csv_rows(path: Path, required: Sequence[str]) -> list[tuple[int, dict[str, str]]]:
-    try:
-        with path.open(newline='') as f:
-            reader = csv.DictReader(f)
-            missing = [c for c in required if c not in (reader.fieldnames or ())]
-            if missing:
-                msg = f'{path}: no column {", ".join(missing)} (not a table of `brake-bench analyze`)'
-                raise DetectorError(msg)
-            return [(i + 2, row) for i, row in enumerate(reader)]
-    except OSError as exc:
-        msg = f'{path}: cannot read: {exc.strerror or exc}'
-        raise DetectorError(msg) from None
-
-
-def read_runs_csv(path: Path) -> list[RunRow]:
-    """The brake applications of a runs.csv (of `analyze` or `sim campaign`)."""
-    out = []
-    for line, row in _csv_rows(path, ('run_id', 'step_index', 'pressure_bar', 'speed_rpm')):
-
-        def num(key: str, line: int = line, row: dict[str, str] = row) -> float:
-            return _cell_number(path, line, row, key)
-
-        freqs = tuple(float(f) for f in (row.get('squeal_frequencies_hz') or '').split(';') if f.strip())
-        n = num('n_events')
-        out.append(
-            RunRow(
-                source=row.get('source', ''),
-                run_id=row.get('run_id', ''),
-                step_index=int(num('step_index')) if math.isfinite(num('step_index')) else -1,
-                start_s=num('start_s'),
-                end_s=num('end_s'),
-                pressure_bar=num('pressure_bar'),
-                speed_rpm=num('speed_rpm'),
-                disc_temperature_c=num('disc_temperature_c'),
-                n_events=int(n) if math.isfinite(n) else len(freqs),
-                max_spl_dba=num('max_spl_dba'),
-                squeal_frequencies_hz=freqs,
-                pressure_setpoint_bar=num('pressure_setpoint_bar'),
-                speed_setpoint_rpm=num('speed_setpoint_rpm'),
-            )
-        )
-    return out
-
-
-def read_squeals_csv(path: Path) -> list[Tone]:
-    """The squeals (fundamentals with a level) of an events.csv (of `analyze` or `sim campaign`)."""
-    out = []
-    for line, row in _csv_rows(path, ('frequency_hz', 'peak_spl_dba')):
-
-        def num(key: str, line: int = line, row: dict[str, str] = row) -> float:
-            return _cell_number(path, line, row, key)
-
-        order = num('harmonic_order')
-        level = num('peak_spl_dba')
-        if (math.isfinite(order) and order > 1) or not math.isfinite(level):
-            continue
-        step = num('step_index')
-        out.append(
-            Tone(
-                row.get('source', ''),
-                row.get('run_id', ''),
-                int(step) if math.isfinite(step) else -1,
-                num('frequency_hz'),
-                level,
-                num('start_s'),
-                num('end_s'),
-                num('pressure_bar'),
-                num('speed_rpm'),
-                num('disc_temperature_c'),
-                row.get('confirmed', '') == '1',
-            )
-        )
-    return out

@@ -90,3 +90,33 @@ def test_runs_read_strictly_and_optional_operating_point_cells_as_nan(tmp_path: 
 
     more = read_run_records(path, WithMu, texts={'pad_set': 'A'}, numbers={'mu': 0.4}, optional=('disc_temperature_c',))
     assert [(r.mu, r.pad_set) for r in more] == [(0.4, 'A'), (0.35, 'A')]
+
+
+def test_the_reports_read_runs_and_squeals_by_the_same_rules(tmp_path: Path):
+    """read_runs_csv and read_squeals_csv are the one reader's rules: a bad cell is refused the same way."""
+    from squeal_detector.offline.tables import read_runs_csv, read_squeals_csv, write_runs_csv
+
+    runs_csv = tmp_path / 'runs.csv'
+    written = [
+        RunRow('b', 'r', 0, 0.0, 10.0, 4.0, 45.0, math.nan, 2, 88.5, (3400.0, 6800.0), 4.0, 45.0),
+        RunRow('b', 'r', 1, 20.0, 30.0, 3.0, 80.0, 61.0, 0, math.nan),
+    ]
+    write_runs_csv(runs_csv, written)
+    read = read_runs_csv(runs_csv)
+    assert [(r.step_index, r.n_events, r.squeal_frequencies_hz) for r in read] == [(0, 2, (3400.0, 6800.0)), (1, 0, ())]
+    assert read[0].speed_setpoint_rpm == 45.0 and math.isnan(read[1].speed_setpoint_rpm)
+    assert math.isnan(read[0].disc_temperature_c) and math.isnan(read[1].max_spl_dba)
+    events_csv = tmp_path / 'events.csv'
+    events_csv.write_text(
+        'source,channel,start_s,end_s,frequency_hz,peak_spl_dba,harmonic_order,run_id,step_index,confirmed\n'
+        'b,audio,1,2,3400,90,1,r,0,1\nb,audio,1,2,6800,80,2,r,0,0\nb,vibration,1,2,3400,,1,r,0,1\n'
+    )
+    (squeal,) = read_squeals_csv(events_csv)
+    assert (squeal.frequency_hz, squeal.level_dba, squeal.step_index, squeal.confirmed) == (3400.0, 90.0, 0, True)
+    assert math.isnan(read_event_records(events_csv)[2].peak_spl_dba)  # an accelerometer's event: no dB(A)
+    runs_csv.write_text(f'{RUN_HEADER}\nb,r,,0,10,4,45,60\n')
+    with pytest.raises(DetectorError, match="line 2: field 'step_index' is empty"):
+        read_runs_csv(runs_csv)
+    events_csv.write_text('source,channel,start_s,end_s,frequency_hz,peak_spl_dba\nb,audio,1,2,3400,loud\n')
+    with pytest.raises(DetectorError, match="line 2: field 'peak_spl_dba' = 'loud' is not a number"):
+        read_squeals_csv(events_csv)
