@@ -58,6 +58,34 @@ def _analyze(argv: list[str]) -> float:
     return elapsed
 
 
+def _warm(_item: int) -> int:
+    import brake_bench.batch.analysis
+    import brake_bench.commands.analyze  # noqa: F401
+
+    return os.getpid()
+
+
+def _analysis_stage(paths: list[Path]) -> tuple[float, float, float]:
+    """The batch alone: in process, then on a started 2-worker cluster whose workers have imported the task."""
+    from brake_bench.batch import Batch, BatchOptions
+    from brake_bench.batch.analysis import AnalysisJob, analyse_all
+    from squeal_detector.settings import DetectorSettings
+
+    jobs = [AnalysisJob(p, DetectorSettings(), quiet=True, spectrograms=False) for p in paths]
+    start = time.perf_counter()
+    with Batch(BatchOptions(workers=1)) as batch:
+        analyse_all(jobs, batch)
+    in_process = time.perf_counter() - start
+    start = time.perf_counter()
+    with Batch(BatchOptions(workers=2)) as batch:
+        batch.map(_warm, [0, 1])
+        startup = time.perf_counter() - start
+        start = time.perf_counter()
+        analyse_all(jobs, batch)
+        on_two = time.perf_counter() - start
+    return in_process, on_two, startup
+
+
 def _best(fn: object, repeats: int = 5) -> tuple[float, object]:
     times, out = [], None
     for _ in range(repeats):
@@ -96,6 +124,13 @@ def main() -> int:
         print(f'analyze, 2 workers (LocalCluster, start-up included): {t2:.1f} s; {_load()}')
         audio_s = len(paths) * args.seconds
         print(f'speed-up 2 vs 1 workers: {t1 / t2:.2f}x ({audio_s / t1:.0f}x / {audio_s / t2:.0f}x real time)')
+        stage1, stage2, startup = _analysis_stage(paths)
+        print(
+            f'analysis stage alone (the batch of {len(paths)} tasks, no start-up, imports nor writing): '
+            f'{stage1:.1f} s in process, {stage2:.1f} s on 2 started workers: {stage1 / stage2:.2f}x; '
+            f'cluster start-up and worker imports {startup:.1f} s; the rest of the command '
+            f'(reading inputs list, tables, summary, reports) {t1 - stage1:.1f} s'
+        )
         same = all(
             (work / 'one' / f).read_bytes() == (work / 'two' / f).read_bytes() for f in ('events.csv', 'runs.csv')
         )
