@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 import yaml
+from brake_bench_ros.viewer_relay import RelaySettings
 
 from bench_live.settings import BridgeSettings
 from brake_bench.controller.settings import ControllerSettings
@@ -24,6 +25,7 @@ SETTINGS: dict[str, Any] = {
     'bench_drivers': SimulationSettings,
     'cea_predictor': PredictorSettings,
     'bench_live_bridge': BridgeSettings,
+    'bench_viewer_relay': RelaySettings,
 }
 
 

@@ -20,14 +20,16 @@ import sys
 import tempfile
 import threading
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
 
 from bench_config.errors import BenchError
 from bench_config.paths import config_path
+from bench_config.settings import NodeSettings
+from brake_bench_ros.parameters import declare_settings
 from brake_bench_ros.runner import run_node
 from brake_bench_ros.topics import QOS_EVENTS
 
@@ -82,15 +84,27 @@ def viewer_profile(address: str, folder: Path) -> Path:
     return path
 
 
+@dataclass(frozen=True)
+class RelaySettings(NodeSettings):
+    """Every tunable of bench_viewer_relay; the field names are its ROS parameters (config/bench.yaml)."""
+
+    topics: tuple[str, ...] = tuple(DEFAULT_TOPICS)
+    """Topics relayed one way, "/topic=pkg/msg/Type"."""
+    viewer_address: str = ''
+    """IPv4 address of the bench's LAN interface the viewers reach ("" = refuse to start)."""
+    viewer_domain_id: int = 101
+    """The viewers' ROS_DOMAIN_ID (never the bench's own)."""
+
+
 class ViewerRelay(Node):
     """Subscribes to the topics on the bench domain; the child process republishes them on the viewer domain."""
 
     def __init__(self) -> None:
         super().__init__('bench_viewer_relay')
-        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
-        topics = parse_topics([str(t) for t in self.declare_parameter('topics', DEFAULT_TOPICS, array).value])
-        address = str(self.declare_parameter('viewer_address', '').value)
-        domain = int(self.declare_parameter('viewer_domain_id', 101).value)
+        settings = declare_settings(self, RelaySettings)
+        topics = parse_topics(list(settings.topics))
+        address = settings.viewer_address
+        domain = settings.viewer_domain_id
         bench_domain = int(os.environ.get('ROS_DOMAIN_ID', '0') or 0)
         if not 0 <= domain <= 232 or domain == bench_domain:
             msg = (
