@@ -5,10 +5,10 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from brake_bench_ros.testing import wait_until
 
 from brake_bench.testing.bench import simulated_bench
 
@@ -52,10 +52,11 @@ def test_stop_ends_a_run_in_progress(ros, repo_root: Path, tmp_path: Path) -> No
             text=True,
             env=dict(os.environ),
         )
-        deadline = time.monotonic() + 60.0
-        while not any(s.run_id == 'to_stop' and s.state_name == 'HOLDING' for s in list(session.statuses)):
-            assert time.monotonic() < deadline, 'the run never reached HOLDING'
-            time.sleep(0.1)
+        wait_until(
+            lambda: any(s.run_id == 'to_stop' and s.state_name == 'HOLDING' for s in list(session.statuses)),
+            60.0,
+            'the run to reach HOLDING',
+        )
         stopped = _cli('stop', '--reason', 'test stop')
         assert stopped.returncode == 0, stopped.stderr
         out, err = follower.communicate(timeout=60.0)

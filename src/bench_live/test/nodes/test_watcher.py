@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
+from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds
-
-
-def _wait_for(condition, timeout_s: float = 20.0) -> bool:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(0.05)
-    return condition()
 
 
 def test_diagnostics_wait_for_every_publishing_node(ros_context: None) -> None:
@@ -34,13 +24,19 @@ def test_diagnostics_wait_for_every_publishing_node(ros_context: None) -> None:
 
     with BenchWatcher(BenchState(), name='watcher_under_test') as watcher:
         try:
-            assert _wait_for(lambda: {'diag_fast', 'diag_slow'} <= set(watcher.silent_diagnostic_sources()))
+            wait_until(
+                lambda: {'diag_fast', 'diag_slow'} <= set(watcher.silent_diagnostic_sources()), 20.0, 'both silent'
+            )
             assert Topics.DIAGNOSTICS in watcher.unheard()
 
-            assert _wait_for(lambda: (report('diag_fast'), watcher.silent_diagnostic_sources() == ['diag_slow'])[1])
+            wait_until(
+                lambda: (report('diag_fast'), watcher.silent_diagnostic_sources() == ['diag_slow'])[1],
+                20.0,
+                'fast heard',
+            )
             assert Topics.DIAGNOSTICS in watcher.unheard()
 
-            assert _wait_for(lambda: (report('diag_slow'), not watcher.silent_diagnostic_sources())[1])
+            wait_until(lambda: (report('diag_slow'), not watcher.silent_diagnostic_sources())[1], 20.0, 'both heard')
             assert Topics.DIAGNOSTICS not in watcher.unheard()
         finally:
             fast.destroy_node()
