@@ -24,12 +24,15 @@
 #     unexplained): frequency_shift_hz disc 5ND -120 Hz (3528 -> ~3400 Hz) and disc 4ND -355 Hz (~2760 ->
 #     ~2405 Hz; a far larger relative offset, 13 % vs 3.4 %, that no effect of the engine gives);
 #     pressure_loss_bar 0.2 (seal/guide-pin friction: line pressure above contact pressure); speed bands
-#     36-100 rpm (peak 55) and 250-420 rpm (peak 338, with the window 0.4 bar lower there, Fig. 5.4):
+#     36-200 rpm (peak 55) and 250-420 rpm (peak 338, with the window 0.4 bar lower there, Fig. 5.4), and a
+#     friction-velocity term (speed_growth_per_s: -7.5 1/s at 60-80 rpm, -14 at 90, -20 at 100-200 rpm) that
+#     keeps squeal above 50 rpm to the window's centre (3.5-4.0 bar) and ends it by 100 rpm, as the thesis's
+#     events thin out there (Fig. 5.7: more than half at 40-50 rpm, few at 60-85, none above 90):
 #     the engine has no speed dependence, the bench squealed only at some speeds; growth_scale 4 and
 #     growth_offset 7 1/s (what the reduced model's real parts grow into on the bench);
-#   * result: squeal 3397-3410 Hz at 3.3-4.4 bar, 40-90 rpm (10/10 applications at 3.3-4.4 bar / 50 rpm, 91-96 dB;
-#     0/10 at 3.0 bar, 5/10 weak at 4.6 bar from the ramp's pass through the window; 0/10 at 30, 100, 150,
-#     240 rpm), at 3.5 bar / 338 rpm, 2404-2437 Hz in about 20 % of applications at 3.7-4.2 bar; the 6800 Hz
+#   * result: squeal 3397-3410 Hz at 3.3-4.4 bar, 40-50 rpm, and at 3.5-4.0 bar, 60-90 rpm (10/10 applications
+#     at 3.3-4.4 bar / 50 rpm, 91-96 dB; 0/10 at 3.0 bar, 5/10 weak at 4.6 bar from the ramp's pass through the
+#     window; 0/10 at 30, 100, 150, 240 rpm), at 3.5 bar / 338 rpm, 2404-2437 Hz in about 20 % of applications at 3.7-4.2 bar; the 6800 Hz
 #     tone is the limit cycle's 2nd harmonic (plant acoustics), not a mode.
 # model: instability_map = the configured windows at the end (stand-in and fallback; no CEA needed)
 #        auto            = cea_engine when cea_predictor.engine imports, else instability_map
@@ -41,6 +44,8 @@ model: cea_engine
 # against the bench: a scale and a threshold of what grows into an audible limit cycle); then the bench terms:
 # pressure_loss_bar (seal/guide-pin friction: the contact sees line pressure minus this), speed_windows_rpm
 # (friction-driven growth only in sliding-speed bands, [low, peak, high]; the engine has no speed dependence),
+# speed_growth_per_s (added to the friction-driven growth inside a band: [[rpm, 1/s], ...], linear between the
+# points, 0 outside their range; negative where the friction's negative damping fades with sliding speed),
 # frequency_shift_hz (per label prefix: the real parts' frequencies, unexplained by any candidate effect).
 cea_engine:
   mu: 0.4
@@ -54,7 +59,8 @@ cea_engine:
   growth_offset_per_s: 7.0        # modes with real part < 1.75 1/s stay below the limit-cycle threshold
   frequency_limit_hz: 10000.0
   pressure_loss_bar: 0.2
-  speed_windows_rpm: [[36, 55, 100], [250, 338, 420, -0.4]]   # [low, peak, high(, extra pressure loss bar)]
+  speed_windows_rpm: [[36, 55, 200], [250, 338, 420, -0.4]]   # [low, peak, high(, extra pressure loss bar)]
+  speed_growth_per_s: [[50, 0.0], [60, -7.5], [80, -7.5], [90, -14.0], [100, -20.0], [200, -20.0]]  # [rpm, 1/s]
   speed_damping_per_s: 10.0
   frequency_shift_hz: {disc 5ND: -120.0, disc 4ND: -355.0}
   effects:                        # parameter values in the units of cea_predictor.effects.EFFECTS

@@ -35,6 +35,7 @@ def _files(tmp: Path) -> dict[str, Path]:
         'binary': tmp / 'binary.yaml',
         'binary_csv': tmp / 'measured' / 'events.csv',
         'text': tmp / 'truth.txt',
+        'bad_truth': tmp / 'bad_truth.yaml',
         'taken_file': tmp / 'taken.txt',
         'taken_dir': tmp / 'taken_dir',
         'a_file': tmp / 'a_file',
@@ -47,6 +48,7 @@ def _files(tmp: Path) -> dict[str, Path]:
     f['binary_csv'].write_bytes(BINARY)  # beside a good runs.csv
     (f['binary_csv'].parent / 'runs.csv').write_text(','.join(RUN_COLUMNS) + '\n')
     f['text'].write_text('this is a note, not a truth file\n')
+    f['bad_truth'].write_text('model: cea_engine\ncea_engine:\n  speed_growth_per_s: [[60, -7.5], [50, 0]]\n')
     f['taken_file'].write_text('keep me\n')
     f['taken_dir'].mkdir()
     (f['taken_dir'] / 'keep.txt').write_text('keep me\n')
@@ -111,6 +113,20 @@ CASES: dict[str, Case] = {
         lambda f: ['sim', 'campaign', '--matrix', DEMO_MATRIX, '--level=plant', '--truth', str(f['binary']), *_out(f)],
         2,
         lambda f: 'not a text truth file',
+    ),
+    'sim campaign --level plant --truth with speeds descending': (
+        lambda f: [
+            'sim',
+            'campaign',
+            '--matrix',
+            DEMO_MATRIX,
+            '--level=plant',
+            '--truth',
+            str(f['bad_truth']),
+            *_out(f),
+        ],
+        2,
+        lambda f: f'{f["bad_truth"]}: cea_engine.speed_growth_per_s entry [50, 0] must be [rpm, growth 1/s]',
     ),
     'play --rate inf': (
         lambda f: ['play', str(f['taken_dir']), '--rate', 'inf'],

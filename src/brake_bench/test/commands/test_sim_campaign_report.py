@@ -60,3 +60,33 @@ def test_thesis_campaign_report_shows_the_squeal_window(tmp_path: Path) -> None:
     assert all(3.3 <= p <= 4.3 for p, _ in squealing)
     window = [s for (p, v), (_, s) in cells.items() if 3.3 <= p <= 4.3 and 40 <= v <= 60]
     assert sum(window) / len(window) >= 0.5
+
+
+def test_thesis_campaign_on_the_plant_shows_the_window_in_pressure_and_speed(tmp_path: Path) -> None:
+    """On the simulated plant the window shows along both axes: 3.3-4.3 bar and 40-60 rpm (thesis Figs. 5.5-5.7).
+
+    Squeal only at 3.3-4.3 bar and 40-90 rpm; nearly every cell of 3.3-4.3 bar x 40-60 rpm squeals, at most half of
+    those pressures at 70-90 rpm do; more than half of the squealing applications run at 40-50 rpm.
+    """
+    out = tmp_path / 'plant'
+    matrix = config_path('matrices', 'thesis_campaign.yaml')
+    truth = config_path('sim', 'truth.yaml')
+    argv = ['sim', 'campaign', '--matrix', str(matrix), '--truth', str(truth), '--level', 'plant', '--out', str(out)]
+    assert main(argv) == 0
+    page = MatrixCells()
+    page.feed((out / 'report.html').read_text())
+    cells = page.cells
+    assert len(cells) == 63 and all(n == 1 for n, _ in cells.values())
+    squealing = [(p, v) for (p, v), (_, s) in cells.items() if s]
+    assert all(3.3 <= p <= 4.3 and 40 <= v <= 90 for p, v in squealing)
+
+    def share(pressures: tuple[float, float], speeds: tuple[float, float]) -> float:
+        inside = [
+            s for (p, v), (_, s) in cells.items() if pressures[0] <= p <= pressures[1] and speeds[0] <= v <= speeds[1]
+        ]
+        return sum(inside) / len(inside)
+
+    assert share((3.3, 4.3), (40, 60)) >= 0.85
+    assert share((3.3, 4.3), (70, 90)) <= 0.5
+    assert share((3.0, 3.0), (35, 90)) == share((4.6, 4.6), (35, 90)) == share((3.0, 4.6), (35, 35)) == 0.0
+    assert sum(1 for _, v in squealing if 40 <= v <= 50) > len(squealing) / 2

@@ -7,6 +7,7 @@ and a fallback when the engine is absent). Both come from config/sim/truth.yaml.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -155,7 +156,10 @@ class CeaTruth:
     configured (all off by default): `pressure_loss_bar` (piston-seal and guide-pin friction: the contact sees
     the line pressure less this), `speed_windows_rpm` (friction-driven growth only in sliding-speed bands, as
     stick-slip friction does: positive growth scaled by the window margin, stable outside; an optional 4th value
-    adds a pressure loss [bar] in that band, negative = the window lies lower at that speed), and
+    adds a pressure loss [bar] in that band, negative = the window lies lower at that speed),
+    `speed_growth_per_s` (the friction-velocity term: [[rpm, 1/s], ...] added to the friction-driven growth inside
+    a band, linear between the points and 0 outside their speed range; negative values narrow the pressure window
+    where the friction's negative damping fades, as the thesis's squeal thins out above 50 rpm), and
     `frequency_shift_hz` (per label prefix, e.g. the real disc's mode lower than the FE disc's).
 
     An optional `occasional` mode stands for the pads of another kind fitted in some applications: the most
@@ -182,6 +186,7 @@ class CeaTruth:
         pressure_loss_bar: float = 0.0,
         speed_windows_rpm: Sequence[Sequence[float]] | None = None,
         speed_damping_per_s: float = 10.0,
+        speed_growth_per_s: Sequence[Sequence[float]] | None = None,
         frequency_shift_hz: Mapping[str, float] | None = None,
         method: str = 'modal',
         pressure_step_bar: float = 0.0,
@@ -233,6 +238,7 @@ class CeaTruth:
                 )
                 raise DriverError(msg)
         self.speed_damping_per_s = speed_damping_per_s
+        self.speed_growth = _speed_growth_table(speed_growth_per_s)
         self.frequency_shift_hz = {str(k): float(v) for k, v in (frequency_shift_hz or {}).items()}
         if method not in ('auto', 'exact', 'modal'):
             msg = f'cea_engine.method = {method!r} is unknown (known: auto, exact, modal)'
@@ -433,6 +439,7 @@ class CeaTruth:
             margin, band_loss = max(
                 (_window(speed_rpm, *w[:3]), w[3] if len(w) > 3 else 0.0) for w in self.speed_windows
             )
+        added = _interpolate(self.speed_growth, speed_rpm)
         frequencies, real_parts, labels, _ = self._interpolated(
             pressure_bar - self.pressure_loss_bar - band_loss, speed_rpm, disc_temperature_c
         )
@@ -442,14 +449,42 @@ class CeaTruth:
             zip(frequencies, real_parts, labels, self._reference_shares, strict=True)
         ):
             growth = self.growth_scale * real - self.growth_offset_per_s
-            if growth > 0.0:  # friction-driven: scaled inside the speed bands, damped outside
-                growth = growth * margin if margin > 0.0 else margin * self.speed_damping_per_s
+            if growth > 0.0:  # friction-driven: scaled inside the speed bands (plus the speed term), damped outside
+                growth = growth * margin + added if margin > 0.0 else margin * self.speed_damping_per_s
             shift = next((v for k, v in self.frequency_shift_hz.items() if label.startswith(k)), 0.0)
             occurrence = 1.0
             if i >= n_base and self.occasional is not None:
                 occurrence = float(self.occasional['occurrence_probability'])
             out.append(TruthMode(freq + shift, float(growth), label, share, occurrence))
         return tuple(out)
+
+
+def _speed_growth_table(points: Sequence[Sequence[float]] | None) -> tuple[tuple[float, float], ...]:
+    """The [[rpm, 1/s], ...] table of `speed_growth_per_s`, checked: pairs of finite numbers, speeds ascending."""
+    table: list[tuple[float, float]] = []
+    for point in points or []:
+        try:
+            rpm, growth = (float(v) for v in point)
+        except (TypeError, ValueError):
+            rpm = growth = math.nan
+        if not (math.isfinite(rpm) and math.isfinite(growth)) or (table and rpm <= table[-1][0]):
+            msg = (
+                f'cea_engine.speed_growth_per_s entry {point!r} must be [rpm, growth 1/s], '
+                'finite numbers with the speeds ascending'
+            )
+            raise DriverError(msg)
+        table.append((rpm, growth))
+    return tuple(table)
+
+
+def _interpolate(table: Sequence[tuple[float, float]], x: float) -> float:
+    """Linear between the table's points, 0 outside their range (an empty table is 0 everywhere)."""
+    if not table or not table[0][0] <= x <= table[-1][0]:
+        return 0.0
+    for (x0, y0), (x1, y1) in itertools.pairwise(table):
+        if x <= x1:
+            return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    return table[-1][1]
 
 
 def default_truth_path() -> Path:
@@ -496,7 +531,11 @@ def load_truth(path: str | Path | None = None, model: str | None = None) -> Trut
     if not isinstance(data, dict):
         msg = f'{path}: a truth file is a mapping (cea_engine:, instability_map:), got {type(data).__name__}'
         raise DriverError(msg)
-    return truth_from_mapping(data, model)
+    try:
+        return truth_from_mapping(data, model)
+    except DriverError as exc:
+        msg = f'{path}: {exc}'
+        raise DriverError(msg) from exc
 
 
 __all__ = ['CeaTruth', 'InstabilityMap', 'MapMode', 'TruthMode', 'TruthModel', 'load_truth']

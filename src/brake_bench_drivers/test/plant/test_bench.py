@@ -46,9 +46,9 @@ def test_event_level_matches_signal_level() -> None:
     assert fast.audio_v is None
 
 
-@pytest.mark.parametrize(('pressure_bar', 'speed_rpm'), [(3.5, 45.0), (3.9, 50.0), (4.2, 80.0)])
+@pytest.mark.parametrize(('pressure_bar', 'speed_rpm'), [(3.5, 45.0), (3.9, 50.0), (4.2, 50.0), (4.0, 80.0)])
 def test_squeals_near_3400_hz_inside_thesis_window(pressure_bar: float, speed_rpm: float) -> None:
-    """Inside 3.3-4.3 bar / 40-90 rpm the microphone shows a tone near 3.4 kHz, loud and prominent."""
+    """Inside 3.3-4.3 bar / 40-50 rpm, and 3.5-4.0 bar up to 85 rpm, the mic shows a loud, prominent ~3.4 kHz tone."""
     result = run_application(_bench(1), pressure_bar, speed_rpm, hold_s=3.0, render=True)
     assert result.squeal
     audio_pa = microphone().to_units(result.audio_v)

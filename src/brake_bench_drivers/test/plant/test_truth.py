@@ -212,6 +212,44 @@ def test_cea_truth_speed_band_pressure_loss() -> None:
         CeaTruth({}, speed_windows_rpm=[[30, 50, 90, 0.1, 2.0]])
 
 
+def test_cea_truth_speed_growth_is_added_inside_the_bands() -> None:
+    """speed_growth_per_s adds its interpolated growth to the friction-driven modes, 0 outside its speed range."""
+    pytest.importorskip('cea_predictor.engine')
+    from brake_bench_drivers.plant.truth import CeaTruth
+
+    band = [[30, 50, 200], [250, 338, 420]]
+    plain = CeaTruth({}, speed_windows_rpm=band)
+    added = CeaTruth({}, speed_windows_rpm=band, speed_growth_per_s=[[50, 0.0], [60, -4.0], [100, -20.0]])
+    for speed, extra in ((45.0, 0.0), (50.0, 0.0), (55.0, -2.0), (60.0, -4.0), (80.0, -12.0), (338.0, 0.0)):
+        ref, got = plain.modes(4.0, speed, 35.0), added.modes(4.0, speed, 35.0)
+        unstable = [(r, g) for r, g in zip(ref, got, strict=True) if r.growth_per_s > 0.0]
+        assert unstable, speed
+        for r, g in unstable:
+            assert g.growth_per_s == pytest.approx(r.growth_per_s + extra)
+        for r, g in zip(ref, got, strict=True):
+            if r.growth_per_s <= 0.0:  # stable modes stay as they are
+                assert g.growth_per_s == r.growth_per_s
+    for bad in ([[60, -1.0], [50, 0.0]], [[50]], [[50, 'fast']], [[50, float('nan')]]):
+        with pytest.raises(DriverError, match='speed_growth_per_s'):
+            CeaTruth({}, speed_growth_per_s=bad)
+
+
+def test_default_truth_narrows_the_pressure_window_above_50_rpm() -> None:
+    """The thesis's squeal thins out with speed: 3.3-4.3 bar at 40-50 rpm, only 3.5-4.0 bar at 60-85, none at 100."""
+    pytest.importorskip('cea_predictor.engine')
+    truth = load_truth()
+
+    def growth(p: float, v: float) -> float:
+        return max(m.growth_per_s for m in truth.modes(p, v, 35.0) if m.label == 'disc 5ND')
+
+    for v in (40.0, 45.0, 50.0):
+        assert all(growth(p, v) > 2.0 for p in (3.3, 3.5, 3.8, 4.0, 4.3))
+    for v in (60.0, 70.0, 80.0):
+        assert all(growth(p, v) > 5.0 for p in (3.5, 3.8, 4.0))  # the demo's 4.0 bar / 80 rpm squeals
+        assert all(growth(p, v) < 1.0 for p in (3.3, 4.3))
+    assert max(growth(p, 100.0) for p in (3.3, 3.5, 3.7, 3.8, 4.0, 4.3)) < 0.0
+
+
 def test_default_truth_is_the_engine_and_makes_the_thesis_gap() -> None:
     """Default truth = engine + effects: 5ND near 3400 Hz unstable at 3.9 bar / 50 rpm, 7 -> 2 unstable modes.
 
