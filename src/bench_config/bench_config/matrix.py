@@ -139,6 +139,25 @@ class MatrixStep:
     label: str = ''
     disc_temperature_c: float | None = None  # disc temperature to condition to before the application [degC]
     repeat: int = 0  # which repetition of its cell this application is (0 = first)
+    file_step: int | None = None  # position in the file's `steps` list (None: a grid point)
+    grid_point: tuple[int, int, int | None] | None = None  # (pressures_bar, speeds_rpm, temperatures_c) positions
+
+    def field(self, key: str) -> str:
+        """Where the file writes `key` of this step, for messages (steps as written: repeats do not count).
+
+        `steps[3].pressure_bar` for an entry of `steps`; for a grid row `grid.pressures_bar[1] (grid point 4 bar,
+        80 rpm)`, its timing keys as `defaults.<key>` (a grid row's timing comes from `defaults`).
+        """
+        if self.grid_point is None:
+            return f'steps[{self.file_step if self.file_step is not None else self.index}].{key}'
+        i, j, k = self.grid_point
+        named = {'pressure_bar': f'grid.pressures_bar[{i}]', 'speed_rpm': f'grid.speeds_rpm[{j}]'}
+        if k is not None:
+            named['disc_temperature_c'] = f'grid.temperatures_c[{k}]'
+        point = f'{self.pressure_bar:g} bar, {self.speed_rpm:g} rpm'
+        if self.disc_temperature_c is not None:
+            point += f', {self.disc_temperature_c:g} degC'
+        return f'{named.get(key, f"defaults.{key}")} (grid point {point})'
 
     @property
     def is_ramp(self) -> bool:
@@ -283,7 +302,7 @@ class _Cell:
 
 
 def _step(raw: Any, index: int, defaults: StepTiming, repeats: int, where: str) -> _Cell:
-    """Validate one entry of `steps`."""
+    """Validate entry `index` of the file's `steps` list; messages name the file and that position."""
     sw = f'steps[{index}]'
     if not isinstance(raw, Mapping):
         msg = f'{where}: {sw} must be a mapping, got {_show(raw)}'
@@ -292,11 +311,11 @@ def _step(raw: Any, index: int, defaults: StepTiming, repeats: int, where: str) 
     if 'speed_rpm' not in raw:
         msg = f'{where}: {sw}.speed_rpm is missing'
         raise BenchError(msg)
-    speed = _number(raw['speed_rpm'], f'{sw}.speed_rpm')
+    speed = _number(raw['speed_rpm'], f'{where}: {sw}.speed_rpm')
     if speed < 0.0:
         msg = f'{where}: {sw}.speed_rpm must be >= 0, got {speed:g}'
         raise BenchError(msg)
-    ramp = _ramp(raw['ramp'], f'{sw}.ramp') if 'ramp' in raw else None
+    ramp = _ramp(raw['ramp'], f'{where}: {sw}.ramp') if 'ramp' in raw else None
     if ramp is not None and 'pressure_bar' in raw:
         msg = f'{where}: {sw} gives both pressure_bar and ramp; give one'
         raise BenchError(msg)
@@ -304,7 +323,7 @@ def _step(raw: Any, index: int, defaults: StepTiming, repeats: int, where: str) 
         if 'pressure_bar' not in raw:
             msg = f'{where}: {sw}.pressure_bar is missing (or give a ramp)'
             raise BenchError(msg)
-        pressure = _number(raw['pressure_bar'], f'{sw}.pressure_bar')
+        pressure = _number(raw['pressure_bar'], f'{where}: {sw}.pressure_bar')
         if pressure <= 0.0:
             msg = f'{where}: {sw}.pressure_bar must be > 0, got {pressure:g}'
             raise BenchError(msg)
@@ -316,17 +335,18 @@ def _step(raw: Any, index: int, defaults: StepTiming, repeats: int, where: str) 
         raise BenchError(msg)
     temperature = raw.get('disc_temperature_c')
     if temperature is not None:
-        temperature = _number(temperature, f'{sw}.disc_temperature_c')
+        temperature = _number(temperature, f'{where}: {sw}.disc_temperature_c')
     step = MatrixStep(
         index=index,
         speed_rpm=speed,
         pressure_bar=pressure,
-        timing=_timing(defaults, raw, sw),
+        timing=_timing(defaults, raw, f'{where}: {sw}'),
         ramp=ramp,
         label=label,
         disc_temperature_c=temperature,
+        file_step=index,
     )
-    return _Cell(step, _count(raw.get('repeats', repeats), f'{sw}.repeats'))
+    return _Cell(step, _count(raw.get('repeats', repeats), f'{where}: {sw}.repeats'))
 
 
 def _grid(grid: Any, defaults: StepTiming, repeats: int, bounds: MatrixBounds, where: str) -> list[_Cell]:
@@ -337,13 +357,21 @@ def _grid(grid: Any, defaults: StepTiming, repeats: int, bounds: MatrixBounds, w
     if not isinstance(grid, Mapping):
         msg = f'{where}: grid must be a mapping with pressures_bar and speeds_rpm, got {_show(grid)}'
         raise BenchError(msg)
-    _unknown(grid, _GRID_KEYS, 'grid')
-    pressures = _number_list(grid.get('pressures_bar'), 'grid.pressures_bar')
-    speeds = _number_list(grid.get('speeds_rpm'), 'grid.speeds_rpm')
+    _unknown(grid, _GRID_KEYS, f'{where}: grid')
+    pressures = _number_list(grid.get('pressures_bar'), f'{where}: grid.pressures_bar')
+    speeds = _number_list(grid.get('speeds_rpm'), f'{where}: grid.speeds_rpm')
     temperatures: list[float | None] = [None]
     if grid.get('temperatures_c') is not None:
-        temperatures = list(_number_list(grid['temperatures_c'], 'grid.temperatures_c'))
-    reps = _count(grid.get('repeats', repeats), 'grid.repeats')
+        temperatures = list(_number_list(grid['temperatures_c'], f'{where}: grid.temperatures_c'))
+    for i, p in enumerate(pressures):
+        if p <= 0.0:
+            msg = f'{where}: grid.pressures_bar[{i}] must be > 0, got {p:g}'
+            raise BenchError(msg)
+    for j, v in enumerate(speeds):
+        if v < 0.0:
+            msg = f'{where}: grid.speeds_rpm[{j}] must be >= 0, got {v:g}'
+            raise BenchError(msg)
+    reps = _count(grid.get('repeats', repeats), f'{where}: grid.repeats')
     count = len(pressures) * len(speeds) * len(temperatures) * reps
     if count > bounds.max_steps:
         msg = (
@@ -351,13 +379,23 @@ def _grid(grid: Any, defaults: StepTiming, repeats: int, bounds: MatrixBounds, w
             f'temperatures x {reps} repeats = {count} brake applications, more than the bound {bounds.max_steps}'
         )
         raise BenchError(msg)
-    cells: list[_Cell] = []
-    for t in temperatures:
-        for p in pressures:
-            for v in sorted(speeds, reverse=True):
-                raw = {'pressure_bar': p, 'speed_rpm': v, 'disc_temperature_c': t}
-                cells.append(_step(raw, len(cells), defaults, reps, where))
-    return cells
+    by_speed = sorted(range(len(speeds)), key=lambda j: -speeds[j])  # speed decreasing, ties in file order
+    return [
+        _Cell(
+            MatrixStep(
+                index=0,
+                speed_rpm=speeds[j],
+                pressure_bar=p,
+                timing=defaults,
+                disc_temperature_c=t,
+                grid_point=(i, j, None if t is None else k),
+            ),
+            reps,
+        )
+        for k, t in enumerate(temperatures)
+        for i, p in enumerate(pressures)
+        for j in by_speed
+    ]
 
 
 def parse_matrix(data: Any, source: str = '', bounds: MatrixBounds | None = None) -> TestMatrix:
@@ -385,8 +423,8 @@ def parse_matrix(data: Any, source: str = '', bounds: MatrixBounds | None = None
         msg = f'{where}: defaults must be a mapping, got {_show(defaults_raw)}'
         raise BenchError(msg)
     _unknown(defaults_raw, set(_TIMING_KEYS), f'{where}: defaults')
-    defaults = _timing(StepTiming(), defaults_raw, 'defaults')
-    repeats = _count(data.get('repeats', 1), 'repeats')
+    defaults = _timing(StepTiming(), defaults_raw, f'{where}: defaults')
+    repeats = _count(data.get('repeats', 1), f'{where}: repeats')
 
     cells: list[_Cell] = []
     if 'grid' in data:

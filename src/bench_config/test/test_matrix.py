@@ -227,3 +227,57 @@ def test_gap_validation_matrix_parses() -> None:
     matrix = read_matrix_file(CONFIG / 'gap' / 'validation_matrix.yaml')
     assert len(matrix.steps) == 90
     assert {s.disc_temperature_c for s in matrix.steps} == {30.0, 60.0, 90.0}
+
+
+def test_errors_name_the_step_as_written_in_the_file_not_as_expanded() -> None:
+    """A grid and repeats before a step do not shift its number; a grid row is named by its grid point."""
+    data = {
+        'name': 'm',
+        'grid': {'pressures_bar': [3.0, 4.0], 'speeds_rpm': [40, 80], 'repeats': 2},
+        'steps': [{'speed_rpm': 45, 'pressure_bar': 4, 'repeats': 3}, {'speed_rpm': 45, 'pressure_bar': -2}],
+    }
+    with pytest.raises(BenchError) as info:
+        parse_matrix(data, source='m.yaml')
+    assert str(info.value) == 'm.yaml: steps[1].pressure_bar must be > 0, got -2'
+    data['steps'][1]['pressure_bar'] = 'x'
+    with pytest.raises(BenchError, match=r"^m\.yaml: steps\[1\]\.pressure_bar must be a number, got 'x'$"):
+        parse_matrix(data, source='m.yaml')
+    data['steps'][1]['pressure_bar'] = 9.0
+    matrix = parse_matrix(data, source='m.yaml')
+    assert len(matrix.steps) == 8 + 3 + 1
+    assert [s.field('pressure_bar') for s in matrix.steps[8:]] == ['steps[0].pressure_bar'] * 3 + [
+        'steps[1].pressure_bar'
+    ]
+    assert matrix.steps[2].field('pressure_bar') == 'grid.pressures_bar[0] (grid point 3 bar, 40 rpm)'
+    assert matrix.steps[4].field('speed_rpm') == 'grid.speeds_rpm[1] (grid point 4 bar, 80 rpm)'
+    assert matrix.steps[4].field('hold_s') == 'defaults.hold_s (grid point 4 bar, 80 rpm)'
+
+
+@pytest.mark.parametrize(
+    ('grid', 'message'),
+    [
+        ({'pressures_bar': [3.0, 0.0], 'speeds_rpm': [40]}, 'g.yaml: grid.pressures_bar[1] must be > 0, got 0'),
+        ({'pressures_bar': [3.0], 'speeds_rpm': [90, -5]}, 'g.yaml: grid.speeds_rpm[1] must be >= 0, got -5'),
+        ({'pressures_bar': [3.0, 'x'], 'speeds_rpm': [40]}, "g.yaml: grid.pressures_bar[1] must be a number, got 'x'"),
+    ],
+)
+def test_a_bad_grid_value_is_named_by_its_place_in_the_grid(grid: dict[str, object], message: str) -> None:
+    """A grid value at fault is named grid.<list>[k], never as one of the steps it expands into."""
+    with pytest.raises(BenchError) as info:
+        parse_matrix({'name': 'g', 'grid': grid}, source='g.yaml')
+    assert str(info.value) == message
+
+
+def test_grid_points_remember_where_they_come_from() -> None:
+    """Temperature is named too when the grid has temperatures; the order stays temperature, pressure, speed down."""
+    grid = {'pressures_bar': [3.0], 'speeds_rpm': [40, 80, 60], 'temperatures_c': [30, 90]}
+    matrix = parse_matrix({'name': 'g', 'grid': grid})
+    assert [s.grid_point for s in matrix.steps] == [
+        (0, 1, 0),
+        (0, 2, 0),
+        (0, 0, 0),
+        (0, 1, 1),
+        (0, 2, 1),
+        (0, 0, 1),
+    ]
+    assert matrix.steps[3].field('disc_temperature_c') == 'grid.temperatures_c[1] (grid point 3 bar, 80 rpm, 90 degC)'

@@ -422,25 +422,25 @@ class BenchController(Node):
         for step in matrix.steps:
             if step.pressure_bar > self.limits.max_pressure_bar:
                 msg = (
-                    f'{matrix.source}: steps[{step.index}].pressure_bar {step.pressure_bar:g} bar exceeds the '
+                    f'{matrix.source}: {step.field("pressure_bar")} {step.pressure_bar:g} bar exceeds the '
                     f'over-pressure limit {self.limits.max_pressure_bar:g} bar'
                 )
                 raise BenchError(msg)
             if step.speed_rpm > self.limits.max_speed_rpm:
                 msg = (
-                    f'{matrix.source}: steps[{step.index}].speed_rpm {step.speed_rpm:g} rpm exceeds the '
+                    f'{matrix.source}: {step.field("speed_rpm")} {step.speed_rpm:g} rpm exceeds the '
                     f'over-speed limit {self.limits.max_speed_rpm:g} rpm'
                 )
                 raise BenchError(msg)
             if step.disc_temperature_c is not None:
                 msg = (
-                    f'{matrix.source}: steps[{step.index}].disc_temperature_c {step.disc_temperature_c:g} degC: '
+                    f'{matrix.source}: {step.field("disc_temperature_c")} {step.disc_temperature_c:g} degC: '
                     'this controller cannot condition the disc to a temperature (a simulated campaign can)'
                 )
                 raise BenchError(msg)
             if step.timing.cool_below_c >= self.limits.max_temperature_c:
                 msg = (
-                    f'{matrix.source}: steps[{step.index}].cool_below_c {step.timing.cool_below_c:g} degC is not '
+                    f'{matrix.source}: {step.field("cool_below_c")} {step.timing.cool_below_c:g} degC is not '
                     f'below the over-temperature limit {self.limits.max_temperature_c:g} degC'
                 )
                 raise BenchError(msg)

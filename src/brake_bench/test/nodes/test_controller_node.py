@@ -172,6 +172,18 @@ def test_second_start_refused_stop_always_accepted(ros, controller, plant, tmp_p
             'steps[0].pressure_bar must be > 0, got -1',
         ),
         ({'name': 'x', 'steps': [{'speed_rpm': 500, 'pressure_bar': 4.0}]}, 'exceeds the over-speed limit 400 rpm'),
+        (  # named as written in the file: the repeats and the grid before it do not shift the step's number
+            {
+                'name': 'x',
+                'grid': {'pressures_bar': [4.0], 'speeds_rpm': [45, 60]},
+                'steps': [{'speed_rpm': 45, 'pressure_bar': 4.0, 'repeats': 3}, {'speed_rpm': 45, 'pressure_bar': 9.0}],
+            },
+            'steps[1].pressure_bar 9 bar exceeds the over-pressure limit 8 bar',
+        ),
+        (
+            {'name': 'x', 'repeats': 2, 'grid': {'pressures_bar': [4.0, 9.0], 'speeds_rpm': [45, 60]}},
+            'grid.pressures_bar[1] (grid point 9 bar, 60 rpm) 9 bar exceeds the over-pressure limit 8 bar',
+        ),
     ],
 )
 def test_bad_matrix_refused_and_nothing_changes(
