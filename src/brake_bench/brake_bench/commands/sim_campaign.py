@@ -2,7 +2,9 @@
 
 Three levels: `event` (the gap package's event-level simulator over the CEA engine: fastest), `plant`
 (the simulated bench plant of brake_bench_drivers, its ground-truth tones), `signal` (the plant renders
-the microphone in volts, calibrated to Pa, and the real squeal detector finds the events).
+the microphone in volts, calibrated to Pa, and the real squeal detector finds the events). At signal level
+the plant runs the applications in order here (one disc, one thermal history) and the detector's work on each
+application's signal, independent of the others, runs as Dask tasks (`brake_bench.batch`: --workers, --scheduler).
 Registered by `brake_bench.commands.sim` as its `campaign` action: `add_arguments(parser)` and `run(args)`.
 """
 
@@ -52,6 +54,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=5.0,
         help='pressure hold per application at plant/signal level (default: %(default)s)',
     )
+    from brake_bench.batch import add_batch_arguments
+
+    add_batch_arguments(parser)  # signal level: where the detector runs on each application's signal
 
 
 def parse_effects(text: str) -> dict[str, float]:
@@ -78,22 +83,28 @@ def run(args: argparse.Namespace) -> int:
     """Simulate and write the tables; 2 on bad input."""
     import json
 
+    from brake_bench.batch import Batch, BatchOptions, batch_options
     from brake_bench.commands.analyze import check_out_dir
     from gap_diagnosis.inputs import write_events_csv, write_runs_csv
     from gap_diagnosis.simulation.campaign import load_matrix
     from gap_diagnosis.simulation.levels import simulate_at_level, with_repeats
 
+    options = batch_options(args)  # refuses --workers 0 before any work
     check_out_dir(args.out)
     steps = with_repeats(load_matrix(args.matrix), args.repeats)
-    sim = simulate_at_level(
-        steps,
-        args.level,
-        parse_effects(args.effects),
-        truth_file=args.truth,
-        seed=args.seed,
-        hold_s=args.hold_s,
-        model=args.model,
-    )
+    if args.level != 'signal':  # event and plant level have no independent pieces worth a cluster
+        options = BatchOptions(workers=1)
+    with Batch(options.for_tasks(sum(s.repeats for s in steps))) as batch:
+        sim = simulate_at_level(
+            steps,
+            args.level,
+            parse_effects(args.effects),
+            truth_file=args.truth,
+            seed=args.seed,
+            hold_s=args.hold_s,
+            model=args.model,
+            map_stream=batch.map_stream,
+        )
     campaign, truth, mu = sim.campaign, sim.truth_effects, sim.mu
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)

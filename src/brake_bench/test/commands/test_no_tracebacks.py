@@ -128,6 +128,11 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'{f["bad_truth"]}: cea_engine.speed_growth_per_s entry [50, 0] must be [rpm, growth 1/s]',
     ),
+    'sim campaign --workers 0': (
+        lambda f: ['sim', 'campaign', '--matrix', DEMO_MATRIX, '--level=signal', '--workers', '0', *_out(f)],
+        2,
+        lambda f: '--workers 0: the number of workers must be >= 1',
+    ),
     'play --rate inf': (
         lambda f: ['play', str(f['taken_dir']), '--rate', 'inf'],
         2,

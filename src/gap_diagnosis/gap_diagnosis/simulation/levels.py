@@ -10,10 +10,14 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from gap_diagnosis.errors import GapError
 from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.simulation.campaign import BenchModel, MatrixStep, simulate_campaign, truth_from_file
+
+if TYPE_CHECKING:
+    from gap_diagnosis.simulation.plant import MapStream
 
 LEVELS = ('event', 'plant', 'signal')
 
@@ -41,10 +45,12 @@ def simulate_at_level(
     seed: int = 0,
     hold_s: float = 5.0,
     model: Path | None = None,
+    map_stream: MapStream | None = None,
 ) -> SimulatedCampaign:
     """Simulate the matrix at `level` with the truth effects (or the truth file's); a BenchError names bad input.
 
-    `model`: the brake model file of the event-level engine (default: the thesis brake).
+    `model`: the brake model file of the event-level engine (default: the thesis brake). `map_stream`: where the
+    signal level's detector runs on each application (see `plant_campaign`; default: here, in order).
     """
     from gap_diagnosis.prediction import engine_solver
 
@@ -69,5 +75,5 @@ def simulate_at_level(
         from brake_bench_drivers.plant.truth import load_truth
 
         plant_truth = load_truth(truth_file)
-    campaign = plant_campaign(steps, seed=seed, truth=plant_truth, level=level, hold_s=hold_s)
+    campaign = plant_campaign(steps, seed=seed, truth=plant_truth, level=level, hold_s=hold_s, map_stream=map_stream)
     return SimulatedCampaign(campaign, truth, 0.4)

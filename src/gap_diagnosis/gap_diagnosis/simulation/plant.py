@@ -7,10 +7,12 @@ tables `brake-bench analyze` writes, so they enter the diagnosis by the measured
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import yaml
 
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
@@ -23,6 +25,31 @@ if TYPE_CHECKING:
     from brake_bench_drivers.plant.truth import TruthModel
 
 
+@dataclass(frozen=True)
+class SignalPiece:
+    """One simulated application's microphone signal in Pa: an independent piece of work for the detector."""
+
+    pa: np.ndarray
+    sample_rate_hz: float
+    start_s: float
+
+
+def detect_piece(piece: SignalPiece) -> list[Any]:
+    """The squeal detector's events in one application's signal (a module-level task: it runs on batch workers)."""
+    from squeal_detector.detector import detect_samples
+
+    return list(
+        detect_samples(piece.pa, piece.sample_rate_hz, channel='audio', unit='Pa', start_s=piece.start_s).events
+    )
+
+
+MapStream = Callable[[Callable[[SignalPiece], list[Any]], Iterable[SignalPiece]], list[list[Any]]]
+
+
+def _in_order(task: Callable[[SignalPiece], list[Any]], items: Iterable[SignalPiece]) -> list[list[Any]]:
+    return [task(item) for item in items]
+
+
 def plant_campaign(
     steps: Sequence[MatrixStep],
     *,
@@ -31,16 +58,18 @@ def plant_campaign(
     level: str = 'plant',
     hold_s: float = 5.0,
     source: str = 'plant',
+    map_stream: MapStream | None = None,
 ) -> MeasuredCampaign:
     """A campaign on the simulated bench plant: ground-truth tones (plant) or detector events (signal).
 
     Steps run in order on one plant (its disc heats and cools as on the bench); a step's
     disc_temperature_c is not imposed (the plant's thermal model decides). truth: a
     brake_bench_drivers TruthModel (default: the plant's configured truth, config/sim/truth.yaml).
+    map_stream(task, pieces): where the detector runs on each application's signal, results in order
+    (default: here, one after the other; `brake_bench.batch.Batch.map_stream` runs them on Dask workers).
     """
     from brake_bench_drivers.plant import SimulatedBench, run_application
     from squeal_detector.aweighting import a_weighting_db
-    from squeal_detector.detector import detect_samples
 
     if level not in ('plant', 'signal'):
         msg = f"level = {level!r} is not 'plant' or 'signal'"
@@ -49,59 +78,71 @@ def plant_campaign(
     run_id = f'{source}-{seed}'
     runs: list[RecordedStep] = []
     events: list[EventRecord] = []
-    k = 0
-    for step in steps:
-        for _ in range(step.repeats):
-            r = run_application(bench, step.pressure_bar, step.speed_rpm, hold_s, render=level == 'signal')
-            t_meas = bench.read_disc_temperature_c()
-            p_meas, v_meas = r.pressure_bar, r.speed_rpm
-            runs.append(RecordedStep(source, run_id, k, r.start_s, r.end_s, p_meas, v_meas, t_meas))
-            if level == 'plant':
-                for tone in r.tones:
-                    dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
-                    events.append(
-                        EventRecord(
-                            source,
-                            'audio',
-                            tone.onset_s,
-                            tone.end_s,
-                            tone.frequency_hz,
-                            dba,
-                            1,
-                            run_id,
-                            k,
-                            tone.peak_spl_db,
-                            float('nan'),
-                            p_meas,
-                            v_meas,
-                            t_meas,
+
+    def applications() -> Iterator[SignalPiece]:
+        """Run the applications in order; the tones go to events (plant), the signals are yielded (signal)."""
+        k = 0
+        for step in steps:
+            for _ in range(step.repeats):
+                r = run_application(bench, step.pressure_bar, step.speed_rpm, hold_s, render=level == 'signal')
+                t_meas = bench.read_disc_temperature_c()
+                p_meas, v_meas = r.pressure_bar, r.speed_rpm
+                runs.append(RecordedStep(source, run_id, k, r.start_s, r.end_s, p_meas, v_meas, t_meas))
+                if level == 'plant':
+                    for tone in r.tones:
+                        dba = float(tone.peak_spl_db + a_weighting_db(tone.frequency_hz))
+                        events.append(
+                            EventRecord(
+                                source,
+                                'audio',
+                                tone.onset_s,
+                                tone.end_s,
+                                tone.frequency_hz,
+                                dba,
+                                1,
+                                run_id,
+                                k,
+                                tone.peak_spl_db,
+                                float('nan'),
+                                p_meas,
+                                v_meas,
+                                t_meas,
+                            )
                         )
+                else:
+                    if r.audio_v is None:
+                        msg = f'simulated application {k}: rendered without its microphone signal'
+                        raise GapError(msg)
+                    yield SignalPiece(
+                        r.audio_v / bench.config.acoustics.microphone_v_per_pa, r.sample_rate_hz, r.start_s
                     )
-            else:
-                if r.audio_v is None:
-                    msg = f'simulated application {k}: rendered without its microphone signal'
-                    raise GapError(msg)
-                pa = r.audio_v / bench.config.acoustics.microphone_v_per_pa
-                for e in detect_samples(pa, r.sample_rate_hz, channel='audio', unit='Pa', start_s=r.start_s).events:
-                    events.append(
-                        EventRecord(
-                            source,
-                            e.channel,
-                            e.start_s,
-                            e.end_s,
-                            e.frequency_hz,
-                            e.peak_spl_dba,
-                            e.harmonic_order,
-                            run_id,
-                            k,
-                            e.peak_spl_db,
-                            e.prominence_db,
-                            p_meas,
-                            v_meas,
-                            t_meas,
-                        )
-                    )
-            k += 1
+                k += 1
+
+    if level == 'plant':
+        for _ in applications():  # the tones are the events: no signal to detect
+            pass
+        return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
+    detected = (map_stream or _in_order)(detect_piece, applications())
+    for run, found in zip(runs, detected, strict=True):
+        for e in found:
+            events.append(
+                EventRecord(
+                    source,
+                    e.channel,
+                    e.start_s,
+                    e.end_s,
+                    e.frequency_hz,
+                    e.peak_spl_dba,
+                    e.harmonic_order,
+                    run_id,
+                    run.step_index,
+                    e.peak_spl_db,
+                    e.prominence_db,
+                    run.pressure_bar,
+                    run.speed_rpm,
+                    run.disc_temperature_c,
+                )
+            )
     return build_campaign(runs, events, DEFAULT_TOLERANCE_REL)
 
 
