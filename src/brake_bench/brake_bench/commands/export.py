@@ -5,6 +5,8 @@
 (`brake-bench analyze` reads it back), files are named by recording, run, step and frequency, and export.csv
 lists them. Cuts start on the detector's STFT hop grid, so the frames of a cut are those of the recording.
 `--mdf4 FILE`: the whole recording as ASAM MDF 4.10 (every channel in its unit) for asammdf, Vector and Dewesoft tools.
+Progress bars with an ETA on stderr (brake_bench.progress: the analysis, then the files written); none with
+`--quiet` or when stderr is not a terminal.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import argparse
 import csv
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -51,6 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar='MV',
         help='a WAV/FLAC input holds volts of this microphone sensitivity',
     )
+    parser.add_argument('--quiet', action='store_true', help='no progress output (damage and warnings still show)')
 
 
 @dataclass(frozen=True)
@@ -148,8 +151,18 @@ def _write(path: Path, samples: Any, fs: float, flac: bool, info: Mapping[str, s
     return path
 
 
-def export_wav(analysis: Any, signal: Signal, out: Path, channel: str, flac: bool) -> list[Cut]:
-    """Write every application and every squeal event (fundamentals) of the channel; returns what was written."""
+def export_wav(
+    analysis: Any,
+    signal: Signal,
+    out: Path,
+    channel: str,
+    flac: bool,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[Cut]:
+    """Write every application and every squeal event (fundamentals) of the channel; returns what was written.
+
+    progress(written, total) is called after each file.
+    """
     from squeal_detector.offline.outputs import safe_name
     from squeal_detector.offline.runs import event_rows, run_rows
     from squeal_detector.stft import StftPlan
@@ -160,23 +173,30 @@ def export_wav(analysis: Any, signal: Signal, out: Path, channel: str, flac: boo
     cuts: list[Cut] = []
     for folder in ('applications', 'events'):
         (out / folder).mkdir(parents=True, exist_ok=True)
-    for r in run_rows(analysis):
+    runs = run_rows(analysis)
+    events = [row for row in event_rows(analysis) if row.event.channel == channel and row.event.is_squeal]
+    total = len(runs) + len(events)
+
+    def written(cut: Cut) -> None:
+        cuts.append(cut)
+        if progress is not None:
+            progress(len(cuts), total)
+
+    for r in runs:
         run = f'{safe_name(r.run_id)}_' if r.run_id else ''
         name = f'{source}_{run}step{max(r.step_index, 0):03d}{ext}'
         samples, t0, t1 = cut(signal, r.start_s - APPLICATION_MARGIN_S, r.end_s + APPLICATION_MARGIN_S, hop)
         info = {'run_id': r.run_id or '-', 'step_index': str(r.step_index), 'start_s': f'{t0:.4f}'}
         path = _write(out / 'applications' / name, samples, signal.sample_rate_hz, flac, info)
-        cuts.append(Cut(path, 'application', r.run_id, r.step_index, t0, t1))
-    for row in event_rows(analysis):
+        written(Cut(path, 'application', r.run_id, r.step_index, t0, t1))
+    for row in events:
         e = row.event
-        if e.channel != channel or not e.is_squeal:
-            continue
         run = f'{safe_name(row.run_id)}_' if row.run_id else ''
         name = f'{source}_{run}step{max(row.step_index, 0):03d}_{e.frequency_hz:.0f}Hz_e{e.event_id}{ext}'
         samples, t0, t1 = cut(signal, row.start_s - EVENT_MARGIN_S, row.end_s + EVENT_MARGIN_S, hop)
         info = {'run_id': row.run_id or '-', 'step_index': str(row.step_index), 'start_s': f'{t0:.4f}'}
         path = _write(out / 'events' / name, samples, signal.sample_rate_hz, flac, info)
-        cuts.append(Cut(path, 'event', row.run_id, row.step_index, t0, t1, e.frequency_hz, e.peak_spl_dba))
+        written(Cut(path, 'event', row.run_id, row.step_index, t0, t1, e.frequency_hz, e.peak_spl_dba))
     return cuts
 
 
@@ -228,6 +248,7 @@ def run(args: argparse.Namespace) -> int:
     """Export the chosen kind of files; bad input raises BenchError (one line, exit 2)."""
     from brake_bench.commands.analyze import _is_bag, _settings, analyze_bag
     from brake_bench.errors import BenchError
+    from brake_bench.progress import Progress
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
 
     if not args.wav and args.mdf4 is None:
@@ -245,19 +266,27 @@ def run(args: argparse.Namespace) -> int:
         msg = '--wav needs --out DIR, the folder to write'
         raise BenchError(msg)
     settings = _settings(args.config)
-    if is_audio_file(path):
-        analysis = analyze_audio_file(
-            path, settings, channels=(args.channel,), sensitivity_mv_per_pa=args.sensitivity_mv_per_pa
-        )
-        signal = audio_signal(path, 0, args.sensitivity_mv_per_pa)
-    elif _is_bag(path):
-        analysis = analyze_bag(path, settings, quiet=True)
-        signal = bag_signal(path, args.channel)
-    else:
+    audio, bag = is_audio_file(path), _is_bag(path)
+    if not (audio or bag):
         msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
         raise BenchError(msg)
+    with Progress(f'export: analysing {path.name}', 1.0, 'recording', quiet=args.quiet) as bar:
+        if audio:
+            analysis = analyze_audio_file(
+                path,
+                settings,
+                channels=(args.channel,),
+                sensitivity_mv_per_pa=args.sensitivity_mv_per_pa,
+                progress=bar.set,
+            )
+            signal = audio_signal(path, 0, args.sensitivity_mv_per_pa)
+        else:
+            analysis = analyze_bag(path, settings, progress=bar.set, quiet=args.quiet)
+            signal = bag_signal(path, args.channel)
+        bar.set(1.0)
     signal = dataclasses.replace(signal, first_stamp_s=signal.first_stamp_s - analysis.t0_s)
-    cuts = export_wav(analysis, signal, args.out, args.channel, args.flac)
+    with Progress('export: writing', 0, 'file', quiet=args.quiet) as bar:
+        cuts = export_wav(analysis, signal, args.out, args.channel, args.flac, bar.set)
     index = write_index(args.out / 'export.csv', cuts, args.out)
     n_app = sum(1 for c in cuts if c.kind == 'application')
     note = f' ({signal.missing_samples} missing samples written as silence)' if signal.missing_samples else ''

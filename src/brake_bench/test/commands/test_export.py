@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import io
+import sys
 from pathlib import Path
 
 import pytest
@@ -87,3 +89,33 @@ def test_export_without_a_kind_or_input_says_so(tmp_path: Path, capsys: pytest.C
     assert main(['export', str(tmp_path / 'none.mcap'), '--wav', '--out', str(tmp_path / 'x')]) == 2
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 2 and 'no such file' in err[1]
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so a progress bar draws on it."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_export_shows_progress_on_a_terminal_only_and_not_with_quiet(
+    campaign: tuple[Path, Path], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Bars for the analysis and the files written (with their count) on a terminal; --quiet or a pipe: none."""
+    bag, _ = campaign
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, 'stderr', terminal)
+    assert main(['export', str(bag), '--wav', '--out', str(tmp_path / 'a')]) == 0
+    drawn = terminal.getvalue()
+    assert 'export: analysing campaign: 100%' in drawn
+    assert 'export: writing' in drawn and '6/6' in drawn  # 3 applications and 3 events
+    quiet = _Terminal()
+    monkeypatch.setattr(sys, 'stderr', quiet)
+    assert main(['export', str(bag), '--wav', '--out', str(tmp_path / 'b'), '--quiet']) == 0
+    assert quiet.getvalue() == ''
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert main(['export', str(bag), '--wav', '--out', str(tmp_path / 'c')]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ''  # not a terminal: no bar
+    assert captured.out.startswith('wrote 3 application and 3 event files')
