@@ -68,7 +68,7 @@ def test_radiation_limited_hearing_is_answered_as_observation_not_damping():
     # each part of the gap by class: the observation account identified, physics and measurement named apart
     parts = d.answer['by_class']
     assert isinstance(parts, list)
-    assert [p['class'] for p in parts][0] == OBSERVATION and parts[0]['status'] == 'identified'
+    assert parts[0]['class'] == OBSERVATION and parts[0]['status'] == 'identified'
     assert {'physics', MEASUREMENT, 'none'} <= {p['class'] for p in parts}
 
 

@@ -15,14 +15,15 @@ from pathlib import Path
 from typing import Any
 
 from brake_bench_ros.message_types import message_class
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from brake_bench.errors import BenchError
 from brake_bench.recording.runlog import RunLog, write_index
+from brake_bench.recording.settings import RecorderSettings
 from brake_bench.recording.splitter import SplitInfo, SplitRecorder
 from brake_bench.recording.topics import parse_selection
 from brake_bench_msgs.msg import BenchStatus
@@ -42,19 +43,10 @@ class BenchRecorder(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__('bench_recorder', **kwargs)
-        array = ParameterDescriptor(type=ParameterType.PARAMETER_STRING_ARRAY)
-        topics = list(self.declare_parameter('topics', [''], array).value or [])
-        prefixes = list(self.declare_parameter('topic_prefixes', ['/bench/'], array).value or [])
-        exclude = list(self.declare_parameter('exclude_topics', [''], array).value or [])
-        output = str(self.declare_parameter('output', '').value)
-        split_s = float(self.declare_parameter('split_s', 5.0).value)
-        split_bytes = int(self.declare_parameter('split_bytes', 0).value)
-        depth = int(self.declare_parameter('queue_depth', 1000).value)
-        discovery_s = float(self.declare_parameter('discovery_period_s', 0.5).value)
-        self.selection = parse_selection(
-            [t for t in topics if t], [p for p in prefixes if p], [e for e in exclude if e]
-        )
-        self.out_dir = Path(output).expanduser() if output else default_output()
+        s = declare_settings(self, RecorderSettings)
+        self.settings = s
+        self.selection = parse_selection(*s.selection())
+        self.out_dir = Path(s.output).expanduser() if s.output else default_output()
         self.metadata = {
             'brake_bench.recording': self.out_dir.name,
             'brake_bench.recorder': 'bench_recorder',
@@ -67,18 +59,18 @@ class BenchRecorder(Node):
         self._last_ns = 0
         self._pending: list[tuple[str, str, bytes]] = []
         self.recorder = SplitRecorder(
-            self.out_dir, split_s=split_s, split_bytes=split_bytes, metadata=self.metadata, on_split=self._on_split
+            self.out_dir, split_s=s.split_s, split_bytes=s.split_bytes, metadata=self.metadata, on_split=self._on_split
         )
-        self.depth = depth
+        self.depth = s.queue_depth
         self.create_subscription(BenchStatus, STATUS_TOPIC, self._on_status, QoSProfile(depth=100))
         self.diag_pub = self.create_publisher(DiagnosticArray, Topics.DIAGNOSTICS, QoSProfile(depth=10))
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._discover()
-        self.create_timer(discovery_s, self._discover, clock=steady)
+        self.create_timer(s.discovery_period_s, self._discover, clock=steady)
         self.create_timer(1.0, self._report, clock=steady)
         self._started = time.monotonic()
         self.get_logger().info(
-            f'recording to {self.out_dir} (split every {split_s:g} s); topics: '
+            f'recording to {self.out_dir} (split every {s.split_s:g} s); topics: '
             f'{", ".join(sorted(self.topics)) or "none yet"}; '
             f'prefixes {", ".join(self.selection.prefixes) or "none"}'
         )
@@ -143,19 +135,8 @@ class BenchRecorder(Node):
         self.recorder.put(topic, msgtype, self._last_ns, data)
 
     def _on_status(self, msg: BenchStatus) -> None:
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         with self._lock:
-            self.runlog.update(
-                stamp,
-                run_id=msg.run_id,
-                matrix=msg.matrix_name,
-                step_index=msg.step_index,
-                state=msg.state,
-                state_name=msg.state_name,
-                pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                speed_setpoint_rpm=msg.speed_setpoint_rpm,
-                message=msg.message,
-            )
+            self.runlog.update_from_status(msg)
 
     # ----------------------------------------------------------------- index and health
     def _write_index(self, complete: bool) -> None:
