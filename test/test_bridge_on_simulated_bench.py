@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from brake_bench_ros.testing import wait_until
 
 from bench_live import channels
 from bench_live.settings import BridgeSettings
@@ -44,14 +45,17 @@ WANTED = (
 
 def wait_for_port(proc: Any, timeout_s: float = 60.0) -> int:
     """The port the bridge logged once it listens (it was asked for any free port)."""
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
+    ports: list[int] = []
+
+    def logged() -> bool:
         found = re.search(r'ws://127\.0\.0\.1:(\d+)', proc.log_text())
         if found:
-            return int(found.group(1))
-        assert proc.popen.poll() is None, f'the bridge exited {proc.popen.returncode}:\n{proc.log_text()}'
-        time.sleep(0.1)
-    pytest.fail(f'the bridge never said where it listens:\n{proc.log_text()}')
+            ports.append(int(found.group(1)))
+        assert ports or proc.popen.poll() is None, f'the bridge exited {proc.popen.returncode}:\n{proc.log_text()}'
+        return bool(ports)
+
+    wait_until(logged, timeout_s, 'the bridge to say where it listens')
+    return ports[0]
 
 
 class Decoder:

@@ -104,17 +104,20 @@ def _long_hold_matrix(tmp_path: Path, hold_s: float = 300.0) -> str:
 
 
 def _wait_state(session: BenchSession, run_id: str, state: str, timeout_s: float = 60.0) -> Any:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
+    reached: list[Any] = []
+
+    def seen() -> bool:
         for status in list(session.statuses):
             if status.run_id == run_id and status.state_name == state:
-                return status
+                reached.append(status)
+                return True
             if status.run_id == run_id and status.state_name in {'DONE', 'STOPPED', 'FAULT'}:
                 msg = f'run {run_id} ended {status.state_name} before reaching {state}: {status.message}'
                 raise AssertionError(msg)
-        time.sleep(0.05)
-    msg = f'run {run_id} never reached {state}'
-    raise AssertionError(msg)
+        return False
+
+    wait_until(seen, timeout_s, f'run {run_id} to reach {state}')
+    return reached[0]
 
 
 def _outcomes(recording: Path, run_id: str) -> list[str]:

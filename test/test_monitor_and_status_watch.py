@@ -8,10 +8,10 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 from pathlib import Path
 
 import pytest
+from brake_bench_ros.testing import wait_until
 
 from brake_bench.testing.bench import simulated_bench
 
@@ -31,11 +31,12 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
         reader = threading.Thread(target=lambda: lines.extend(iter(watcher.stdout.readline, '')), daemon=True)
         reader.start()
         session.start('demo', 'watched')
-        deadline = time.monotonic() + 120.0
-        while not any('run watched' in line and 'step 2/4' in line for line in list(lines)):
-            assert time.monotonic() < deadline, f'status --watch never showed step 2/4: {lines[-5:]}'
+
+        def at_step_2() -> bool:
             assert watcher.poll() is None, watcher.stderr.read()
-            time.sleep(0.1)
+            return any('run watched' in line and 'step 2/4' in line for line in list(lines))
+
+        wait_until(at_step_2, 120.0, f'status --watch to show step 2/4 (last lines {lines[-5:]})')
         monitor = subprocess.run(
             [
                 *CLI,

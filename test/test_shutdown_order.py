@@ -9,12 +9,11 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 import yaml
-from brake_bench_ros.testing import RosProbe
+from brake_bench_ros.testing import RosProbe, wait_until
 from sensor_msgs.msg import FluidPressure
 
 from bench_config.limits import load_limits
@@ -40,15 +39,12 @@ def _long_hold(folder: Path) -> str:
 
 
 def _wait_holding(session: BenchSession, run_id: str, timeout_s: float = 90.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
+    def holding() -> bool:
         states = [s.state_name for s in list(session.statuses) if s.run_id == run_id]
-        if 'HOLDING' in states:
-            return
-        assert not {'DONE', 'STOPPED', 'FAULT'} & set(states), states
-        time.sleep(0.05)
-    msg = f'run {run_id} never reached HOLDING'
-    raise AssertionError(msg)
+        assert 'HOLDING' in states or not {'DONE', 'STOPPED', 'FAULT'} & set(states), states
+        return 'HOLDING' in states
+
+    wait_until(holding, timeout_s, f'run {run_id} to reach HOLDING')
 
 
 def _child_pid(parent: int, marker: str) -> int:
