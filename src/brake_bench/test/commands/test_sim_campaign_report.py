@@ -5,6 +5,8 @@ from __future__ import annotations
 from html.parser import HTMLParser
 from pathlib import Path
 
+import pytest
+
 from bench_config.paths import config_path
 from brake_bench.cli import main
 
@@ -62,8 +64,12 @@ def test_thesis_campaign_report_shows_the_squeal_window(tmp_path: Path) -> None:
     assert sum(window) / len(window) >= 0.5
 
 
-def test_thesis_campaign_on_the_plant_shows_the_window_in_pressure_and_speed(tmp_path: Path) -> None:
+@pytest.mark.parametrize('level', ['plant', 'signal'])
+def test_thesis_campaign_on_the_plant_shows_the_window_in_pressure_and_speed(tmp_path: Path, level: str) -> None:
     """On the simulated plant the window shows along both axes: 3.3-4.3 bar and 40-60 rpm (thesis Figs. 5.5-5.7).
+
+    At plant level the plant's own tones are the events; at signal level the squeal detector finds them in the
+    rendered microphone signal.
 
     Squeal only at 3.3-4.3 bar and 40-90 rpm; nearly every cell of 3.3-4.3 bar x 40-60 rpm squeals, at most half of
     those pressures at 70-90 rpm do; more than half of the squealing applications run at 40-50 rpm.
@@ -71,7 +77,8 @@ def test_thesis_campaign_on_the_plant_shows_the_window_in_pressure_and_speed(tmp
     out = tmp_path / 'plant'
     matrix = config_path('matrices', 'thesis_campaign.yaml')
     truth = config_path('sim', 'truth.yaml')
-    argv = ['sim', 'campaign', '--matrix', str(matrix), '--truth', str(truth), '--level', 'plant', '--out', str(out)]
+    argv = ['sim', 'campaign', '--matrix', str(matrix), '--truth', str(truth), '--level', level, '--out', str(out)]
+    argv += ['--workers', '1']
     assert main(argv) == 0
     page = MatrixCells()
     page.feed((out / 'report.html').read_text())
