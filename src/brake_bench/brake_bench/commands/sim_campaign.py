@@ -46,7 +46,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         choices=('event', 'plant', 'signal'),
         default='event',
         help='event: gap simulator over the CEA engine; plant: the simulated bench plant; '
-        'signal: plant audio in volts through the squeal detector (default: %(default)s)',
+        'signal: plant audio in volts through the squeal detector, the detector on Dask workers '
+        '(--workers, --scheduler; default: %(default)s)',
     )
     parser.add_argument(
         '--hold-s',
