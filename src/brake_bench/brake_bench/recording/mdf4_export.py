@@ -15,7 +15,7 @@ import numpy as np
 
 from brake_bench.bag import read_messages
 from brake_bench.errors import BenchError
-from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index
+from brake_bench.recording.runlog import RunLog, analysis_steps, indexed_spans
 
 SIGNAL_CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 KIND_OF_TOPIC = {
@@ -69,10 +69,7 @@ def export_mdf4(recording: Path, out: Path) -> Path:
         raise BenchError(msg)
     spans = runlog.steps
     if not spans and recording.is_dir():
-        try:
-            spans = [StepSpan(**s) for s in read_index(recording).get('steps', [])]
-        except (BenchError, TypeError, ValueError):
-            spans = []
+        spans = indexed_spans(recording)
     steps = analysis_steps(spans)
 
     def arrays(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, ...]:

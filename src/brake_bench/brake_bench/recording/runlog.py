@@ -41,6 +41,14 @@ class StepSpan:
     outcome: str = ''  # the run's end state and message when it ended in this step
 
 
+def indexed_spans(recording: Path) -> list[StepSpan]:
+    """The step spans the recorder's index lists; [] when it has none or cannot be read (the bag still can)."""
+    try:
+        return [StepSpan(**s) for s in read_index(recording).get('steps', [])]
+    except (BenchError, TypeError, ValueError):
+        return []
+
+
 def analysis_steps(spans: Iterable[StepSpan]) -> list[Step]:
     """The spans as the offline analysis's Steps (times in seconds): what analysis and export split a recording by."""
     from squeal_detector.offline.analysis import Step  # the analysis stack stays out of the recorder node

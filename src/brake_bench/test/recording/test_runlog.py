@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from brake_bench.errors import BenchError
-from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index, write_index
+from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, indexed_spans, read_index, write_index
 from brake_bench.recording.splitter import SplitInfo
 
 
@@ -82,3 +82,13 @@ def test_spans_become_the_analysis_steps_in_seconds() -> None:
     (step,) = analysis_steps([span])
     assert step == Step('r1', 2, 1.5, 4.25, 3.8, 45.0, 'demo', 'DONE: done')
     assert analysis_steps([]) == []
+
+
+def test_indexed_spans_read_back_and_are_empty_without_a_readable_index(tmp_path: Path) -> None:
+    log = RunLog()
+    _status(log, 10, 0, 3, 'HOLDING', p=4.0)
+    write_index(tmp_path, metadata={}, splits=[], steps=log.steps, topics={}, complete=True)
+    assert indexed_spans(tmp_path) == log.steps
+    assert indexed_spans(tmp_path / 'nothing') == []
+    (tmp_path / 'recording.yaml').write_text('steps: [{run_id: r1, bogus: 1}]\n')
+    assert indexed_spans(tmp_path) == []
