@@ -172,7 +172,7 @@ def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | N
 
     from brake_bench.bag import Damage, RecordingReader
     from brake_bench.errors import BenchError
-    from brake_bench.recording.runlog import RunLog, StepSpan, analysis_steps, read_index
+    from brake_bench.recording.runlog import RunLog, analysis_steps, indexed_spans
     from squeal_detector.detector import Chunk
     from squeal_detector.offline.analysis import DataDamage, RecordingAnalyzer
     from squeal_detector.offline.audiofile import MAX_PLAUSIBLE_PA, MAX_SPL_DB
@@ -235,29 +235,14 @@ def analyze_bag(path: Path, settings: Any, progress: Callable[[float], None] | N
         elif raw.topic == STOP_NUMBER_TOPIC and msgtype == STOP_NUMBER:
             analyzer.stop_number(timestamp_ns * 1e-9, float(msg.data))
         elif msgtype == BENCH_STATUS:
-            stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec or timestamp_ns
-            runlog.update(
-                stamp_ns,
-                run_id=msg.run_id,
-                matrix=msg.matrix_name,
-                step_index=msg.step_index,
-                state=msg.state,
-                state_name=msg.state_name,
-                pressure_setpoint_bar=msg.pressure_setpoint_bar,
-                speed_setpoint_rpm=msg.speed_setpoint_rpm,
-                message=msg.message,
-            )
+            runlog.update_from_status(msg, timestamp_ns)
         if progress is not None and i % 200 == 0 and end_ns > start_ns:
             progress((timestamp_ns - start_ns) / (end_ns - start_ns))
     merger.flush()
     spans = runlog.steps
     if path.is_dir() and (not spans or any(d.lost for d in reader.damage)):
         # The recorder's index knows every step even where the recorded /bench/status was lost.
-        try:
-            indexed = [StepSpan(**s) for s in read_index(path).get('steps', [])]
-        except (BenchError, TypeError, ValueError):
-            indexed = []
-        spans = indexed or spans
+        spans = indexed_spans(path) or spans
     analyzer.damage = [
         DataDamage(
             d.line(),
