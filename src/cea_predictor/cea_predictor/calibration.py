@@ -30,8 +30,7 @@ WINDOW_HZ = (3300.0, 3800.0)  # where the thesis's disc squeal mode (3514 Hz) is
 
 def squeal_mode(result: CeaResult, window: tuple[float, float] = WINDOW_HZ) -> Mode | None:
     """The disc-dominated mode in the window with the largest real part (the thesis's 'selected' mode)."""
-    pool = [m for m in result.modes if window[0] <= m.frequency_hz <= window[1] and m.label.startswith('disc')]
-    return max(pool, key=lambda m: m.real_part_per_s) if pool else None
+    return result.squeal_mode(0.5 * (window[0] + window[1]), 0.5 * (window[1] - window[0]))
 
 
 def squeal_real_part(result: CeaResult) -> float:

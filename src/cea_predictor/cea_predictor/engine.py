@@ -62,9 +62,13 @@ class CeaResult:
         return min(pool, key=lambda m: abs(m.frequency_hz - frequency_hz)) if pool else None
 
     def squeal_mode(self, near_hz: float = 3514.0, window_hz: float = 250.0) -> Mode | None:
-        """The disc-dominated mode (the one the thesis matches to squeal) nearest near_hz, within window_hz."""
-        mode = self.nearest(near_hz, 'disc')
-        return mode if mode is not None and abs(mode.frequency_hz - near_hz) <= window_hz else None
+        """The disc-dominated mode within window_hz of near_hz that grows fastest (the thesis's selected mode).
+
+        Friction merges a disc doublet into a pair of one frequency and opposite real parts: the unstable partner
+        is the one that squeals, so the largest real part decides, then the distance to near_hz.
+        """
+        pool = [m for m in self.modes if m.label.startswith('disc') and abs(m.frequency_hz - near_hz) <= window_hz]
+        return max(pool, key=lambda m: (m.real_part_per_s, -abs(m.frequency_hz - near_hz))) if pool else None
 
 
 @lru_cache(maxsize=4)

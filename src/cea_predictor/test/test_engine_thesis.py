@@ -42,6 +42,19 @@ def test_baseline_disc_mode_unstable_near_3514(baseline: CeaResult) -> None:
     assert disc[0].disc_participation > 0.5
 
 
+def test_squeal_mode_is_the_unstable_partner_of_the_merged_pair(baseline: CeaResult) -> None:
+    """At the baseline the 5ND doublet has merged (one frequency, opposite real parts): the growing one is picked."""
+    pair = [m for m in baseline.modes if m.label == 'disc 5ND']
+    assert len(pair) == 2
+    assert abs(pair[0].frequency_hz - pair[1].frequency_hz) < 0.01
+    assert min(m.real_part_per_s for m in pair) < -1.0 < 1.0 < max(m.real_part_per_s for m in pair)
+    mode = baseline.squeal_mode(near_hz=3514.0)
+    assert mode is not None
+    assert mode.unstable
+    assert mode.real_part_per_s == max(m.real_part_per_s for m in pair)
+    assert squeal_mode(baseline) == mode
+
+
 def test_baseline_clip_modes_unstable_beside_it(baseline: CeaResult) -> None:
     """The six clip modes of Fig. 5.8 are unstable and labelled 'clip'; seven unstable modes in all."""
     assert len(baseline.unstable) == len(THESIS['baseline']['unstable_modes_hz'])
