@@ -9,8 +9,10 @@ the sim-to-real gap diagnosis to the report, and prints where everything is.
 from __future__ import annotations
 
 import argparse
+import copy
 import math
 import time
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -62,6 +64,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--verbose', action='store_true', help="copy every node's output to the console")
 
 
+THESIS_GAP_KEYS = ('effects', 'frequency_shift_hz', 'occasional')
+"""Keys of the truth's cea_engine section that hold the thesis bench's gap, fitted to the thesis brake."""
+
+
+def model_truth(truth: Mapping[str, Any], model: Path) -> dict[str, Any]:
+    """The simulated bench's truth on another brake: that brake's CEA through the bench's own terms.
+
+    The bench terms (growth law, pressure loss, speed windows) stay; the thesis bench's gap does not: its effects
+    damp the thesis brake's clip modes (on a brake whose unstable modes are all clip modes they damp every one),
+    and its frequency shifts and occasional pads name modes of the thesis brake's spectrum.
+    """
+    out = copy.deepcopy(dict(truth))
+    out['model'] = 'cea_engine'
+    engine = out.setdefault('cea_engine', {})
+    engine['brake_model'] = str(model)
+    for key in THESIS_GAP_KEYS:
+        engine.pop(key, None)
+    return out
+
+
 def _model_overrides(model: Path, out: Path) -> dict[str, dict[str, str]]:
     """Node parameters that put the simulated bench's truth and the predictor on another brake model file."""
     import yaml
@@ -71,11 +93,7 @@ def _model_overrides(model: Path, out: Path) -> dict[str, dict[str, str]]:
 
     path = model.expanduser().resolve()
     BrakeModel.load(path)  # refuse a bad file before any node starts
-    truth = yaml.safe_load(default_truth_path().read_text())
-    truth['model'] = 'cea_engine'
-    engine = truth.setdefault('cea_engine', {})
-    engine['brake_model'] = str(path)
-    engine.pop('occasional', None)  # a tone placed in a band of the thesis brake's spectrum: not another brake's
+    truth = model_truth(yaml.safe_load(default_truth_path().read_text()), path)
     out.mkdir(parents=True, exist_ok=True)
     truth_file = out / 'truth.yaml'
     truth_file.write_text(yaml.safe_dump(truth, sort_keys=False))
