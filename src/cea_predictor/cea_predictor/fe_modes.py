@@ -35,12 +35,20 @@ def _rows(lines: list[str], start: int, min_cols: int) -> list[list[float]]:
     return rows
 
 
+def op2_refusal(path: Path) -> str:
+    """Why a Nastran .op2 is not read, and what to give instead, in one line."""
+    return (
+        f'{path}: Nastran .op2 is not read: pyNastran releases (up to 1.4.1) require numpy < 2 and this '
+        f'workspace runs numpy {np.__version__}; give the .f06 of the same SOL 103 run instead (its REAL '
+        'EIGENVALUES table is read)'
+    )
+
+
 def read_fe_frequencies(path: Path) -> np.ndarray:
     """Elastic natural frequencies [Hz] of an Abaqus .dat or Nastran .f06 modal analysis, ascending."""
     suffix = path.suffix.lower()
     if suffix == '.op2':
-        msg = f'{path}: .op2 needs pyNastran, whose releases pin numpy < 2; export the .f06 (PRINT) instead'
-        raise CeaError(msg)
+        raise CeaError(op2_refusal(path))
     try:
         lines = path.read_text(errors='replace').splitlines()
     except OSError as exc:

@@ -54,5 +54,7 @@ def test_fe_inputs_refused_with_reason(tmp_path: Path) -> None:
     with pytest.raises(CeaError, match=r'x\.dat: no EIGENVALUE OUTPUT table'):
         read_fe_frequencies(tmp_path / 'x.dat')
     (tmp_path / 'x.op2').write_bytes(b'\0\0')
-    with pytest.raises(CeaError, match=r'pyNastran'):
+    with pytest.raises(
+        CeaError, match=r'x\.op2: Nastran \.op2 is not read: pyNastran releases .* require numpy < 2 .* give the \.f06'
+    ):
         read_fe_frequencies(tmp_path / 'x.op2')

@@ -37,6 +37,12 @@ def _calibrate(args: argparse.Namespace) -> None:
     from cea_predictor.model import BrakeModel
     from cea_predictor.model_calibration import DEFAULT_JOINTS, calibrate
 
+    from cea_predictor.errors import CeaError
+    from cea_predictor.fe_modes import op2_refusal
+
+    for path in (args.components, args.assembly, args.baseline_cea, args.template):
+        if path is not None and path.suffix.lower() == '.op2':
+            raise CeaError(op2_refusal(path))
     template = BrakeModel.load(args.template).params
     components = read_components(args.components)
     assembly = read_test_modes(args.assembly) if args.assembly is not None else None

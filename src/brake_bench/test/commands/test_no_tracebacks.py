@@ -227,6 +227,11 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'{f["a_file"]}: no component modes',
     ),
+    'model calibrate --components an .op2': (
+        lambda f: ['model', 'calibrate', '--components', str(f['new'] / 'disc.op2'), '--out', str(f['new'] / 'b.yaml')],
+        2,
+        lambda f: f'{f["new"] / "disc.op2"}: Nastran .op2 is not read: pyNastran releases (up to 1.4.1) require',
+    ),
     'model calibrate --template binary': (
         lambda f: [
             *['model', 'calibrate', '--components', str(f['taken_dir']), '--template', str(f['binary'])],
