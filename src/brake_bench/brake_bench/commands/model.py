@@ -34,11 +34,10 @@ def _calibrate(args: argparse.Namespace) -> None:
     import yaml
 
     from cea_predictor.ema_inputs import read_baseline_cea, read_components, read_test_modes
-    from cea_predictor.model import BrakeModel
-    from cea_predictor.model_calibration import DEFAULT_JOINTS, calibrate
-
     from cea_predictor.errors import CeaError
     from cea_predictor.fe_modes import op2_refusal
+    from cea_predictor.model import BrakeModel
+    from cea_predictor.model_calibration import DEFAULT_JOINTS, calibrate
 
     for path in (args.components, args.assembly, args.baseline_cea, args.template):
         if path is not None and path.suffix.lower() == '.op2':
