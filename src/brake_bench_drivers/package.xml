@@ -16,6 +16,7 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>cea_predictor</exec_depend>
+  <exec_depend>modal_analysis</exec_depend>  <!-- simulated hammer test: modal synthesis -->
   <exec_depend>squeal_detector</exec_depend>  <!-- MDF4 replay: the one MDF4 reader -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -15,6 +15,7 @@ set(msg_files
   "msg/UnstableMode.msg"
   "msg/CeaPrediction.msg"
   "msg/BenchStatus.msg"
+  "msg/FrfEstimate.msg"
 )
 set(srv_files
   "srv/StartRun.srv"

@@ -8,6 +8,9 @@
   <license>Apache-2.0</license>
 
   <exec_depend>bench_config</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>brake_bench_msgs</exec_depend>
+  <exec_depend>brake_bench_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <test_depend>python3-pytest</test_depend>

@@ -13,6 +13,7 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
     ],
     install_requires=['setuptools'],
+    entry_points={'console_scripts': ['ema = modal_analysis.nodes.ema:main']},
     zip_safe=True,
     maintainer='Brake bench developers',
     maintainer_email='nvh-bench@example.com',

@@ -69,15 +69,17 @@ class Analysis:
 
 
 def analyze(
-    paths: Sequence[Path], frf_settings: FrfSettings | None = None, stability: StabilitySettings | None = None
+    inputs: Sequence[Path | HammerRecording | FrfSet],
+    frf_settings: FrfSettings | None = None,
+    stability: StabilitySettings | None = None,
 ) -> Analysis:
-    """Read every input, estimate FRFs from time data, join them and identify the modes."""
-    if not paths:
+    """Read every input (a file, or data already read), estimate FRFs from time data, join them, identify modes."""
+    if not inputs:
         msg = 'no input file given'
         raise EmaError(msg)
     sets = []
-    for p in paths:
-        data = read_input(Path(p))
+    for p in inputs:
+        data = p if isinstance(p, HammerRecording | FrfSet) else read_input(Path(p))
         sets.append(estimate(data, frf_settings) if isinstance(data, HammerRecording) else data)
     frfs = join(sets)
     return Analysis(frfs, identify(frfs, stability))

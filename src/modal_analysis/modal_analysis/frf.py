@@ -20,6 +20,7 @@ class FrfSettings:
     """How hits are cut, judged and windowed."""
 
     trigger_level: float = 0.05  # share of the take's largest force that starts a hit
+    trigger_n: float | None = None  # absolute force that starts a hit [N] (the live mode's rule); None: the share
     pretrigger_s: float = 0.005  # samples kept before the trigger [s]
     record_s: float | None = None  # hit length [s]; None: as long as every hit allows
     force_window_s: float = 0.002  # force kept after the trigger (rectangular force window) [s]
@@ -39,6 +40,20 @@ class Hit:
     name: str
 
 
+def triggers(force_abs: Array, level: float, hold: int, after: int = -(10**18)) -> list[int]:
+    """Samples where a hit starts: the force reaches the level at least `hold` samples after the previous start.
+
+    `after` is the start of a hit before these samples (the live mode carries it from one block to the next).
+    """
+    starts: list[int] = []
+    last = after
+    for i in np.flatnonzero(force_abs >= level):
+        if i - last >= hold:
+            starts.append(int(i))
+            last = int(i)
+    return starts
+
+
 def cut_hits(rec: HammerRecording, s: FrfSettings) -> list[Hit]:
     """Find the triggers in every take and cut hits of one common length with the pre-trigger."""
     fs = rec.sample_rate_hz
@@ -49,17 +64,14 @@ def cut_hits(rec: HammerRecording, s: FrfSettings) -> list[Hit]:
         peak = float(f.max()) if f.size else 0.0
         if peak <= 0.0:
             continue
-        above = np.flatnonzero(f >= s.trigger_level * peak)
-        hold = round((s.record_s or 0.2) * fs)
-        starts: list[int] = []
-        for i in above:
-            if not starts or i - starts[-1] >= hold:
-                starts.append(int(i))
+        level = s.trigger_n if s.trigger_n is not None else s.trigger_level * peak
+        starts = triggers(f, level, round((s.record_s or 0.2) * fs))
         for j, t in enumerate(starts):
             end = starts[j + 1] - pre if j + 1 < len(starts) else f.size
             found.append((k, t, end - max(t - pre, 0)))
     if not found:
-        msg = f'{rec.source}: no hit found (no force sample above {s.trigger_level:.0%} of the peak)'
+        what = f'{s.trigger_n:g} N' if s.trigger_n is not None else f'{s.trigger_level:.0%} of the peak'
+        msg = f'{rec.source}: no hit found (no force sample above {what})'
         raise EmaError(msg)
     n = round(s.record_s * fs) if s.record_s else min(a for _, _, a in found)
     hits = []
@@ -75,17 +87,17 @@ def cut_hits(rec: HammerRecording, s: FrfSettings) -> list[Hit]:
 
 def judge(hit: Hit, rec: HammerRecording, s: FrfSettings, fs: float) -> str | None:
     """Why the hit must be left out (overload or double hit), or None when it is usable."""
-    channels = [('force', hit.force, rec.force_full_scale)]
+    channels = [('force', hit.force, rec.force_full_scale, 'N')]
     for i, p in enumerate(rec.points):
         fsc = rec.response_full_scale[i] if rec.response_full_scale else None
-        channels.append((f'response {p}', hit.responses[i], fsc))
-    for label, x, full_scale in channels:
+        channels.append((f'response {p}', hit.responses[i], fsc, 'm/s^2'))
+    for label, x, full_scale, unit in channels:
         a = np.abs(x)
         top = float(a.max())
         if full_scale is not None and top >= 0.999 * full_scale:
-            return f'overload: {label} reaches the input range {full_scale:g}'
+            return f'overload: {label} reaches the input range {full_scale:g} {unit}'
         if top > 0 and int(np.count_nonzero(a >= top * (1.0 - 1e-9))) >= s.overload_samples:
-            return f'overload: {label} is clipped (flat top at {top:g} over {s.overload_samples}+ samples)'
+            return f'overload: {label} is clipped (flat top at {top:g} {unit} over {s.overload_samples}+ samples)'
     f = hit.force
     i_peak = int(np.argmax(np.abs(f)))
     peak = abs(float(f[i_peak]))
@@ -118,8 +130,6 @@ def windows(n: int, trigger: int, s: FrfSettings, fs: float) -> tuple[Array, Arr
 
 def estimate(rec: HammerRecording, s: FrfSettings | None = None) -> FrfSet:
     """Average the usable hits of a recording into FRFs (H1 or H2) with coherence; name each rejected hit."""
-    import pyFRF
-
     s = s or FrfSettings()
     if s.estimator not in ('H1', 'H2'):
         msg = f'estimator = {s.estimator!r} is not H1 or H2'
@@ -140,6 +150,14 @@ def estimate(rec: HammerRecording, s: FrfSettings | None = None) -> FrfSet:
         reasons = '; '.join(f'{r.hit}: {r.reason}' for r in rejected)
         msg = f'{rec.source}: every hit is rejected ({reasons})'
         raise EmaError(msg)
+    return average(used, rec, s, tuple(rejected))
+
+
+def average(used: list[Hit], rec: HammerRecording, s: FrfSettings, rejected: tuple[Rejection, ...] = ()) -> FrfSet:
+    """H1 (or H2) and coherence of usable hits of one length, windowed (pyFRF's cross and auto spectra)."""
+    import pyFRF
+
+    fs = rec.sample_rate_hz
     n = used[0].force.size
     exc = np.empty((len(used), 1, n))
     resp = np.empty((len(used), len(rec.points), n))
@@ -160,7 +178,7 @@ def estimate(rec: HammerRecording, s: FrfSettings | None = None) -> FrfSet:
         coherence=np.clip(coh, 0.0, 1.0),
         estimator=s.estimator,
         hits_used=tuple(h.name for h in used),
-        rejected=tuple(rejected),
+        rejected=rejected,
         window_decay_per_s=decay,
         source=rec.source,
     )

@@ -222,6 +222,21 @@ CASES: dict[str, Case] = {
         2,
         lambda f: f'--out {f["taken_file"]}: exists and is not a folder',
     ),
+    'ema analyze --trigger-n 0': (
+        lambda f: ['ema', 'analyze', str(f['wav']), '--trigger-n', '0', '--out', str(f['new'])],
+        2,
+        lambda f: '--trigger-n = 0.0 must be a positive number',
+    ),
+    'ema analyze --record-s nan': (
+        lambda f: ['ema', 'analyze', str(f['wav']), '--record-s', 'nan', '--out', str(f['new'])],
+        2,
+        lambda f: '--record-s = nan must be a positive number',
+    ),
+    'ema analyze a folder that is no hammer recording': (
+        lambda f: ['ema', 'analyze', str(f['taken_dir']), '--out', str(f['new'])],
+        2,
+        lambda f: f'{f["taken_dir"]}',
+    ),
     'model calibrate --components a file': (
         lambda f: ['model', 'calibrate', '--components', str(f['a_file']), '--out', str(f['new'] / 'b.yaml')],
         2,

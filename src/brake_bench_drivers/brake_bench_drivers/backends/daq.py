@@ -1,4 +1,4 @@
-"""The DAQ backend protocol and its registry (sounddevice, NI-DAQmx, file replay of WAV/FLAC and MDF4, simulated)."""
+"""The DAQ backend protocol and its registry: sounddevice, NI-DAQmx, replay (WAV/FLAC, MDF4), simulated, hammer."""
 
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ class DaqBackendKind(StrEnum):
     NIDAQMX = 'nidaqmx'
     REPLAY = 'replay'
     SIM = 'sim'
+    HAMMER = 'hammer'
 
 
 class DaqBackend(Protocol):
@@ -53,6 +54,10 @@ def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
         from brake_bench_drivers.backends.daq_sim import SimDaqBackend
 
         return SimDaqBackend(**options)
+    if kind is DaqBackendKind.HAMMER:
+        from brake_bench_drivers.backends.daq_hammer import SimHammerBackend
+
+        return SimHammerBackend(**options)
     if kind is DaqBackendKind.REPLAY:
         calibrations = options.pop('calibrations', ())
         if str(options.get('path', '')).lower().endswith(('.mf4', '.mdf')):

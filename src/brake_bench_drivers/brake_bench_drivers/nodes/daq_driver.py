@@ -146,6 +146,16 @@ class DaqDriver(Node):
                     volts_per_unit_sample=options['replay_volts_per_unit_sample'],
                     calibrations=self.calibrations,
                 )
+            if k is DaqBackendKind.HAMMER:  # a simulated hammer test: replay_path names the test file
+                return make_daq_backend(
+                    k,
+                    path=options['replay_path'],
+                    sample_rate_hz=self.sample_rate_hz,
+                    n_channels=n,
+                    chunk_samples=self.chunk_samples,
+                    calibrations=self.calibrations,
+                    realtime=options['replay_realtime'],
+                )
             if k is DaqBackendKind.NIDAQMX:
                 return make_daq_backend(
                     k,

@@ -1,0 +1,1 @@
+"""ROS 2 nodes of modal_analysis (thin layers over the ROS-free core)."""
