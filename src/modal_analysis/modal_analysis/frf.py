@@ -92,6 +92,9 @@ def judge(hit: Hit, rec: HammerRecording, s: FrfSettings, fs: float) -> str | No
         fsc = rec.response_full_scale[i] if rec.response_full_scale else None
         channels.append((f'response {p}', hit.responses[i], fsc, 'm/s^2'))
     for label, x, full_scale, unit in channels:
+        bad = int(np.count_nonzero(~np.isfinite(x)))
+        if bad:
+            return f'damaged: {label} has {bad} non-finite samples'
         a = np.abs(x)
         top = float(a.max())
         if full_scale is not None and top >= 0.999 * full_scale:

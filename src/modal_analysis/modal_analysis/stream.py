@@ -7,6 +7,7 @@ the next.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -65,6 +66,9 @@ class ChunkJoiner:
         want = FORCE_UNIT if chunk.channel == self.force_channel else RESPONSE_UNIT
         if chunk.unit != want:
             msg = f'channel {chunk.channel!r} is in {chunk.unit!r}, expected {want!r}'
+            raise EmaError(msg)
+        if not (math.isfinite(chunk.sample_rate_hz) and chunk.sample_rate_hz >= 1.0):
+            msg = f'channel {chunk.channel!r}: sample rate {chunk.sample_rate_hz!r} Hz is not a positive rate'
             raise EmaError(msg)
         if self.sample_rate_hz and chunk.sample_rate_hz != self.sample_rate_hz:
             msg = f'channel {chunk.channel!r} at {chunk.sample_rate_hz:g} Hz, the others at {self.sample_rate_hz:g} Hz'

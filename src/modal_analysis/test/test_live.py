@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -104,3 +106,19 @@ def test_a_chunk_in_another_unit_is_refused_by_name() -> None:
 def test_live_settings_refuse_bad_values_by_name(values: dict, message: str) -> None:
     with pytest.raises(EmaError, match=message.replace('+', '\\+').replace('(', '\\(')):
         LiveSettings.from_mapping(values)
+
+
+def test_a_hit_with_non_finite_samples_is_rejected_by_name() -> None:
+    """A NaN in a response (damaged data) rejects that hit, named; the others still average."""
+    force, responses, f_fs, r_fs = _stream()
+    responses = responses.copy()
+    responses[1, 3 * 12800 + 500] = np.nan  # inside hit 3 (hits are 0.5 s = 12800 samples apart)
+    live = LiveEma(SETTINGS, source='rec')
+    verdicts = [v for c in _chunks(force, responses, f_fs, r_fs) for v in live.add(c)]
+    assert verdicts[3].reason == 'damaged: response 2+Z has 1 non-finite samples'
+    assert live.frfs is not None and np.all(np.isfinite(live.frfs.frf))
+
+
+def test_a_chunk_without_a_sample_rate_is_refused() -> None:
+    with pytest.raises(EmaError, match=re.escape("channel 'force@1+Z': sample rate 0.0 Hz is not a positive rate")):
+        ChunkJoiner(FORCE, POINTS).add(Chunk(FORCE, 'N', 0, 0.0, 0.0, np.zeros(4)))
