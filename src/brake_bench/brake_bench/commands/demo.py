@@ -71,16 +71,19 @@ THESIS_GAP_KEYS = ('effects', 'frequency_shift_hz', 'occasional')
 def model_truth(truth: Mapping[str, Any], model: Path) -> dict[str, Any]:
     """The simulated bench's truth on another brake: that brake's CEA through the bench's own terms.
 
-    The bench terms (growth law, pressure loss, speed windows) stay; the thesis bench's gap does not: its effects
-    damp the thesis brake's clip modes (on a brake whose unstable modes are all clip modes they damp every one),
-    and its frequency shifts and occasional pads name modes of the thesis brake's spectrum.
+    The bench terms (growth law, pressure loss, speed windows) stay; the thesis bench's gap stays only on the thesis
+    brake's own file: its effects damp the thesis brake's clip modes (on a brake whose unstable modes are all clip
+    modes they damp every one), and its frequency shifts and occasional pads name modes of the thesis brake.
     """
+    from cea_predictor.model import default_model_path
+
     out = copy.deepcopy(dict(truth))
     out['model'] = 'cea_engine'
     engine = out.setdefault('cea_engine', {})
     engine['brake_model'] = str(model)
-    for key in THESIS_GAP_KEYS:
-        engine.pop(key, None)
+    if Path(model).expanduser().resolve() != default_model_path().resolve():
+        for key in THESIS_GAP_KEYS:
+            engine.pop(key, None)
     return out
 
 

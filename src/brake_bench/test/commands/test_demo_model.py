@@ -12,7 +12,7 @@ from brake_bench.commands.demo import THESIS_GAP_KEYS, model_truth
 from brake_bench_drivers.plant.truth import CeaTruth, default_truth_path, truth_from_mapping
 from cea_predictor.conditions import OperatingConditions
 from cea_predictor.engine import solve
-from cea_predictor.model import BrakeModel
+from cea_predictor.model import BrakeModel, default_model_path
 
 SECOND_BRAKE = Path(__file__).resolve().parents[3] / 'cea_predictor' / 'test' / 'data' / 'second_brake.yaml'
 SCATTER_HZ = 120.0  # 3 sigma of the plant's per-application frequency scatter (SquealConfig: 40 Hz)
@@ -34,6 +34,14 @@ def test_model_truth_keeps_the_bench_terms_and_drops_the_thesis_gap() -> None:
     for key in ('growth_scale', 'growth_offset_per_s', 'pressure_loss_bar', 'speed_windows_rpm'):
         assert engine[key] == base['cea_engine'][key]
     assert 'effects' in base['cea_engine']  # the default truth itself is untouched
+
+
+def test_model_truth_on_the_thesis_brakes_own_file_keeps_its_gap() -> None:
+    """--model config/brakes/thesis_lcv.yaml is the default demo's brake: the bench's measured gap stays."""
+    base = yaml.safe_load(default_truth_path().read_text())
+    engine = model_truth(base, default_model_path())['cea_engine']
+    for key in THESIS_GAP_KEYS:
+        assert engine[key] == base['cea_engine'][key]
 
 
 def test_model_truth_grows_the_modes_the_second_brake_predicts() -> None:
