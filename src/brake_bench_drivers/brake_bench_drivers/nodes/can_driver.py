@@ -10,6 +10,7 @@ from pathlib import Path
 
 import can
 from brake_bench_ros.commands import REPORT_SUFFIX, UNNAMED_CALLER, CommandReport
+from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.time import Time
@@ -26,8 +27,8 @@ from brake_bench_drivers.diagnostics import Level, Report
 from brake_bench_drivers.errors import DriverError
 from brake_bench_drivers.nodes.ros_diagnostics import diagnostic_array
 from brake_bench_drivers.nodes.threads import name_os_thread
-from brake_bench_drivers.parameters import positive
 from brake_bench_drivers.setpoints import SetpointLimits, Setpoints
+from brake_bench_drivers.settings import CanDriverSettings
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
@@ -72,26 +73,17 @@ class CanDriver(Node):
         super().__init__(
             name, cli_args=list(cli_args) if cli_args is not None else None, use_global_arguments=use_global_arguments
         )
-        p = self.declare_parameter
-        dbc = str(p('dbc_path', '').value)
-        can_map = str(p('can_map', '').value)
-        backend = str(p('backend', 'hardware').value)
-        interface = str(p('interface', 'socketcan').value)
-        channel = str(p('channel', 'can0').value)
-        bitrate = int(p('bitrate', 0).value)
-        replay_path = str(p('replay_path', '').value)
-        replay_realtime = bool(p('replay_realtime', True).value)
-        publish_rate_hz = positive('publish_rate_hz', float(p('publish_rate_hz', 20.0).value))
-        diagnostics_period_s = positive('diagnostics_period_s', float(p('diagnostics_period_s', 1.0).value))
-        stale_cycles = positive('stale_cycles', float(p('stale_cycles', 10.0).value))
-        setpoint_period_s = positive('setpoint_period_s', float(p('setpoint_period_s', 0.05).value))
-        self.frame_id = str(p('frame_id', 'brake_bench').value)
-        self.hardware_id = str(p('hardware_id', 'bench CAN').value)
+        s = declare_settings(self, CanDriverSettings)
+        self.settings = s
+        self.frame_id = s.frame_id
+        self.hardware_id = s.hardware_id
         bench_limits = load_limits()  # the bench's one set of interlock limits, the same the controller reads
         self.limits = SetpointLimits(
             pressure_max_bar=bench_limits.max_pressure_bar, speed_max_rpm=bench_limits.max_speed_rpm
         )
-        self.codec = BenchCodec(can_map, dbc or None) if can_map else BenchCodec(dbc or default_dbc_path())
+        self.codec = (
+            BenchCodec(s.can_map, s.dbc_path or None) if s.can_map else BenchCodec(s.dbc_path or default_dbc_path())
+        )
         dbc_setpoint = {q: self.codec.signal_range(q, setpoint=True) for q in (Quantity.PRESSURE, Quantity.SPEED)}
         if (
             self.limits.pressure_max_bar > dbc_setpoint[Quantity.PRESSURE].maximum
@@ -99,7 +91,7 @@ class CanDriver(Node):
         ):
             msg = f'setpoint limits {self.limits} exceed the DBC setpoint ranges {dbc_setpoint}'
             raise DriverError(msg)
-        self.inputs = CanInputs(self.codec, stale_cycles)
+        self.inputs = CanInputs(self.codec, s.stale_cycles)
         self._lock = threading.Lock()
         self.setpoints = Setpoints(0.0, 0.0)
         self.last_command = CommandReport(0.0, 0.0, 'none (released at start)', 0, 0)
@@ -112,9 +104,9 @@ class CanDriver(Node):
         self._last_emit_s: float | None = None
         self._published_stamps: dict[Quantity, float] = {}
         try:
-            kind = CanBackendKind(backend)
+            kind = CanBackendKind(s.backend)
         except ValueError as exc:
-            msg = f'backend = {backend!r} is unknown (known: {", ".join(k.value for k in CanBackendKind)})'
+            msg = f'backend = {s.backend!r} is unknown (known: {", ".join(k.value for k in CanBackendKind)})'
             raise DriverError(msg) from exc
         if bus is None:
             if kind is CanBackendKind.SIM:
@@ -123,9 +115,9 @@ class CanDriver(Node):
             if kind is CanBackendKind.REPLAY:
                 channel = f'brake_bench_replay_{os.getpid()}'
                 bus = open_bus('virtual', channel)
-                self._player = CanLogPlayer(replay_path, open_bus('virtual', channel), realtime=replay_realtime)
+                self._player = CanLogPlayer(s.replay_path, open_bus('virtual', channel), realtime=s.replay_realtime)
             else:
-                bus = open_bus(interface, channel, bitrate)
+                bus = open_bus(s.interface, s.channel, s.bitrate)
         self.bus = bus
         self.get_logger().info(f'CAN on {bus.channel_info}, DBC {self.codec.path}, limits {self.limits}')
 
@@ -139,10 +131,10 @@ class CanDriver(Node):
             else None
         )
         self.create_service(SetSetpoints, Topics.SET_SETPOINTS, self._on_set_setpoints)
-        self._publish_period_s = 1.0 / publish_rate_hz
+        self._publish_period_s = 1.0 / s.publish_rate_hz
         self.create_timer(self._publish_period_s, self._watchdog)
-        self.create_timer(setpoint_period_s, self._send_setpoints)
-        self.create_timer(diagnostics_period_s, self._publish_diagnostics)
+        self.create_timer(s.setpoint_period_s, self._send_setpoints)
+        self.create_timer(s.diagnostics_period_s, self._publish_diagnostics)
         self.notifier = can.Notifier(self.bus, [_Listener(self)], timeout=0.1)
         if self._player is not None:
             self._player.start()
