@@ -72,7 +72,7 @@ class DaqDriverSettings(NodeSettings):
     error = DriverError
 
     backend: str = 'hardware'
-    """hardware | nidaqmx | replay | sim."""
+    """hardware | nidaqmx | replay | sim | hammer (a simulated hammer test)."""
     sample_rate_hz: float = 20000.0
     """Samples per second per channel [Hz]."""
     chunk_duration_s: float = 0.05
@@ -96,7 +96,7 @@ class DaqDriverSettings(NodeSettings):
     hardware_id: str = 'bench DAQ'
     """hardware_id of the diagnostics."""
     replay_path: str = ''
-    """WAV/FLAC or MDF4 file for backend replay."""
+    """WAV/FLAC or MDF4 file for backend replay; the hammer test file for backend hammer."""
     replay_realtime: bool = True
     """Replay at the file's pace."""
     replay_volts_per_unit_sample: float = 1.0

@@ -23,7 +23,7 @@ from modal_analysis.mac import mac_matrix
 
 pytestmark = pytest.mark.dds
 
-SECOND_BRAKE = Path(__file__).resolve().parents[2] / 'cea_predictor' / 'test' / 'data' / 'second_brake.yaml'
+SECOND_BRAKE = Path(__file__).resolve().parents[1] / 'src' / 'cea_predictor' / 'test' / 'data' / 'second_brake.yaml'
 POINTS = ['1+Z', '2+Z', '3+Z', '4+Z', '5+Z', '6+Z']
 FORCE = 'force@1+Z'
 TRIGGER_N, RECORD_S = 40.0, 0.45
