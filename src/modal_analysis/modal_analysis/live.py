@@ -7,13 +7,11 @@ absolute trigger and a fixed record length, so the live FRFs equal an offline an
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
+from bench_config.settings import NodeSettings, require_non_negative, require_positive
 from modal_analysis.errors import EmaError
 from modal_analysis.frf import FrfSettings, Hit, average, judge, triggers
 from modal_analysis.records import Array, FrfSet, HammerRecording, Rejection
@@ -28,8 +26,10 @@ def driving_point_of(force_channel: str) -> str:
 
 
 @dataclass(frozen=True)
-class LiveSettings:
+class LiveSettings(NodeSettings):
     """What the ema node listens to, how it cuts and judges hits, and where it publishes."""
+
+    error = EmaError
 
     force_channel: str = 'force@1+Z'  # the hammer's channel on force_topic; 'force@POINT' names the driving point
     points: tuple[str, ...] = ()  # response channels on response_topic, in FRF row order (required)
@@ -45,36 +45,25 @@ class LiveSettings:
     response_topic: str = '/bench/vibration'
     frf_topic: str = '/bench/ema/frf'
 
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> LiveSettings:
-        """Settings from node parameters; EmaError names the parameter and the value."""
-        v = dict(values)
-        v['points'] = tuple(str(p) for p in v.get('points', ()) if str(p))
-        out = cls(**v)
-        if not out.points:
-            msg = 'parameter points = [] must name the response channels (e.g. ["1+Z", "5+Z"])'
+    def __post_init__(self) -> None:
+        """Refuse a value no hammer test can use, naming the parameter and the value."""
+        if not self.points or not all(self.points):
+            msg = f'parameter points = {list(self.points)} must name the response channels (e.g. ["1+Z", "5+Z"])'
             raise EmaError(msg)
-        if not driving_point_of(out.force_channel):
-            msg = f'parameter force_channel = {out.force_channel!r} must be force@POINT (the driving point)'
+        if not driving_point_of(self.force_channel):
+            msg = f'parameter force_channel = {self.force_channel!r} must be force@POINT (the driving point)'
             raise EmaError(msg)
-        for name in ('trigger_n', 'record_s'):
-            value = float(getattr(out, name))
-            if not (math.isfinite(value) and value > 0.0):
-                msg = f'parameter {name} = {value!r} must be a positive number'
-                raise EmaError(msg)
-        if not 0.0 <= out.pretrigger_s < out.record_s:
-            msg = f'parameter pretrigger_s = {out.pretrigger_s!r} must be in [0, record_s = {out.record_s})'
+        require_positive(self, ('trigger_n', 'record_s'), EmaError)
+        if not 0.0 <= self.pretrigger_s < self.record_s:
+            msg = f'parameter pretrigger_s = {self.pretrigger_s!r} must be in [0, record_s = {self.record_s})'
             raise EmaError(msg)
-        if not 0.0 < out.exponential_end <= 1.0:
-            msg = f'parameter exponential_end = {out.exponential_end!r} must be in (0, 1]'
+        if not 0.0 < self.exponential_end <= 1.0:
+            msg = f'parameter exponential_end = {self.exponential_end!r} must be in (0, 1]'
             raise EmaError(msg)
-        if out.estimator not in ('H1', 'H2'):
-            msg = f'parameter estimator = {out.estimator!r} must be H1 or H2'
+        if self.estimator not in ('H1', 'H2'):
+            msg = f'parameter estimator = {self.estimator!r} must be H1 or H2'
             raise EmaError(msg)
-        if not (math.isfinite(out.upper_hz) and out.upper_hz >= 0.0):
-            msg = f'parameter upper_hz = {out.upper_hz!r} must be >= 0 Hz'
-            raise EmaError(msg)
-        return out
+        require_non_negative(self, ('upper_hz', 'force_window_s', 'double_hit_level'), EmaError)
 
     def frf_settings(self) -> FrfSettings:
         """The offline estimator's settings that cut and judge hits as this mode does."""

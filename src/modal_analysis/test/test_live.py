@@ -97,6 +97,8 @@ def test_a_chunk_in_another_unit_is_refused_by_name() -> None:
         ({'points': []}, 'parameter points'),
         ({'points': ['1+Z'], 'force_channel': 'hammer'}, "force_channel = 'hammer'"),
         ({'points': ['1+Z'], 'trigger_n': -1.0}, 'trigger_n = -1.0'),
+        ({'points': ['1+Z'], 'trigger_n': 'hard'}, "trigger_n = 'hard' must be a number"),
+        ({'points': ['1+Z'], 'colour': 'red'}, 'unknown parameter(s) colour'),
         ({'points': ['1+Z'], 'record_s': 0.5, 'pretrigger_s': 0.6}, 'pretrigger_s = 0.6'),
         ({'points': ['1+Z'], 'exponential_end': 0.0}, 'exponential_end = 0.0'),
         ({'points': ['1+Z'], 'estimator': 'H3'}, "estimator = 'H3'"),
@@ -104,7 +106,7 @@ def test_a_chunk_in_another_unit_is_refused_by_name() -> None:
     ],
 )
 def test_live_settings_refuse_bad_values_by_name(values: dict, message: str) -> None:
-    with pytest.raises(EmaError, match=message.replace('+', '\\+').replace('(', '\\(')):
+    with pytest.raises(EmaError, match=re.escape(message)):
         LiveSettings.from_mapping(values)
 
 
