@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -63,10 +65,15 @@ def test_demo_on_the_second_brake_has_events_at_its_predicted_modes(tmp_path: Pa
     The second brake's unstable modes are clip modes (disc participation < 1 %): the accelerometer on the back
     plate records them, the microphone hears no squeal, as the model predicts.
     """
-    from brake_bench.cli import main
-
     out = tmp_path / 'demo'
-    assert main(['demo', '--model', str(SECOND_BRAKE), '--rate', '0', '--out', str(out)]) == 0
+    done = subprocess.run(  # its own process: the demo's session shuts its rclpy context down at the end
+        [sys.executable, '-m', 'brake_bench.cli', 'demo', '--model', str(SECOND_BRAKE), '--out', str(out)],  # 2x
+        capture_output=True,
+        text=True,
+        timeout=900,
+        check=False,
+    )
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     with (out / 'analysis' / 'vibration_events.csv').open() as handle:
         events = [r for r in csv.DictReader(handle) if r['harmonic_order'] == '1']
     by_step = {int(r['step_index']) for r in events}
