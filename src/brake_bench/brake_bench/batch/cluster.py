@@ -71,14 +71,15 @@ class BatchOptions:
         return f'local Dask cluster of {self.local_workers} worker processes'
 
 
-def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
-    """The batch options every batch command shares: --workers and --scheduler."""
+def add_batch_arguments(parser: argparse.ArgumentParser, default_workers: int | None = None) -> None:
+    """The batch options every batch command shares: --workers and --scheduler (default: one worker per core)."""
+    default = 'one per core' if default_workers is None else str(default_workers)
     parser.add_argument(
         '--workers',
         type=int,
-        default=None,
+        default=default_workers,
         metavar='N',
-        help='worker processes of the local Dask cluster (default: one per core; 1: in this process, no cluster)',
+        help=f'worker processes of the local Dask cluster (default: {default}; 1: in this process, no cluster)',
     )
     parser.add_argument(
         '--scheduler',

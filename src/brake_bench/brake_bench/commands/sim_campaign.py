@@ -57,7 +57,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     from brake_bench.batch import add_batch_arguments
 
-    add_batch_arguments(parser)  # signal level: where the detector runs on each application's signal
+    # Signal level: where the detector runs on each application's signal. The plant runs the applications in
+    # order in this process and dominates (the detector was 3 s of a 23 s campaign), so in process by default.
+    add_batch_arguments(parser, default_workers=1)
 
 
 def parse_effects(text: str) -> dict[str, float]:
