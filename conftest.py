@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+
 from brake_bench_ros.dds import apply_dds_profile
 from brake_bench_ros.testing import NodeLauncher, RosProbe, claim_domain_id
 
@@ -31,6 +32,7 @@ def repo_root() -> Path:
 def ros_context() -> Iterator[None]:
     """Initialise rclpy once for the session, on this session's domain."""
     import rclpy
+
     from brake_bench_ros.testing.probe import init_once
 
     init_once(int(os.environ['ROS_DOMAIN_ID']))

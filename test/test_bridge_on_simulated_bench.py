@@ -20,12 +20,12 @@ from typing import Any
 
 import numpy as np
 import pytest
-from brake_bench_ros.testing import wait_until
 
 from bench_live import channels
 from bench_live.settings import BridgeSettings
 from bench_live.spectrogram import MARK_STRIP_PX
 from brake_bench.testing.bench import simulated_bench
+from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds
 

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from brake_bench_ros.testing import RosProbe
 
 NODES_DIR = Path(__file__).parent / 'nodes'

@@ -18,8 +18,6 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
-from brake_bench_ros.testing import wait_until
 from sensor_msgs.msg import FluidPressure
 
 from brake_bench.bag import read_messages, topics_in
@@ -34,6 +32,8 @@ from brake_bench.testing.bench import (
 )
 from brake_bench_msgs.msg import SquealEvent
 from brake_bench_msgs.srv import SetSetpoints
+from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
+from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds
 

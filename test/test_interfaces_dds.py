@@ -8,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from brake_bench_ros.testing import NodeLauncher, RosProbe
 
 from brake_bench_msgs import msg as bm
 from brake_bench_msgs import srv as bs
+from brake_bench_ros.testing import NodeLauncher, RosProbe
 
 NODES_DIR = Path(__file__).parent / 'nodes'
 

@@ -11,9 +11,9 @@ import threading
 from pathlib import Path
 
 import pytest
-from brake_bench_ros.testing import wait_until
 
 from brake_bench.testing.bench import simulated_bench
+from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds
 

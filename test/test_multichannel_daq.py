@@ -9,10 +9,10 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from brake_bench_ros.testing import write_params_file
 
 from brake_bench.bag import read_messages
 from brake_bench.cli import main
+from brake_bench_ros.testing import write_params_file
 
 pytestmark = pytest.mark.dds
 

@@ -8,12 +8,12 @@ from typing import Any
 
 import pytest
 import yaml
-from brake_bench_ros.viewer_relay import RelaySettings
 
 from bench_live.settings import BridgeSettings
 from brake_bench.controller.settings import ControllerSettings
 from brake_bench.recording.settings import PlayerSettings, RecorderSettings
 from brake_bench_drivers.settings import CanDriverSettings, DaqDriverSettings, SimulationSettings
+from brake_bench_ros.viewer_relay import RelaySettings
 from cea_predictor.settings import PredictorSettings
 from squeal_detector.settings import NODE_PARAMETERS, DetectorNodeSettings, DetectorSettings
 

@@ -8,9 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from brake_bench_ros.testing import wait_until
 
 from brake_bench.testing.bench import simulated_bench
+from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds
 

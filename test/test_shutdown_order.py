@@ -13,11 +13,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from brake_bench_ros.testing import RosProbe, wait_until
 from sensor_msgs.msg import FluidPressure
 
 from bench_config.limits import load_limits
 from brake_bench.campaign.session import BenchSession, prepare_params
+from brake_bench_ros.testing import RosProbe, wait_until
 
 pytestmark = pytest.mark.dds
 

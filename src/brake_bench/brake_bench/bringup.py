@@ -22,11 +22,11 @@ from pathlib import Path
 from typing import IO, Any
 
 import yaml
-from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
 
 from bench_config import config_path
 from bench_config.files import read_text
 from brake_bench.errors import BenchError
+from brake_bench_ros.processes import NodeProcess, NodeSpec, node_command
 
 BRINGUP_SECTION = 'brake_bench_up'
 _NODE_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')

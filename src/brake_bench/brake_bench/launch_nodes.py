@@ -12,10 +12,9 @@ import importlib.metadata
 from dataclasses import dataclass
 from pathlib import Path
 
-from brake_bench_ros.processes import NodeSpec
-
 from brake_bench.bringup import load_bringup
 from brake_bench.errors import BenchError
+from brake_bench_ros.processes import NodeSpec
 
 LIVE_BRIDGE = NodeSpec('bench_live_bridge', 'bench_live.nodes.bridge')
 """The optional Foxglove bridge (launch argument live:=true)."""

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from brake_bench_ros.processes import NodeSpec
 
 from brake_bench.bringup import load_bringup
 from brake_bench.errors import BenchError
 from brake_bench.launch_nodes import LIVE_BRIDGE, entry_point, launch_nodes
+from brake_bench_ros.processes import NodeSpec
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 LAUNCH_FILE = PACKAGE_DIR / 'launch' / 'bench.launch.py'

@@ -31,9 +31,9 @@ def test_an_explicit_operator_setting_wins() -> None:
 def test_viewer_profile_opens_one_lan_address_only(tmp_path: Path) -> None:
     """The viewer side's profile whitelists the given LAN address; loopback, 0.0.0.0 and non-addresses are refused."""
     import pytest
-    from brake_bench_ros.viewer_relay import parse_topics, viewer_profile
 
     from bench_config.errors import BenchError
+    from brake_bench_ros.viewer_relay import parse_topics, viewer_profile
 
     text = viewer_profile('192.168.10.5', tmp_path).read_text()
     assert '<address>192.168.10.5</address>' in text

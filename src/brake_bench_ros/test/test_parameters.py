@@ -9,8 +9,9 @@ from typing import Any
 
 import pytest
 import rclpy
-from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
+
+from brake_bench_ros.parameters import declare_settings
 
 
 @dataclasses.dataclass(frozen=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from brake_bench_ros.testing import run_refusing_node
 
 pytestmark = pytest.mark.dds

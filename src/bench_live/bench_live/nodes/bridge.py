@@ -15,8 +15,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from brake_bench_ros.message_types import bench_typestore, message_class
-from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message
@@ -29,6 +27,8 @@ from bench_live.settings import BridgeSettings
 from bench_live.spectrogram import RollingSpectrogram
 from bench_live.view import BenchState
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, QOS_STATE, Topics, run_node
+from brake_bench_ros.message_types import bench_typestore, message_class
+from brake_bench_ros.parameters import declare_settings
 from squeal_detector.levels import reference_for_unit
 
 QOS_BY_TOPIC: dict[str, QoSProfile] = {

@@ -16,10 +16,11 @@ class BenchWatcher:
 
     def __init__(self, state: BenchState, name: str = 'bench_monitor') -> None:
         import rclpy
-        from brake_bench_ros.message_types import message_class
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
+
+        from brake_bench_ros.message_types import message_class
 
         if not rclpy.ok():
             rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from brake_bench_ros.testing import wait_until
 
 pytestmark = pytest.mark.dds

@@ -15,11 +15,11 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from brake_bench_ros.message_types import bench_typestore
 
 from brake_bench.bag.damage import Damage
 from brake_bench.bag.mcap_split import McapSplit, RawMessage
 from brake_bench.errors import BenchError
+from brake_bench_ros.message_types import bench_typestore
 
 METADATA = 'metadata.yaml'
 RECORDING_INDEX = 'recording.yaml'

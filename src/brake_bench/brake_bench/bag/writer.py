@@ -5,12 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 from types import TracebackType
 
-from brake_bench_ros.message_types import bench_typestore
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from brake_bench.bag.mcap_split import seal_chunk_crcs
 from brake_bench.errors import BenchError
+from brake_bench_ros.message_types import bench_typestore
 
 
 class BagWriter:

@@ -129,13 +129,13 @@ class GraphProbe:
 
     def __init__(self) -> None:
         import rclpy
-        from brake_bench_ros.dds import apply_dds_profile
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
         from rclpy.signals import SignalHandlerOptions
         from sensor_msgs.msg import FluidPressure
 
         from brake_bench_ros import QOS_EVENTS, Topics
+        from brake_bench_ros.dds import apply_dds_profile
 
         apply_dds_profile()
         # Our own SIGINT/SIGTERM handlers stop the graph; rclpy's would shut this probe down first.

@@ -5,9 +5,8 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from brake_bench_ros.commands import CommandReport
-
 from brake_bench.controller.sequencer import Setpoints
+from brake_bench_ros.commands import CommandReport
 
 RECENT_COMMANDS = 16
 

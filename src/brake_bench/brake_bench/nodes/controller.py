@@ -21,8 +21,6 @@ import uuid
 from pathlib import Path
 from typing import Any
 
-from brake_bench_ros.commands import CommandReport, read_command_report
-from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -41,6 +39,8 @@ from brake_bench.errors import BenchError
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint, SquealEvent
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
 from brake_bench_ros import QOS_EVENTS, QOS_STATE, Topics, run_node
+from brake_bench_ros.commands import CommandReport, read_command_report
+from brake_bench_ros.parameters import declare_settings
 
 SETPOINT_SERVICE = Topics.SET_SETPOINTS
 RELEASE_NOT_CONFIRMED = 3

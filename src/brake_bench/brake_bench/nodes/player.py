@@ -15,8 +15,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from brake_bench_ros.message_types import message_class
-from brake_bench_ros.parameters import declare_settings
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
@@ -25,6 +23,8 @@ from brake_bench.bag import Damage, RecordingReader
 from brake_bench.errors import BenchError, BenchFailedError
 from brake_bench.recording.settings import PLAYER_EXCLUDE, PlayerSettings
 from brake_bench_ros import run_node
+from brake_bench_ros.message_types import message_class
+from brake_bench_ros.parameters import declare_settings
 
 DEFAULT_EXCLUDE = list(PLAYER_EXCLUDE)
 

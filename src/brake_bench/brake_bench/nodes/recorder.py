@@ -14,8 +14,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from brake_bench_ros.message_types import message_class
-from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -28,6 +26,8 @@ from brake_bench.recording.splitter import SplitInfo, SplitRecorder
 from brake_bench.recording.topics import parse_selection
 from brake_bench_msgs.msg import BenchStatus
 from brake_bench_ros import Topics, run_node
+from brake_bench_ros.message_types import message_class
+from brake_bench_ros.parameters import declare_settings
 
 STATUS_TOPIC = Topics.STATUS
 

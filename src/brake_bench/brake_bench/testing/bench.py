@@ -9,13 +9,13 @@ from typing import Any
 
 import pytest
 import yaml
-from brake_bench_ros.testing import wait_until
 
 from brake_bench.bag import read_messages
 from brake_bench.bringup import Graph, default_config_path, load_bringup
 from brake_bench.campaign.session import BenchSession, prepare_params
 from brake_bench.errors import BenchError
 from brake_bench.recording.runlog import read_index
+from brake_bench_ros.testing import wait_until
 
 
 def installed_nodes(params: Path) -> set[str]:

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from brake_bench_ros.commands import CommandReport
-
 from brake_bench.controller.commands import CommandWatch
 from brake_bench.controller.sequencer import Setpoints
+from brake_bench_ros.commands import CommandReport
 
 ME = '/bench_controller'
 DRIVER = 'can_driver: setpoints'

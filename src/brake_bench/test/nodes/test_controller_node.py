@@ -11,12 +11,12 @@ from pathlib import Path
 
 import pytest
 import yaml
-from brake_bench_ros.testing import Collector, wait_until
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import FluidPressure, Temperature
 
 from brake_bench_msgs.msg import BenchStatus, OperatingPoint
 from brake_bench_msgs.srv import GetBenchStatus, SetSetpoints, StartRun, StopRun
+from brake_bench_ros.testing import Collector, wait_until
 
 pytestmark = pytest.mark.dds
 

@@ -9,13 +9,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from brake_bench_ros.testing import Collector, wait_until
 from diagnostic_msgs.msg import DiagnosticArray
 
 from brake_bench.bag import read_messages, topics_in
 from brake_bench.errors import BenchError
 from brake_bench.recording.runlog import read_index
 from brake_bench_msgs.msg import BenchStatus, SignalChunk
+from brake_bench_ros.testing import Collector, wait_until
 
 pytestmark = pytest.mark.dds
 

@@ -13,13 +13,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from brake_bench_ros.testing import wait_until
 from rclpy.serialization import serialize_message
 
 from brake_bench.bag import bag_paths, read_messages
 from brake_bench.errors import BenchError
 from brake_bench.recording.splitter import SplitInfo, SplitRecorder
 from brake_bench_msgs.msg import SignalChunk
+from brake_bench_ros.testing import wait_until
 
 CHUNK = 'brake_bench_msgs/msg/SignalChunk'
 

@@ -11,7 +11,6 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
-from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import ROSClock
 from rclpy.node import Node
@@ -37,6 +36,7 @@ from brake_bench_drivers.plant.runner import SimRunner
 from brake_bench_drivers.plant.truth import load_truth
 from brake_bench_drivers.settings import SimulationSettings
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
+from brake_bench_ros.parameters import declare_settings
 
 
 def node_ros_args(argv: Sequence[str]) -> list[str]:

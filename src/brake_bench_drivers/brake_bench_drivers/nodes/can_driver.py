@@ -9,8 +9,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import can
-from brake_bench_ros.commands import REPORT_SUFFIX, UNNAMED_CALLER, CommandReport
-from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.time import Time
@@ -32,6 +30,8 @@ from brake_bench_drivers.settings import CanDriverSettings
 from brake_bench_msgs.msg import OperatingPoint
 from brake_bench_msgs.srv import SetSetpoints
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
+from brake_bench_ros.commands import REPORT_SUFFIX, UNNAMED_CALLER, CommandReport
+from brake_bench_ros.parameters import declare_settings
 
 RELEASE_FRAMES = 3  # setpoint frame pairs of 0 bar, 0 rpm sent on close, so the ECU sees the release
 

@@ -10,7 +10,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from brake_bench_ros.parameters import declare_settings
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -26,6 +25,7 @@ from brake_bench_drivers.nodes.threads import name_os_thread
 from brake_bench_drivers.settings import DaqDriverSettings
 from brake_bench_msgs.msg import SignalChunk
 from brake_bench_ros import QOS_EVENTS, Topics, run_node
+from brake_bench_ros.parameters import declare_settings
 
 
 class DaqDriver(Node):

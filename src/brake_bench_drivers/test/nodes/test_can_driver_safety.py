@@ -6,13 +6,13 @@ import os
 
 import can
 import pytest
-from brake_bench_ros.commands import read_command_report
 
 from bench_config.limits import load_limits
 from brake_bench_drivers.backends.can import open_bus
 from brake_bench_drivers.codec import Quantity
 from brake_bench_drivers.nodes.can_driver import RELEASE_FRAMES, CanDriver
 from brake_bench_msgs.srv import SetSetpoints
+from brake_bench_ros.commands import read_command_report
 
 
 @pytest.fixture

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+
 from brake_bench_ros.testing import write_params_file
 
 pytestmark = pytest.mark.dds

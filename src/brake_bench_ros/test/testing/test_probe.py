@@ -26,8 +26,9 @@ def test_a_raising_callback_is_kept_and_the_probe_spins_on(ros) -> None:
 
 def test_a_closed_probe_leaves_no_subscription_behind(ros_context: None) -> None:
     """After close() the topic has no subscriber of the probe's any more (nothing keeps receiving)."""
-    from brake_bench_ros.testing import RosProbe
     from std_msgs.msg import String
+
+    from brake_bench_ros.testing import RosProbe
 
     first, watcher = RosProbe('probe_test_first'), RosProbe('probe_test_watcher')
     try:

@@ -9,14 +9,14 @@ import math
 import sys
 from pathlib import Path
 
-from brake_bench_ros.messages import copy_fields
-from brake_bench_ros.parameters import declare_settings
-from brake_bench_ros.runner import run_node
-from brake_bench_ros.topics import QOS_EVENTS, Topics
 from rclpy.node import Node
 
 from brake_bench_msgs.msg import CeaPrediction, OperatingPoint, UnstableMode
 from brake_bench_msgs.srv import QueryCea
+from brake_bench_ros.messages import copy_fields
+from brake_bench_ros.parameters import declare_settings
+from brake_bench_ros.runner import run_node
+from brake_bench_ros.topics import QOS_EVENTS, Topics
 from cea_predictor.conditions import LIMITS
 from cea_predictor.errors import CeaError
 from cea_predictor.grid import DEFAULT_AXES, default_table_path

@@ -35,10 +35,9 @@ def _request(p: float, s: float, t: float, mu: float):
 
 def test_predicts_at_the_operating_point_and_answers_queries(ros, nodes, table_file: Path) -> None:
     """Published predictions and service answers equal the in-process lookup; bad queries are refused."""
-    from brake_bench_ros.topics import QOS_EVENTS, Topics
-
     from brake_bench_msgs.msg import CeaPrediction, OperatingPoint
     from brake_bench_msgs.srv import QueryCea
+    from brake_bench_ros.topics import QOS_EVENTS, Topics
 
     table = CeaTable.load(table_file)
     nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'table_path': str(table_file)})
@@ -107,9 +106,8 @@ def test_a_missing_table_exits_2_naming_it(tmp_path: Path) -> None:
 
 def test_an_idle_bench_is_not_warned_about_and_a_problem_once(ros, nodes, table_file: Path) -> None:
     """20 operating points at 0 bar (brake released): no warning; 5 with NaN speed: one warning, not five."""
-    from brake_bench_ros.topics import QOS_EVENTS, Topics
-
     from brake_bench_msgs.msg import CeaPrediction, OperatingPoint
+    from brake_bench_ros.topics import QOS_EVENTS, Topics
 
     proc = nodes.start('cea_predictor.nodes.predictor', 'cea_predictor', params={'table_path': str(table_file)})
     ros.wait_for_subscriber(Topics.OPERATING_POINT, timeout=30.0)
@@ -127,9 +125,8 @@ def test_an_idle_bench_is_not_warned_about_and_a_problem_once(ros, nodes, table_
 
 def test_model_path_predicts_on_that_brake(ros, nodes) -> None:
     """With model_path and no table_path the node sweeps the default grid on that brake file and answers from it."""
-    from brake_bench_ros.topics import Topics
-
     from brake_bench_msgs.srv import QueryCea
+    from brake_bench_ros.topics import Topics
     from cea_predictor.conditions import OperatingConditions
     from cea_predictor.engine import solve
     from cea_predictor.model import BrakeModel

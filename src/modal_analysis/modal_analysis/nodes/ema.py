@@ -12,12 +12,12 @@ import sys
 from collections.abc import Sequence
 
 import numpy as np
-from brake_bench_ros.parameters import declare_settings
-from brake_bench_ros.runner import run_node
-from brake_bench_ros.topics import QOS_EVENTS, QOS_SIGNAL
 from rclpy.node import Node
 
 from brake_bench_msgs.msg import FrfEstimate, SignalChunk
+from brake_bench_ros.parameters import declare_settings
+from brake_bench_ros.runner import run_node
+from brake_bench_ros.topics import QOS_EVENTS, QOS_SIGNAL
 from modal_analysis.errors import EmaError
 from modal_analysis.live import HitVerdict, LiveEma, LiveSettings, driving_point_of
 from modal_analysis.records import FrfSet

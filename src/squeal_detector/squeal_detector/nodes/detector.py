@@ -17,7 +17,6 @@ import time
 from typing import Any
 
 import numpy as np
-from brake_bench_ros.parameters import declare_settings
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
@@ -27,6 +26,7 @@ from brake_bench_msgs.msg import OperatingPoint as OperatingPointMsg
 from brake_bench_msgs.msg import SignalChunk, SpectrumPeaks
 from brake_bench_msgs.msg import SquealEvent as SquealEventMsg
 from brake_bench_ros import QOS_EVENTS, QOS_SIGNAL, Topics, copy_fields, run_node
+from brake_bench_ros.parameters import declare_settings
 from squeal_detector.detector import Chunk, Detector, FrameResult
 from squeal_detector.errors import DetectorError
 from squeal_detector.events import EventState, EventUpdate, SquealEvent
