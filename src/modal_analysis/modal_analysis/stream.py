@@ -85,7 +85,14 @@ class ChunkJoiner:
         for index in sorted(self._pending):
             group = self._pending[index]
             if len(group) < len(self.names):
-                break
+                missing = [n for n in self.names if n not in group]
+                if not all(self._next.get(n, -1) > index for n in missing):
+                    break  # a missing chunk may still come (the topics arrive apart)
+                # every missing channel has already streamed past this block: its chunk was lost, or sent before
+                # this joiner listened (a node started after the DAQ), so the block can never be completed
+                del self._pending[index]
+                self.gaps.append(f'sample {index}: no chunk of {", ".join(missing)}')
+                continue
             del self._pending[index]
             sizes = {c.data.size for c in group.values()}
             if len(sizes) != 1:

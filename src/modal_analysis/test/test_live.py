@@ -86,6 +86,24 @@ def test_a_lost_chunk_ends_the_take_and_is_named() -> None:
     np.testing.assert_allclose(live.frfs.frf, offline.frf, rtol=1e-12, atol=0)
 
 
+def test_channels_that_start_apart_or_lose_one_chunk_still_join() -> None:
+    """Responses heard from chunk 20 on (a node started after the DAQ) and one lost force chunk: blocks go on."""
+    chunks = [
+        c
+        for c in _chunks(*_stream())
+        if not (c.channel != FORCE and c.first_sample_index < 1280 * 20)
+        and not (c.channel == FORCE and c.first_sample_index == 1280 * 40)
+    ]
+    joiner = ChunkJoiner(FORCE, POINTS)
+    blocks = [b for c in chunks for b in joiner.add(c)]
+    starts = [b.first_sample_index // 1280 for b in blocks]
+    assert starts == [k for k in range(20, 60) if k != 40]
+    assert f'sample {1280 * 40}: no chunk of {FORCE}' in joiner.gaps
+    assert f'sample 0: no chunk of {", ".join(POINTS)}' in joiner.gaps
+    rec = recording_from_chunks(chunks, FORCE, POINTS, '1+Z', 'rec')
+    assert [t.force.size for t in rec.takes] == [1280 * 20, 1280 * 19]
+
+
 def test_a_chunk_in_another_unit_is_refused_by_name() -> None:
     with pytest.raises(EmaError, match="channel '2\\+Z' is in 'Pa', expected 'm/s\\^2'"):
         ChunkJoiner(FORCE, POINTS).add(Chunk('2+Z', 'Pa', 0, FS, 0.0, np.zeros(4)))
