@@ -32,26 +32,32 @@ class Progress:
             dynamic_ncols=True,
             smoothing=0.1,
         )
+        # counted here too: a disabled tqdm bar (quiet, or not a terminal) counts nothing
+        self._done: float = 0
+        self._total: float = total
 
     @property
     def done(self) -> float:
         """Units of work finished so far."""
-        return float(self._bar.n)
+        return self._done
 
     @property
     def total(self) -> float:
         """Units of work expected."""
-        return float(self._bar.total or 0)
+        return self._total
 
     def advance(self, n: float = 1.0) -> None:
         """Count n more units as finished."""
+        self._done += n
         self._bar.update(n)
 
     def set(self, done: float, total: float | None = None) -> None:
         """Absolute progress: `done` of `total` units (total unchanged when None)."""
-        if total is not None and total != self._bar.total:
+        if total is not None and total != self._total:
+            self._total = total
             self._bar.total = total
-        self._bar.update(done - self._bar.n)
+        self._bar.update(done - self._done)
+        self._done = done
 
     def say(self, line: str) -> None:
         """A log line on stderr (unless quiet), above the bar."""
