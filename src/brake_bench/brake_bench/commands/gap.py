@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from brake_bench.batch import BatchOptions
+    from brake_bench.progress import Progress
     from gap_diagnosis.diagnosis import DiagnosisConfig
     from gap_diagnosis.inputs import MeasuredCampaign
     from gap_diagnosis.prediction import EffectInfo, SolveFn
@@ -394,15 +395,17 @@ def _signal_trials(
             f'{args.control_repeats}; rendering {len(plant_steps)} steps and detecting each)'
         )
 
-        def ended(_: int, r: KindResult) -> None:
-            bar.advance()
-            bar.say(
-                f'    trial {r.spec.index} {r.spec.name} {r.spec.physics} -> {r.top1} ({r.answer_class}) '
-                f'{"ok" if r.correct else "BAD"} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
-            )
-
-        results = batch.map(task, specs, ended)
+        results = batch.map(task, specs, functools.partial(_kind_trial_ended, bar))
     return summarise_kind('signal level (plant acoustics, real detector)', results)
+
+
+def _kind_trial_ended(bar: Progress, _index: int, r: KindResult) -> None:
+    """One line per finished trial of a data kind, and the bar advanced."""
+    bar.advance()
+    bar.say(
+        f'    trial {r.spec.index} {r.spec.name} {r.spec.physics} -> {r.top1} ({r.answer_class}) '
+        f'{"ok" if r.correct else "BAD"} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
+    )
 
 
 def _independent_trials(
@@ -424,15 +427,7 @@ def _independent_trials(
     task = functools.partial(independent_trial, solve=solve, effects=effects, config=config)
     options = options.for_tasks(len(specs))
     with Progress('independent trials', len(specs), 'trial', quiet=args.quiet) as bar, Batch(options) as batch:
-
-        def ended(_: int, r: KindResult) -> None:
-            bar.advance()
-            bar.say(
-                f'    trial {r.spec.index} {r.spec.name} {r.spec.physics} -> {r.top1} ({r.answer_class}) '
-                f'{"ok" if r.correct else "BAD"} (oracle share {r.oracle_share:.2f}, {r.elapsed_s:.1f} s)'
-            )
-
-        results = batch.map(task, specs, ended)
+        results = batch.map(task, specs, functools.partial(_kind_trial_ended, bar))
     return summarise_kind('independent generator', results)
 
 
