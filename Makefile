@@ -2,7 +2,7 @@
 SHELL := /bin/bash
 RUN := source scripts/env.sh &&
 # Coverage of src/ by the tests (in-process code; nodes run as processes are not counted), never to fall below:
-COV_FLOOR := 81
+COV_FLOOR := 82
 
 .PHONY: setup test lint pytest demo bench clean
 
