@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import weakref
 from collections.abc import Mapping, Sequence
@@ -141,7 +142,42 @@ _LABELLERS: weakref.WeakKeyDictionary[BrakeModel, _Labeller] = weakref.WeakKeyDi
 """Each model's labeller, built at its first solve and dropped with the model."""
 
 
-def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
+@dataclass(frozen=True)
+class Spectrum:
+    """All modes of one solve as arrays, sorted by frequency (what `Mode` objects are built from)."""
+
+    frequency_hz: np.ndarray
+    real_part_per_s: np.ndarray
+    damping_ratio: np.ndarray
+    labels: tuple[str, ...]
+    disc_participation: np.ndarray
+
+    def modes(self) -> tuple[Mode, ...]:
+        """The modes as `Mode` objects."""
+        return tuple(
+            map(
+                Mode,
+                self.frequency_hz.tolist(),
+                self.real_part_per_s.tolist(),
+                self.damping_ratio.tolist(),
+                self.labels,
+                self.disc_participation.tolist(),
+            )
+        )
+
+    def unstable(self) -> Spectrum:
+        """The modes whose real part exceeds UNSTABLE_TOLERANCE_PER_S (as `CeaResult.unstable`), by frequency."""
+        keep = self.real_part_per_s > UNSTABLE_TOLERANCE_PER_S
+        return Spectrum(
+            self.frequency_hz[keep],
+            self.real_part_per_s[keep],
+            self.damping_ratio[keep],
+            tuple(lb for lb, k in zip(self.labels, keep.tolist(), strict=True) if k),
+            self.disc_participation[keep],
+        )
+
+
+def _spectrum(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> Spectrum:
     lab = _LABELLERS.get(model)
     if lab is None:
         lab = _LABELLERS[model] = _Labeller(model)
@@ -153,7 +189,11 @@ def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[
     labels, disc = lab.label(vectors)
     real = values.real
     damping = -real / np.abs(values)
-    return tuple(map(Mode, freq.tolist(), real.tolist(), damping.tolist(), labels, disc.tolist()))
+    return Spectrum(freq, real, damping, tuple(labels), disc)
+
+
+def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
+    return _spectrum(model, values, vectors).modes()
 
 
 def matrices(
@@ -209,9 +249,46 @@ def _solve_cached(
 ) -> CeaResult:
     """solve() behind a cache: results are immutable, repeated points (fits, sweeps) cost a dict lookup."""
     effects = dict(active)
-    s = scalars(model, conditions, effects)
-    values, vectors = _solve_matrices(model, model.stiffness(s), model.damping(s), method)
-    return CeaResult(conditions, _modes(model, values, vectors), MappingProxyType(effects))
+    spectrum = _spectrum_cached(matrix_key(conditions, effects, model), model, method)
+    return CeaResult(conditions, spectrum.modes(), MappingProxyType(effects))
+
+
+def matrix_key(
+    conditions: OperatingConditions, effects: Mapping[str, float] | None = None, model: BrakeModel | None = None
+) -> Scalars:
+    """What the model's matrices depend on at the conditions and effects: equal keys give equal modes.
+
+    The speed enters the matrices only through the gyroscopic term (C = g omega G); without it the key holds
+    no speed, so that one solve serves every speed of a campaign.
+    """
+    model = model or default_model()
+    s = scalars(model, conditions, check_effects(effects))
+    return s if s.gyroscopic != 0.0 else dataclasses.replace(s, omega_rad_s=0.0)
+
+
+@lru_cache(maxsize=8192)
+def _spectrum_cached(key: Scalars, model: BrakeModel, method: str) -> Spectrum:
+    """The eigen-solve itself, once per matrix key."""
+    values, vectors = _solve_matrices(model, model.stiffness(key), model.damping(key), method)
+    return _spectrum(model, values, vectors)
+
+
+def unstable_spectrum(
+    conditions: OperatingConditions,
+    effects: Mapping[str, float] | None = None,
+    model: BrakeModel | None = None,
+    method: str = 'auto',
+) -> Spectrum:
+    """The unstable modes of `solve(conditions, effects, model, method)` as arrays, by frequency (no `Mode` objects).
+
+    The same numbers as `solve(...).unstable`, for callers that solve many points and keep only the unstable
+    modes (the gap diagnosis).
+    """
+    if not isinstance(conditions, OperatingConditions):
+        msg = f'conditions must be OperatingConditions, got {type(conditions).__name__}'
+        raise CeaError(msg)
+    model = model or default_model()
+    return _spectrum_cached(matrix_key(conditions, effects, model), model, method).unstable()
 
 
 def solve_many(
@@ -255,8 +332,11 @@ __all__ = [
     'UNSTABLE_TOLERANCE_PER_S',
     'CeaResult',
     'Mode',
+    'Spectrum',
     'default_model',
     'matrices',
+    'matrix_key',
     'solve',
     'solve_many',
+    'unstable_spectrum',
 ]

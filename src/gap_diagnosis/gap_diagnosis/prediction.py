@@ -8,15 +8,19 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
+
+if TYPE_CHECKING:
+    from cea_predictor.model import BrakeModel
 
 
 @dataclass(frozen=True)
@@ -68,7 +72,9 @@ class CachedSolver:
 
     Rounding (0.1 bar, 1 rpm, 1 degC by default) lies within the sensors' accuracy (IR thermometer
     +-1.5 degC) and the bench's pressure scatter, shifts the modes by a few hertz at most, and lets a
-    campaign's repeated steps (and the trials of a validation) share one solve.
+    campaign's repeated steps (and the trials of a validation) share one solve. Below that, a model with a
+    `key` (`EngineSolve.key`: what its matrices depend on) is solved once per key: the engine's matrices hold no
+    speed without a gyroscopic term, so the runs of a cell at every speed share one solve.
     """
 
     solve: SolveFn
@@ -77,7 +83,7 @@ class CachedSolver:
     temperature_step_c: float = 1.0
     min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
-    _cache: dict[tuple, UnstableModes] = field(default_factory=dict, repr=False)
+    _cache: dict[Hashable, UnstableModes] = field(default_factory=dict, repr=False)
 
     def rounded(self, point: OperatingConditions) -> OperatingConditions:
         """The point at which the cache solves for `point`."""
@@ -105,7 +111,7 @@ class CachedSolver:
         if hit is None:
             phys, chain = split_effects(effects or {})
             solve_point = true_point(key_point, chain)
-            phys_key = (solve_point, tuple(sorted(phys.items())))
+            phys_key = self._solve_key(solve_point, phys)
             raw = self._cache.get(phys_key)
             if raw is None:
                 raw = self._solve(solve_point, phys)
@@ -113,6 +119,13 @@ class CachedSolver:
             hit = heard(raw, chain) if chain else raw
             self._cache[key] = hit
         return hit
+
+    def _solve_key(self, point: OperatingConditions, effects: dict[str, float]) -> Hashable:
+        """The raw solve's cache key: the model's own (`EngineSolve.key`) when it has one, else point and effects."""
+        key = getattr(self.solve, 'key', None)
+        if key is None:
+            return (point, tuple(sorted(effects.items())))
+        return ('key', key(point, effects))
 
     def _solve(self, point: OperatingConditions, effects: dict[str, float]) -> UnstableModes:
         self.calls += 1
@@ -167,8 +180,8 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     bounds = np.r_[starts, pred.n]
     freq, sigma, labels, disc = [], [], [], []
     for a, b in itertools.pairwise(bounds):
-        top = a + int(np.argmax(pred.real_part_per_s[a:b]))
-        freq.append(float(np.median(f[a:b])))
+        top = a + int(np.argmax(pred.real_part_per_s[a:b])) if b - a > 1 else a
+        freq.append(_median(f[a:b]))
         sigma.append(float(pred.real_part_per_s[top]))
         labels.append(pred.labels[top])
         if pred.disc_participation is not None:
@@ -176,6 +189,15 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     return UnstableModes(
         np.array(freq), np.array(sigma), tuple(labels), None if pred.disc_participation is None else np.array(disc)
     )
+
+
+def _median(values: np.ndarray) -> float:
+    """np.median of a group, without its overhead for the one- and two-mode groups that make up most of them."""
+    if values.size == 1:
+        return float(values[0])
+    if values.size == 2:
+        return float((values[0] + values[1]) / 2.0)
+    return float(np.median(values))
 
 
 def _keep(pred: UnstableModes, keep: np.ndarray) -> UnstableModes:
@@ -248,17 +270,29 @@ class EngineSolve:
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
         """Solve at the point with the effects; the unstable modes as UnstableModes."""
-        from cea_predictor.engine import model_from_file, solve
+        from cea_predictor.engine import unstable_spectrum
 
-        model = model_from_file(self.model_path) if self.model_path else None
-        result = solve(point, dict(effects) if effects else None, model=model)
-        modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
+        modes = unstable_spectrum(point, dict(effects) if effects else None, model=self._model())
         return UnstableModes(
-            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
-            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
-            labels=tuple(str(m.label) for m in modes),
-            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
+            frequency_hz=modes.frequency_hz,
+            real_part_per_s=modes.real_part_per_s,
+            labels=modes.labels,
+            disc_participation=modes.disc_participation,
         )
+
+    def key(self, point: OperatingConditions, effects: Mapping[str, float]) -> Hashable:
+        """What the engine's answer depends on (`cea_predictor.engine.matrix_key`): equal keys, equal modes.
+
+        The speed drops out of the key without a gyroscopic term, so one solve serves every speed.
+        """
+        from cea_predictor.engine import matrix_key
+
+        return matrix_key(point, dict(effects) if effects else None, model=self._model())
+
+    def _model(self) -> BrakeModel | None:
+        from cea_predictor.engine import model_from_file
+
+        return model_from_file(self.model_path) if self.model_path else None
 
 
 class TableSolve:

@@ -1,0 +1,45 @@
+"""The cached solver: runs the engine answers alike share one solve, and grouping keeps np.median's numbers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cea_predictor.conditions import OperatingConditions
+from gap_diagnosis.prediction import CachedSolver, UnstableModes, engine_solver, group_resolved
+from gap_toy import toy_solve
+
+
+def test_speeds_share_one_engine_solve() -> None:
+    """Two runs differing in speed only cost one engine solve and get the same modes; a new pressure costs one more."""
+    solve, _ = engine_solver()
+    solver = CachedSolver(solve)
+    slow, fast = OperatingConditions(4.0, 30.0, 0.4), OperatingConditions(4.0, 120.0, 0.4)
+    a, b = solver(slow, {}), solver(fast, {})
+    assert solver.calls == 1
+    assert a.frequency_hz.tolist() == b.frequency_hz.tolist() and a.n > 0
+    solver(OperatingConditions(4.5, 30.0, 0.4), {})
+    assert solver.calls == 2
+    # the gyroscopic term brings the speed back into the matrices: two solves
+    solver(slow, {'disc_gyroscopic': 0.5})
+    solver(fast, {'disc_gyroscopic': 0.5})
+    assert solver.calls == 4
+
+
+def test_a_model_without_key_is_solved_per_point() -> None:
+    """A SolveFn without `key` (the toy, a CEA table) is cached on the rounded point and effects only."""
+    solver = CachedSolver(toy_solve)
+    solver(OperatingConditions(3.5, 30.0, 0.4), {})
+    solver(OperatingConditions(3.5, 120.0, 0.4), {})
+    solver(OperatingConditions(3.52, 120.0, 0.4), {})  # rounds to the same 0.1 bar
+    assert solver.calls == 2
+
+
+def test_grouping_takes_the_median_as_numpy_does() -> None:
+    """Groups of one, two and three modes: the group's frequency is np.median of its members, bit for bit."""
+    f = np.array([3000.0, 4322.3, 4357.1, 4362.9, 5000.1, 5001.7, 7000.0])
+    sigma = np.array([1.0, 2.0, 5.0, 3.0, 4.0, 6.0, 1.0])
+    grouped = group_resolved(UnstableModes(f, sigma, tuple(f'm{i}' for i in range(f.size))), 0.05)
+    expected = [3000.0, float(np.median(f[1:4])), float(np.median(f[4:6])), 7000.0]
+    assert grouped.frequency_hz.tolist() == expected
+    assert grouped.labels == ('m0', 'm2', 'm5', 'm6')
+    assert grouped.real_part_per_s.tolist() == [1.0, 5.0, 6.0, 1.0]
