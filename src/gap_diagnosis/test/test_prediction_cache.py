@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from gap_toy import toy_solve
 
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.prediction import CachedSolver, UnstableModes, engine_solver, group_resolved
-from gap_toy import toy_solve
 
 
 def test_speeds_share_one_engine_solve() -> None:
