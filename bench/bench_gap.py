@@ -13,6 +13,8 @@ Usage: python bench/bench_gap.py [--repeats 2] [--large-repeats 20] [--effect pa
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import sys
 import time
 
@@ -38,6 +40,8 @@ def main(argv: list[str]) -> int:
         solve(OperatingConditions(pressure_bar=3.0 + 0.02 * i, speed_rpm=45.0, disc_temperature_c=35.0), {})
     solve_ms = (time.perf_counter() - t) / n * 1e3
 
+    rev = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=False).stdout
+    print(f'revision {rev.strip() or "?"}, {os.cpu_count()} cores, load average {_load()} (1, 5, 15 min)')
     print(f'engine solve (one operating point, baseline): {solve_ms:.2f} ms')
     for repeats, goal in ((args.repeats, 60), (args.large_repeats, 120)):
         if repeats <= 0:
@@ -45,20 +49,24 @@ def main(argv: list[str]) -> int:
         steps = grid_steps([2.0, 3.0, 3.5, 4.0, 5.0], [120, 80, 50, 30], [30, 50, 70, 90, 110], repeats=repeats)
         campaign = simulate_campaign(steps, {name: float(value)}, solve, effects, seed=1)
         config = DiagnosisConfig()
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         d = diagnose(campaign, solve, effects, config)
-        elapsed = time.perf_counter() - t
+        elapsed, cpu = time.perf_counter() - t, time.process_time() - cpu
         verdict = ' + '.join(d.decision.identified) or 'none'
         print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
         print(
             f'  diagnosis, {len(d.ranked)} candidates (physics, observation, measurement), grid '
             f'{config.grid_size}+{config.refine}, {config.folds} folds, {config.bootstrap} bootstrap, forward '
-            f'selection: {elapsed:.1f} s (goal < {goal} s), {d.n_solves} solves '
-            f'({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. matching)'
+            f'selection: {elapsed:.1f} s (goal < {goal} s; {cpu:.1f} s CPU), {d.n_solves} solves '
+            f'({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. matching), load average {_load()}'
         )
         fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
         print(f'  answer: {d.answer.get("class")}: {verdict}; fitted {fitted}', flush=True)
     return 0
+
+
+def _load() -> str:
+    return ' '.join(f'{x:.2f}' for x in os.getloadavg())
 
 
 if __name__ == '__main__':

@@ -288,7 +288,45 @@ def unstable_spectrum(
         msg = f'conditions must be OperatingConditions, got {type(conditions).__name__}'
         raise CeaError(msg)
     model = model or default_model()
-    return _spectrum_cached(matrix_key(conditions, effects, model), model, method).unstable()
+    return _unstable_cached(matrix_key(conditions, effects, model), model, method)
+
+
+MAX_SHAPES_BY_ITERATION = 12
+"""Above this many unstable modes the full state-space eigenvectors are cheaper than one solve per mode."""
+
+
+@lru_cache(maxsize=8192)
+def _unstable_cached(key: Scalars, model: BrakeModel, method: str) -> Spectrum:
+    """The unstable modes at a matrix key, the shapes (label, disc participation) of the unstable ones only.
+
+    Without damping (the modal solve) the full solve is as fast. With material damping alone, few modes stay
+    unstable, and the state-space eigenvalues (the same numbers with or without eigenvectors) plus one small
+    solve per unstable mode (`qep.qep_vectors`) cost half the 2n x 2n eigenvectors. A friction-velocity slope
+    (negative damping) or the gyroscopic term leaves most modes unstable: the full solve then.
+    """
+    K, C = model.stiffness(key), model.damping(key)
+    if method == 'auto':
+        method = 'modal' if not np.any(C) else 'exact'
+    few = key.friction_velocity_slope_s_per_m == 0.0 and key.gyroscopic == 0.0
+    if method != 'exact' or not few:
+        return _spectrum(model, *_solve_matrices(model, K, C, method)).unstable()
+    M = np.eye(model.ndof)
+    values = qep.exact_eigenvalues(M, C, K)
+    freq = values.imag / TWO_PI
+    keep = (freq > 1.0) & (freq <= model.max_frequency_hz)
+    values, freq = values[keep], freq[keep]
+    order = np.argsort(freq, kind='stable')
+    values, freq = values[order], freq[order]
+    unstable = values.real > UNSTABLE_TOLERANCE_PER_S
+    if int(unstable.sum()) > MAX_SHAPES_BY_ITERATION:
+        return _spectrum(model, *_solve_matrices(model, K, C, method)).unstable()
+    values, freq = values[unstable], freq[unstable]
+    lab = _LABELLERS.get(model)
+    if lab is None:
+        lab = _LABELLERS[model] = _Labeller(model)
+    labels, disc = lab.label(qep.qep_vectors(M, C, K, values))
+    real = values.real
+    return Spectrum(freq, real, -real / np.abs(values), tuple(labels), disc)
 
 
 def solve_many(

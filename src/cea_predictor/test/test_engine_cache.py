@@ -34,15 +34,27 @@ def test_one_solve_serves_every_speed_without_gyroscopic_term() -> None:
     assert solve(fast).conditions == fast
 
 
-@pytest.mark.parametrize('effects', ONE_EACH, ids=lambda e: next(iter(e), 'baseline'))
+DAMPING = [{'material_damping': v} for v in (0.0001, 0.0004, 0.001)]
+
+
+@pytest.mark.parametrize(
+    'effects', ONE_EACH + DAMPING, ids=lambda e: '='.join(map(str, next(iter(e.items()), ['baseline'])))
+)
 def test_unstable_spectrum_is_solve_unstable(effects: dict[str, float]) -> None:
-    """The array path gives exactly the numbers of `solve(...).unstable`, mode by mode."""
+    """The array path gives the numbers of `solve(...).unstable`, mode by mode.
+
+    Frequencies and growth rates bit for bit (the state-space eigenvalues do not depend on whether eigenvectors
+    are asked for); with material damping the shapes come from inverse iteration, so the disc participation
+    agrees to round-off.
+    """
     for point in (OperatingConditions(2.0, 80.0, 0.4, disc_temperature_c=30.0), OperatingConditions(5.0, 45.0, 0.5)):
         modes = solve(point, effects).unstable
         fast = unstable_spectrum(point, effects)
         assert fast.frequency_hz.tolist() == [m.frequency_hz for m in modes]
         assert fast.real_part_per_s.tolist() == [m.real_part_per_s for m in modes]
         assert fast.damping_ratio.tolist() == [m.damping_ratio for m in modes]
-        assert fast.disc_participation.tolist() == [m.disc_participation for m in modes]
         assert fast.labels == tuple(m.label for m in modes)
-    assert unstable_spectrum(OperatingConditions(5.0, 45.0, 0.5)).frequency_hz.size > 0
+        np.testing.assert_allclose(fast.disc_participation, [m.disc_participation for m in modes], rtol=0, atol=1e-9)
+        if 'material_damping' not in effects:
+            assert fast.disc_participation.tolist() == [m.disc_participation for m in modes]
+    assert unstable_spectrum(OperatingConditions(5.0, 45.0, 0.5), effects).frequency_hz.size > 0  # modes compared
