@@ -53,12 +53,14 @@ def main(argv: list[str]) -> int:
         d = diagnose(campaign, solve, effects, config)
         elapsed, cpu = time.perf_counter() - t, time.process_time() - cpu
         verdict = ' + '.join(d.decision.identified) or 'none'
-        print(f'campaign: {len(campaign)} runs, {int(campaign.squeal().sum())} with squeal, injected {name} = {value}')
+        squeal = int(campaign.squeal().sum())
+        print(f'campaign: {len(campaign)} runs, {squeal} with squeal, injected {name} = {value}')
         print(
             f'  diagnosis, {len(d.ranked)} candidates (physics, observation, measurement), grid '
             f'{config.grid_size}+{config.refine}, {config.folds} folds, {config.bootstrap} bootstrap, forward '
-            f'selection: {elapsed:.1f} s (goal < {goal} s; {cpu:.1f} s CPU), {d.n_solves} solves '
-            f'({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. matching), load average {_load()}'
+            f'selection: {elapsed:.1f} s (goal < {goal} s; {cpu:.1f} s CPU), '
+            f'{d.n_solves} solves ({1e3 * elapsed / max(d.n_solves, 1):.2f} ms per solve incl. matching), load '
+            f'average {_load()}'
         )
         fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else None
         print(f'  answer: {d.answer.get("class")}: {verdict}; fitted {fitted}', flush=True)

@@ -84,17 +84,21 @@ class CachedSolver:
     min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
     _cache: dict[Hashable, UnstableModes] = field(default_factory=dict, repr=False)
+    _rounded: dict[OperatingConditions, OperatingConditions] = field(default_factory=dict, repr=False)
 
     def rounded(self, point: OperatingConditions) -> OperatingConditions:
         """The point at which the cache solves for `point`."""
-        return OperatingConditions(
-            pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
-            speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
-            disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
-            mu=point.mu,
-            pad_set=point.pad_set,
-            slot=point.slot,
-        )
+        hit = self._rounded.get(point)
+        if hit is None:
+            hit = self._rounded[point] = OperatingConditions(
+                pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
+                speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
+                disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
+                mu=point.mu,
+                pad_set=point.pad_set,
+                slot=point.slot,
+            )
+        return hit
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """Solve at the rounded point with the given effects (cached).
@@ -114,7 +118,8 @@ class CachedSolver:
             phys_key = self._solve_key(solve_point, phys)
             raw = self._cache.get(phys_key)
             if raw is None:
-                raw = self._solve(solve_point, phys)
+                self.calls += 1
+                raw = self._filtered(self.solve(solve_point, phys))
                 self._cache[phys_key] = raw
             hit = heard(raw, chain) if chain else raw
             self._cache[key] = hit
@@ -127,9 +132,7 @@ class CachedSolver:
             return (point, tuple(sorted(effects.items())))
         return ('key', key(point, effects))
 
-    def _solve(self, point: OperatingConditions, effects: dict[str, float]) -> UnstableModes:
-        self.calls += 1
-        hit = self.solve(point, effects)
+    def _filtered(self, hit: UnstableModes) -> UnstableModes:
         if self.min_disc_participation > 0 and hit.disc_participation is not None:
             keep = hit.disc_participation >= self.min_disc_participation
             hit = UnstableModes(
@@ -142,6 +145,10 @@ class CachedSolver:
 
     def __len__(self) -> int:
         return len(self._cache)
+
+    def __bool__(self) -> bool:
+        """A solver with an empty cache is still a solver (`solver or CachedSolver(...)` keeps the one given)."""
+        return True
 
 
 J2521_BAND_HZ = (1250.0, 16000.0)
@@ -226,14 +233,16 @@ class InBand:
     band_hz: tuple[float, float] = J2521_BAND_HZ
     tolerance_rel: float = DEFAULT_TOLERANCE_REL
     _cache: dict[tuple, tuple[UnstableModes, UnstableModes]] = field(default_factory=dict, repr=False)
+    _calls_before: int = field(default=0, repr=False)
 
     def __post_init__(self) -> None:
         self.band_hz = checked_band(self.band_hz)
+        self._calls_before = self.solver.calls
 
     @property
     def calls(self) -> int:
-        """Solves of the wrapped solver."""
-        return self.solver.calls
+        """Solves of the wrapped solver since this view was made: one diagnosis's, not a shared cache's earlier ones."""
+        return self.solver.calls - self._calls_before
 
     def _split(
         self, point: OperatingConditions, effects: Mapping[str, float] | None

@@ -43,3 +43,20 @@ def test_grouping_takes_the_median_as_numpy_does() -> None:
     assert grouped.frequency_hz.tolist() == expected
     assert grouped.labels == ('m0', 'm2', 'm5', 'm6')
     assert grouped.real_part_per_s.tolist() == [1.0, 5.0, 6.0, 1.0]
+
+
+def test_a_given_solver_is_used_and_counts_one_diagnosis_solves(toy, toy_steps) -> None:
+    """Diagnose keeps the (empty) solver it is given; a second diagnosis on its cache solves nothing, same answer."""
+    from gap_diagnosis.diagnosis import DiagnosisConfig, diagnose
+    from gap_diagnosis.simulation.campaign import simulate_campaign
+
+    solve, effects = toy
+    campaign = simulate_campaign(toy_steps, {'pad_modulus_temperature': 0.0025}, solve, effects, seed=5)
+    config = DiagnosisConfig(bootstrap=50, bench_chain=False, forward_selection=False)
+    solver = CachedSolver(solve)
+    first = diagnose(campaign, solve, effects, config, solver=solver)
+    assert first.n_solves == solver.calls > 0
+    again = diagnose(campaign, solve, effects, config, solver=solver)
+    assert again.n_solves == 0
+    assert again.decision == first.decision
+    assert [p.value for p in again.model.parameters] == [p.value for p in first.model.parameters]
