@@ -1,5 +1,7 @@
 """`brake-bench analyze` as a batch: one task per input (a bag or a WAV/FLAC file), in input order.
 
+What a task runs is imported at the top: the process that imports this module forks its local workers with it.
+
 A task never raises for a bad input: it returns the error line naming the input, so one damaged recording
 does not stop an archive's analysis (its intact neighbours are kept).
 """
@@ -13,6 +15,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from brake_bench.batch.cluster import Batch
+from brake_bench.errors import BenchError
+from brake_bench.recording.bag_analysis import analyze_bag, is_bag
+from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
+from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
+from squeal_detector.offline.runs import recording_rows
 
 if TYPE_CHECKING:
     from squeal_detector.offline.analysis import RecordingAnalysis
@@ -54,11 +61,6 @@ class AnalysisOutcome:
 
 def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = None) -> AnalysisOutcome:
     """Analyse one input (the batch task); progress(share) within it when run in this process."""
-    from brake_bench.commands.analyze import _is_bag, analyze_bag
-    from brake_bench.errors import BenchError
-    from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
-    from squeal_detector.offline.mdf4file import analyze_mdf4, is_mdf4_file
-
     path = job.path
     try:
         if not path.exists():
@@ -75,7 +77,7 @@ def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = N
             )
         elif is_mdf4_file(path):
             analysis = analyze_mdf4(path, job.settings, progress)
-        elif _is_bag(path):
+        elif is_bag(path):
             analysis = analyze_bag(path, job.settings, progress, quiet=job.quiet)
         else:
             msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
@@ -85,6 +87,7 @@ def analyse_input(job: AnalysisJob, progress: Callable[[float], None] | None = N
         return AnalysisOutcome(path, error=text)
     if not job.spectrograms:
         analysis.spectrograms = {}
+    recording_rows(analysis)  # the tables' rows, made here on the worker rather than by the writing process
     return AnalysisOutcome(path, analysis)
 
 

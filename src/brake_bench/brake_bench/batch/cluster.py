@@ -8,6 +8,7 @@ by its scheduler address. A task is a module-level function of one item (cloudpi
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
@@ -30,6 +31,12 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
     # OS after every large temporary, and an STFT-heavy task costs 1.7x the CPU it costs in this process
     # (measured: 0.23 vs 0.13 s per 30 s recording). Unset, the workers allocate as this process does.
     'distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_': None,
+    # Forked, a worker starts with what this process has imported (numpy, scipy, the detector, the CEA engine):
+    # spawned, each re-imports it and the start-up took 2.2 s of a 12.7 s analysis of 100 recordings (measured
+    # 0.3 s forked). The batch commands run no ROS in this process, so nothing forked holds a DDS participant.
+    'distributed.worker.multiprocessing-method': (
+        'fork' if 'fork' in multiprocessing.get_all_start_methods() else 'spawn'
+    ),
 }
 
 

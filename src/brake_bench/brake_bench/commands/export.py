@@ -164,7 +164,7 @@ def export_wav(
     progress(written, total) is called after each file.
     """
     from squeal_detector.offline.outputs import safe_name
-    from squeal_detector.offline.runs import event_rows, run_rows
+    from squeal_detector.offline.runs import recording_rows
     from squeal_detector.stft import StftPlan
 
     hop = StftPlan.build(analysis.settings, signal.sample_rate_hz).hop_samples
@@ -173,8 +173,9 @@ def export_wav(
     cuts: list[Cut] = []
     for folder in ('applications', 'events'):
         (out / folder).mkdir(parents=True, exist_ok=True)
-    runs = run_rows(analysis)
-    events = [row for row in event_rows(analysis) if row.event.channel == channel and row.event.is_squeal]
+    made = recording_rows(analysis)
+    runs = made.runs
+    events = [row for row in made.events if row.event.channel == channel and row.event.is_squeal]
     total = len(runs) + len(events)
 
     def written(cut: Cut) -> None:
@@ -246,9 +247,10 @@ def export_mdf4(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Export the chosen kind of files; bad input raises BenchError (one line, exit 2)."""
-    from brake_bench.commands.analyze import _is_bag, _settings, analyze_bag
+    from brake_bench.commands.analyze import _settings
     from brake_bench.errors import BenchError
     from brake_bench.progress import Progress
+    from brake_bench.recording.bag_analysis import analyze_bag, is_bag
     from squeal_detector.offline.audiofile import analyze_audio_file, is_audio_file
 
     if not args.wav and args.mdf4 is None:
@@ -266,7 +268,7 @@ def run(args: argparse.Namespace) -> int:
         msg = '--wav needs --out DIR, the folder to write'
         raise BenchError(msg)
     settings = _settings(args.config)
-    audio, bag = is_audio_file(path), _is_bag(path)
+    audio, bag = is_audio_file(path), is_bag(path)
     if not (audio or bag):
         msg = f'{path}: not a rosbag2 recording nor a WAV/FLAC file'
         raise BenchError(msg)

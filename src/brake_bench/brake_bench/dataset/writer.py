@@ -156,10 +156,10 @@ class DatasetWriter:
 
 def write_recording(root: Path, analysis: RecordingAnalysis, place: Place, options: dict[str, Any]) -> None:
     """The applications, events and (last) recordings parts of one analysed recording."""
-    from squeal_detector.offline.runs import event_rows, run_rows
+    from squeal_detector.offline.runs import recording_rows
 
-    runs = run_rows(analysis)
-    events = event_rows(analysis)
+    made = recording_rows(analysis)
+    runs, events = made.runs, made.events
     kinds = {name: st.kind for name, st in analysis.channels.items()}
     common = {
         'pad_set': place.pad_set,

@@ -6,6 +6,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,6 +18,9 @@ from squeal_detector.offline.spectrogram import ANALYSIS_COLUMNS, ReducedSpectro
 from squeal_detector.operating_point import OperatingPoint
 from squeal_detector.settings import DetectorSettings
 from squeal_detector.stft import QUALITY_CLIPPED, QUALITY_NAN
+
+if TYPE_CHECKING:
+    from squeal_detector.offline.runs import RecordingRows
 
 
 @dataclass(frozen=True)
@@ -95,6 +99,8 @@ class RecordingAnalysis:
     """(times [s], the dyno's stop number) when the CAN map has one; empty otherwise."""
     damage: list[DataDamage] = field(default_factory=list)
     """Damaged or missing parts of the recording; their spans were not analysed."""
+    rows: RecordingRows | None = field(default=None, repr=False, compare=False)
+    """Its rows of events.csv and runs.csv once made (`runs.recording_rows`): a batch worker makes them."""
 
     @property
     def sound_events(self) -> list[SquealEvent]:

@@ -11,7 +11,7 @@ from squeal_detector.offline.header import TestHeader
 from squeal_detector.offline.html_report import HTML_FILE, write_html_report
 from squeal_detector.offline.plots import plot_campaign
 from squeal_detector.offline.report import analysis_sections, write_report
-from squeal_detector.offline.runs import EventRow, RunRow, event_rows, run_rows
+from squeal_detector.offline.runs import EventRow, RunRow, recording_rows
 from squeal_detector.offline.spectrogram_plots import (
     APPLICATION_FOLDER,
     SpectrogramSettings,
@@ -60,8 +60,9 @@ def write_outputs(
     events: list[EventRow] = []
     runs: list[RunRow] = []
     for a in analyses:
-        events.extend(event_rows(a))
-        runs.extend(run_rows(a))
+        made = recording_rows(a)
+        events.extend(made.events)
+        runs.extend(made.runs)
     sound_ids = {id(e) for a in analyses for e in a.sound_events}
     sound = [r for r in events if id(r.event) in sound_ids]
     vibration = [r for r in events if id(r.event) not in sound_ids]

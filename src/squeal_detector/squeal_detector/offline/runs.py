@@ -219,3 +219,25 @@ def run_rows(analysis: RecordingAnalysis, segmentation: ApplicationSegmentation 
             )
         )
     return rows
+
+
+@dataclass(frozen=True)
+class RecordingRows:
+    """A recording's rows of events.csv and runs.csv (default segmentation), made once per analysis."""
+
+    source: str
+    events: list[EventRow]
+    runs: list[RunRow]
+
+
+def recording_rows(analysis: RecordingAnalysis) -> RecordingRows:
+    """The recording's event and application rows, made once and kept on the analysis.
+
+    A batch task makes them on its worker, so the process writing the tables only joins them; rows made under
+    another source name (an input analysed twice is renamed `name#2`) are made again.
+    """
+    made = analysis.rows
+    if made is None or made.source != analysis.source:
+        made = RecordingRows(analysis.source, event_rows(analysis), run_rows(analysis))
+        analysis.rows = made
+    return made
