@@ -2,20 +2,23 @@
 
 Made here: 100 simulated bench recordings (rosbag2, 30 s of 20 kHz audio each, 20 brake applications, so
 2,000 applications). Measured in one run, so that the machine's load (printed) weighs on both sides alike:
-`brake-bench analyze` over all of them in one process (--workers 1) and on a 2-worker LocalCluster (cluster
-start-up included), as wall times and their ratio; a 2,000-application dataset's load and filtered load
-(best of 5); an incremental re-run over the archive with 20 recordings new to the dataset, and one with none.
+`brake-bench analyze` over all of them, each run a process of its own as a user runs it (imports included), in
+one process (--workers 1) and on a 2-worker LocalCluster (cluster start-up included), alternately, as the best
+wall time of each and their ratio; a 2,000-application dataset's load and filtered load (best of 5); an
+incremental re-run over the archive with 20 recordings new to the dataset, and one with none.
 Not a test: prints numbers.
 
-Usage: python bench/bench_scale.py [--recordings 100] [--seconds 30] [--applications 20] [--keep DIR]
+Usage: python bench/bench_scale.py [--recordings 100] [--seconds 30] [--applications 20] [--repeats 2] [--keep DIR]
 """
 
 from __future__ import annotations
 
 import argparse
 import functools
+import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -47,13 +50,17 @@ def _write(item: tuple[int, Path], seconds: float, applications: int) -> None:
 
 
 def _analyze(argv: list[str]) -> float:
-    from brake_bench.cli import main
-
+    """Wall time of one `brake-bench analyze` in a process of its own, as a user runs it (imports included)."""
     start = time.perf_counter()
-    rc = main(['analyze', *argv, '--quiet', '--no-plots'])
+    done = subprocess.run(
+        [sys.executable, '-m', 'brake_bench.cli', 'analyze', *argv, '--quiet', '--no-plots'],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     elapsed = time.perf_counter() - start
-    if rc != 0:
-        msg = f'analyze {argv[-6:]} exited {rc}'
+    if done.returncode != 0:
+        msg = f'analyze {argv[-6:]} exited {done.returncode}: {done.stderr.strip()[-500:]}'
         raise SystemExit(msg)
     return elapsed
 
@@ -101,6 +108,7 @@ def main() -> int:
     parser.add_argument('--recordings', type=int, default=100)
     parser.add_argument('--seconds', type=float, default=30.0)
     parser.add_argument('--applications', type=int, default=20)
+    parser.add_argument('--repeats', type=int, default=2, help='alternate runs of each analyze (best of each)')
     parser.add_argument('--keep', type=Path, default=None, help='keep the archive in this folder (reused if there)')
     args = parser.parse_args()
     from brake_bench import dataset
@@ -118,12 +126,18 @@ def main() -> int:
         work = root / 'work'
         shutil.rmtree(work, ignore_errors=True)
         print(f'before the analyses: {_load()}')
-        t1 = _analyze([*inputs, '--out', str(work / 'one'), '--workers', '1'])
-        print(f'analyze, 1 worker (this process): {t1:.1f} s; {_load()}')
-        t2 = _analyze([*inputs, '--out', str(work / 'two'), '--workers', '2'])
-        print(f'analyze, 2 workers (LocalCluster, start-up included): {t2:.1f} s; {_load()}')
+        t1 = t2 = math.inf
+        for k in range(args.repeats):
+            one = _analyze([*inputs, '--out', str(work / 'one'), '--workers', '1'])
+            print(f'analyze, 1 worker (this process), run {k + 1}: {one:.1f} s; {_load()}')
+            two = _analyze([*inputs, '--out', str(work / 'two'), '--workers', '2'])
+            print(f'analyze, 2 workers (LocalCluster, start-up included), run {k + 1}: {two:.1f} s; {_load()}')
+            t1, t2 = min(t1, one), min(t2, two)
         audio_s = len(paths) * args.seconds
-        print(f'speed-up 2 vs 1 workers: {t1 / t2:.2f}x ({audio_s / t1:.0f}x / {audio_s / t2:.0f}x real time)')
+        print(
+            f'speed-up 2 vs 1 workers (best of {args.repeats} each): {t1 / t2:.2f}x '
+            f'({audio_s / t1:.0f}x / {audio_s / t2:.0f}x real time)'
+        )
         stage1, stage2, startup = _analysis_stage(paths)
         print(
             f'analysis stage alone (the batch of {len(paths)} tasks, no start-up, imports nor writing): '

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 
 import pytest
 
@@ -16,6 +18,34 @@ def _square_after(n: int) -> tuple[int, int]:
     for i in range((20 - n) * 20000):
         total += i
     return n * n, os.getpid()
+
+
+_STATE_OF_THE_PARENT: list[str] = []
+
+
+def _parent_state(_item: int) -> list[str]:
+    return list(_STATE_OF_THE_PARENT)
+
+
+def test_local_workers_start_with_what_this_process_holds() -> None:
+    """Forked, a worker has this process's modules and their state: it needs not import the analysis stack again."""
+    _STATE_OF_THE_PARENT.append('set before the cluster started')
+    try:
+        with Batch(BatchOptions(workers=2)) as batch:
+            out = batch.map(_parent_state, [0, 1, 2, 3])
+    finally:
+        _STATE_OF_THE_PARENT.clear()
+    assert out == [['set before the cluster started']] * 4
+
+
+def test_the_analysis_batch_imports_no_ros_library() -> None:
+    """The process that forks the analysis workers holds no rclpy (so no DDS state is forked)."""
+    code = (
+        'import sys, brake_bench.batch.analysis, brake_bench.commands.analyze, brake_bench.bringup; '
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in {'rclpy', 'rmw', 'rosidl_runtime_py'}))"
+    )
+    done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == '[]', done.stdout
 
 
 def test_one_worker_runs_in_this_process() -> None:
