@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from enum import StrEnum
 from typing import Any, Protocol
 
@@ -80,3 +81,18 @@ def make_daq_backend(kind: DaqBackendKind | str, **options: Any) -> DaqBackend:
     from brake_bench_drivers.backends.daq_hardware import SoundDeviceDaqBackend
 
     return SoundDeviceDaqBackend(**options)
+
+
+def wait_until_due(t0_wall: float, index: int, chunk_samples: int, sample_rate_hz: float, timeout_s: float) -> bool:
+    """Sleep until the last sample of the chunk at `index` is due in real time (started at monotonic `t0_wall`).
+
+    False when it is not due within `timeout_s` (then the caller returns no block after waiting the timeout):
+    the file-fed backends pace their chunks as a DAQ delivers them.
+    """
+    wait = t0_wall + (index + chunk_samples) / sample_rate_hz - time.monotonic()
+    if wait > timeout_s:
+        time.sleep(timeout_s)
+        return False
+    if wait > 0.0:
+        time.sleep(wait)
+    return True

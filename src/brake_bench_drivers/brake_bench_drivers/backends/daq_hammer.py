@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from brake_bench_drivers.backends.daq import wait_until_due
 from brake_bench_drivers.calibration import ChannelCalibration
 from brake_bench_drivers.daq import DaqBlock
 from brake_bench_drivers.errors import DriverError
@@ -187,14 +188,10 @@ class SimHammerBackend:
         if self._index >= self._volts.shape[0]:
             self._done = True
             return None
-        if self.realtime:
-            due = self._t0_wall + (self._index + self.chunk_samples) / self.sample_rate_hz
-            wait = due - time.monotonic()
-            if wait > timeout_s:
-                time.sleep(timeout_s)
-                return None
-            if wait > 0.0:
-                time.sleep(wait)
+        if self.realtime and not wait_until_due(
+            self._t0_wall, self._index, self.chunk_samples, self.sample_rate_hz, timeout_s
+        ):
+            return None
         block = self._volts[self._index : self._index + self.chunk_samples]
         out = DaqBlock(self._index, self._index / self.sample_rate_hz, self.sample_rate_hz, block)
         self._index += block.shape[0]

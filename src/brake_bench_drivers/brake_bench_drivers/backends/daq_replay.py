@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from brake_bench_drivers.backends.daq import wait_until_due
 from brake_bench_drivers.daq import DaqBlock
 from brake_bench_drivers.errors import DriverError
 
@@ -77,14 +78,10 @@ class ReplayDaqBackend:
         if self._file is None or self._done:
             time.sleep(min(timeout_s, 0.05))
             return None
-        if self.realtime:
-            due = self._t0_wall + (self._index + self.chunk_samples) / self.sample_rate_hz
-            wait = due - time.monotonic()
-            if wait > timeout_s:
-                time.sleep(timeout_s)
-                return None
-            if wait > 0:
-                time.sleep(wait)
+        if self.realtime and not wait_until_due(
+            self._t0_wall, self._index, self.chunk_samples, self.sample_rate_hz, timeout_s
+        ):
+            return None
         data = self._file.read(self.chunk_samples, dtype='float64', always_2d=True)
         if data.shape[0] == 0:
             if self.loop:

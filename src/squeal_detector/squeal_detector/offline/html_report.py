@@ -130,7 +130,7 @@ def write_html_report(out_dir: Path, title: str = 'Brake squeal report') -> Path
 
     import jinja2
 
-    runs = read_runs_csv(out_dir / 'runs.csv')
+    runs = [r for r in read_runs_csv(out_dir / 'runs.csv') if not r.aborted]  # as summary.json counts them
     squeals = read_squeals_csv(out_dir / 'events.csv') if (out_dir / 'events.csv').is_file() else []
     band = band_level_matrix(runs, squeals)
     matrices = [squeal_matrix(runs, squeals, PRESSURE, SPEED), squeal_matrix(runs, squeals, PRESSURE, TEMPERATURE)]

@@ -307,6 +307,7 @@ RUN_ROW_NUMBERS = {
     'max_spl_dba': math.nan,
     'pressure_setpoint_bar': math.nan,
     'speed_setpoint_rpm': math.nan,
+    'data_lost_s': 0.0,
 }
 """The columns of runs.csv beyond the fixed ones that the reports read into RunRow, with their defaults."""
 
@@ -359,11 +360,14 @@ def read_run_records(
 def read_runs_csv(path: Path) -> list[RunRow]:
     """The brake applications of a runs.csv (of `analyze` or `sim campaign`) as RunRows, by the one reader.
 
-    The operating point may be empty (NaN); an absent n_events is the number of squeal frequencies.
+    The operating point may be empty (NaN); an absent n_events is the number of squeal frequencies. The outcome
+    of an aborted application and the data lost in it are read, so that readers can leave it out as the summary
+    does.
     """
     rows = read_run_records(
         path,
         RunRow,
+        texts={'outcome': ''},
         numbers=RUN_ROW_NUMBERS,
         optional=RUN_OPERATING_POINT,
         lists=('squeal_frequencies_hz',),
