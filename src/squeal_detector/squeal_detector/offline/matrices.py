@@ -160,10 +160,13 @@ def levels_of(values: Sequence[float], tolerance: float) -> list[float]:
     return [float(np.median(group)) for group in np.split(x, splits)]
 
 
-def _nearest(levels: Sequence[float], value: float) -> int | None:
-    if not math.isfinite(value) or not levels:
-        return None
-    return int(np.argmin(np.abs(np.asarray(levels) - value)))
+def _nearest(levels: Sequence[float], values: Sequence[float]) -> list[int | None]:
+    """Per value the index of its nearest level (the first of two equally near); None for NaN or no levels."""
+    x = np.asarray(values, dtype=np.float64)
+    if not len(levels) or not len(x):
+        return [None] * len(x)
+    index = np.argmin(np.abs(np.asarray(levels, dtype=np.float64)[None, :] - x[:, None]), axis=1)
+    return [int(k) if math.isfinite(v) else None for k, v in zip(index, x, strict=True)]
 
 
 def dominant_frequency(frequencies: Sequence[float], levels_dba: Sequence[float] | None = None) -> float:
@@ -223,8 +226,8 @@ def squeal_matrix(runs: Sequence[RunRow], tones: Sequence[Tone], rows: Axis, col
     apps = [[0] * len(col_levels) for _ in row_levels]
     squeals = [[0] * len(col_levels) for _ in row_levels]
     freqs: list[list[list[Tone]]] = [[[] for _ in col_levels] for _ in row_levels]
-    for rv, cv, run_tones in zip(row_values, col_values, per_run, strict=True):
-        i, j = _nearest(row_levels, rv), _nearest(col_levels, cv)
+    nearest_rows, nearest_columns = _nearest(row_levels, row_values), _nearest(col_levels, col_values)
+    for i, j, run_tones in zip(nearest_rows, nearest_columns, per_run, strict=True):
         if i is None or j is None:
             continue
         apps[i][j] += 1

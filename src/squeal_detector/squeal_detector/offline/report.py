@@ -151,6 +151,10 @@ def analysis_sections(
             f'- `{a.source}`: {damage_line(d, a.t0_s)}' for a, d in damage
         )
     sections.append(ReportSection('Recordings', body, images.get('spectrograms', [])))
+    harmonics: dict[str, list[EventRow]] = {}  # per recording: a squeal's harmonics are sought in its own only
+    for h in events:
+        if not h.event.is_squeal:
+            harmonics.setdefault(h.source, []).append(h)
     sq_rows = [
         [
             r.source,
@@ -168,10 +172,8 @@ def analysis_sections(
             len(
                 [
                     h
-                    for h in events
-                    if h.source == r.source
-                    and not h.event.is_squeal
-                    and abs(h.event.fundamental_hz - r.event.frequency_hz) <= 0.01 * r.event.frequency_hz
+                    for h in harmonics.get(r.source, ())
+                    if abs(h.event.fundamental_hz - r.event.frequency_hz) <= 0.01 * r.event.frequency_hz
                     and h.start_s < r.end_s
                     and h.end_s > r.start_s
                 ]
