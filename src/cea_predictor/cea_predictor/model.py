@@ -312,6 +312,11 @@ class BrakeModel:
                 abut.append(vec)
         self.C_abutments = np.array(abut)
         self.k_abutment = float(car['abutment_stiffness_n_per_m'])
+        # the connections' constant outer products, formed once (stiffness() scales them per condition)
+        self.piston_outer = np.outer(self.C_piston, self.C_piston)
+        self.fingers_gram = self.C_fingers.T @ self.C_fingers
+        self.tangential_gram = self.C_tangential.T @ self.C_tangential
+        self.abutment_term = self.k_abutment * (self.C_abutments.T @ self.C_abutments)
 
         # Clip cells: local Hoffmann blocks a (u-u), b (u-v), d (v-v), ear contact e(p) on v with friction on u,
         # plus the ear's contact with the disc (so the cells are part of the assembly).
@@ -422,14 +427,14 @@ class BrakeModel:
         K += N.T @ (k[:, None] * N)
         K -= s.mu * (T.T @ (k[:, None] * N))
         k_pis, k_fin = self.connection_stiffness(s)
-        K += k_pis * np.outer(self.C_piston, self.C_piston)
-        K += k_fin * (self.C_fingers.T @ self.C_fingers)
+        K += k_pis * self.piston_outer
+        K += k_fin * self.fingers_gram
         k_stick = float(self.params['caliper'].get('tangential_stiffness_ref_n_per_m', 0.0)) * (
             s.pressure_bar / self.reference.pressure_bar
         ) ** float(self.params['caliper']['pressure_exponent'])
         if k_stick:
-            K += k_stick * (self.C_tangential.T @ self.C_tangential)
-        K += self.k_abutment * (self.C_abutments.T @ self.C_abutments)
+            K += k_stick * self.tangential_gram
+        K += self.abutment_term
         ratio = (s.pressure_bar / self.reference.pressure_bar) ** float(self.params['clips']['pressure_exponent'])
         m_c = float(self.params['clips']['mass_kg'])
         k_ear = np.empty(len(self.cells))

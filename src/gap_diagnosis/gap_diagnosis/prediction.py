@@ -181,14 +181,16 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     if pred.n < 2:
         return pred
     f = pred.frequency_hz
-    starts = np.flatnonzero(np.r_[True, np.diff(f) > 0.5 * tolerance_rel * f[1:]])
-    if starts.size == pred.n:
+    step = np.diff(f)
+    apart = step > 0.5 * tolerance_rel * f[1:]
+    if apart.all():
         return pred
-    bounds = np.r_[starts, pred.n]
+    ascending = bool((step >= 0).all())  # the engine's order: a group's median is its middle
+    bounds = [0, *(np.flatnonzero(apart) + 1).tolist(), pred.n]
     freq, sigma, labels, disc = [], [], [], []
     for a, b in itertools.pairwise(bounds):
         top = a + int(np.argmax(pred.real_part_per_s[a:b])) if b - a > 1 else a
-        freq.append(_median(f[a:b]))
+        freq.append(_middle(f, a, b) if ascending else float(np.median(f[a:b])))
         sigma.append(float(pred.real_part_per_s[top]))
         labels.append(pred.labels[top])
         if pred.disc_participation is not None:
@@ -198,13 +200,10 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     )
 
 
-def _median(values: np.ndarray) -> float:
-    """np.median of a group, without its overhead for the one- and two-mode groups that make up most of them."""
-    if values.size == 1:
-        return float(values[0])
-    if values.size == 2:
-        return float((values[0] + values[1]) / 2.0)
-    return float(np.median(values))
+def _middle(ascending: np.ndarray, a: int, b: int) -> float:
+    """np.median of the sorted slice [a, b), bit for bit: its middle value, or the mean of its two middle ones."""
+    m = a + (b - a) // 2
+    return float(ascending[m]) if (b - a) % 2 else float((ascending[m - 1] + ascending[m]) / 2.0)
 
 
 def _keep(pred: UnstableModes, keep: np.ndarray) -> UnstableModes:

@@ -60,3 +60,27 @@ def test_a_given_solver_is_used_and_counts_one_diagnosis_solves(toy, toy_steps) 
     assert again.n_solves == 0
     assert again.decision == first.decision
     assert [p.value for p in again.model.parameters] == [p.value for p in first.model.parameters]
+
+
+def _grouped_by_median(f: np.ndarray, sigma: np.ndarray, tolerance_rel: float) -> tuple[list[float], list[float]]:
+    """The grouping rule written plainly (np.median of each group, its most unstable mode's growth rate)."""
+    groups: list[list[int]] = [[0]]
+    for i in range(1, f.size):
+        if f[i] - f[i - 1] > 0.5 * tolerance_rel * f[i]:
+            groups.append([i])
+        else:
+            groups[-1].append(i)
+    return [float(np.median(f[g])) for g in groups], [float(sigma[g][np.argmax(sigma[g])]) for g in groups]
+
+
+def test_grouping_matches_the_plain_rule_on_random_spectra() -> None:
+    """Random sorted spectra with groups of 1-5 modes: the same frequencies and growth rates, bit for bit."""
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        centres = np.sort(rng.uniform(1500.0, 9000.0, rng.integers(1, 6)))
+        f = np.sort(np.concatenate([c + rng.uniform(0.0, 40.0, rng.integers(1, 6)) for c in centres]))
+        sigma = rng.uniform(0.2, 30.0, f.size)
+        grouped = group_resolved(UnstableModes(f, sigma, tuple(f'm{i}' for i in range(f.size))), 0.05)
+        freq, growth = _grouped_by_median(f, sigma, 0.05)
+        assert grouped.frequency_hz.tolist() == freq
+        assert grouped.real_part_per_s.tolist() == growth
