@@ -6,7 +6,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import weakref
 from collections.abc import Mapping, Sequence
@@ -84,8 +83,13 @@ def model_from_file(path: str) -> BrakeModel:
     return BrakeModel.load(path)
 
 
-def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float]) -> Scalars:
-    """The per-condition numbers of the model after applying the pad set, the temperature and the active effects."""
+def scalars(
+    model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float], omega_rad_s: float | None = None
+) -> Scalars:
+    """The per-condition numbers of the model after applying the pad set, the temperature and the active effects.
+
+    omega_rad_s replaces the disc speed's (c.speed_rpm) when given (`matrix_key`: 0 without a gyroscopic term).
+    """
     pad = model.params['pad']
     pset = model.params['pad_sets'][c.pad_set]
     t_rel = c.disc_temperature_c - REFERENCE_TEMPERATURE_C
@@ -106,7 +110,7 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     return Scalars(
         pressure_bar=c.pressure_bar,
         mu=mu,
-        omega_rad_s=c.speed_rpm * RPM_TO_RAD_S,
+        omega_rad_s=c.speed_rpm * RPM_TO_RAD_S if omega_rad_s is None else omega_rad_s,
         disc_freq_factor=disc,
         pad_bending_factor=bending,
         pad_torsion_factor=torsion,
@@ -262,8 +266,8 @@ def matrix_key(
     no speed, so that one solve serves every speed of a campaign.
     """
     model = model or default_model()
-    s = scalars(model, conditions, check_effects(effects))
-    return s if s.gyroscopic != 0.0 else dataclasses.replace(s, omega_rad_s=0.0)
+    active = check_effects(effects)
+    return scalars(model, conditions, active, None if active.get('disc_gyroscopic', 0.0) != 0.0 else 0.0)
 
 
 @lru_cache(maxsize=8192)
