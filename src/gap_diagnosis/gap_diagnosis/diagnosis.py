@@ -222,39 +222,54 @@ def diagnose(
         tolerance_rel=tol,
         progress=progress,
     )
-    decision = _chain_before_physics(decide(ranked, sel), ranked, effects)
-
-    model: CandidateResult | None = ranked[0] if decision.identified else None
+    decision = decide(ranked, sel)
+    observed = _observation_first(decision, ranked, effects)
+    model: CandidateResult | None = None
     forward = None
-    if model is not None and config.forward_selection and len(names) > 1:
+    if observed is not None:
+        # what the bench hears is the baseline the other accounts must improve on: each physics and measurement
+        # candidate is fitted on top of the observation account, held out as a second effect is
+        others = [c.name for c in ranked if effects[c.name].kind != OBSERVATION]
+        forward = forward_select(
+            campaign, in_band, effects, others, observed, base.stats, splits, weights, sel,
+            grid_size=config.grid_size, refine=config.refine, tolerance_rel=tol, progress=progress,
+        )  # fmt: skip
+        decision = _on_top_of_observation(decision, observed, forward, effects)
+        model = forward.model
+    else:
+        decision = _chain_before_physics(decision, ranked, effects)
+        model = ranked[0] if decision.identified else None
+    if observed is None and model is not None and config.forward_selection and len(names) > 1:
         others = [c.name for c in ranked if c.name != model.name][: config.forward_candidates]
         forward = forward_select(
-            campaign,
-            in_band,
-            effects,
-            others,
-            model,
-            base.stats,
-            splits,
-            weights,
-            sel,
-            grid_size=config.grid_size,
-            refine=config.refine,
-            tolerance_rel=tol,
-            progress=progress,
-        )
+            campaign, in_band, effects, others, model, base.stats, splits, weights, sel,
+            grid_size=config.grid_size, refine=config.refine, tolerance_rel=tol, progress=progress,
+        )  # fmt: skip
         decision = _with_second_effect(decision, forward.model, forward.refused)
         model = forward.model
 
-    shown = model or ranked[0]
-    shown_preds = [
-        in_band(r.point, shown.grid.effects_at(int(j))) for r, j in zip(campaign.runs, shown.oof_index, strict=True)
-    ]
     shifted_hz = sel.shifted_repeatabilities * repeatability
-    comparison = compare(
-        campaign, base.predictions, shown_preds, base.stats, shown.oof_stats, weights, tol, sel.confidence, shifted_hz
-    )
+
+    def compared(shown: CandidateResult) -> Comparison:
+        shown_preds = [
+            in_band(r.point, shown.grid.effects_at(int(j))) for r, j in zip(campaign.runs, shown.oof_index, strict=True)
+        ]
+        return compare(
+            campaign, base.predictions, shown_preds, base.stats, shown.oof_stats, weights, tol, sel.confidence,
+            shifted_hz,
+        )  # fmt: skip
+
+    shown = model or ranked[0]
+    comparison = compared(shown)
     refusal = None if model is None else final_guards(model, comparison, base.stats, weights, sel)
+    if refusal is not None and observed is not None and model is not observed:
+        # the effect on top of what the bench hears is refused: the observation account alone is judged
+        dropped = decision.identified[0]
+        decision = _on_top_of_observation(decision, observed, ForwardSelection(observed), effects)
+        decision = dataclasses.replace(decision, reason=f'{decision.reason}; {dropped} refused: {refusal.message}')
+        model = observed
+        comparison = compared(model)
+        refusal = final_guards(model, comparison, base.stats, weights, sel)
     if refusal is not None:
         decision = dataclasses.replace(
             decision,
@@ -274,6 +289,63 @@ def diagnose(
         by_name = {c.name: c for c in ranked}
         separating = separating_points(in_band, [by_name[n] for n in decision.indistinguishable], tol)
     return result(decision, ranked, model, forward, comparison, corrected, separating, splits)
+
+
+def _observation_first(
+    decision: Decision, ranked: list[CandidateResult], effects: Mapping[str, EffectInfo]
+) -> CandidateResult | None:
+    """The observation account the other candidates are fitted on top of, or None.
+
+    When the best account of the gap is what the bench hears (an observation account is identified, or the
+    best candidate cannot be told from one), a physics or measurement effect is identified only by what it
+    explains beyond it on held-out runs: fitted as rivals, the observation account absorbs every weak true
+    effect whose modes it can also delete.
+    """
+    if not decision.identified:
+        return None
+    named = {decision.best, *decision.indistinguishable}
+    for c in ranked:
+        if c.name in named and effects[c.name].kind == OBSERVATION:
+            return c
+    return None
+
+
+def _on_top_of_observation(
+    decision: Decision, observed: CandidateResult, forward: ForwardSelection, effects: Mapping[str, EffectInfo]
+) -> Decision:
+    """The decision with the observation account as the baseline: the effect it adds, else the account itself.
+
+    The named effect comes first in `identified` (it is the answer, its class the answer's), the observation
+    account after it (reported beside it in `answer.by_class`).
+    """
+    refused = '; '.join(r.message for r in forward.refused)
+    base_reason = f'{observed.name} (observation) explains {observed.penalised_share:.0%} of the held-out gap'
+    if len(forward.model.effects) > 1:
+        added = forward.model.effects[-1]
+        gain = forward.model.penalised_share - observed.penalised_share
+        reason = (
+            f'{added} ({effects[added].kind}) adds {gain:.0%} of the held-out gap to what the bench hears '
+            f'({base_reason})'
+        )
+        identified: tuple[str, ...] = (added, *(e for e in forward.model.effects if e != added))
+        tied: tuple[str, ...] = ()
+        best, share = added, forward.model.penalised_share
+    else:
+        reason = f'{base_reason}; no physics or measurement effect explains more on top of it'
+        identified, best, share = observed.effects, observed.name, observed.penalised_share
+        tied = (observed.name, *(n for n in decision.indistinguishable if n != observed.name))
+        tied = tied if len(tied) > 1 else ()
+    if refused:
+        reason += '; refused on top of it: ' + refused
+    return dataclasses.replace(
+        decision,
+        identified=identified,
+        best=best,
+        explained_share=share,
+        unexplained_share=max(0.0, 1.0 - max(share, 0.0)),
+        indistinguishable=tied,
+        reason=reason,
+    )
 
 
 def _chain_before_physics(

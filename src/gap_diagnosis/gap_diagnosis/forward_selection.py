@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from gap_diagnosis.chain import MEASUREMENT
 from gap_diagnosis.comparison.before_after import compare
 from gap_diagnosis.fitting.grid import Progress, insample_share, predictions, refine_grid, solve_grid
 from gap_diagnosis.fitting.holdout import Split, bootstrap_interval
@@ -73,7 +74,10 @@ def forward_select(
         gain_low = bootstrap_interval(cand.share_samples - ref_samples, sel.confidence)[0]
         if not (gain >= best_gain and gain_low > 0):
             continue
-        losses = extrapolation_losses(first, cand, sel.max_extrapolation_loss)
+        # not for a recorded-point offset, whose footprint is the squeal window's edges (as in the final guard)
+        losses: dict[str, float] = {}
+        if effects[name].kind != MEASUREMENT:
+            losses = extrapolation_losses(first, cand, sel.max_extrapolation_loss)
         if losses:
             lost = ', '.join(f'{v:.0%} on "{k}"' for k, v in losses.items())
             result.refused.append(

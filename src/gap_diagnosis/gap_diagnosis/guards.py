@@ -39,6 +39,7 @@ F1_LOSS = 'f1_loss'
 DELETED_HEARD = 'deleted_heard'
 DELETED_SHIFTED = 'deleted_shifted'
 GAINED_ERROR = 'gained_error'
+SHARE_LOW = 'share_low'
 GUARDS = (
     NO_ENGINE,
     TOO_FEW_RUNS,
@@ -50,6 +51,7 @@ GUARDS = (
     DELETED_HEARD,
     DELETED_SHIFTED,
     GAINED_ERROR,
+    SHARE_LOW,
 )
 """Every guard's name, in the order the pipeline applies them."""
 
@@ -184,15 +186,50 @@ def final_guards(
             f'{gained.error_ratio_low:.1f}, > {sel.max_gained_error_ratio:g}): modes made unstable near the '
             f'tones, not moved onto them',
         )
-    lost = {k: v for k, v in model.split_shares.items() if v < -sel.max_extrapolation_loss}
-    if lost and model.effects[0] not in CHAIN:
+    lost = extrapolation_lost(model, sel.max_extrapolation_loss)
+    if lost and any(e not in CHAIN for e in model.effects):
         # the extrapolation splits apply to every identified physics effect, the first included: a stability-only
         # fit to structure inside the measured range (damping deleting unheard modes) loses where the campaign
         # extrapolates. Not to a recorded-point offset, whose footprint is the squeal window's edges: a true
         # +0.5 bar offset fitted on the low pressures alone lost 22 % on the high ones (docs/gap.md)
         worst = ', '.join(f'{-v:.0%} on {k}' for k, v in lost.items())
-        return Refusal(EXTRAPOLATION, f'{model.name} loses {worst} of the gap (extrapolation)')
+        return Refusal(EXTRAPOLATION, f'{model.name} loses {worst} of the gap (extrapolation, interval below)')
+    return share_low_refusal(model, sel)
+
+
+def share_low_refusal(model: CandidateResult, sel: SelectionConfig) -> Refusal | None:
+    """Why an identified model does not surely explain the minimum share, or None.
+
+    The best of many candidates is chosen for its high held-out share, so its point share is biased upward,
+    most of all where no candidate is at work: the best proxy of a non-candidate cause (the gyroscopic terms
+    taken as pad_scatter at signal level: 14 % [7 %, 23 %]) sits just above the minimum. The low end of its
+    interval, less the penalty per parameter, must reach `min_share` too.
+    """
+    low = model.share_interval[0] - sel.penalty_per_parameter * model.n_parameters
+    if low < sel.min_share:
+        return Refusal(
+            SHARE_LOW,
+            f'{model.name} explains {model.penalised_share:.0%} of the held-out gap, but its interval reaches '
+            f'{low:.0%} (penalty off, < {sel.min_share:.0%}): it does not surely explain a meaningful share',
+        )
     return None
+
+
+def extrapolation_lost(model: CandidateResult, max_loss: float) -> dict[str, float]:
+    """The extrapolation splits on which a model surely loses more than `max_loss` of the gap: {split: share}.
+
+    Judged on the upper end of the split share's bootstrap interval (the parameter refitted on each
+    resample's training runs): a split's test side is a third of the runs at one end of a variable, where a
+    true effect fitted on the rest can still miss by its fit's scatter (pad_modulus_temperature -0.005 on
+    the 200-run benchmark: -17 % on the hottest runs as a point, its interval reaching above 0); a
+    wrongly shaped fit loses there whatever the resample. Without intervals, the point share decides.
+    """
+    out = {}
+    for k, v in model.split_shares.items():
+        high = model.split_share_intervals.get(k, (v, v))[1]
+        if v < -max_loss and not high >= -max_loss:
+            out[k] = v
+    return out
 
 
 def agreement_refusal(comparison: Comparison, sel: SelectionConfig) -> Refusal | None:

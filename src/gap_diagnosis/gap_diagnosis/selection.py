@@ -48,7 +48,8 @@ class SelectionConfig:
     min_agreement_gain: float = 0.05  # ... and must shrink it, or the |error| of the tones matched before and
     # after, by at least this
     min_baseline_f1: float = 0.1  # ... where the baseline's F1 is at least this (below: a silent brake's gap)
-    max_extrapolation_loss: float = 0.05  # a second effect may not lose more than this share on any extrapolation
+    max_extrapolation_loss: float = 0.05  # no identified effect may surely lose more than this share on any
+    # extrapolation split (the first: the upper end of the split share's interval; a second: against the first)
     max_deleted_heard: float = 0.5  # an identified model may not remove false alarms mostly by deleting
     # modes heard shifted (displaced) instead of moving them onto tones,
     # nor delete most of the hits of a mode family heard shifted
@@ -97,6 +98,7 @@ class CandidateResult:
     share_samples: np.ndarray = field(repr=False)
     grid: CandidateGrid = field(repr=False)
     full_index: int = 0
+    split_share_intervals: dict[str, tuple[float, float]] = field(default_factory=dict)  # bootstrap, refit inside
 
     @property
     def n_parameters(self) -> int:
@@ -114,6 +116,7 @@ class CandidateResult:
             'penalised_share': self.penalised_share,
             'n_parameters': self.n_parameters,
             'split_shares': self.split_shares,
+            'split_share_intervals': {k: list(v) for k, v in self.split_share_intervals.items()},
         }
 
 
@@ -138,11 +141,13 @@ def score_candidate(
     share = float(shares(base_stats.sum(axis=0), oof.sum(axis=0)))
     samples = shares(weights @ base_stats, weights @ oof)
     interval = bootstrap_interval(samples, config.confidence)
-    split_shares = {}
+    split_shares, split_intervals = {}, {}
     for s in splits:
         if s.kind == 'kfold':
             continue
         split_shares[s.name] = float(shares(base_stats[s.test].sum(axis=0), split_test_sums(grid, s)))
+        samples_s = split_share_samples(grid, s, base_stats, weights)
+        split_intervals[s.name] = bootstrap_interval(samples_s, config.confidence)
     # final value: fitted on all runs; its interval from the bootstrap refits
     full = int(fit_weights(grid, np.ones((1, base_stats.shape[0])))[0])
     boot = grid.values[fit_weights(grid, weights)]
@@ -182,7 +187,25 @@ def score_candidate(
         share_samples=samples,
         grid=grid,
         full_index=full,
+        split_share_intervals=split_intervals,
     )
+
+
+def split_share_samples(grid: CandidateGrid, split: Split, base_stats: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Bootstrap samples of a split's held-out share, the parameter refitted on each resample's training runs.
+
+    Each resample of whole cells weighs the split's training runs (the refit) and its test runs (the score)
+    alike, so the interval holds both the fit's uncertainty where the campaign extrapolates and the test
+    side's own scatter.
+    """
+    train = np.zeros(base_stats.shape[0])
+    train[split.train] = 1.0
+    test = np.zeros(base_stats.shape[0])
+    test[split.test] = 1.0
+    j = fit_weights(grid, weights * train)
+    w_test = weights * test
+    model = np.einsum('br,brs->bs', w_test, grid.stats[j])
+    return shares(w_test @ base_stats, model)
 
 
 @dataclass(frozen=True)
