@@ -36,6 +36,7 @@ from gap_diagnosis.guards import (
     candidate_names,
     complete_runs,
     final_guards,
+    share_low_refusal,
     too_few_to_hold_out,
 )
 from gap_diagnosis.inputs import MeasuredCampaign
@@ -232,7 +233,7 @@ def diagnose(
         others = [c.name for c in ranked if effects[c.name].kind != OBSERVATION]
         forward = forward_select(
             campaign, in_band, effects, others, observed, base.stats, splits, weights, sel,
-            grid_size=config.grid_size, refine=config.refine, tolerance_rel=tol, progress=progress,
+            grid_size=config.grid_size, refine=config.refine, tolerance_rel=tol, progress=progress, on_top=True,
         )  # fmt: skip
         decision = _on_top_of_observation(decision, observed, forward, effects)
         model = forward.model
@@ -262,6 +263,9 @@ def diagnose(
     shown = model or ranked[0]
     comparison = compared(shown)
     refusal = None if model is None else final_guards(model, comparison, base.stats, weights, sel)
+    if refusal is None and model is not None and observed is None and len(model.effects) > 1:
+        # a second effect is added to an identified first one: the first must hold its share on its own too
+        refusal = share_low_refusal(next(c for c in ranked if c.effects == model.effects[:1]), sel)
     if refusal is not None and observed is not None and model is not observed:
         # the effect on top of what the bench hears is refused: the observation account alone is judged
         dropped = decision.identified[0]
@@ -322,10 +326,10 @@ def _on_top_of_observation(
     base_reason = f'{observed.name} (observation) explains {observed.penalised_share:.0%} of the held-out gap'
     if len(forward.model.effects) > 1:
         added = forward.model.effects[-1]
-        gain = forward.model.penalised_share - observed.penalised_share
+        gain = (forward.model.share - observed.share) / max(1.0 - observed.share, 1e-9)
         reason = (
-            f'{added} ({effects[added].kind}) adds {gain:.0%} of the held-out gap to what the bench hears '
-            f'({base_reason})'
+            f'{added} ({effects[added].kind}) explains {gain:.0%} of the held-out gap left after what the bench '
+            f'hears ({base_reason})'
         )
         identified: tuple[str, ...] = (added, *(e for e in forward.model.effects if e != added))
         tied: tuple[str, ...] = ()

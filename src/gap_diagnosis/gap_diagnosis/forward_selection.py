@@ -17,7 +17,7 @@ from gap_diagnosis.chain import MEASUREMENT
 from gap_diagnosis.comparison.before_after import compare
 from gap_diagnosis.fitting.grid import Progress, insample_share, predictions, refine_grid, solve_grid
 from gap_diagnosis.fitting.holdout import Split, bootstrap_interval
-from gap_diagnosis.guards import AGREEMENT, EXTRAPOLATION, Refusal, agreement_refusal
+from gap_diagnosis.guards import AGREEMENT, EXTRAPOLATION, TIED, Refusal, agreement_refusal
 from gap_diagnosis.inputs import MeasuredCampaign
 from gap_diagnosis.prediction import EffectInfo, InBand
 from gap_diagnosis.selection import CandidateResult, SelectionConfig, score_candidate, shares
@@ -47,11 +47,16 @@ def forward_select(
     refine: int,
     tolerance_rel: float,
     progress: Progress | None = None,
+    on_top: bool = False,
 ) -> ForwardSelection:
     """Try each other candidate on top of the first (held at its full-data value); keep one only if it adds.
 
     The increment is measured against the first effect at the same full-data value, so the first
     effect's own fit enters both sides alike and the comparison stays held out for the second.
+    `on_top`: the first is the observation account, the baseline the others must improve on; the increment
+    is then a share of the gap left after it and must reach `min_share` (the identification threshold with
+    the observation in the baseline), down to the low end of its interval less the penalty; an increment
+    the bootstrap cannot tell from another candidate's (that passes too) is nobody's: none is kept (`TIED`).
     """
     fixed = first.grid.effects_at(first.full_index)
     ref_stats = first.grid.stats[first.full_index]
@@ -59,20 +64,25 @@ def forward_select(
     ref_share = float(shares(base_stats.sum(axis=0), ref_stats.sum(axis=0)))
     ref_preds = predictions(campaign, solver, fixed)  # the first effect alone (all solved in its grid)
     result = ForwardSelection(first)
-    best_gain = sel.min_increment
+    threshold = sel.min_share if on_top else sel.min_increment
+    left = np.maximum(1.0 - ref_samples, 1e-9) if on_top else np.ones_like(ref_samples)
+    left_all = max(1.0 - ref_share, 1e-9) if on_top else 1.0
+    passed: list[tuple[float, CandidateResult]] = []
     for name in names:
         if name in fixed:
             continue
         grid = solve_grid(
             campaign, solver, name, effects[name].grid(grid_size), tolerance_rel, fixed=fixed, progress=progress
         )
-        if insample_share(grid, base_stats) - ref_share >= sel.min_increment:
+        if (insample_share(grid, base_stats) - ref_share) / left_all >= threshold:
             grid = refine_grid(campaign, solver, grid, refine, tolerance_rel, progress)
         cand = score_candidate(f'{first.name} + {name}', grid, effects, base_stats, splits, weights, sel)
         result.tried.append(cand)
-        gain = cand.share - ref_share - sel.penalty_per_parameter
-        gain_low = bootstrap_interval(cand.share_samples - ref_samples, sel.confidence)[0]
-        if not (gain >= best_gain and gain_low > 0):
+        gain = (cand.share - ref_share) / left_all - sel.penalty_per_parameter
+        gain_low = bootstrap_interval((cand.share_samples - ref_samples) / left, sel.confidence)[0]
+        # on top of the observation, the increment must hold down to its interval (as `guards.share_low_refusal`)
+        low_needed = threshold + sel.penalty_per_parameter if on_top else 0.0
+        if not (gain >= threshold and (gain_low >= low_needed if on_top else gain_low > 0)):
             continue
         # not for a recorded-point offset, whose footprint is the squeal window's edges (as in the final guard)
         losses: dict[str, float] = {}
@@ -99,7 +109,26 @@ def forward_select(
                 )
             )
             continue
-        result.model, best_gain = cand, gain
+        passed.append((gain, cand))
+    if not passed:
+        return result
+    gain, best = max(passed, key=lambda gc: gc[0])
+    tied = [
+        c
+        for _, c in passed
+        if c is not best and float(np.mean(best.share_samples - c.share_samples <= 0)) >= sel.tie_probability
+    ]
+    if on_top and tied:
+        names_tied = ', '.join(c.effects[-1] for c in tied)
+        result.refused.append(
+            Refusal(
+                TIED,
+                f'{best.effects[-1]} would add {gain:.0%} on top of {first.name} but cannot be told from '
+                f"{names_tied} on the measured points (the increment is no one effect's)",
+            )
+        )
+        return result
+    result.model = best
     return result
 
 

@@ -40,6 +40,7 @@ DELETED_HEARD = 'deleted_heard'
 DELETED_SHIFTED = 'deleted_shifted'
 GAINED_ERROR = 'gained_error'
 SHARE_LOW = 'share_low'
+TIED = 'tied'
 GUARDS = (
     NO_ENGINE,
     TOO_FEW_RUNS,
@@ -47,6 +48,7 @@ GUARDS = (
     SHARE_INTERVAL,
     EXTRAPOLATION,
     AGREEMENT,
+    TIED,
     F1_LOSS,
     DELETED_HEARD,
     DELETED_SHIFTED,

@@ -73,3 +73,52 @@ def test_a_no_effect_campaign_of_the_independent_generator_names_no_physics_and_
     assert r.n_runs == 39
     assert not r.false_attribution and r.answer_class != 'physics'
     assert r.correct
+
+
+def _independent(physics: dict[str, float], pressure_offset_bar: float, seed: int, bootstrap: int = 100):
+    """The blind diagnosis of an independent-generator campaign (60 applications, its default radiation)."""
+    import tempfile
+
+    from gap_diagnosis.diagnosis import DiagnosisConfig, diagnose
+    from gap_diagnosis.inputs import read_campaign
+    from gap_diagnosis.prediction import engine_solver
+    from gap_diagnosis.validation.independent import Chain, generate
+
+    solve, effects = engine_solver()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = generate(Path(tmp), physics, seed=seed, n_applications=60, chain=Chain(pressure_offset_bar, 0.0, 1.0))
+        campaign = read_campaign([out], 0.05)
+    return diagnose(campaign, solve, effects, DiagnosisConfig(bootstrap=bootstrap))
+
+
+def test_a_pressure_offset_the_unheard_modes_would_absorb_is_the_measurement_on_top_of_the_observation():
+    """Independent generator, recorded pressure 0.5 bar high, the clip modes never heard (its radiation).
+
+    As rivals the radiation threshold (60 % of the gap) absorbed the offset (12 % alone); fitted on top of it
+    the offset explains half of what is left: the answer is the measurement, its value within 10 % of its
+    range, the observation account beside it.
+    """
+    from gap_diagnosis.chain import MIN_RADIATION, chain_effects
+
+    d = _independent({}, 0.5, seed=11)
+    assert d.answer['class'] == MEASUREMENT
+    assert d.decision.identified[0] == PRESSURE_OFFSET and MIN_RADIATION in d.decision.identified
+    assert d.model is not None
+    (fitted,) = [p for p in d.model.parameters if p.effect == PRESSURE_OFFSET]
+    info = chain_effects()[PRESSURE_OFFSET]
+    assert fitted.unit == 'bar' and abs(fitted.value - 0.5) <= 0.1 * (info.high - info.low)
+    parts = d.answer['by_class']
+    assert isinstance(parts, list)
+    assert {(p['class'], p['status']) for p in parts[:2]} == {(MEASUREMENT, 'identified'), (OBSERVATION, 'identified')}
+
+
+def test_the_gyroscopic_terms_are_not_given_to_the_best_proxy_whose_share_is_not_sure():
+    """Independent generator, disc_gyroscopic 0.8 (not a candidate): pad_scatter +300 Hz would explain 10 %.
+
+    Its interval reaches 7 % (5 % less the penalty): the share_low guard refuses it, the answer is no physics.
+    """
+    from gap_diagnosis.guards import SHARE_LOW
+
+    d = _independent({'disc_gyroscopic': 0.8}, 0.0, seed=11)
+    assert d.answer['class'] != 'physics'
+    assert d.decision.refusal is not None and d.decision.refusal.guard == SHARE_LOW

@@ -36,7 +36,6 @@ def diagnosed(case: str) -> Diagnosis:
     bench = {
         'radiation': BenchModel(radiation_by_disc_participation=True),
         'pressure': BenchModel(recorded_pressure_offset_bar=0.5),
-        'radiation+pressure': BenchModel(radiation_by_disc_participation=True, recorded_pressure_offset_bar=0.5),
     }[case]
     campaign = simulate_campaign(STEPS, {}, SOLVE, EFFECTS, bench, seed=SEED, source=case)
     return diagnose(campaign, SOLVE, EFFECTS, CONFIG, solver=SOLVER)
@@ -90,22 +89,3 @@ def test_the_bench_chain_can_be_left_out():
     campaign = simulate_campaign(STEPS[:12], {}, SOLVE, EFFECTS, seed=SEED, source='off')
     d = diagnose(campaign, SOLVE, EFFECTS, dataclasses.replace(CONFIG, bench_chain=False, bootstrap=20), solver=SOLVER)
     assert all(c.name in EFFECTS for c in d.ranked)
-
-
-def test_a_pressure_offset_under_radiation_limited_hearing_is_the_measurement_on_top_of_the_observation():
-    """Clip modes never heard and the recorded pressure 0.5 bar high: the offset is fitted on top of what is heard.
-
-    As rivals, the radiation threshold (which deletes the unheard clip modes) absorbed the offset; on top of it
-    the offset is the answer (class measurement, its value within 10 % of its range), the observation beside.
-    """
-    d = diagnosed('radiation+pressure')
-    assert d.answer['class'] == MEASUREMENT
-    assert d.decision.identified[0] == PRESSURE_OFFSET
-    assert MIN_RADIATION in d.decision.identified
-    assert d.model is not None
-    (fitted,) = [p for p in d.model.parameters if p.effect == PRESSURE_OFFSET]
-    info = chain_effects()[PRESSURE_OFFSET]
-    assert abs(fitted.value - 0.5) <= 0.1 * (info.high - info.low)
-    parts = d.answer['by_class']
-    assert isinstance(parts, list)
-    assert {(p['class'], p['status']) for p in parts[:2]} == {(MEASUREMENT, 'identified'), (OBSERVATION, 'identified')}
