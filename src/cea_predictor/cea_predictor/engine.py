@@ -83,8 +83,13 @@ def model_from_file(path: str) -> BrakeModel:
     return BrakeModel.load(path)
 
 
-def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float]) -> Scalars:
-    """The per-condition numbers of the model after applying the pad set, the temperature and the active effects."""
+def scalars(
+    model: BrakeModel, c: OperatingConditions, effects: Mapping[str, float], omega_rad_s: float | None = None
+) -> Scalars:
+    """The per-condition numbers of the model after applying the pad set, the temperature and the active effects.
+
+    omega_rad_s replaces the disc speed's (c.speed_rpm) when given (`matrix_key`: 0 without a gyroscopic term).
+    """
     pad = model.params['pad']
     pset = model.params['pad_sets'][c.pad_set]
     t_rel = c.disc_temperature_c - REFERENCE_TEMPERATURE_C
@@ -105,7 +110,7 @@ def scalars(model: BrakeModel, c: OperatingConditions, effects: Mapping[str, flo
     return Scalars(
         pressure_bar=c.pressure_bar,
         mu=mu,
-        omega_rad_s=c.speed_rpm * RPM_TO_RAD_S,
+        omega_rad_s=c.speed_rpm * RPM_TO_RAD_S if omega_rad_s is None else omega_rad_s,
         disc_freq_factor=disc,
         pad_bending_factor=bending,
         pad_torsion_factor=torsion,
@@ -141,7 +146,42 @@ _LABELLERS: weakref.WeakKeyDictionary[BrakeModel, _Labeller] = weakref.WeakKeyDi
 """Each model's labeller, built at its first solve and dropped with the model."""
 
 
-def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
+@dataclass(frozen=True)
+class Spectrum:
+    """All modes of one solve as arrays, sorted by frequency (what `Mode` objects are built from)."""
+
+    frequency_hz: np.ndarray
+    real_part_per_s: np.ndarray
+    damping_ratio: np.ndarray
+    labels: tuple[str, ...]
+    disc_participation: np.ndarray
+
+    def modes(self) -> tuple[Mode, ...]:
+        """The modes as `Mode` objects."""
+        return tuple(
+            map(
+                Mode,
+                self.frequency_hz.tolist(),
+                self.real_part_per_s.tolist(),
+                self.damping_ratio.tolist(),
+                self.labels,
+                self.disc_participation.tolist(),
+            )
+        )
+
+    def unstable(self) -> Spectrum:
+        """The modes whose real part exceeds UNSTABLE_TOLERANCE_PER_S (as `CeaResult.unstable`), by frequency."""
+        keep = self.real_part_per_s > UNSTABLE_TOLERANCE_PER_S
+        return Spectrum(
+            self.frequency_hz[keep],
+            self.real_part_per_s[keep],
+            self.damping_ratio[keep],
+            tuple(lb for lb, k in zip(self.labels, keep.tolist(), strict=True) if k),
+            self.disc_participation[keep],
+        )
+
+
+def _spectrum(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> Spectrum:
     lab = _LABELLERS.get(model)
     if lab is None:
         lab = _LABELLERS[model] = _Labeller(model)
@@ -153,7 +193,11 @@ def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[
     labels, disc = lab.label(vectors)
     real = values.real
     damping = -real / np.abs(values)
-    return tuple(map(Mode, freq.tolist(), real.tolist(), damping.tolist(), labels, disc.tolist()))
+    return Spectrum(freq, real, damping, tuple(labels), disc)
+
+
+def _modes(model: BrakeModel, values: np.ndarray, vectors: np.ndarray) -> tuple[Mode, ...]:
+    return _spectrum(model, values, vectors).modes()
 
 
 def matrices(
@@ -209,9 +253,84 @@ def _solve_cached(
 ) -> CeaResult:
     """solve() behind a cache: results are immutable, repeated points (fits, sweeps) cost a dict lookup."""
     effects = dict(active)
-    s = scalars(model, conditions, effects)
-    values, vectors = _solve_matrices(model, model.stiffness(s), model.damping(s), method)
-    return CeaResult(conditions, _modes(model, values, vectors), MappingProxyType(effects))
+    spectrum = _spectrum_cached(matrix_key(conditions, effects, model), model, method)
+    return CeaResult(conditions, spectrum.modes(), MappingProxyType(effects))
+
+
+def matrix_key(
+    conditions: OperatingConditions, effects: Mapping[str, float] | None = None, model: BrakeModel | None = None
+) -> Scalars:
+    """What the model's matrices depend on at the conditions and effects: equal keys give equal modes.
+
+    The speed enters the matrices only through the gyroscopic term (C = g omega G); without it the key holds
+    no speed, so that one solve serves every speed of a campaign.
+    """
+    model = model or default_model()
+    active = check_effects(effects)
+    return scalars(model, conditions, active, None if active.get('disc_gyroscopic', 0.0) != 0.0 else 0.0)
+
+
+@lru_cache(maxsize=8192)
+def _spectrum_cached(key: Scalars, model: BrakeModel, method: str) -> Spectrum:
+    """The eigen-solve itself, once per matrix key."""
+    values, vectors = _solve_matrices(model, model.stiffness(key), model.damping(key), method)
+    return _spectrum(model, values, vectors)
+
+
+def unstable_spectrum(
+    conditions: OperatingConditions,
+    effects: Mapping[str, float] | None = None,
+    model: BrakeModel | None = None,
+    method: str = 'auto',
+) -> Spectrum:
+    """The unstable modes of `solve(conditions, effects, model, method)` as arrays, by frequency (no `Mode` objects).
+
+    The same numbers as `solve(...).unstable`, for callers that solve many points and keep only the unstable
+    modes (the gap diagnosis).
+    """
+    if not isinstance(conditions, OperatingConditions):
+        msg = f'conditions must be OperatingConditions, got {type(conditions).__name__}'
+        raise CeaError(msg)
+    model = model or default_model()
+    return _unstable_cached(matrix_key(conditions, effects, model), model, method)
+
+
+MAX_SHAPES_BY_ITERATION = 12
+"""Above this many unstable modes the full state-space eigenvectors are cheaper than one solve per mode."""
+
+
+@lru_cache(maxsize=8192)
+def _unstable_cached(key: Scalars, model: BrakeModel, method: str) -> Spectrum:
+    """The unstable modes at a matrix key, the shapes (label, disc participation) of the unstable ones only.
+
+    Without damping (the modal solve) the full solve is as fast. With material damping alone, few modes stay
+    unstable, and the state-space eigenvalues (the same numbers with or without eigenvectors) plus one small
+    solve per unstable mode (`qep.qep_vectors`) cost half the 2n x 2n eigenvectors. A friction-velocity slope
+    (negative damping) or the gyroscopic term leaves most modes unstable: the full solve then.
+    """
+    K, C = model.stiffness(key), model.damping(key)
+    if method == 'auto':
+        method = 'modal' if not np.any(C) else 'exact'
+    few = key.friction_velocity_slope_s_per_m == 0.0 and key.gyroscopic == 0.0
+    if method != 'exact' or not few:
+        return _spectrum(model, *_solve_matrices(model, K, C, method)).unstable()
+    M = np.eye(model.ndof)
+    values = qep.exact_eigenvalues(M, C, K)
+    freq = values.imag / TWO_PI
+    keep = (freq > 1.0) & (freq <= model.max_frequency_hz)
+    values, freq = values[keep], freq[keep]
+    order = np.argsort(freq, kind='stable')
+    values, freq = values[order], freq[order]
+    unstable = values.real > UNSTABLE_TOLERANCE_PER_S
+    if int(unstable.sum()) > MAX_SHAPES_BY_ITERATION:
+        return _spectrum(model, *_solve_matrices(model, K, C, method)).unstable()
+    values, freq = values[unstable], freq[unstable]
+    lab = _LABELLERS.get(model)
+    if lab is None:
+        lab = _LABELLERS[model] = _Labeller(model)
+    labels, disc = lab.label(qep.qep_vectors(M, C, K, values))
+    real = values.real
+    return Spectrum(freq, real, -real / np.abs(values), tuple(labels), disc)
 
 
 def solve_many(
@@ -255,8 +374,11 @@ __all__ = [
     'UNSTABLE_TOLERANCE_PER_S',
     'CeaResult',
     'Mode',
+    'Spectrum',
     'default_model',
     'matrices',
+    'matrix_key',
     'solve',
     'solve_many',
+    'unstable_spectrum',
 ]

@@ -8,15 +8,19 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from cea_predictor.conditions import OperatingConditions
 from gap_diagnosis.comparison.matching import DEFAULT_TOLERANCE_REL
 from gap_diagnosis.errors import GapError
+
+if TYPE_CHECKING:
+    from cea_predictor.model import BrakeModel
 
 
 @dataclass(frozen=True)
@@ -68,7 +72,9 @@ class CachedSolver:
 
     Rounding (0.1 bar, 1 rpm, 1 degC by default) lies within the sensors' accuracy (IR thermometer
     +-1.5 degC) and the bench's pressure scatter, shifts the modes by a few hertz at most, and lets a
-    campaign's repeated steps (and the trials of a validation) share one solve.
+    campaign's repeated steps (and the trials of a validation) share one solve. Below that, a model with a
+    `key` (`EngineSolve.key`: what its matrices depend on) is solved once per key: the engine's matrices hold no
+    speed without a gyroscopic term, so the runs of a cell at every speed share one solve.
     """
 
     solve: SolveFn
@@ -77,18 +83,22 @@ class CachedSolver:
     temperature_step_c: float = 1.0
     min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
     calls: int = 0
-    _cache: dict[tuple, UnstableModes] = field(default_factory=dict, repr=False)
+    _cache: dict[Hashable, UnstableModes] = field(default_factory=dict, repr=False)
+    _rounded: dict[OperatingConditions, OperatingConditions] = field(default_factory=dict, repr=False)
 
     def rounded(self, point: OperatingConditions) -> OperatingConditions:
         """The point at which the cache solves for `point`."""
-        return OperatingConditions(
-            pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
-            speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
-            disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
-            mu=point.mu,
-            pad_set=point.pad_set,
-            slot=point.slot,
-        )
+        hit = self._rounded.get(point)
+        if hit is None:
+            hit = self._rounded[point] = OperatingConditions(
+                pressure_bar=_round(point.pressure_bar, self.pressure_step_bar),
+                speed_rpm=_round(point.speed_rpm, self.speed_step_rpm),
+                disc_temperature_c=_round(point.disc_temperature_c, self.temperature_step_c),
+                mu=point.mu,
+                pad_set=point.pad_set,
+                slot=point.slot,
+            )
+        return hit
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """Solve at the rounded point with the given effects (cached).
@@ -105,18 +115,24 @@ class CachedSolver:
         if hit is None:
             phys, chain = split_effects(effects or {})
             solve_point = true_point(key_point, chain)
-            phys_key = (solve_point, tuple(sorted(phys.items())))
+            phys_key = self._solve_key(solve_point, phys)
             raw = self._cache.get(phys_key)
             if raw is None:
-                raw = self._solve(solve_point, phys)
+                self.calls += 1
+                raw = self._filtered(self.solve(solve_point, phys))
                 self._cache[phys_key] = raw
             hit = heard(raw, chain) if chain else raw
             self._cache[key] = hit
         return hit
 
-    def _solve(self, point: OperatingConditions, effects: dict[str, float]) -> UnstableModes:
-        self.calls += 1
-        hit = self.solve(point, effects)
+    def _solve_key(self, point: OperatingConditions, effects: dict[str, float]) -> Hashable:
+        """The raw solve's cache key: the model's own (`EngineSolve.key`) when it has one, else point and effects."""
+        key = getattr(self.solve, 'key', None)
+        if key is None:
+            return (point, tuple(sorted(effects.items())))
+        return ('key', key(point, effects))
+
+    def _filtered(self, hit: UnstableModes) -> UnstableModes:
         if self.min_disc_participation > 0 and hit.disc_participation is not None:
             keep = hit.disc_participation >= self.min_disc_participation
             hit = UnstableModes(
@@ -129,6 +145,10 @@ class CachedSolver:
 
     def __len__(self) -> int:
         return len(self._cache)
+
+    def __bool__(self) -> bool:
+        """A solver with an empty cache is still a solver (`solver or CachedSolver(...)` keeps the one given)."""
+        return True
 
 
 J2521_BAND_HZ = (1250.0, 16000.0)
@@ -161,14 +181,16 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     if pred.n < 2:
         return pred
     f = pred.frequency_hz
-    starts = np.flatnonzero(np.r_[True, np.diff(f) > 0.5 * tolerance_rel * f[1:]])
-    if starts.size == pred.n:
+    step = np.diff(f)
+    apart = step > 0.5 * tolerance_rel * f[1:]
+    if apart.all():
         return pred
-    bounds = np.r_[starts, pred.n]
+    ascending = bool((step >= 0).all())  # the engine's order: a group's median is its middle
+    bounds = [0, *(np.flatnonzero(apart) + 1).tolist(), pred.n]
     freq, sigma, labels, disc = [], [], [], []
     for a, b in itertools.pairwise(bounds):
-        top = a + int(np.argmax(pred.real_part_per_s[a:b]))
-        freq.append(float(np.median(f[a:b])))
+        top = a + int(np.argmax(pred.real_part_per_s[a:b])) if b - a > 1 else a
+        freq.append(_middle(f, a, b) if ascending else float(np.median(f[a:b])))
         sigma.append(float(pred.real_part_per_s[top]))
         labels.append(pred.labels[top])
         if pred.disc_participation is not None:
@@ -176,6 +198,12 @@ def group_resolved(pred: UnstableModes, tolerance_rel: float) -> UnstableModes:
     return UnstableModes(
         np.array(freq), np.array(sigma), tuple(labels), None if pred.disc_participation is None else np.array(disc)
     )
+
+
+def _middle(ascending: np.ndarray, a: int, b: int) -> float:
+    """np.median of the sorted slice [a, b), bit for bit: its middle value, or the mean of its two middle ones."""
+    m = a + (b - a) // 2
+    return float(ascending[m]) if (b - a) % 2 else float((ascending[m - 1] + ascending[m]) / 2.0)
 
 
 def _keep(pred: UnstableModes, keep: np.ndarray) -> UnstableModes:
@@ -204,14 +232,16 @@ class InBand:
     band_hz: tuple[float, float] = J2521_BAND_HZ
     tolerance_rel: float = DEFAULT_TOLERANCE_REL
     _cache: dict[tuple, tuple[UnstableModes, UnstableModes]] = field(default_factory=dict, repr=False)
+    _calls_before: int = field(default=0, repr=False)
 
     def __post_init__(self) -> None:
         self.band_hz = checked_band(self.band_hz)
+        self._calls_before = self.solver.calls
 
     @property
     def calls(self) -> int:
-        """Solves of the wrapped solver."""
-        return self.solver.calls
+        """Solves of the wrapped solver since this view was made: one diagnosis's, not a shared cache's earlier ones."""
+        return self.solver.calls - self._calls_before
 
     def _split(
         self, point: OperatingConditions, effects: Mapping[str, float] | None
@@ -248,17 +278,29 @@ class EngineSolve:
 
     def __call__(self, point: OperatingConditions, effects: Mapping[str, float]) -> UnstableModes:
         """Solve at the point with the effects; the unstable modes as UnstableModes."""
-        from cea_predictor.engine import model_from_file, solve
+        from cea_predictor.engine import unstable_spectrum
 
-        model = model_from_file(self.model_path) if self.model_path else None
-        result = solve(point, dict(effects) if effects else None, model=model)
-        modes = sorted(result.unstable, key=lambda m: m.frequency_hz)
+        modes = unstable_spectrum(point, dict(effects) if effects else None, model=self._model())
         return UnstableModes(
-            frequency_hz=np.array([m.frequency_hz for m in modes], dtype=float),
-            real_part_per_s=np.array([m.real_part_per_s for m in modes], dtype=float),
-            labels=tuple(str(m.label) for m in modes),
-            disc_participation=np.array([m.disc_participation for m in modes], dtype=float),
+            frequency_hz=modes.frequency_hz,
+            real_part_per_s=modes.real_part_per_s,
+            labels=modes.labels,
+            disc_participation=modes.disc_participation,
         )
+
+    def key(self, point: OperatingConditions, effects: Mapping[str, float]) -> Hashable:
+        """What the engine's answer depends on (`cea_predictor.engine.matrix_key`): equal keys, equal modes.
+
+        The speed drops out of the key without a gyroscopic term, so one solve serves every speed.
+        """
+        from cea_predictor.engine import matrix_key
+
+        return matrix_key(point, dict(effects) if effects else None, model=self._model())
+
+    def _model(self) -> BrakeModel | None:
+        from cea_predictor.engine import model_from_file
+
+        return model_from_file(self.model_path) if self.model_path else None
 
 
 class TableSolve:
