@@ -15,7 +15,7 @@ import numpy as np
 
 from gap_diagnosis.chain import MEASUREMENT
 from gap_diagnosis.comparison.before_after import compare
-from gap_diagnosis.fitting.grid import Progress, insample_share, predictions, refine_grid, solve_grid
+from gap_diagnosis.fitting.grid import Progress, insample_share, predictions, prefetch, refine_grid, solve_grid
 from gap_diagnosis.fitting.holdout import Split, bootstrap_interval
 from gap_diagnosis.guards import AGREEMENT, EXTRAPOLATION, TIED, Refusal, agreement_refusal
 from gap_diagnosis.inputs import MeasuredCampaign
@@ -68,6 +68,9 @@ def forward_select(
     left = np.maximum(1.0 - ref_samples, 1e-9) if on_top else np.ones_like(ref_samples)
     left_all = max(1.0 - ref_share, 1e-9) if on_top else 1.0
     passed: list[tuple[float, CandidateResult]] = []
+    prefetch(
+        campaign, solver, [{**fixed, n: float(v)} for n in names if n not in fixed for v in effects[n].grid(grid_size)]
+    )
     for name in names:
         if name in fixed:
             continue

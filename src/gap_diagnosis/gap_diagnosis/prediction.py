@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -65,6 +65,20 @@ class EffectInfo:
 SolveFn = Callable[[OperatingConditions, Mapping[str, float]], UnstableModes]
 """A model: operating point and effects {name: parameter value} -> unstable modes. Empty effects = baseline."""
 
+SolveMany = Callable[[SolveFn, list[tuple[OperatingConditions, dict[str, float]]]], list[UnstableModes | None]]
+"""Solve a list of (point, physics effects) with a model, in order; None where the model refused the point."""
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """One request to the cached solver: its cache key, and the engine solve (key, true point, physics) behind it."""
+
+    key: Hashable
+    solve_key: Hashable
+    point: OperatingConditions
+    physics: dict[str, float]
+    chain: dict[str, float]
+
 
 @dataclass
 class CachedSolver:
@@ -82,6 +96,7 @@ class CachedSolver:
     speed_step_rpm: float = 1.0
     temperature_step_c: float = 1.0
     min_disc_participation: float = 0.0  # modes with less disc share are not predicted squeal (0: all)
+    solve_many: SolveMany | None = None  # solves a list of points at once (`prefetch`), e.g. on Dask workers
     calls: int = 0
     _cache: dict[Hashable, UnstableModes] = field(default_factory=dict, repr=False)
     _rounded: dict[OperatingConditions, OperatingConditions] = field(default_factory=dict, repr=False)
@@ -107,23 +122,60 @@ class CachedSolver:
         one the measurement parameters imply, the engine solved there with the physics effects alone (one
         solve shared by every observation value), and the modes the bench cannot hear dropped.
         """
-        from gap_diagnosis.chain import heard, split_effects, true_point  # chain imports this module
+        from gap_diagnosis.chain import heard  # chain imports this module
 
-        key_point = self.rounded(point)
-        key = (key_point, tuple(sorted((effects or {}).items())))
+        key = self._key(point, effects)
         hit = self._cache.get(key)
         if hit is None:
-            phys, chain = split_effects(effects or {})
-            solve_point = true_point(key_point, chain)
-            phys_key = self._solve_key(solve_point, phys)
-            raw = self._cache.get(phys_key)
+            plan = self._plan(point, effects, key)
+            raw = self._cache.get(plan.solve_key)
             if raw is None:
                 self.calls += 1
-                raw = self._filtered(self.solve(solve_point, phys))
-                self._cache[phys_key] = raw
-            hit = heard(raw, chain) if chain else raw
-            self._cache[key] = hit
+                raw = self._filtered(self.solve(plan.point, plan.physics))
+                self._cache[plan.solve_key] = raw
+            hit = heard(raw, plan.chain) if plan.chain else raw
+            self._cache[plan.key] = hit
         return hit
+
+    def prefetch(self, requests: Iterable[tuple[OperatingConditions, Mapping[str, float]]]) -> int:
+        """Solve the engine points these requests need and the cache lacks, all at once through `solve_many`.
+
+        A fit asks for every run at every grid value: handed over together, the distinct solves run on the
+        batch's workers while this process waits, instead of one by one between its matching. Without
+        `solve_many` nothing is done (each call solves as it comes). Returns the number of solves made.
+        """
+        if self.solve_many is None:
+            return 0
+        todo: dict[Hashable, tuple[OperatingConditions, dict[str, float]]] = {}
+        for point, effects in requests:
+            key = self._key(point, effects)
+            if key in self._cache:
+                continue
+            plan = self._plan(point, effects, key)
+            if plan.solve_key not in self._cache:
+                todo.setdefault(plan.solve_key, (plan.point, plan.physics))
+        if not todo:
+            return 0
+        solved = self.solve_many(self.solve, list(todo.values()))
+        made = 0
+        for key, modes in zip(todo, solved, strict=True):
+            if modes is not None:  # a point the model refuses raises again when it is asked for, as before
+                self._cache[key] = self._filtered(modes)
+                made += 1
+        self.calls += made
+        return made
+
+    def _key(self, point: OperatingConditions, effects: Mapping[str, float] | None) -> Hashable:
+        """The cache key of a request: the rounded point and the effects."""
+        return (self.rounded(point), tuple(sorted((effects or {}).items())))
+
+    def _plan(self, point: OperatingConditions, effects: Mapping[str, float] | None, key: Hashable) -> _Plan:
+        """The engine solve behind a request (its key, true point, physics effects) and the request's chain."""
+        from gap_diagnosis.chain import split_effects, true_point  # chain imports this module
+
+        phys, chain = split_effects(effects or {})
+        solve_point = true_point(self.rounded(point), chain)
+        return _Plan(key, self._solve_key(solve_point, phys), solve_point, phys, chain)
 
     def _solve_key(self, point: OperatingConditions, effects: dict[str, float]) -> Hashable:
         """The raw solve's cache key: the model's own (`EngineSolve.key`) when it has one, else point and effects."""
@@ -261,6 +313,10 @@ class InBand:
     def outside(self, point: OperatingConditions, effects: Mapping[str, float] | None = None) -> UnstableModes:
         """The unstable modes outside the band (never heard by the detector, reported apart)."""
         return self._split(point, effects)[1]
+
+    def prefetch(self, requests: Iterable[tuple[OperatingConditions, Mapping[str, float]]]) -> int:
+        """The wrapped solver's `CachedSolver.prefetch`: the requests' missing solves at once."""
+        return self.solver.prefetch(requests)
 
 
 def _round(value: float, step: float) -> float:

@@ -25,7 +25,9 @@ from gap_diagnosis.fitting.grid import (
     fit_weights,
     insample_share,
     out_of_fold,
+    prefetch,
     refine_grid,
+    refined_values,
     solve_grid,
     split_test_sums,
 )
@@ -268,6 +270,7 @@ def rank_candidates(
     Refined: the `refine_top` best in sample, and any whose in-sample share could reach `min_share`.
     """
     grids: dict[str, CandidateGrid] = {}
+    prefetch(campaign, solver, [{n: float(v)} for n in names for v in effects[n].grid(grid_size)])
     for k, name in enumerate(names):
         if progress is not None:
             progress(f'candidate {name} ({k + 1}/{len(names)})', 0, grid_size)
@@ -276,9 +279,10 @@ def rank_candidates(
         )
     optimistic = {n: insample_share(g, base_stats) for n, g in grids.items()}
     order = sorted(names, key=lambda n: -optimistic[n])
-    for n in order:
-        if order.index(n) < refine_top or optimistic[n] >= config.min_share:
-            grids[n] = refine_grid(campaign, solver, grids[n], refine, tolerance_rel, progress)
+    refined = [n for n in order if order.index(n) < refine_top or optimistic[n] >= config.min_share]
+    prefetch(campaign, solver, [{n: float(v)} for n in refined for v in refined_values(grids[n], refine)])
+    for n in refined:
+        grids[n] = refine_grid(campaign, solver, grids[n], refine, tolerance_rel, progress)
     return sorted(
         (score_candidate(n, grids[n], effects, base_stats, splits, weights, config) for n in names),
         key=lambda c: -c.penalised_share,

@@ -151,6 +151,13 @@ class Batch:
             self._cluster = None
 
     @property
+    def n_workers(self) -> int:
+        """The workers tasks run on (1 in process)."""
+        if self._client is None:
+            return 1
+        return max(1, len(self._client.scheduler_info()['workers']))
+
+    @property
     def addresses(self) -> list[str]:
         """The scheduler's and the workers' addresses (empty in process)."""
         if self._client is None:

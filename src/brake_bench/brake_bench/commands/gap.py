@@ -50,9 +50,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help='baseline from this CEA table (cea sweep / cea import) instead of the engine: metrics and localisation',
     )
     _common(d)
+    from brake_bench.batch import add_batch_arguments
     from brake_bench.dataset.options import add_filter_arguments
 
     add_filter_arguments(d)
+    add_batch_arguments(d)
     v = sub.add_parser(
         'validate',
         help='blind validation on simulated campaigns: accuracy, false attributions',
@@ -187,10 +189,12 @@ def _is_bag(p: Path) -> bool:
 
 
 def _diagnose(args: argparse.Namespace) -> int:
+    from brake_bench.batch import Batch, BatchOptions, batch_options
     from brake_bench.errors import BenchError
     from brake_bench.progress import Progress
+    from gap_diagnosis.batch_solve import BatchSolve
     from gap_diagnosis.diagnosis import diagnose
-    from gap_diagnosis.prediction import engine_solver
+    from gap_diagnosis.prediction import CachedSolver, engine_solver
     from gap_diagnosis.report import diagnosis_report as report
 
     missing = [p for p in args.measured if not p.exists()]
@@ -225,7 +229,17 @@ def _diagnose(args: argparse.Namespace) -> int:
     else:
         solve, effects = engine_solver(args.model)
     names = config.candidates or [k for k, e in effects.items() if e.candidate]
-    with Progress('diagnose', len(names) * config.grid_size, 'fit', quiet=args.quiet) as bar:
+    options = batch_options(args) if effects else BatchOptions(workers=1)  # a table answers without solves
+    with (
+        Progress('diagnose', len(names) * config.grid_size, 'fit', quiet=args.quiet) as bar,
+        Batch(options) as batch,
+    ):
+        bar.say(f'CEA solves in {options.describe()}')
+        solver = CachedSolver(
+            solve,
+            min_disc_participation=config.min_disc_participation,
+            solve_many=None if options.in_process else BatchSolve(batch),
+        )
 
         def progress(what: str, done: int, total: int) -> None:
             if done == 0:
@@ -235,7 +249,7 @@ def _diagnose(args: argparse.Namespace) -> int:
                 bar.set(bar.done, bar.done + total - done + 1)  # refinements and a second effect: more fits
             bar.advance()
 
-        d = diagnose(campaign, solve, effects, config, progress=progress)
+        d = diagnose(campaign, solve, effects, config, progress=progress, solver=solver)
     out.mkdir(parents=True, exist_ok=True)
     files = report.write(d, out, [str(p) for p in args.measured])
     dec = d.decision

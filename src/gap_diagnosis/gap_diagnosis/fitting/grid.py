@@ -46,6 +46,16 @@ def predictions(campaign: MeasuredCampaign, solver: SolveFn, effects: Mapping[st
     return [solver(r.point, effects) for r in campaign.runs]
 
 
+def prefetch(campaign: MeasuredCampaign, solver: SolveFn, models: Sequence[Mapping[str, float]]) -> None:
+    """Hand every run's solve of these models to the solver at once, when it takes them (`CachedSolver.prefetch`).
+
+    The solves then run together (on a batch's workers) before the fits count them one by one from the cache.
+    """
+    ahead = getattr(solver, 'prefetch', None)
+    if ahead is not None and models:
+        ahead([(r.point, m) for m in models for r in campaign.runs])
+
+
 def solve_grid(
     campaign: MeasuredCampaign,
     solver: SolveFn,
@@ -78,9 +88,7 @@ def refine_grid(
     a few values. The grid's placement sees all runs; every fit on it still sees only its training runs.
     """
     values, stats = grid.values, grid.stats
-    if refine <= 0 or values.size < 2:
-        return grid
-    extra = refine_points(values, score_of_sums(stats.sum(axis=1)), refine)
+    extra = refined_values(grid, refine)
     if extra.size == 0:
         return grid
     more = _grid_stats(
@@ -90,6 +98,13 @@ def refine_grid(
     stats = np.concatenate([stats, more])
     order = np.argsort(values, kind='stable')
     return CandidateGrid(varied=grid.varied, values=values[order], stats=stats[order], fixed=grid.fixed)
+
+
+def refined_values(grid: CandidateGrid, refine: int) -> np.ndarray:
+    """The values `refine_grid` adds to this grid (none when `refine` <= 0 or the grid has one value)."""
+    if refine <= 0 or grid.values.size < 2:
+        return np.zeros(0)
+    return refine_points(grid.values, score_of_sums(grid.stats.sum(axis=1)), refine)
 
 
 REFINE_FRACTIONS = (1 / 3, 2 / 3, 1 / 6, 5 / 6)
@@ -142,6 +157,7 @@ def _grid_stats(
     total: int,
 ) -> np.ndarray:
     stats = np.empty((values.size, len(campaign.runs), len(STATS)))
+    prefetch(campaign, solver, [{**fixed, varied: float(v)} for v in values])
     for j, v in enumerate(values):
         preds = predictions(campaign, solver, {**fixed, varied: float(v)})
         stats[j] = run_stats(campaign, preds, tolerance_rel)
