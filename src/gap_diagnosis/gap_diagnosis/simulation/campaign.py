@@ -12,6 +12,7 @@ their noise.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -114,51 +115,26 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
 
 
 def load_matrix(path: Path) -> list[MatrixStep]:
-    """Read a test matrix YAML (config/matrices format): a `steps` list and/or a `grid`.
+    """A test matrix file (config/matrices format) as event-level steps: each cell once, with its repeats.
 
-    The grid's pressures_bar x speeds_rpm (x temperatures_c when given) runs pressure by pressure,
-    speed decreasing as in Fig. 5.1; `repeats` repeats each step. Ramp steps are not event-level data.
+    Read and checked by the bench's one matrix parser (`bench_config.matrix.read_matrix_file`: the same
+    fields, grids, repeats and bounds as the bench controller runs); ramp steps are not event-level data.
     """
-    import yaml
+    from bench_config.matrix import read_matrix_file
 
-    path = Path(path)
     try:
-        data = yaml.safe_load(read_text(path, 'matrix file'))
-    except (BenchError, yaml.YAMLError) as exc:
-        msg = f'cannot read matrix {str(path)!r}: {exc}'
-        raise GapError(msg) from exc
-    if not isinstance(data, dict):
-        msg = f'matrix {str(path)!r} is not a mapping'
-        raise GapError(msg)
+        matrix = read_matrix_file(Path(path))
+    except BenchError as exc:
+        raise GapError(str(exc)) from exc
     steps: list[MatrixStep] = []
-    repeats = int(data.get('repeats', 1))
-    for i, s in enumerate(data.get('steps') or []):
-        if 'ramp' in s:
-            msg = f'matrix {str(path)!r} step {i} is a pressure ramp; event-level campaigns need held steps'
+    for s in matrix.steps:
+        if s.ramp is not None:
+            msg = f'matrix file {path}: {s.field("ramp")} is a pressure ramp; event-level campaigns need held steps'
             raise GapError(msg)
-        for key in ('pressure_bar', 'speed_rpm'):
-            if key not in s:
-                msg = f'matrix {str(path)!r} step {i} lacks {key!r}'
-                raise GapError(msg)
-        steps.append(
-            MatrixStep(
-                float(s['pressure_bar']),
-                float(s['speed_rpm']),
-                None if s.get('disc_temperature_c') is None else float(s['disc_temperature_c']),
-                int(s.get('repeats', repeats)),
-                str(s.get('label', '')),
-            )
-        )
-    grid = data.get('grid')
-    if grid:
-        temps = grid.get('temperatures_c') or [None]
-        for t in temps:
-            for p in grid['pressures_bar']:
-                for v in sorted(grid['speeds_rpm'], reverse=True):
-                    steps.append(MatrixStep(float(p), float(v), None if t is None else float(t), repeats))
-    if not steps:
-        msg = f'matrix {str(path)!r} has no steps and no grid'
-        raise GapError(msg)
+        if s.repeat > 0 and steps:
+            steps[-1] = dataclasses.replace(steps[-1], repeats=steps[-1].repeats + 1)
+        else:
+            steps.append(MatrixStep(s.pressure_bar, s.speed_rpm, s.disc_temperature_c, 1, s.label))
     return steps
 
 
