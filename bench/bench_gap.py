@@ -86,7 +86,7 @@ def _diagnosis(repeats: int, workers: int, effect: str) -> dict[str, object]:
     options = BatchOptions(workers=workers)
     t, cpu = time.perf_counter(), time.process_time()
     with Batch(options) as batch:
-        many = None if options.in_process else BatchSolve(batch)
+        many = None if options.in_process else BatchSolve(batch.map, batch.n_workers)
         solver = CachedSolver(solve, min_disc_participation=config.min_disc_participation, solve_many=many)
         d = diagnose(campaign, solve, effects, config, solver=solver)
     fitted = [(p.effect, round(p.value, 6), p.unit) for p in d.model.parameters] if d.model else []

@@ -8,10 +8,11 @@ its solves on workers is the same as one in process.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from brake_bench.batch import Batch
+    from collections.abc import Callable
+
     from cea_predictor.conditions import OperatingConditions
     from gap_diagnosis.prediction import SolveFn, UnstableModes
 
@@ -39,19 +40,27 @@ def solve_chunk(chunk: SolveChunk) -> list[UnstableModes | None]:
 
 
 class BatchSolve:
-    """A `SolveMany` on a `brake_bench.batch.Batch`: the points dealt in turn into a few chunks per worker."""
+    """A `SolveMany` over a batch's map (`brake_bench.batch.Batch.map`): the points dealt in turn into chunks.
 
-    def __init__(self, batch: Batch) -> None:
-        self.batch = batch
+    The core takes the plain map callable and the worker count, so it imports no Dask.
+    """
+
+    def __init__(
+        self,
+        map_chunks: Callable[[Callable[[SolveChunk], list[UnstableModes | None]], list[SolveChunk]], list[Any]],
+        workers: int,
+    ) -> None:
+        self.map_chunks = map_chunks
+        self.workers = max(1, workers)
 
     def __call__(
         self, solve: SolveFn, points: list[tuple[OperatingConditions, dict[str, float]]]
     ) -> list[UnstableModes | None]:
         """The modes at every point, in order."""
-        n = max(1, min(CHUNKS_PER_WORKER * self.batch.n_workers, len(points) // MIN_POINTS_PER_CHUNK))
+        n = max(1, min(CHUNKS_PER_WORKER * self.workers, len(points) // MIN_POINTS_PER_CHUNK))
         if n == 1:
             return solve_chunk(SolveChunk(solve, points))
-        parts = self.batch.map(solve_chunk, [SolveChunk(solve, points[i::n]) for i in range(n)])
+        parts = self.map_chunks(solve_chunk, [SolveChunk(solve, points[i::n]) for i in range(n)])
         out: list[UnstableModes | None] = [None] * len(points)
         for i, part in enumerate(parts):
             out[i::n] = part

@@ -29,7 +29,7 @@ def batch():
 def test_prefetch_solves_each_distinct_engine_point_once_and_the_calls_then_solve_nothing(batch) -> None:
     """Runs at two speeds share a solve; a measurement offset's true point is solved, not the recorded one."""
     handed: list[int] = []
-    many = BatchSolve(batch)
+    many = BatchSolve(batch.map, batch.n_workers)
 
     def counted(solve, points):
         handed.append(len(points))
@@ -69,7 +69,9 @@ def test_a_diagnosis_with_its_solves_on_two_workers_is_the_one_in_process(batch)
         bootstrap=50, candidates=('mu_temperature', 'material_damping', 'observation_min_radiation')
     )
     alone = diagnose(campaign, SOLVE, EFFECTS, config, solver=CachedSolver(SOLVE))
-    on_workers = diagnose(campaign, SOLVE, EFFECTS, config, solver=CachedSolver(SOLVE, solve_many=BatchSolve(batch)))
+    on_workers = diagnose(
+        campaign, SOLVE, EFFECTS, config, solver=CachedSolver(SOLVE, solve_many=BatchSolve(batch.map, batch.n_workers))
+    )
     assert alone.decision.identified == ('mu_temperature',), alone.decision.reason
     assert on_workers.n_solves == alone.n_solves > 0
     assert _without_timing(to_json(on_workers)) == _without_timing(to_json(alone))

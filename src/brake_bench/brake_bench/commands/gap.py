@@ -238,7 +238,7 @@ def _diagnose(args: argparse.Namespace) -> int:
         solver = CachedSolver(
             solve,
             min_disc_participation=config.min_disc_participation,
-            solve_many=None if options.in_process else BatchSolve(batch),
+            solve_many=None if options.in_process else BatchSolve(batch.map, batch.n_workers),
         )
 
         def progress(what: str, done: int, total: int) -> None:
