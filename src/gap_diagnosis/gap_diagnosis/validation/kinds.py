@@ -27,6 +27,7 @@ from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
 from gap_diagnosis.simulation.campaign import MatrixStep
 from gap_diagnosis.simulation.controls import Control, RecordedChain
+from gap_diagnosis.validation.oracle import MIN_BEYOND_OBSERVATION, beyond_observation
 from gap_diagnosis.validation.validate import draw_trials
 
 IDENTIFIABLE_SHARE = 0.2
@@ -80,6 +81,12 @@ class KindResult:
     shrink: dict[str, float]
     n_runs: int
     elapsed_s: float
+    beyond_observation: float = math.nan  # what the truth adds on top of the best observation account (`oracle`)
+
+    @property
+    def identifiable_beyond_observation(self) -> bool:
+        """Identifiable, and not made alike by the observation account (`oracle.MIN_BEYOND_OBSERVATION`)."""
+        return self.identifiable and not self.beyond_observation < MIN_BEYOND_OBSERVATION
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict (NaN as None)."""
@@ -126,13 +133,14 @@ def score_trial(
     kind = str(d.answer.get('class', NONE))
     infos = {**effects, **chain_effects()}
     truth = {k: v for k, v in spec.physics.items() if k in infos and infos[k].candidate} | spec.chain_truth
-    oracle = math.nan
+    oracle = beyond = math.nan
     campaign = d.campaign  # the runs diagnosed (aborted and unaskable ones left out)
     if truth:
         tol = config.tolerance_rel
         base = run_stats(campaign, d.baseline_predictions, tol).sum(axis=0)
         true_model = run_stats(campaign, predictions(campaign, InBand(solver, d.band_hz, tol), truth), tol)
         oracle = float(shares(base, true_model.sum(axis=0)))
+        beyond = beyond_observation(d, solver, truth)
     err = math.nan
     if d.model is not None and top1 in truth:
         (p,) = [x for x in d.model.parameters if x.effect == top1]
@@ -150,6 +158,7 @@ def score_trial(
         shrink={} if d.comparison is None else {k: v.value for k, v in d.comparison.shrink.items()},
         n_runs=d.n_runs,
         elapsed_s=time.perf_counter() - t0,
+        beyond_observation=beyond,
     )
 
 
@@ -173,6 +182,7 @@ class KindValidation:
 def summarise_kind(kind: str, results: Sequence[KindResult]) -> KindValidation:
     """Identification on identifiable trials, false attributions on negative controls, shrink, parameter error."""
     ident = [r for r in results if r.identifiable]
+    beyond = [r for r in ident if r.identifiable_beyond_observation]
     neg = [r for r in results if r.spec.negative]
 
     def med(xs: list[float]) -> float:
@@ -184,6 +194,8 @@ def summarise_kind(kind: str, results: Sequence[KindResult]) -> KindValidation:
         'trials': len(results),
         'identifiable_trials': len(ident),
         'top1_identifiable': float(np.mean([r.correct for r in ident])) if ident else math.nan,
+        'identifiable_beyond_observation_trials': len(beyond),
+        'top1_beyond_observation': float(np.mean([r.correct for r in beyond])) if beyond else math.nan,
         'correct_all': float(np.mean([r.correct for r in results])) if results else math.nan,
         'negative_controls': len(neg),
         'false_attributions': sum(r.false_attribution for r in neg),
@@ -206,25 +218,30 @@ def markdown_kind(v: KindValidation) -> str:
     lines = [
         f'### {v.kind}',
         '',
-        '| trials | identifiable | top-1 on identifiable | negative controls | false attributions | '
-        'median 1 - F1 shrink | median frequency-error shrink | median parameter error (of range) |',
-        '|---|---|---|---|---|---|---|---|',
-        f'| {s["trials"]} | {s["identifiable_trials"]} | {pct(s["top1_identifiable"])} | {s["negative_controls"]} '
+        '| trials | identifiable | top-1 on identifiable | identifiable beyond the observation | top-1 on those '
+        '| negative controls | false attributions | median 1 - F1 shrink | median frequency-error shrink '
+        '| median parameter error (of range) |',
+        '|---|---|---|---|---|---|---|---|---|---|',
+        f'| {s["trials"]} | {s["identifiable_trials"]} | {pct(s["top1_identifiable"])} '
+        f'| {s["identifiable_beyond_observation_trials"]} | {pct(s["top1_beyond_observation"])} '
+        f'| {s["negative_controls"]} '
         f'| {s["false_attributions"]} | {pct(s["median_shrink_one_minus_f1"])} '
         f'| {pct(s["median_shrink_frequency_error"])} | {pct(s["median_parameter_error_rel"])} |',
         '',
-        '| # | truth | expected | answer (class) | right | identifiable (oracle share) | parameter error |',
-        '|---|---|---|---|---|---|---|',
+        '| # | truth | expected | answer (class) | right | identifiable (oracle share) '
+        '| beyond the observation (its increment) | parameter error |',
+        '|---|---|---|---|---|---|---|---|',
     ]
     for r in v.results:
         truth = ', '.join(f'{k} {x:.4g}' for k, x in {**r.spec.physics, **r.spec.chain_truth}.items()) or '-'
         if r.spec.radiation_exponent is not None:
             truth += f', radiation exponent {r.spec.radiation_exponent:g}'
         oracle = '-' if not math.isfinite(r.oracle_share) else f'{r.oracle_share:.2f}'
+        beyond = '-' if not math.isfinite(r.beyond_observation) else f'{r.beyond_observation:.2f}'
         lines.append(
             f'| {r.spec.index} | {r.spec.name}: {truth} | {" / ".join(r.spec.expect)} | {r.top1} ({r.answer_class}) '
             f'| {"yes" if r.correct else "**no**"} | {"yes" if r.identifiable else "no"} ({oracle}) '
-            f'| {pct(r.parameter_error_rel)} |'
+            f'| {"yes" if r.identifiable_beyond_observation else "no"} ({beyond}) | {pct(r.parameter_error_rel)} |'
         )
     return '\n'.join(lines) + '\n'
 

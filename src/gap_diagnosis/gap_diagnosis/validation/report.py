@@ -31,6 +31,8 @@ def markdown(v: Validation, meta: Mapping[str, object] | None = None) -> str:
         f'| top-1 identification accuracy, identifiable strengths | {_pct(s["top1_accuracy_identifiable"])} '
         f'({s["identifiable_trials"]} trials) | >= 90 % |',
         f'| top-1 identification accuracy, all candidate trials | {_pct(s["top1_accuracy_all_candidates"])} | |',
+        f'| top-1 identification, identifiable beyond the observation account | '
+        f'{_pct(s["top1_accuracy_beyond_observation"])} ({s["identifiable_beyond_observation_trials"]} trials) | |',
         f'| false attributions on negative controls | {_pct(s["false_attribution_rate"])} '
         f'({s["false_attributions_none"]} no-effect, {s["false_attributions_non_candidate"]} non-candidate) '
         '| <= 5 % |',
@@ -79,6 +81,7 @@ def write_validation(
                 'correct',
                 'identifiable',
                 'oracle_share',
+                'beyond_observation',
                 'recovered_value',
                 'parameter_error',
                 'shrink_frequency_error',
@@ -101,6 +104,7 @@ def write_validation(
                     int(t.correct),
                     int(t.identifiable),
                     f'{t.oracle_share:.4f}',
+                    f'{t.beyond_observation:.4f}',
                     f'{t.recovered_value:.6g}',
                     f'{t.parameter_error:.6g}',
                     *(f'{t.shrink.get(k, math.nan):.4f}' for k in ('frequency_error', 'one_minus_f1', 'score')),

@@ -26,6 +26,7 @@ from gap_diagnosis.jsonsafe import json_safe, json_safe_dict
 from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
 from gap_diagnosis.simulation.campaign import BenchModel, MatrixStep, simulate_campaign
+from gap_diagnosis.validation.oracle import MIN_BEYOND_OBSERVATION, beyond_observation
 
 NONE = 'none'
 NEGATIVE_EVERY = 4  # every 4th trial a negative control (alternating no effect / non-candidate)
@@ -60,6 +61,12 @@ class TrialResult:
     baseline_score: float
     n_runs: int
     elapsed_s: float
+    beyond_observation: float = math.nan  # what the truth adds on top of the best observation account (`oracle`)
+
+    @property
+    def identifiable_beyond_observation(self) -> bool:
+        """Identifiable, and not made alike by the observation account (`oracle.MIN_BEYOND_OBSERVATION`)."""
+        return self.identifiable and not self.beyond_observation < MIN_BEYOND_OBSERVATION
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict (NaN as None)."""
@@ -118,7 +125,7 @@ def run_trial(
     d = diagnose(campaign, solve, effects, config, solver=solver)
     top1 = d.decision.identified[0] if d.decision.identified else NONE
     negative = spec.kind != 'candidate'
-    oracle = math.nan
+    oracle = beyond = math.nan
     identifiable = False
     if spec.kind == 'candidate':
         tol = config.tolerance_rel
@@ -127,6 +134,7 @@ def run_trial(
         true_model = run_stats(campaign, true_preds, tol).sum(axis=0)
         oracle = float(shares(base, true_model))
         identifiable = oracle >= identifiable_share
+        beyond = beyond_observation(d, solver, truth)
     recovered = err = err_rel = math.nan
     if d.model is not None and spec.effect in d.model.effects:
         (p,) = [x for x in d.model.parameters if x.effect == spec.effect]
@@ -150,6 +158,7 @@ def run_trial(
         baseline_score=d.baseline.score,
         n_runs=d.n_runs,
         elapsed_s=time.perf_counter() - t0,
+        beyond_observation=beyond,
     )
     return result, d
 
@@ -185,6 +194,7 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
         conf[i, j] += 1
     cand = [t for t in trials if t.spec.kind == 'candidate']
     ident = [t for t in cand if t.identifiable]
+    beyond = [t for t in ident if t.identifiable_beyond_observation]
     neg = [t for t in trials if t.spec.kind != 'candidate']
 
     def med(xs: list[float]) -> float:
@@ -197,6 +207,8 @@ def summarise(trials: Sequence[TrialResult], effects: Mapping[str, EffectInfo]) 
         'identifiable_trials': len(ident),
         'top1_accuracy_identifiable': float(np.mean([t.correct for t in ident])) if ident else math.nan,
         'top1_accuracy_all_candidates': float(np.mean([t.correct for t in cand])) if cand else math.nan,
+        'identifiable_beyond_observation_trials': len(beyond),
+        'top1_accuracy_beyond_observation': float(np.mean([t.correct for t in beyond])) if beyond else math.nan,
         'negative_controls': len(neg),
         'false_attribution_rate': float(np.mean([t.false_attribution for t in neg])) if neg else math.nan,
         'false_attributions_none': sum(t.false_attribution for t in neg if t.spec.kind == 'none'),
