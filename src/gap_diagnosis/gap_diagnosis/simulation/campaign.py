@@ -117,13 +117,25 @@ def truth_from_file(path: Path, bench: BenchModel) -> tuple[dict[str, float], Be
 def load_matrix(path: Path) -> list[MatrixStep]:
     """A test matrix file (config/matrices format) as event-level steps: each cell once, with its repeats.
 
-    Read and checked by the bench's one matrix parser (`bench_config.matrix.read_matrix_file`: the same
-    fields, grids, repeats and bounds as the bench controller runs); ramp steps are not event-level data.
+    Checked and expanded by the bench's one matrix parser (`bench_config.matrix.parse_matrix`: the same fields,
+    grids, repeats and bounds as the bench controller runs); the name defaults to the file's stem, and ramp
+    steps are not event-level data.
     """
-    from bench_config.matrix import read_matrix_file
+    import yaml
 
+    from bench_config.matrix import parse_matrix
+
+    path = Path(path)
     try:
-        matrix = read_matrix_file(Path(path))
+        data = yaml.safe_load(read_text(path, 'matrix file'))
+    except (BenchError, yaml.YAMLError) as exc:
+        msg = f'cannot read matrix {str(path)!r}: {exc}'
+        raise GapError(msg) from exc
+    if not isinstance(data, dict):
+        msg = f'matrix {str(path)!r} is not a mapping'
+        raise GapError(msg)
+    try:
+        matrix = parse_matrix({'name': path.stem, **data}, source=str(path))
     except BenchError as exc:
         raise GapError(str(exc)) from exc
     steps: list[MatrixStep] = []
