@@ -30,6 +30,12 @@ def test_monitor_and_status_watch_follow_a_run(ros, repo_root: Path, tmp_path: P
         lines: list[str] = []
         reader = threading.Thread(target=lambda: lines.extend(iter(watcher.stdout.readline, '')), daemon=True)
         reader.start()
+
+        def watching() -> bool:
+            assert watcher.poll() is None, watcher.stderr.read()
+            return bool(lines)  # the latched idle status: the watcher is subscribed before the run starts
+
+        wait_until(watching, 60.0, 'status --watch to print the idle bench')
         session.start('demo', 'watched')
 
         def at_step_2() -> bool:
