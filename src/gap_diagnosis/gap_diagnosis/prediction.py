@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Hashable, Iterable, Mapping
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -137,8 +137,8 @@ class CachedSolver:
             self._cache[plan.key] = hit
         return hit
 
-    def prefetch(self, requests: Iterable[tuple[OperatingConditions, Mapping[str, float]]]) -> int:
-        """Solve the engine points these requests need and the cache lacks, all at once through `solve_many`.
+    def prefetch(self, points: Sequence[OperatingConditions], models: Iterable[Mapping[str, float]]) -> int:
+        """Solve what every point asks of every model and the cache lacks, all at once through `solve_many`.
 
         A fit asks for every run at every grid value: handed over together, the distinct solves run on the
         batch's workers while this process waits, instead of one by one between its matching. Without
@@ -147,7 +147,7 @@ class CachedSolver:
         if self.solve_many is None:
             return 0
         todo: dict[Hashable, tuple[OperatingConditions, dict[str, float]]] = {}
-        for point, effects in requests:
+        for effects, point in itertools.product(models, points):
             key = self._key(point, effects)
             if key in self._cache:
                 continue
@@ -314,9 +314,9 @@ class InBand:
         """The unstable modes outside the band (never heard by the detector, reported apart)."""
         return self._split(point, effects)[1]
 
-    def prefetch(self, requests: Iterable[tuple[OperatingConditions, Mapping[str, float]]]) -> int:
-        """The wrapped solver's `CachedSolver.prefetch`: the requests' missing solves at once."""
-        return self.solver.prefetch(requests)
+    def prefetch(self, points: Sequence[OperatingConditions], models: Iterable[Mapping[str, float]]) -> int:
+        """The wrapped solver's `CachedSolver.prefetch`: the missing solves of every model at every point at once."""
+        return self.solver.prefetch(points, models)
 
 
 def _round(value: float, step: float) -> float:

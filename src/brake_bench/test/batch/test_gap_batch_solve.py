@@ -39,7 +39,7 @@ def test_prefetch_solves_each_distinct_engine_point_once_and_the_calls_then_solv
     points = [OperatingConditions(p, s, 0.4, disc_temperature_c=t) for p in (2.0, 3.0) for s in (30.0, 120.0)
               for t in (20.0, 60.0, 100.0)]  # fmt: skip
     models = [{}, {'measurement_pressure_offset': 1.0}, {'pad_modulus_temperature': -0.005}]
-    made = solver.prefetch([(p, m) for m in models for p in points])
+    made = solver.prefetch(points, models)
     # 2 pressures x 3 temperatures per model (speed is not in the matrices); the 1 bar offset moves one pressure's
     # runs onto the other's points, solved for the baseline already, and the other onto new ones: 6 + 3 + 6
     assert handed == [15] and made == 15 == solver.calls
@@ -50,7 +50,7 @@ def test_prefetch_solves_each_distinct_engine_point_once_and_the_calls_then_solv
             assert a.frequency_hz.tolist() == b.frequency_hz.tolist()
             assert a.real_part_per_s.tolist() == b.real_part_per_s.tolist()
     assert solver.calls == 15  # every answer came from the prefetched solves
-    assert solver.prefetch([(p, {}) for p in points]) == 0
+    assert solver.prefetch(points, [{}]) == 0
 
 
 def test_a_point_the_model_refuses_comes_back_as_none() -> None:

@@ -53,7 +53,7 @@ def prefetch(campaign: MeasuredCampaign, solver: SolveFn, models: Sequence[Mappi
     """
     ahead = getattr(solver, 'prefetch', None)
     if ahead is not None and models:
-        ahead([(r.point, m) for m in models for r in campaign.runs])
+        ahead([r.point for r in campaign.runs], models)
 
 
 def solve_grid(

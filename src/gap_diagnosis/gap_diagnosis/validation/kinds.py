@@ -27,7 +27,7 @@ from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
 from gap_diagnosis.simulation.campaign import MatrixStep
 from gap_diagnosis.simulation.controls import Control, RecordedChain
-from gap_diagnosis.validation.oracle import MIN_BEYOND_OBSERVATION, beyond_observation
+from gap_diagnosis.validation.oracle import beyond_observation, identifiable_beyond
 from gap_diagnosis.validation.validate import draw_trials
 
 IDENTIFIABLE_SHARE = 0.2
@@ -86,7 +86,7 @@ class KindResult:
     @property
     def identifiable_beyond_observation(self) -> bool:
         """Identifiable, and not made alike by the observation account (`oracle.MIN_BEYOND_OBSERVATION`)."""
-        return self.identifiable and not self.beyond_observation < MIN_BEYOND_OBSERVATION
+        return identifiable_beyond(self.identifiable, self.beyond_observation)
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict (NaN as None)."""

@@ -47,3 +47,8 @@ def beyond_observation(d: Diagnosis, solver: CachedSolver, truth: Mapping[str, f
 
     alone = share(fitted)
     return (share({**fitted, **truth}) - alone) / max(1.0 - alone, 1e-9)
+
+
+def identifiable_beyond(identifiable: bool, beyond: float) -> bool:
+    """Identifiable by its own share and not made alike by the observation account (nan: no account was fitted)."""
+    return identifiable and not beyond < MIN_BEYOND_OBSERVATION

@@ -26,7 +26,7 @@ from gap_diagnosis.jsonsafe import json_safe, json_safe_dict
 from gap_diagnosis.prediction import CachedSolver, EffectInfo, InBand, SolveFn
 from gap_diagnosis.selection import shares
 from gap_diagnosis.simulation.campaign import BenchModel, MatrixStep, simulate_campaign
-from gap_diagnosis.validation.oracle import MIN_BEYOND_OBSERVATION, beyond_observation
+from gap_diagnosis.validation.oracle import beyond_observation, identifiable_beyond
 
 NONE = 'none'
 NEGATIVE_EVERY = 4  # every 4th trial a negative control (alternating no effect / non-candidate)
@@ -66,7 +66,7 @@ class TrialResult:
     @property
     def identifiable_beyond_observation(self) -> bool:
         """Identifiable, and not made alike by the observation account (`oracle.MIN_BEYOND_OBSERVATION`)."""
-        return self.identifiable and not self.beyond_observation < MIN_BEYOND_OBSERVATION
+        return identifiable_beyond(self.identifiable, self.beyond_observation)
 
     def to_dict(self) -> dict[str, object]:
         """Plain dict (NaN as None)."""
